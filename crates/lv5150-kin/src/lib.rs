@@ -1,0 +1,28 @@
+#![doc = include_str!("../README.md")]
+
+mod arm;
+mod error;
+mod fk;
+mod ik;
+pub mod paper;
+mod pose;
+
+pub use arm::{
+    Arm, ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH,
+    joints_from_deg, joints_to_deg,
+};
+pub use error::{IkError, LimitViolation, ModelError};
+pub use fk::{LinkFrames, reference};
+pub use ik::{
+    Branch, Candidate, CandidateStatus, Candidates, Elbow, LIMIT_TOLERANCE, POSITION_TOLERANCE,
+    ROTATION_TOLERANCE, Shoulder, Sign, Solution,
+};
+pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
+
+/// Joint values of the five joints, base to wrist roll (rad).
+pub type Joints = nalgebra::Vector5<f64>;
+
+/// The Rust examples of the workspace's README, run as doctests so it stays true.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct WorkspaceReadme;

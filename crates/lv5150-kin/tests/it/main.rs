@@ -1,0 +1,19 @@
+//! Integration tests of lv5150-kin, one binary with modules.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "in tests a panic is a failing test, with its message"
+)]
+#![allow(
+    clippy::format_push_string,
+    clippy::cast_possible_truncation,
+    reason = "test reports"
+)]
+
+mod common;
+mod errors;
+mod fk;
+mod paper;
+mod properties;
+mod singular;
