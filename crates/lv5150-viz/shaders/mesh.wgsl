@@ -1,0 +1,88 @@
+// Lit mesh instances: Lambert + ambient + a small Blinn-Phong highlight, lit on both sides.
+// Used by the opaque pipeline and, with blending and no depth writes, by the ghost pipeline.
+
+// Per-frame data. Keep in sync with line.wgsl and `FrameUniform` in src/renderer.rs.
+struct Frame {
+    clip_from_world: mat4x4<f32>,
+    eye_in_world: vec4<f32>,
+    // xyz: unit direction towards the light, world frame; w: directional intensity.
+    towards_light_in_world: vec4<f32>,
+    // x: ambient, y: specular intensity, z: shininess, w: 1 to sRGB-encode the output.
+    shading: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+
+struct VertexIn {
+    @location(0) position_in_mesh: vec3<f32>,
+    @location(1) normal_in_mesh: vec3<f32>,
+};
+
+struct InstanceIn {
+    @location(2) world_from_mesh_0: vec4<f32>,
+    @location(3) world_from_mesh_1: vec4<f32>,
+    @location(4) world_from_mesh_2: vec4<f32>,
+    @location(5) world_from_mesh_3: vec4<f32>,
+    @location(6) normal_from_mesh_0: vec4<f32>,
+    @location(7) normal_from_mesh_1: vec4<f32>,
+    @location(8) normal_from_mesh_2: vec4<f32>,
+    // Linear-light RGB and alpha.
+    @location(9) color: vec4<f32>,
+};
+
+struct VertexOut {
+    @builtin(position) clip_position: vec4<f32>,
+    @location(0) position_in_world: vec3<f32>,
+    @location(1) normal_in_world: vec3<f32>,
+    @location(2) color: vec4<f32>,
+};
+
+@vertex
+fn vs_main(vertex: VertexIn, instance: InstanceIn) -> VertexOut {
+    let world_from_mesh = mat4x4<f32>(
+        instance.world_from_mesh_0,
+        instance.world_from_mesh_1,
+        instance.world_from_mesh_2,
+        instance.world_from_mesh_3,
+    );
+    let normal_from_mesh = mat3x3<f32>(
+        instance.normal_from_mesh_0.xyz,
+        instance.normal_from_mesh_1.xyz,
+        instance.normal_from_mesh_2.xyz,
+    );
+    let position_in_world = world_from_mesh * vec4<f32>(vertex.position_in_mesh, 1.0);
+    var out: VertexOut;
+    out.clip_position = frame.clip_from_world * position_in_world;
+    out.position_in_world = position_in_world.xyz;
+    out.normal_in_world = normal_from_mesh * vertex.normal_in_mesh;
+    out.color = instance.color;
+    return out;
+}
+
+fn encode_srgb(linear: vec3<f32>) -> vec3<f32> {
+    let c = clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0));
+    let low = c * 12.92;
+    let high = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(high, low, c <= vec3<f32>(0.0031308));
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    let to_eye = normalize(frame.eye_in_world.xyz - in.position_in_world);
+    var n = normalize(in.normal_in_world);
+    // Light the side that faces the eye, whatever the triangle's winding.
+    if dot(n, to_eye) < 0.0 {
+        n = -n;
+    }
+    let to_light = normalize(frame.towards_light_in_world.xyz);
+    let n_dot_l = max(dot(n, to_light), 0.0);
+    let diffuse = n_dot_l * frame.towards_light_in_world.w;
+    let half_way = normalize(to_light + to_eye);
+    let lit = select(0.0, 1.0, n_dot_l > 0.0);
+    let specular = lit * frame.shading.y * pow(max(dot(n, half_way), 0.0), frame.shading.z);
+    var rgb = in.color.rgb * (frame.shading.x + diffuse) + vec3<f32>(specular);
+    if frame.shading.w > 0.5 {
+        rgb = encode_srgb(rgb);
+    }
+    return vec4<f32>(rgb, in.color.a);
+}

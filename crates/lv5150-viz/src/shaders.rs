@@ -1,0 +1,37 @@
+//! The WGSL sources, embedded from `shaders/*.wgsl`.
+
+/// A named WGSL shader source.
+#[derive(Clone, Copy, Debug)]
+pub struct ShaderSource {
+    /// File name under the crate's `shaders/` folder.
+    pub file_name: &'static str,
+    /// The WGSL text.
+    pub wgsl: &'static str,
+}
+
+/// Lit mesh instances (opaque and translucent pipelines).
+pub const MESH: ShaderSource = ShaderSource {
+    file_name: "mesh.wgsl",
+    wgsl: include_str!("../shaders/mesh.wgsl"),
+};
+
+/// Unlit line segments.
+pub const LINE: ShaderSource = ShaderSource {
+    file_name: "line.wgsl",
+    wgsl: include_str!("../shaders/line.wgsl"),
+};
+
+/// Every shader the renderer uses; the validation test checks that this matches the folder.
+pub const ALL: [ShaderSource; 2] = [MESH, LINE];
+
+/// Size in bytes of the per-frame uniform (`struct Frame`) every shader declares.
+pub const FRAME_UNIFORM_BYTES: u64 = 64 + 3 * 16;
+
+/// Bytes per mesh vertex: position and normal, three `f32` each.
+pub const MESH_VERTEX_BYTES: u64 = 6 * 4;
+
+/// Bytes per instance: `world_from_mesh` (4 × vec4), the normal matrix (3 × vec4), colour.
+pub const INSTANCE_BYTES: u64 = (4 + 3 + 1) * 16;
+
+/// Bytes per line vertex: position (3 `f32`) and colour (4 `f32`).
+pub const LINE_VERTEX_BYTES: u64 = 7 * 4;
