@@ -1,6 +1,8 @@
 //! Solves the paper's Table 2: FK of the four joint vectors against the table, then IK of each
 //! pose with its eight candidates and the choice. `cargo run -p lv5150-kin --example table2`
 
+use std::fmt::Write as _;
+
 use lv5150_kin::paper::TABLE_2;
 use lv5150_kin::{Arm, IkError, joints_from_deg, joints_to_deg};
 
@@ -37,10 +39,10 @@ fn main() -> Result<(), IkError> {
             let q = c.q.map_or_else(
                 || "              (none)".to_string(),
                 |q| {
-                    joints_to_deg(&q)
-                        .iter()
-                        .map(|v| format!("{v:8.2}"))
-                        .collect()
+                    joints_to_deg(&q).iter().fold(String::new(), |mut out, v| {
+                        let _ = write!(out, "{v:8.2}");
+                        out
+                    })
                 },
             );
             let mark = if chosen.is_some_and(|s| s.index == c.index) {

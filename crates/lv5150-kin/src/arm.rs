@@ -165,6 +165,27 @@ impl JointSet {
     }
 }
 
+/// Per-joint speed limits for motion planning, in joint units (rad/s, rad/s²).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MotionLimits {
+    /// Largest joint speed (rad/s), > 0.
+    pub velocity: [f64; 5],
+    /// Largest joint acceleration (rad/s²), > 0.
+    pub acceleration: [f64; 5],
+}
+
+impl Default for MotionLimits {
+    /// Conservative figures for a small stepper-driven arm: 0.5 rad/s (about 29°/s) and
+    /// 1 rad/s² on every joint. The Lab-Volt preset uses these; they are an assumption, not
+    /// a datasheet value, and belong to the model so they are easy to change.
+    fn default() -> Self {
+        MotionLimits {
+            velocity: [0.5; 5],
+            acceleration: [1.0; 5],
+        }
+    }
+}
+
 /// Everything that defines an arm, as plain data. [`Arm::new`] validates it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ArmSpec {
@@ -185,6 +206,9 @@ pub struct ArmSpec {
     pub symmetric_tool: bool,
     /// A rest configuration within the limits (rad), the default "current" configuration.
     pub home: [f64; 5],
+    /// Joint speed and acceleration limits for motion planning.
+    #[serde(default)]
+    pub motion: MotionLimits,
 }
 
 /// A validated 5-DOF arm of the family: base yaw, three parallel pitch joints, wrist roll.
@@ -331,6 +355,20 @@ impl Arm {
                 });
             }
         }
+        for i in 0..5 {
+            for (which, v) in [
+                ("velocity", spec.motion.velocity[i]),
+                ("acceleration", spec.motion.acceleration[i]),
+            ] {
+                check_finite(|| format!("motion.{which}[{i}]"), v, 1e6)?;
+                if v <= 0.0 {
+                    return Err(ModelError::NonPositiveLength {
+                        field: format!("motion.{which}[{i}]"),
+                        value: v,
+                    });
+                }
+            }
+        }
         check_transform("mount", &spec.mount)?;
         check_transform("tool", &spec.tool)?;
         if spec.symmetric_tool {
@@ -401,6 +439,7 @@ impl Arm {
             tool: Isometry3::identity(),
             symmetric_tool: false,
             home: [0.0, deg(90.0), deg(-90.0), 0.0, 0.0],
+            motion: MotionLimits::default(),
         };
         // The preset is a constant that the unit tests validate; a failure here is a bug in
         // this function, not bad input, and `new` cannot fail on it.

@@ -30,8 +30,8 @@ pub enum ModelError {
         /// The largest magnitude accepted.
         max: f64,
     },
-    /// A link length that must be positive is zero or negative.
-    #[error("{field} must be a positive length in metres, got {value}")]
+    /// A length or a motion limit that must be positive is zero or negative.
+    #[error("{field} must be positive, got {value}")]
     NonPositiveLength {
         /// The parameter, e.g. `dh.a3`.
         field: String,

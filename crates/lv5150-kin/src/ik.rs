@@ -677,7 +677,7 @@ impl Arm {
         Ok((to_isometry(&reachable), angle))
     }
 
-    fn nearest_reachable_frame(
+    pub(crate) fn nearest_reachable_frame(
         &self,
         target: &IsometryMatrix3<f64>,
     ) -> (IsometryMatrix3<f64>, f64) {
@@ -746,7 +746,7 @@ impl Arm {
         Ok(to_isometry(&self.frame_from_xyzpr(xyzpr, current)?))
     }
 
-    fn frame_from_xyzpr(
+    pub(crate) fn frame_from_xyzpr(
         &self,
         xyzpr: &Xyzpr,
         current: &Joints,

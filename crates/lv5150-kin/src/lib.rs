@@ -6,10 +6,11 @@ mod fk;
 mod ik;
 pub mod paper;
 mod pose;
+mod trajectory;
 
 pub use arm::{
     Arm, ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH,
-    joints_from_deg, joints_to_deg,
+    MotionLimits, joints_from_deg, joints_to_deg,
 };
 pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};
@@ -18,6 +19,7 @@ pub use ik::{
     ROTATION_TOLERANCE, Shoulder, Sign, Solution,
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
+pub use trajectory::{CartesianOptions, PlanError, Profile, Sample, Trajectory};
 
 /// Joint values of the five joints, base to wrist roll (rad).
 pub type Joints = nalgebra::Vector5<f64>;

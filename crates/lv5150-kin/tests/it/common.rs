@@ -1,6 +1,6 @@
 //! Helpers shared by the tests: independent residuals, random family members.
 
-use lv5150_kin::{Arm, ArmSpec, DhParams, Direction, Joint, Joints, reference};
+use lv5150_kin::{Arm, ArmSpec, DhParams, Direction, Joint, Joints, MotionLimits, reference};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 
@@ -104,6 +104,7 @@ pub fn family_member() -> impl Strategy<Value = Arm> {
                     ),
                     symmetric_tool: false,
                     home: [0.0; 5],
+                    motion: MotionLimits::default(),
                 };
                 Arm::new(spec).expect("valid random arm")
             },

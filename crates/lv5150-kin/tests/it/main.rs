@@ -17,3 +17,4 @@ mod fk;
 mod paper;
 mod properties;
 mod singular;
+mod trajectory;
