@@ -66,6 +66,23 @@ fn bench(c: &mut Criterion) {
         });
     });
     g.finish();
+
+    // The benchmark of the motion issue: a 400 mm line sampled every 0.4 mm, 1,000 IK
+    // solves with continuity (and midpoint checks).
+    let down =
+        |x_mm: f64, y_mm: f64| lv5150_kin::Xyzpr::from_mm_deg([x_mm, y_mm, 80.0], -90.0, 0.0);
+    if let Ok(start) = arm.ik_xyzpr(&down(200.0, -200.0), &home) {
+        let start = start.q;
+        if let Ok(goal) = arm.pose_from_xyzpr(&down(200.0, 200.0), &start) {
+            let options = lv5150_kin::CartesianOptions {
+                step: 0.4e-3,
+                ..lv5150_kin::CartesianOptions::default()
+            };
+            c.bench_function("plan_line_400mm_1000_samples", |b| {
+                b.iter(|| arm.plan_line(black_box(&start), &goal, &options));
+            });
+        }
+    }
 }
 
 criterion_group!(benches, bench);

@@ -227,15 +227,29 @@ pub struct ArmSpec {
 /// let p_mm = base_from_tool.translation.vector * 1e3;
 /// assert!((p_mm.x - 90.12).abs() < 0.3 && (p_mm.z - 33.19).abs() < 0.3);
 /// ```
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(try_from = "ArmSpec", into = "ArmSpec")]
 pub struct Arm {
     spec: ArmSpec,
+    /// Attached collision model (not serialised: rebuild it from the URDF after loading).
+    pub(crate) collision: Option<std::sync::Arc<crate::CollisionModel>>,
     pub(crate) signs: [f64; 5],
     pub(crate) offsets: [f64; 5],
     pub(crate) mount_m: Option<IsometryMatrix3<f64>>,
     pub(crate) tool_m: Option<IsometryMatrix3<f64>>,
     pub(crate) scale: f64,
+}
+
+impl PartialEq for Arm {
+    /// Same description, and the same collision model (the same attached instance) or none.
+    fn eq(&self, other: &Arm) -> bool {
+        self.spec == other.spec
+            && match (&self.collision, &other.collision) {
+                (None, None) => true,
+                (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b),
+                _ => false,
+            }
+    }
 }
 
 impl TryFrom<ArmSpec> for Arm {
@@ -263,7 +277,7 @@ fn check_finite(field: impl FnOnce() -> String, value: f64, max: f64) -> Result<
     }
 }
 
-fn check_transform(which: &'static str, t: &Isometry3<f64>) -> Result<(), ModelError> {
+pub(crate) fn check_rigid(which: &'static str, t: &Isometry3<f64>) -> Result<(), ModelError> {
     let v = t.translation.vector;
     let q = t.rotation.quaternion();
     if !(v.iter().all(|x| x.is_finite() && x.abs() <= MAX_LENGTH)) {
@@ -369,8 +383,8 @@ impl Arm {
                 }
             }
         }
-        check_transform("mount", &spec.mount)?;
-        check_transform("tool", &spec.tool)?;
+        check_rigid("mount", &spec.mount)?;
+        check_rigid("tool", &spec.tool)?;
         if spec.symmetric_tool {
             let t = &spec.tool;
             let z = t.rotation * Vector3::z();
@@ -388,6 +402,7 @@ impl Arm {
         let offsets = spec.joints.clone().map(|j| j.offset);
         let scale = dh.a2 + dh.a3 + dh.a1.abs() + dh.a4.abs() + dh.d5.abs() + dh.d1.abs();
         Ok(Arm {
+            collision: None,
             mount_m: non_identity(&spec.mount),
             tool_m: non_identity(&spec.tool),
             signs,

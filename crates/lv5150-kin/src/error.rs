@@ -92,6 +92,249 @@ pub enum ModelError {
         /// Index of the joint, 0 to 4.
         joint: usize,
     },
+    /// A collision shape or obstacle is not usable.
+    #[error("collision body {body:?}: {reason}")]
+    InvalidCollisionShape {
+        /// The link or obstacle.
+        body: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A URDF file could not be read.
+    #[error("{file}: cannot read the URDF: {reason}")]
+    UrdfIo {
+        /// The file (or `<string>`).
+        file: String,
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// A URDF is larger than the loader accepts (bytes or XML elements).
+    #[error("{file}: the URDF has {size} {what}, more than the {max} accepted")]
+    UrdfTooLarge {
+        /// The file (or `<string>`).
+        file: String,
+        /// `bytes` or `elements`.
+        what: &'static str,
+        /// The size found (for a file larger than the limit, at least `max + 1`).
+        size: u64,
+        /// The largest size accepted.
+        max: u64,
+    },
+    /// The XML nests elements deeper than any URDF needs.
+    #[error(
+        "{file}: XML elements nest {depth} deep at byte {offset}, more than the {max} accepted"
+    )]
+    UrdfTooDeep {
+        /// The file (or `<string>`).
+        file: String,
+        /// The depth reached.
+        depth: usize,
+        /// The largest depth accepted.
+        max: usize,
+        /// Byte offset of the element that went too deep.
+        offset: usize,
+    },
+    /// The XML has a document type declaration (`<!DOCTYPE`, `<!ENTITY`): refused, so that
+    /// entity expansion cannot blow up. URDF never needs one.
+    #[error(
+        "{file}: document type declarations and entities are not accepted in a URDF (byte {offset})"
+    )]
+    UrdfDoctype {
+        /// The file (or `<string>`).
+        file: String,
+        /// Byte offset of the declaration.
+        offset: usize,
+    },
+    /// The text is not well-formed XML, or not a URDF `<robot>` as urdf-rs reads it.
+    #[error("{file}: not a well-formed URDF: {reason}")]
+    UrdfSyntax {
+        /// The file (or `<string>`).
+        file: String,
+        /// What the scanner or the parser found.
+        reason: String,
+    },
+    /// A `<link>` or `<joint>` lacks a required attribute, or it is empty.
+    #[error("{file}: a <{element}> has no {attribute:?} attribute (byte {offset})")]
+    UrdfMissingAttribute {
+        /// The file (or `<string>`).
+        file: String,
+        /// `link` or `joint`.
+        element: String,
+        /// The attribute (`name`, `type`).
+        attribute: &'static str,
+        /// Byte offset of the element.
+        offset: usize,
+    },
+    /// A joint has a type URDF does not define.
+    #[error("{file}: joint {joint:?} has the unknown type {value:?}")]
+    UrdfUnknownJointType {
+        /// The file (or `<string>`).
+        file: String,
+        /// The joint.
+        joint: String,
+        /// The type given.
+        value: String,
+    },
+    /// Two links or two joints have the same name.
+    #[error("{file}: two {kind}s are named {name:?}")]
+    UrdfDuplicateName {
+        /// The file (or `<string>`).
+        file: String,
+        /// `link` or `joint`.
+        kind: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// A joint refers to a link (or a mimic to a joint) that does not exist.
+    #[error("{file}: joint {joint:?} refers to the {role} {link:?}, which does not exist")]
+    UrdfDanglingJoint {
+        /// The file (or `<string>`).
+        file: String,
+        /// The joint.
+        joint: String,
+        /// `parent link`, `child link` or `mimicked joint`.
+        role: &'static str,
+        /// The missing link (or joint).
+        link: String,
+    },
+    /// A link is the child of two joints.
+    #[error("{file}: link {link:?} is the child of two joints, {first:?} and {second:?}")]
+    UrdfTwoParents {
+        /// The file (or `<string>`).
+        file: String,
+        /// The link.
+        link: String,
+        /// The first joint naming it as child.
+        first: String,
+        /// The second joint naming it as child.
+        second: String,
+    },
+    /// The joints form a cycle.
+    #[error("{file}: the joints form a cycle through link {link:?}")]
+    UrdfCycle {
+        /// The file (or `<string>`).
+        file: String,
+        /// A link on the cycle.
+        link: String,
+    },
+    /// The URDF has no links, or more than one root link (links that are no joint's child).
+    #[error("{file}: a URDF needs exactly one root link, found {}: {roots:?}", roots.len())]
+    UrdfRoot {
+        /// The file (or `<string>`).
+        file: String,
+        /// The root links found.
+        roots: Vec<String>,
+    },
+    /// A number in the URDF is NaN, infinite, absurdly large, or out of its range.
+    #[error("{file}: {element}: {field} = {value} is refused: {condition}")]
+    UrdfBadValue {
+        /// The file (or `<string>`).
+        file: String,
+        /// The element, e.g. `joint "elbow"` or `link "base" visual 0`.
+        element: String,
+        /// The field, e.g. `origin xyz` or `box size`.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// The condition it fails.
+        condition: String,
+    },
+    /// A joint's axis is the zero vector.
+    #[error("{file}: joint {joint:?} has a zero axis {axis:?}")]
+    UrdfZeroAxis {
+        /// The file (or `<string>`).
+        file: String,
+        /// The joint.
+        joint: String,
+        /// The axis given.
+        axis: [f64; 3],
+    },
+    /// A revolute or prismatic joint has no `<limit>` (or an empty one, `lower = upper`).
+    #[error(
+        "{file}: {kind} joint {joint:?} has no limits (lower = upper = {value}); use a continuous joint for an unlimited one"
+    )]
+    UrdfMissingLimits {
+        /// The file (or `<string>`).
+        file: String,
+        /// The joint.
+        joint: String,
+        /// `revolute` or `prismatic`.
+        kind: &'static str,
+        /// The value of both limits.
+        value: f64,
+    },
+    /// The tool link named in the options does not exist.
+    #[error("{file}: there is no link {link:?}")]
+    UrdfUnknownLink {
+        /// The file (or `<string>`).
+        file: String,
+        /// The link asked for.
+        link: String,
+    },
+    /// The arm's chain cannot be found without naming the tool link.
+    #[error("{file}: link {link:?}: {condition}; name the tool link in UrdfOptions")]
+    UrdfAmbiguousChain {
+        /// The file (or `<string>`).
+        file: String,
+        /// The link where the chain branches.
+        link: String,
+        /// What is ambiguous.
+        condition: String,
+    },
+    /// The chain from the root to the tool link does not have five revolute joints.
+    #[error(
+        "{file}: the chain from {root:?} to {tool:?} has {count} revolute joints {joints:?}, the family has 5"
+    )]
+    UrdfJointCount {
+        /// The file (or `<string>`).
+        file: String,
+        /// The root link.
+        root: String,
+        /// The tool link.
+        tool: String,
+        /// The number of revolute (or continuous) joints found.
+        count: usize,
+        /// Their names.
+        joints: Vec<String>,
+    },
+    /// The chain is not of the family (a prismatic joint in it, axes not yaw, three parallel
+    /// pitch joints and a roll, or a roll axis out of the arm's plane).
+    #[error("{file}: joint {joint:?}: {condition} (value {value:e})")]
+    UrdfNotFamily {
+        /// The file (or `<string>`).
+        file: String,
+        /// The joint whose condition failed.
+        joint: String,
+        /// The condition that failed.
+        condition: String,
+        /// The measured deviation, length (m) or angle (rad, as a sine) as the condition says.
+        value: f64,
+    },
+    /// A mesh reference is absolute, climbs out with `..`, uses another scheme than
+    /// `package://`, or resolves (through a symbolic link) outside its root.
+    #[error("{file}: link {link:?}: mesh {mesh:?} is refused: {condition}")]
+    UrdfMeshOutsideRoots {
+        /// The file (or `<string>`).
+        file: String,
+        /// The link.
+        link: String,
+        /// The mesh reference as written.
+        mesh: String,
+        /// Why it is refused.
+        condition: String,
+    },
+    /// A mesh reference resolves to no file in the allowed roots.
+    #[error("{file}: link {link:?}: mesh {mesh:?} not found (searched {searched:?})")]
+    UrdfMeshNotFound {
+        /// The file (or `<string>`).
+        file: String,
+        /// The link.
+        link: String,
+        /// The mesh reference as written.
+        mesh: String,
+        /// The candidate paths tried.
+        searched: Vec<String>,
+    },
 }
 
 /// Why a pose could not be solved, or why the input was refused.
@@ -156,6 +399,12 @@ pub enum IkError {
         /// Smallest rotation residual among the candidates (rad).
         rotation_error: f64,
     },
+    /// Exact solutions within the limits exist, but each collides.
+    #[error("{} solution(s) within the limits, all blocked by collisions: {}", blocked.len(), describe_blocked(blocked))]
+    Collision {
+        /// For each blocked solution, its candidate index and the pairs that collide.
+        blocked: Vec<(usize, Vec<crate::CollidingPair>)>,
+    },
     /// Exact solutions exist, but each has a joint outside its limits.
     #[error("{} exact solution(s), all outside the joint limits: {}", violations.len(), describe_violations(violations))]
     OutsideLimits {
@@ -177,6 +426,20 @@ pub struct LimitViolation {
     pub lower: [f64; 5],
     /// The arm's upper joint limits (rad).
     pub upper: [f64; 5],
+}
+
+fn describe_blocked(blocked: &[(usize, Vec<crate::CollidingPair>)]) -> String {
+    blocked
+        .iter()
+        .map(|(c, pairs)| {
+            let pairs: Vec<String> = pairs
+                .iter()
+                .map(|p| format!("{} with {} ({:.1} mm)", p.a, p.b, p.distance * 1e3))
+                .collect();
+            format!("candidate {c}: {}", pairs.join(", "))
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 fn describe_violations(violations: &[LimitViolation]) -> String {

@@ -115,10 +115,17 @@ pub enum CandidateStatus {
         /// The joints outside their limits.
         joints: JointSet,
     },
+    /// An exact solution within the limits that collides: the pairs are in
+    /// [`Candidates::collisions`].
+    Collision {
+        /// How many pairs collide.
+        pairs: usize,
+    },
 }
 
 impl CandidateStatus {
-    /// A short name: `solution`, `not_a_solution`, `out_of_reach`, `outside_limits`.
+    /// A short name: `solution`, `not_a_solution`, `out_of_reach`, `outside_limits`,
+    /// `collision`.
     #[must_use]
     pub fn name(&self) -> &'static str {
         match self {
@@ -126,6 +133,7 @@ impl CandidateStatus {
             CandidateStatus::NotASolution => "not_a_solution",
             CandidateStatus::OutOfReach { .. } => "out_of_reach",
             CandidateStatus::OutsideLimits { .. } => "outside_limits",
+            CandidateStatus::Collision { .. } => "collision",
         }
     }
 }
@@ -190,11 +198,36 @@ pub struct Candidates {
     /// Angle between the target's approach vector and the vertical plane through the base
     /// axis and the tool point (rad): zero when a 5-DOF arm can take the orientation.
     pub plane_angle: f64,
+    /// For each candidate with status [`CandidateStatus::Collision`], the colliding pairs.
+    collisions: [Vec<crate::CollidingPair>; 8],
     lower: [f64; 5],
     upper: [f64; 5],
 }
 
+/// Options of one IK call.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct IkOptions {
+    /// Reject solutions that collide, when the arm has a collision model attached
+    /// ([`Arm::with_collision`]). On by default; checking has a cost.
+    pub check_collisions: bool,
+}
+
+impl Default for IkOptions {
+    fn default() -> Self {
+        IkOptions {
+            check_collisions: true,
+        }
+    }
+}
+
 impl Candidates {
+    /// The pairs that collide for candidate `index` (empty unless its status is
+    /// [`CandidateStatus::Collision`]).
+    #[must_use]
+    pub fn collisions(&self, index: usize) -> &[crate::CollidingPair] {
+        self.collisions.get(index).map_or(&[], Vec::as_slice)
+    }
+
     /// The candidates that are solutions.
     pub fn solutions(&self) -> impl Iterator<Item = &Candidate> {
         self.candidates.iter().filter(|c| c.is_solution())
@@ -241,6 +274,15 @@ impl Candidates {
                 _ => None,
             })
             .collect();
+        let blocked: Vec<(usize, Vec<crate::CollidingPair>)> = self
+            .candidates
+            .iter()
+            .filter(|c| matches!(c.status, CandidateStatus::Collision { .. }))
+            .map(|c| (c.index, self.collisions[c.index].clone()))
+            .collect();
+        if !blocked.is_empty() {
+            return IkError::Collision { blocked };
+        }
         if !violations.is_empty() {
             return IkError::OutsideLimits { violations };
         }
@@ -425,9 +467,57 @@ impl Arm {
         target: &impl Target,
         current: &Joints,
     ) -> Result<Candidates, IkError> {
+        self.ik_candidates_with(target, current, IkOptions::default())
+    }
+
+    /// [`Arm::ik_candidates`] with options: with a collision model attached and
+    /// `check_collisions`, every solution is checked and those that collide get the status
+    /// [`CandidateStatus::Collision`].
+    ///
+    /// # Errors
+    /// As [`Arm::ik_candidates`].
+    pub fn ik_candidates_with(
+        &self,
+        target: &impl Target,
+        current: &Joints,
+        options: IkOptions,
+    ) -> Result<Candidates, IkError> {
         let target = target.to_frame()?;
         check_current(current)?;
-        Ok(self.candidates_checked(&target, current))
+        let mut all = self.candidates_checked(&target, current);
+        if options.check_collisions {
+            self.mark_collisions(&mut all, false);
+        }
+        Ok(all)
+    }
+
+    /// Checks the solutions against the attached collision model, nearest first; with
+    /// `until_free`, stops at the first that is free (enough for the choice).
+    pub(crate) fn mark_collisions(&self, all: &mut Candidates, until_free: bool) {
+        let Some(model) = self.collision.as_deref() else {
+            return;
+        };
+        let mut order: Vec<usize> = all.solutions().map(|c| c.index).collect();
+        order.sort_by(|&a, &b| {
+            all.candidates[a]
+                .displacement
+                .total_cmp(&all.candidates[b].displacement)
+                .then(a.cmp(&b))
+        });
+        for index in order {
+            let Some(q) = all.candidates[index].q else {
+                continue;
+            };
+            let report = model.check(self, &q);
+            if report.is_colliding() {
+                all.candidates[index].status = CandidateStatus::Collision {
+                    pairs: report.colliding.len(),
+                };
+                all.collisions[index] = report.colliding;
+            } else if until_free {
+                return;
+            }
+        }
     }
 
     /// [`Arm::ik_candidates`] on a validated target.
@@ -619,6 +709,7 @@ impl Arm {
         Candidates {
             candidates: out,
             plane_angle,
+            collisions: Default::default(),
             lower: std::array::from_fn(|i| joints[i].lower),
             upper: std::array::from_fn(|i| joints[i].upper),
         }
@@ -644,7 +735,36 @@ impl Arm {
     /// out of the arm's plane), or [`IkError::OutsideLimits`] (which joints of which solution)
     /// when nothing qualifies.
     pub fn ik(&self, target: &impl Target, current: &Joints) -> Result<Solution, IkError> {
-        let all = self.ik_candidates(target, current)?;
+        self.ik_with(target, current, IkOptions::default())
+    }
+
+    /// [`Arm::ik`] with options, for example without the collision check.
+    ///
+    /// # Errors
+    /// As [`Arm::ik`], and [`IkError::Collision`] when every solution within the limits
+    /// collides (with the pairs that block each).
+    pub fn ik_with(
+        &self,
+        target: &impl Target,
+        current: &Joints,
+        options: IkOptions,
+    ) -> Result<Solution, IkError> {
+        let target = target.to_frame()?;
+        check_current(current)?;
+        self.choose(&target, current, options)
+    }
+
+    /// Candidates, the collision check as far as the choice needs it, and the choice.
+    pub(crate) fn choose(
+        &self,
+        target: &IsometryMatrix3<f64>,
+        current: &Joints,
+        options: IkOptions,
+    ) -> Result<Solution, IkError> {
+        let mut all = self.candidates_checked(target, current);
+        if options.check_collisions {
+            self.mark_collisions(&mut all, true);
+        }
         all.best().ok_or_else(|| all.failure())
     }
 
@@ -728,8 +848,7 @@ impl Arm {
         let t = target.to_frame()?;
         check_current(current)?;
         let (reachable, angle) = self.nearest_reachable_frame(&t);
-        let all = self.candidates_checked(&reachable, current);
-        let solution = all.best().ok_or_else(|| all.failure())?;
+        let solution = self.choose(&reachable, current, IkOptions::default())?;
         Ok((solution, to_isometry(&reachable), angle))
     }
 
@@ -797,8 +916,7 @@ impl Arm {
     /// As [`Arm::ik`].
     pub fn ik_xyzpr(&self, xyzpr: &Xyzpr, current: &Joints) -> Result<Solution, IkError> {
         let t = self.frame_from_xyzpr(xyzpr, current)?;
-        let all = self.candidates_checked(&t, current);
-        all.best().ok_or_else(|| all.failure())
+        self.choose(&t, current, IkOptions::default())
     }
 
     /// The task-space pose (position, pitch, roll) of joint values `q`. When the tool point is

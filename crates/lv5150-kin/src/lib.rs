@@ -1,25 +1,33 @@
 #![doc = include_str!("../README.md")]
 
 mod arm;
+mod collision;
 mod error;
 mod fk;
 mod ik;
 pub mod paper;
 mod pose;
 mod trajectory;
+pub mod urdf;
 
 pub use arm::{
     Arm, ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH,
     MotionLimits, joints_from_deg, joints_to_deg,
 };
+pub use collision::{
+    CollidingPair, CollisionModel, CollisionReport, LinkShape, MAX_MESH_BYTES, MAX_MESH_TRIANGLES,
+    Obstacle, PairSet, Shape, stl_points,
+};
 pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{
-    Branch, Candidate, CandidateStatus, Candidates, Elbow, LIMIT_TOLERANCE, POSITION_TOLERANCE,
-    ROTATION_TOLERANCE, Shoulder, Sign, Solution,
+    Branch, Candidate, CandidateStatus, Candidates, Elbow, IkOptions, LIMIT_TOLERANCE,
+    POSITION_TOLERANCE, ROTATION_TOLERANCE, Shoulder, Sign, Solution,
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
-pub use trajectory::{CartesianOptions, PlanError, Profile, Sample, Trajectory};
+pub use trajectory::{
+    COLLISION_STEP_RAD, CartesianOptions, PlanError, Profile, Sample, Trajectory,
+};
 
 /// Joint values of the five joints, base to wrist roll (rad).
 pub type Joints = nalgebra::Vector5<f64>;

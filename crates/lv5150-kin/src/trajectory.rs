@@ -152,6 +152,22 @@ pub enum PlanError {
         /// The tolerance (m).
         tolerance: f64,
     },
+    /// The arm collides with itself, the table or an obstacle (a collision model is
+    /// attached to the arm).
+    #[error(
+        "sample {index} (t = {time:.3} s, at {}): {} collides with {} (distance {:.1} mm)",
+        mm(position), pair.a, pair.b, pair.distance * 1e3
+    )]
+    Collision {
+        /// Sample index (for a joint move, the sample at or after the colliding instant).
+        index: usize,
+        /// Time of the first colliding check (s).
+        time: f64,
+        /// Tool point there (m).
+        position: Vector3<f64>,
+        /// The first colliding pair.
+        pair: crate::CollidingPair,
+    },
     /// The three points of an arc are collinear or coincide.
     #[error("the arc's three points do not define a circle (collinear or coincident)")]
     DegenerateArc,
@@ -357,6 +373,25 @@ impl TimeLaw {
         }
     }
 
+    /// The time at which the law reaches `s` (for the quintic, by bisection).
+    fn time_at_fraction(&self, s: f64) -> f64 {
+        match self.profile {
+            Profile::Trapezoidal => self.time_at(s),
+            Profile::Quintic => {
+                let (mut lo, mut hi) = (0.0, self.duration);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    if self.eval(mid).0 < s {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                hi
+            }
+        }
+    }
+
     /// The time at which the trapezoid reaches `s` (inverse of `eval`).
     fn time_at(&self, s: f64) -> f64 {
         let (v, a, big_t) = (self.v, self.a, self.duration);
@@ -448,6 +483,10 @@ struct Line {
     q_to: UnitQuaternion<f64>,
     length: f64,
 }
+
+/// Largest joint change between two collision checks along a move (rad): 0.5°, so that no
+/// point of the Lab-Volt (at most 0.56 m from any joint axis) moves more than 5 mm unchecked.
+pub const COLLISION_STEP_RAD: f64 = 0.5 * PI / 180.0;
 
 /// Equivalent length of a pure rotation (m per rad), so that a move that only turns the tool
 /// is timed and sampled too.
@@ -689,7 +728,7 @@ impl Arm {
         // n is at most 1e7 here, so the cast is exact.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let n = n as usize;
-        let samples = (0..=n)
+        let samples: Vec<Sample> = (0..=n)
             .map(|k| {
                 let t = (k as f64 * dt).min(law.duration);
                 let (s, sd, sdd) = law.eval(t);
@@ -702,6 +741,28 @@ impl Arm {
                 }
             })
             .collect();
+        if let Some(model) = self.collision() {
+            // Check so that no joint moves more than COLLISION_STEP_RAD between checks.
+            let d_max = delta.amax();
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let checks = ((d_max / COLLISION_STEP_RAD).ceil() as usize).clamp(1, 1_000_000);
+            for c in 0..=checks {
+                let s = c as f64 / checks as f64;
+                let q = start + delta * s;
+                let report = model.check(self, &q);
+                if let Some(pair) = report.colliding.into_iter().next() {
+                    let time = law.time_at_fraction(s);
+                    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                    let index = ((time / dt).ceil() as usize).min(n);
+                    return Err(PlanError::Collision {
+                        index,
+                        time,
+                        position: self.fk_frame(&q).translation.vector,
+                        pair,
+                    });
+                }
+            }
+        }
         Ok(Trajectory {
             samples,
             path_points: Vec::new(),
@@ -872,6 +933,24 @@ impl Arm {
                     step,
                     limit: options.max_joint_step,
                 });
+            }
+        }
+        if let Some(model) = self.collision() {
+            // Between the previous sample and this one, no joint moves more than
+            // COLLISION_STEP_RAD unchecked.
+            let delta = solution.q - previous;
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let checks = ((delta.amax() / COLLISION_STEP_RAD).ceil() as usize).clamp(1, 10_000);
+            for c in 1..=checks {
+                let q = previous + delta * (c as f64 / checks as f64);
+                if let Some(pair) = model.check(self, &q).colliding.into_iter().next() {
+                    return Err(PlanError::Collision {
+                        index,
+                        time,
+                        position: self.fk_frame(&q).translation.vector,
+                        pair,
+                    });
+                }
             }
         }
         let manipulability = self.manipulability(&solution.q);

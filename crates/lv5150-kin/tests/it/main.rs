@@ -11,6 +11,7 @@
     reason = "test reports"
 )]
 
+mod collision;
 mod common;
 mod errors;
 mod fk;
@@ -18,3 +19,4 @@ mod paper;
 mod properties;
 mod singular;
 mod trajectory;
+mod urdf;

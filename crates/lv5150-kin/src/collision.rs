@@ -1,0 +1,812 @@
+//! Collision checking with parry3d: the arm's links against each other, the table the base
+//! stands on, and obstacles a user adds.
+//!
+//! A [`CollisionModel`] holds each link's shapes on the DH frame the link rides on, the pairs
+//! worth checking (not adjacent, not always or never touching within the joint limits —
+//! found once by sampling, overridable), the table as a half-space at the base plane, named
+//! obstacles, and a safety margin. [`CollisionModel::check`] poses it with the arm's link
+//! frames. Attach a model to an [`Arm`] with [`Arm::with_collision`] and IK then rejects
+//! solutions that collide.
+
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, IsometryMatrix3, Point3, UnitQuaternion, Vector3};
+use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::query;
+use parry3d_f64::shape::SharedShape;
+use serde::{Deserialize, Serialize};
+
+use crate::{Arm, Joints, ModelError};
+
+/// A collision shape, in its own frame. Lengths in metres.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum Shape {
+    /// A box centred on the origin.
+    Cuboid {
+        /// Half the size along x, y, z (m).
+        half_extents: Vector3<f64>,
+    },
+    /// A cylinder along z, centred on the origin (as in URDF).
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Length along z (m).
+        length: f64,
+    },
+    /// A sphere centred on the origin.
+    Sphere {
+        /// Radius (m).
+        radius: f64,
+    },
+    /// A capsule along z, centred on the origin: `length` between the centres of its caps.
+    Capsule {
+        /// Radius (m).
+        radius: f64,
+        /// Distance between the cap centres (m).
+        length: f64,
+    },
+    /// The convex hull of points (a mesh is checked as its hull).
+    ConvexHull {
+        /// The points (m).
+        points: Vec<Point3<f64>>,
+    },
+}
+
+impl Shape {
+    fn to_parry(&self, what: &str) -> Result<SharedShape, ModelError> {
+        let bad = |reason: String| ModelError::InvalidCollisionShape {
+            body: what.to_string(),
+            reason,
+        };
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 && v <= crate::MAX_LENGTH {
+                Ok(v)
+            } else {
+                Err(bad(format!(
+                    "{name} must be a positive finite length, got {v}"
+                )))
+            }
+        };
+        Ok(match self {
+            Shape::Cuboid { half_extents: h } => SharedShape::cuboid(
+                positive("half_extents.x", h.x)?,
+                positive("half_extents.y", h.y)?,
+                positive("half_extents.z", h.z)?,
+            ),
+            Shape::Cylinder { radius, length } => {
+                positive("radius", *radius)?;
+                positive("length", *length)?;
+                // parry's cylinder runs along y; ours along z: rotate it once here.
+                let turn = Pose::from_parts(
+                    Vector::ZERO,
+                    glamx::DRot3::from_rotation_x(std::f64::consts::FRAC_PI_2),
+                );
+                SharedShape::compound(vec![(turn, SharedShape::cylinder(0.5 * length, *radius))])
+            }
+            Shape::Sphere { radius } => SharedShape::ball(positive("radius", *radius)?),
+            Shape::Capsule { radius, length } => {
+                positive("radius", *radius)?;
+                if !(length.is_finite() && *length >= 0.0) {
+                    return Err(bad(format!("length must be finite and >= 0, got {length}")));
+                }
+                SharedShape::capsule_z(0.5 * length, *radius)
+            }
+            Shape::ConvexHull { points } => {
+                if points.len() < 4 || points.len() > 100_000 {
+                    return Err(bad(format!(
+                        "a convex hull needs 4 to 100000 points, got {}",
+                        points.len()
+                    )));
+                }
+                if let Some(p) = points
+                    .iter()
+                    .find(|p| !p.coords.iter().all(|v| v.is_finite() && v.abs() <= 1e3))
+                {
+                    return Err(bad(format!("point {p} is not finite or too large")));
+                }
+                if !spans_volume(points) {
+                    return Err(bad("the points span no volume (flat or coincident)".into()));
+                }
+                let pts: Vec<Vector> = points.iter().map(|p| Vector::new(p.x, p.y, p.z)).collect();
+                SharedShape::convex_hull(&pts)
+                    .ok_or_else(|| bad("the points span no volume (flat or coincident)".into()))?
+            }
+        })
+    }
+}
+
+/// Whether points span a volume: the largest tetrahedron found greedily (farthest point,
+/// farthest from that line, farthest from that plane) is not flat.
+fn spans_volume(points: &[Point3<f64>]) -> bool {
+    let p0 = points[0];
+    let far = |key: &dyn Fn(&Point3<f64>) -> f64| {
+        points
+            .iter()
+            .copied()
+            .max_by(|a, b| key(a).total_cmp(&key(b)))
+            .unwrap_or(p0)
+    };
+    let p1 = far(&|p| (p - p0).norm());
+    let size = (p1 - p0).norm();
+    if size <= 1e-9 {
+        return false;
+    }
+    let axis = (p1 - p0) / size;
+    let off_line = |p: &Point3<f64>| (p - p0).cross(&axis).norm();
+    let p2 = far(&off_line);
+    let normal = (p1 - p0).cross(&(p2 - p0));
+    let n = normal.norm();
+    if n <= 1e-9 * size * size {
+        return false;
+    }
+    let normal = normal / n;
+    let p3 = far(&|p| (p - p0).dot(&normal).abs());
+    (p3 - p0).dot(&normal).abs() > 1e-9 * size
+}
+
+/// One shape of a link, on the DH frame the link rides on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LinkShape {
+    /// The link's name (all shapes of a link share it; pairs are between links).
+    pub link: String,
+    /// The frame the link rides on: 0 the base, 1–5 DH frames 1–5 (turntable … gripper),
+    /// 6 the tool frame.
+    pub frame: usize,
+    /// `frame_from_shape`.
+    pub frame_from_shape: Isometry3<f64>,
+    /// The shape.
+    pub shape: Shape,
+}
+
+/// A named obstacle, fixed in the root frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Obstacle {
+    /// A unique name, used in reports.
+    pub name: String,
+    /// `root_from_shape`.
+    pub root_from_shape: Isometry3<f64>,
+    /// The shape.
+    pub shape: Shape,
+}
+
+/// A pair of things that collide (distance at or below the margin).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CollidingPair {
+    /// First body: a link name.
+    pub a: String,
+    /// Second body: a link name, `table`, or an obstacle's name.
+    pub b: String,
+    /// Their distance (m); 0 when they touch or overlap.
+    pub distance: f64,
+}
+
+/// The result of [`CollisionModel::check`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CollisionReport {
+    /// Every pair at or below the margin.
+    pub colliding: Vec<CollidingPair>,
+    /// The smallest distance over all checked pairs (m), `+inf` when nothing is checked.
+    pub min_distance: f64,
+    /// The pair attaining it.
+    pub closest: Option<(String, String)>,
+}
+
+impl CollisionReport {
+    /// Whether anything collides.
+    #[must_use]
+    pub fn is_colliding(&self) -> bool {
+        !self.colliding.is_empty()
+    }
+}
+
+#[derive(Debug, Clone)]
+struct Body {
+    name: String,
+    frame: usize,
+    /// Shapes with `frame_from_shape` (parry pose) and the bounding sphere in the frame.
+    parts: Vec<(Pose, SharedShape)>,
+    sphere_center: Vector3<f64>,
+    sphere_radius: f64,
+}
+
+#[derive(Debug, Clone)]
+struct Fixed {
+    name: String,
+    pose: Pose,
+    shape: SharedShape,
+    /// Bounding sphere in the root frame; `None` for the table (a half-space).
+    sphere: Option<(Vector3<f64>, f64)>,
+}
+
+/// Which body pairs are checked. Indices into the model's links (in the order given) and,
+/// for environment pairs, into [`CollisionModel::environment_names`].
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub struct PairSet {
+    /// Link–link pairs `(i, j)`, `i < j`.
+    pub links: Vec<(usize, usize)>,
+    /// Links checked against the table.
+    pub table: Vec<usize>,
+}
+
+/// Collision geometry of an arm and its environment. See the module documentation.
+#[derive(Debug, Clone)]
+pub struct CollisionModel {
+    bodies: Vec<Body>,
+    pairs: PairSet,
+    table: Option<Fixed>,
+    obstacles: Vec<Fixed>,
+    margin: f64,
+}
+
+/// The one place where nalgebra poses become parry's (glam) poses.
+fn to_pose(m: &IsometryMatrix3<f64>) -> Pose {
+    let iso = Isometry3::from_parts(
+        m.translation,
+        UnitQuaternion::from_rotation_matrix(&m.rotation),
+    );
+    Pose::from(iso)
+}
+
+fn iso_to_pose(m: &Isometry3<f64>) -> Pose {
+    Pose::from(*m)
+}
+
+/// How many configurations the pair search samples, and the distance above which a pair
+/// that never came closer is taken as never touching.
+const PAIR_SAMPLES: usize = 4000;
+const NEVER_TOUCH_M: f64 = 0.01;
+
+impl CollisionModel {
+    /// A model from link shapes (grouped into links by name), with the table at the base
+    /// plane (`z = 0` of the root frame) when `table` is true. The pairs to check are found by
+    /// sampling `arm`'s joint limits: links on the same or adjacent frames are skipped, and so
+    /// are pairs that touch in every sample or never come within 1 cm.
+    ///
+    /// # Errors
+    /// [`ModelError::InvalidCollisionShape`] for a shape that is not finite, has a size that
+    /// is not positive, or a frame index above 6.
+    pub fn new(arm: &Arm, shapes: &[LinkShape], table: bool) -> Result<CollisionModel, ModelError> {
+        let mut bodies: Vec<Body> = Vec::new();
+        for s in shapes {
+            if s.frame > 6 {
+                return Err(ModelError::InvalidCollisionShape {
+                    body: s.link.clone(),
+                    reason: format!("frame {} is not 0 to 6", s.frame),
+                });
+            }
+            crate::arm::check_rigid("collision shape", &s.frame_from_shape).map_err(|e| {
+                ModelError::InvalidCollisionShape {
+                    body: s.link.clone(),
+                    reason: e.to_string(),
+                }
+            })?;
+            let shape = s.shape.to_parry(&s.link)?;
+            let pose = iso_to_pose(&s.frame_from_shape);
+            let local = shape.compute_bounding_sphere(&pose);
+            let c = local.center();
+            let part_center = Vector3::new(c.x, c.y, c.z);
+            let part_radius = local.radius();
+            match bodies.iter_mut().find(|b| b.name == s.link) {
+                Some(b) if b.frame == s.frame => {
+                    // Grow the body's sphere to hold this part.
+                    let d = (part_center - b.sphere_center).norm();
+                    if d + part_radius > b.sphere_radius {
+                        let r = 0.5 * (d + part_radius + b.sphere_radius);
+                        if d > 0.0 {
+                            b.sphere_center +=
+                                (part_center - b.sphere_center) * ((r - b.sphere_radius) / d);
+                        }
+                        b.sphere_radius = r;
+                    }
+                    b.parts.push((pose, shape));
+                }
+                Some(_) => {
+                    return Err(ModelError::InvalidCollisionShape {
+                        body: s.link.clone(),
+                        reason: "shapes of one link must ride on one frame".into(),
+                    });
+                }
+                None => bodies.push(Body {
+                    name: s.link.clone(),
+                    frame: s.frame,
+                    parts: vec![(pose, shape)],
+                    sphere_center: part_center,
+                    sphere_radius: part_radius,
+                }),
+            }
+        }
+        let table = table.then(|| Fixed {
+            name: "table".into(),
+            pose: Pose::IDENTITY,
+            shape: SharedShape::halfspace(Vector::Z),
+            sphere: None,
+        });
+        let mut model = CollisionModel {
+            bodies,
+            pairs: PairSet::default(),
+            table,
+            obstacles: Vec::new(),
+            margin: 0.0,
+        };
+        model.pairs = model.find_pairs(arm);
+        Ok(model)
+    }
+
+    /// Samples the joint limits (a fixed seed, so the result is reproducible) and keeps the
+    /// pairs that touch in some samples but not all, and come within 1 cm at least once.
+    fn find_pairs(&self, arm: &Arm) -> PairSet {
+        let n = self.bodies.len();
+        let candidates: Vec<(usize, usize)> = (0..n)
+            .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+            .filter(|&(i, j)| self.bodies[i].frame.abs_diff(self.bodies[j].frame) > 1)
+            .collect();
+        let mut min_link = vec![f64::INFINITY; candidates.len()];
+        let mut hits_link = vec![0usize; candidates.len()];
+        let mut min_table = vec![f64::INFINITY; n];
+        let mut hits_table = vec![0usize; n];
+        let (lo, hi) = (arm.lower_limits(), arm.upper_limits());
+        let mut state: u64 = 0x1234_5678_9abc_def0;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..PAIR_SAMPLES {
+            let q = Joints::from_fn(|i, _| {
+                let (l, h) = (
+                    lo[i].max(-std::f64::consts::PI),
+                    hi[i].min(std::f64::consts::PI),
+                );
+                l + (h - l) * next()
+            });
+            let poses = Self::poses(arm, &q);
+            for (k, &(i, j)) in candidates.iter().enumerate() {
+                let d = self.body_distance(
+                    i,
+                    &poses[self.bodies[i].frame],
+                    j,
+                    &poses[self.bodies[j].frame],
+                );
+                min_link[k] = min_link[k].min(d);
+                if d <= 0.0 {
+                    hits_link[k] += 1;
+                }
+            }
+            if let Some(t) = &self.table {
+                for i in 0..n {
+                    let d = self.fixed_distance(i, &poses[self.bodies[i].frame], t);
+                    min_table[i] = min_table[i].min(d);
+                    if d <= 0.0 {
+                        hits_table[i] += 1;
+                    }
+                }
+            }
+        }
+        let keep = |min: f64, hits: usize| hits < PAIR_SAMPLES && min <= NEVER_TOUCH_M;
+        PairSet {
+            links: candidates
+                .iter()
+                .enumerate()
+                .filter(|&(k, _)| keep(min_link[k], hits_link[k]))
+                .map(|(_, &p)| p)
+                .collect(),
+            table: if self.table.is_some() {
+                (0..n)
+                    .filter(|&i| keep(min_table[i], hits_table[i]))
+                    .collect()
+            } else {
+                Vec::new()
+            },
+        }
+    }
+
+    fn poses(arm: &Arm, q: &Joints) -> [Pose; 7] {
+        let frames = arm.link_frames_m(q);
+        std::array::from_fn(|i| to_pose(&frames[i]))
+    }
+
+    /// Distance between two links at their frame poses (m).
+    fn body_distance(&self, i: usize, pi: &Pose, j: usize, pj: &Pose) -> f64 {
+        let mut best = f64::INFINITY;
+        for (oi, si) in &self.bodies[i].parts {
+            let wi = *pi * *oi;
+            for (oj, sj) in &self.bodies[j].parts {
+                let wj = *pj * *oj;
+                if let Ok(d) = query::distance(&wi, si.as_ref(), &wj, sj.as_ref()) {
+                    best = best.min(d.distance);
+                }
+            }
+        }
+        best
+    }
+
+    fn fixed_distance(&self, i: usize, pi: &Pose, f: &Fixed) -> f64 {
+        let mut best = f64::INFINITY;
+        for (oi, si) in &self.bodies[i].parts {
+            let wi = *pi * *oi;
+            if let Ok(d) = query::distance(&wi, si.as_ref(), &f.pose, f.shape.as_ref()) {
+                best = best.min(d.distance);
+            }
+        }
+        best
+    }
+
+    /// The same model with a safety margin: a pair closer than `margin` (m) collides.
+    ///
+    /// # Errors
+    /// [`ModelError::NotFinite`] for a margin that is negative or not finite.
+    pub fn with_margin(mut self, margin: f64) -> Result<CollisionModel, ModelError> {
+        if !(margin.is_finite() && (0.0..=1.0).contains(&margin)) {
+            return Err(ModelError::NotFinite {
+                field: "collision margin".into(),
+                value: margin,
+                max: 1.0,
+            });
+        }
+        self.margin = margin;
+        Ok(self)
+    }
+
+    /// The safety margin (m).
+    #[must_use]
+    pub fn margin(&self) -> f64 {
+        self.margin
+    }
+
+    /// Replaces the pairs that are checked (for example to re-enable a pair the sampling
+    /// dropped).
+    ///
+    /// # Errors
+    /// [`ModelError::InvalidCollisionShape`] when an index is out of range.
+    pub fn set_pairs(&mut self, pairs: PairSet) -> Result<(), ModelError> {
+        let n = self.bodies.len();
+        if let Some(&(i, j)) = pairs
+            .links
+            .iter()
+            .find(|&&(i, j)| i >= n || j >= n || i == j)
+        {
+            return Err(ModelError::InvalidCollisionShape {
+                body: format!("pair ({i}, {j})"),
+                reason: format!("link indices must be distinct and below {n}"),
+            });
+        }
+        if let Some(&i) = pairs.table.iter().find(|&&i| i >= n) {
+            return Err(ModelError::InvalidCollisionShape {
+                body: format!("table pair {i}"),
+                reason: format!("link index must be below {n}"),
+            });
+        }
+        self.pairs = pairs;
+        Ok(())
+    }
+
+    /// The pairs that are checked.
+    #[must_use]
+    pub fn pairs(&self) -> &PairSet {
+        &self.pairs
+    }
+
+    /// The link names, in index order.
+    #[must_use]
+    pub fn link_names(&self) -> Vec<&str> {
+        self.bodies.iter().map(|b| b.name.as_str()).collect()
+    }
+
+    /// The names of the environment: `table` (when present) and the obstacles.
+    #[must_use]
+    pub fn environment_names(&self) -> Vec<&str> {
+        self.table
+            .iter()
+            .chain(&self.obstacles)
+            .map(|f| f.name.as_str())
+            .collect()
+    }
+
+    /// Adds an obstacle, checked against every link; replaces one with the same name.
+    ///
+    /// # Errors
+    /// [`ModelError::InvalidCollisionShape`] for a bad shape or pose, or the reserved name
+    /// `table`.
+    pub fn add_obstacle(&mut self, obstacle: &Obstacle) -> Result<(), ModelError> {
+        if obstacle.name == "table" || obstacle.name.trim().is_empty() {
+            return Err(ModelError::InvalidCollisionShape {
+                body: obstacle.name.clone(),
+                reason: "an obstacle needs a name other than `table`".into(),
+            });
+        }
+        crate::arm::check_rigid("obstacle", &obstacle.root_from_shape).map_err(|e| {
+            ModelError::InvalidCollisionShape {
+                body: obstacle.name.clone(),
+                reason: e.to_string(),
+            }
+        })?;
+        let shape = obstacle.shape.to_parry(&obstacle.name)?;
+        let pose = iso_to_pose(&obstacle.root_from_shape);
+        let s = shape.compute_bounding_sphere(&pose);
+        let c = s.center();
+        let fixed = Fixed {
+            name: obstacle.name.clone(),
+            pose,
+            shape,
+            sphere: Some((Vector3::new(c.x, c.y, c.z), s.radius())),
+        };
+        self.remove_obstacle(&obstacle.name);
+        self.obstacles.push(fixed);
+        Ok(())
+    }
+
+    /// Removes the obstacle named `name`; returns whether there was one.
+    pub fn remove_obstacle(&mut self, name: &str) -> bool {
+        let before = self.obstacles.len();
+        self.obstacles.retain(|o| o.name != name);
+        before != self.obstacles.len()
+    }
+
+    /// Every checked pair at or below the margin, and the smallest distance with its pair.
+    #[must_use]
+    pub fn check(&self, arm: &Arm, q: &Joints) -> CollisionReport {
+        let mut report = CollisionReport {
+            colliding: Vec::new(),
+            min_distance: f64::INFINITY,
+            closest: None,
+        };
+        self.visit(arm, q, false, &mut |a, b, d, min| {
+            if d <= self.margin {
+                report.colliding.push(CollidingPair {
+                    a: a.to_string(),
+                    b: b.to_string(),
+                    distance: d,
+                });
+            }
+            if min {
+                report.min_distance = d;
+                report.closest = Some((a.to_string(), b.to_string()));
+            }
+        });
+        report
+    }
+
+    /// The smallest distance over all checked pairs (m): [`CollisionModel::check`] without
+    /// the list of pairs.
+    #[must_use]
+    pub fn clearance(&self, arm: &Arm, q: &Joints) -> f64 {
+        let mut best = f64::INFINITY;
+        self.visit(arm, q, false, &mut |_, _, d, _| best = best.min(d));
+        best
+    }
+
+    /// Whether any checked pair is at or below the margin; stops at the first one.
+    #[must_use]
+    pub fn collides(&self, arm: &Arm, q: &Joints) -> bool {
+        let mut hit = false;
+        self.visit(arm, q, true, &mut |_, _, d, _| hit |= d <= self.margin);
+        hit
+    }
+
+    /// Calls `f(a, b, distance, is_new_minimum)` for every pair that may be at or below the
+    /// margin or below the smallest distance so far; pairs whose bounding spheres are farther
+    /// apart than both are skipped (their exact distance cannot matter).
+    fn visit(
+        &self,
+        arm: &Arm,
+        q: &Joints,
+        stop_at_hit: bool,
+        f: &mut dyn FnMut(&str, &str, f64, bool),
+    ) {
+        let frames = arm.link_frames_m(q);
+        let mut poses: [Option<Pose>; 7] = [None; 7];
+        let mut pose_of =
+            |i: usize| -> Pose { *poses[i].get_or_insert_with(|| to_pose(&frames[i])) };
+        let centre = |b: &Body| frames[b.frame] * Point3::from(b.sphere_center);
+        let mut best = f64::INFINITY;
+        let mut consider =
+            |a: &str, b: &str, lower_bound: f64, exact: &mut dyn FnMut() -> f64| -> bool {
+                if lower_bound > self.margin && lower_bound >= best {
+                    return false;
+                }
+                let d = exact();
+                let new_min = d < best;
+                if new_min {
+                    best = d;
+                }
+                f(a, b, d, new_min);
+                d <= self.margin
+            };
+        for &(i, j) in &self.pairs.links {
+            let (bi, bj) = (&self.bodies[i], &self.bodies[j]);
+            let lb = (centre(bi) - centre(bj)).norm() - bi.sphere_radius - bj.sphere_radius;
+            let (pi, pj) = (pose_of(bi.frame), pose_of(bj.frame));
+            let hit = consider(&bi.name, &bj.name, lb, &mut || {
+                self.body_distance(i, &pi, j, &pj)
+            });
+            if hit && stop_at_hit {
+                return;
+            }
+        }
+        if let Some(t) = &self.table {
+            for &i in &self.pairs.table {
+                let b = &self.bodies[i];
+                let lb = centre(b).z - b.sphere_radius;
+                let p = pose_of(b.frame);
+                let hit = consider(&b.name, &t.name, lb, &mut || self.fixed_distance(i, &p, t));
+                if hit && stop_at_hit {
+                    return;
+                }
+            }
+        }
+        for o in &self.obstacles {
+            for (i, b) in self.bodies.iter().enumerate() {
+                let lb = match o.sphere {
+                    Some((c, r)) => (centre(b).coords - c).norm() - b.sphere_radius - r,
+                    None => f64::NEG_INFINITY,
+                };
+                let p = pose_of(b.frame);
+                let hit = consider(&b.name, &o.name, lb, &mut || self.fixed_distance(i, &p, o));
+                if hit && stop_at_hit {
+                    return;
+                }
+            }
+        }
+    }
+}
+
+/// Largest mesh file read for a convex hull (bytes), and largest triangle count.
+pub const MAX_MESH_BYTES: u64 = 64 << 20;
+/// Largest triangle count of a collision mesh.
+pub const MAX_MESH_TRIANGLES: usize = 2_000_000;
+
+/// The vertices of an STL mesh (binary or ASCII), scaled, with the file's size and triangle
+/// count bounded and every vertex checked.
+///
+/// # Errors
+/// [`ModelError::InvalidCollisionShape`] for a file that is missing, too large, not an
+/// STL, or has vertices that are not finite.
+pub fn stl_points(
+    body: &str,
+    path: &std::path::Path,
+    scale: &Vector3<f64>,
+) -> Result<Vec<Point3<f64>>, ModelError> {
+    let bad = |reason: String| ModelError::InvalidCollisionShape {
+        body: body.to_string(),
+        reason: format!("{}: {reason}", path.display()),
+    };
+    let is_stl = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
+    if !is_stl {
+        return Err(bad(
+            "only STL meshes are read for collision; give primitives or an STL".into(),
+        ));
+    }
+    let size = std::fs::metadata(path)
+        .map_err(|e| bad(e.to_string()))?
+        .len();
+    if size > MAX_MESH_BYTES {
+        return Err(bad(format!(
+            "{size} bytes, more than the {MAX_MESH_BYTES} accepted"
+        )));
+    }
+    let mut file = std::fs::File::open(path).map_err(|e| bad(e.to_string()))?;
+    let mesh = stl_io::read_stl(&mut file).map_err(|e| bad(format!("not a readable STL: {e}")))?;
+    if mesh.faces.len() > MAX_MESH_TRIANGLES {
+        return Err(bad(format!(
+            "{} triangles, more than the {MAX_MESH_TRIANGLES} accepted",
+            mesh.faces.len()
+        )));
+    }
+    let n = mesh.vertices.len();
+    if let Some(f) = mesh
+        .faces
+        .iter()
+        .find(|f| f.vertices.iter().any(|&v| v >= n))
+    {
+        return Err(bad(format!(
+            "a triangle refers to vertex {:?} of {n}",
+            f.vertices
+        )));
+    }
+    mesh.vertices
+        .iter()
+        .map(|v| {
+            let p = Point3::new(
+                f64::from(v[0]) * scale.x,
+                f64::from(v[1]) * scale.y,
+                f64::from(v[2]) * scale.z,
+            );
+            if p.coords
+                .iter()
+                .all(|c| c.is_finite() && c.abs() <= crate::MAX_LENGTH)
+            {
+                Ok(p)
+            } else {
+                Err(bad(format!("vertex {v:?} is not finite or too large")))
+            }
+        })
+        .collect()
+}
+
+impl CollisionModel {
+    /// The collision model of a URDF arm: every link's collision elements on the DH frame it
+    /// rides on (fingers at their closed position), boxes, cylinders, spheres and capsules as
+    /// they are, STL meshes as their convex hulls; the table at the root's `z = 0` when
+    /// `table` is true.
+    ///
+    /// ```
+    /// use lv5150_kin::{CollisionModel, urdf};
+    ///
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/lv5150/lv5150.urdf");
+    /// let model = urdf::load_urdf(path, &urdf::UrdfOptions::default())?;
+    /// let collision = CollisionModel::from_urdf(&model, true)?;
+    /// let arm = model.arm.with_collision(collision);
+    /// let report = arm.collision().unwrap().check(&arm, &arm.home());
+    /// assert!(!report.is_colliding(), "{report:?}");
+    /// # Ok::<(), lv5150_kin::ModelError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`ModelError::InvalidCollisionShape`] for a shape that cannot be used.
+    pub fn from_urdf(
+        model: &crate::urdf::UrdfModel,
+        table: bool,
+    ) -> Result<CollisionModel, ModelError> {
+        use crate::urdf::Geometry;
+        let mut shapes = Vec::new();
+        for link in &model.links {
+            for c in &link.collisions {
+                let shape = match &c.geometry {
+                    Geometry::Box { size } => Shape::Cuboid {
+                        half_extents: size * 0.5,
+                    },
+                    Geometry::Cylinder { radius, length } => Shape::Cylinder {
+                        radius: *radius,
+                        length: *length,
+                    },
+                    Geometry::Capsule { radius, length } => Shape::Capsule {
+                        radius: *radius,
+                        length: *length,
+                    },
+                    Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
+                    Geometry::Mesh { path, scale, .. } => Shape::ConvexHull {
+                        points: stl_points(&link.name, path, scale)?,
+                    },
+                };
+                shapes.push(LinkShape {
+                    link: link.name.clone(),
+                    frame: link.dh_frame,
+                    frame_from_shape: link.dh_frame_from_link * c.link_from_geometry,
+                    shape,
+                });
+            }
+        }
+        CollisionModel::new(&model.arm, &shapes, table)
+    }
+}
+
+impl Arm {
+    /// The same arm with a collision model attached: [`Arm::ik`] then rejects colliding
+    /// solutions (status [`crate::CandidateStatus::Collision`]) unless the call turns the
+    /// check off ([`crate::IkOptions`]).
+    #[must_use]
+    pub fn with_collision(&self, model: CollisionModel) -> Arm {
+        let mut arm = self.clone();
+        arm.collision = Some(Arc::new(model));
+        arm
+    }
+
+    /// The same arm without a collision model.
+    #[must_use]
+    pub fn without_collision(&self) -> Arm {
+        let mut arm = self.clone();
+        arm.collision = None;
+        arm
+    }
+
+    /// The attached collision model, if any.
+    #[must_use]
+    pub fn collision(&self) -> Option<&CollisionModel> {
+        self.collision.as_deref()
+    }
+}

@@ -1,0 +1,321 @@
+//! A bounded pre-scan of the XML text before urdf-rs sees it.
+//!
+//! urdf-rs builds a full DOM (recursively), re-prints it and parses it again; it has no limits
+//! of its own. This scanner walks the text once, without recursion or allocation per element
+//! beyond a stack of names, and refuses what could make the parser slow, deep or large:
+//! document type declarations (so no entity can expand), nesting deeper than
+//! [`MAX_DEPTH`], more than [`MAX_ELEMENTS`] elements. It also gives precise errors for what
+//! urdf-rs would report vaguely: unclosed or mismatched tags, a root that is not `<robot>`, a
+//! `<link>` or `<joint>` without a name, a joint of an unknown type.
+
+use crate::ModelError;
+
+/// Largest URDF accepted (bytes).
+pub const MAX_BYTES: u64 = 16 * 1024 * 1024;
+/// Deepest XML nesting accepted (a URDF needs about 6).
+pub const MAX_DEPTH: usize = 32;
+/// Most XML elements accepted.
+pub const MAX_ELEMENTS: u64 = 200_000;
+
+/// The joint types URDF defines.
+pub(crate) const JOINT_TYPES: [&str; 7] = [
+    "revolute",
+    "continuous",
+    "prismatic",
+    "fixed",
+    "floating",
+    "planar",
+    "spherical",
+];
+
+fn syntax(file: &str, reason: String) -> ModelError {
+    ModelError::UrdfSyntax {
+        file: file.to_owned(),
+        reason,
+    }
+}
+
+fn find(bytes: &[u8], from: usize, pat: &[u8]) -> Option<usize> {
+    bytes
+        .get(from..)?
+        .windows(pat.len())
+        .position(|w| w == pat)
+        .map(|p| p + from)
+}
+
+fn is_space(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\n' | b'\r')
+}
+
+/// Scans `text`; `Ok` when urdf-rs may parse it.
+#[allow(clippy::too_many_lines)] // one state machine reads best in one piece
+pub(crate) fn prescan(text: &str, file: &str) -> Result<(), ModelError> {
+    if text.len() as u64 > MAX_BYTES {
+        return Err(ModelError::UrdfTooLarge {
+            file: file.to_owned(),
+            what: "bytes",
+            size: text.len() as u64,
+            max: MAX_BYTES,
+        });
+    }
+    let b = text.as_bytes();
+    let mut stack: Vec<&str> = Vec::new();
+    let mut elements: u64 = 0;
+    let mut seen_root = false;
+    let mut i = 0;
+    while i < b.len() {
+        let Some(lt) = b[i..].iter().position(|&c| c == b'<').map(|p| p + i) else {
+            break;
+        };
+        let rest = &b[lt..];
+        if rest.starts_with(b"<?") {
+            i = find(b, lt, b"?>")
+                .ok_or_else(|| syntax(file, format!("unterminated <? at byte {lt}")))?
+                + 2;
+            continue;
+        }
+        if rest.starts_with(b"<!--") {
+            i = find(b, lt + 4, b"-->")
+                .ok_or_else(|| syntax(file, format!("unterminated comment at byte {lt}")))?
+                + 3;
+            continue;
+        }
+        if rest.starts_with(b"<![CDATA[") {
+            i = find(b, lt, b"]]>")
+                .ok_or_else(|| syntax(file, format!("unterminated CDATA at byte {lt}")))?
+                + 3;
+            continue;
+        }
+        if rest.starts_with(b"<!") {
+            return Err(ModelError::UrdfDoctype {
+                file: file.to_owned(),
+                offset: lt,
+            });
+        }
+        if rest.starts_with(b"</") {
+            let gt = find(b, lt, b">")
+                .ok_or_else(|| syntax(file, format!("unterminated closing tag at byte {lt}")))?;
+            let name = text[lt + 2..gt].trim();
+            match stack.pop() {
+                Some(open) if open == name => {}
+                Some(open) => {
+                    return Err(syntax(
+                        file,
+                        format!("closing tag </{name}> at byte {lt} does not match <{open}>"),
+                    ));
+                }
+                None => {
+                    return Err(syntax(
+                        file,
+                        format!("closing tag </{name}> at byte {lt} without an open element"),
+                    ));
+                }
+            }
+            i = gt + 1;
+            continue;
+        }
+        // A start tag: name, attributes, `>` or `/>`.
+        let mut j = lt + 1;
+        while j < b.len() && !is_space(b[j]) && b[j] != b'>' && b[j] != b'/' {
+            j += 1;
+        }
+        let name = &text[lt + 1..j];
+        if name.is_empty() {
+            return Err(syntax(
+                file,
+                format!("a '<' without an element name at byte {lt}"),
+            ));
+        }
+        elements += 1;
+        if elements > MAX_ELEMENTS {
+            return Err(ModelError::UrdfTooLarge {
+                file: file.to_owned(),
+                what: "elements",
+                size: elements,
+                max: MAX_ELEMENTS,
+            });
+        }
+        if stack.len() + 1 > MAX_DEPTH {
+            return Err(ModelError::UrdfTooDeep {
+                file: file.to_owned(),
+                depth: stack.len() + 1,
+                max: MAX_DEPTH,
+                offset: lt,
+            });
+        }
+        if stack.is_empty() {
+            if seen_root {
+                return Err(syntax(
+                    file,
+                    format!("a second top-level element <{name}> at byte {lt}"),
+                ));
+            }
+            if name != "robot" {
+                return Err(syntax(
+                    file,
+                    format!("the top-level element is <{name}>, not <robot>"),
+                ));
+            }
+            seen_root = true;
+        }
+        let mut attr_name: Option<&str> = None;
+        let mut attr_type: Option<&str> = None;
+        let self_closing;
+        loop {
+            while j < b.len() && is_space(b[j]) {
+                j += 1;
+            }
+            match b.get(j) {
+                None => {
+                    return Err(syntax(
+                        file,
+                        format!("unterminated tag <{name}> at byte {lt}"),
+                    ));
+                }
+                Some(b'>') => {
+                    self_closing = false;
+                    j += 1;
+                    break;
+                }
+                Some(b'/') => {
+                    if b.get(j + 1) != Some(&b'>') {
+                        return Err(syntax(file, format!("stray '/' in <{name}> at byte {j}")));
+                    }
+                    self_closing = true;
+                    j += 2;
+                    break;
+                }
+                Some(_) => {}
+            }
+            let start = j;
+            while j < b.len() && !is_space(b[j]) && b[j] != b'=' && b[j] != b'>' && b[j] != b'/' {
+                j += 1;
+            }
+            let key = &text[start..j];
+            while j < b.len() && is_space(b[j]) {
+                j += 1;
+            }
+            if key.is_empty() || b.get(j) != Some(&b'=') {
+                return Err(syntax(
+                    file,
+                    format!("malformed attribute {key:?} in <{name}> at byte {start}"),
+                ));
+            }
+            j += 1;
+            while j < b.len() && is_space(b[j]) {
+                j += 1;
+            }
+            let Some(&quote @ (b'"' | b'\'')) = b.get(j) else {
+                return Err(syntax(
+                    file,
+                    format!("attribute {key:?} in <{name}> at byte {start} is not quoted"),
+                ));
+            };
+            let vstart = j + 1;
+            let vend = b[vstart..]
+                .iter()
+                .position(|&c| c == quote)
+                .map(|p| p + vstart)
+                .ok_or_else(|| {
+                    syntax(
+                        file,
+                        format!("unterminated value of {key:?} in <{name}> at byte {start}"),
+                    )
+                })?;
+            let value = &text[vstart..vend];
+            if value.contains('<') {
+                return Err(syntax(
+                    file,
+                    format!("'<' in the value of {key:?} in <{name}> at byte {start}"),
+                ));
+            }
+            match key {
+                "name" => attr_name = Some(value),
+                "type" => attr_type = Some(value),
+                _ => {}
+            }
+            j = vend + 1;
+        }
+        // Direct children of <robot>: links and joints need names, joints a known type.
+        if stack.len() == 1 && (name == "link" || name == "joint") {
+            let Some(n) = attr_name.filter(|n| !n.trim().is_empty()) else {
+                return Err(ModelError::UrdfMissingAttribute {
+                    file: file.to_owned(),
+                    element: name.to_owned(),
+                    attribute: "name",
+                    offset: lt,
+                });
+            };
+            if name == "joint" {
+                let Some(t) = attr_type else {
+                    return Err(ModelError::UrdfMissingAttribute {
+                        file: file.to_owned(),
+                        element: name.to_owned(),
+                        attribute: "type",
+                        offset: lt,
+                    });
+                };
+                if !JOINT_TYPES.contains(&t) {
+                    return Err(ModelError::UrdfUnknownJointType {
+                        file: file.to_owned(),
+                        joint: n.to_owned(),
+                        value: t.to_owned(),
+                    });
+                }
+            }
+        }
+        if !self_closing {
+            stack.push(name);
+        }
+        i = j;
+    }
+    if let Some(open) = stack.last() {
+        return Err(syntax(file, format!("element <{open}> is never closed")));
+    }
+    if !seen_root {
+        return Err(syntax(file, "no <robot> element: not XML, or empty".into()));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accepts_a_small_urdf_and_refuses_what_it_should() {
+        let ok = r#"<?xml version="1.0"?><!-- c --><robot name="r"><link name="a"><visual><geometry><box size="1 1 1"/></geometry></visual></link></robot>"#;
+        prescan(ok, "t").unwrap();
+        let e = prescan("<robot name='r'><link name='a'></robot>", "t").unwrap_err();
+        assert!(matches!(e, ModelError::UrdfSyntax { .. }), "{e}");
+        let e = prescan("<!DOCTYPE r [<!ENTITY a 'b'>]><robot/>", "t").unwrap_err();
+        assert!(
+            matches!(e, ModelError::UrdfDoctype { offset: 0, .. }),
+            "{e}"
+        );
+        let deep = format!("<robot>{}{}</robot>", "<a>".repeat(40), "</a>".repeat(40));
+        assert!(matches!(
+            prescan(&deep, "t"),
+            Err(ModelError::UrdfTooDeep { .. })
+        ));
+        let e = prescan("<robot name='r'><joint type='revolute'/></robot>", "t").unwrap_err();
+        assert!(matches!(
+            e,
+            ModelError::UrdfMissingAttribute {
+                attribute: "name",
+                ..
+            }
+        ));
+        let e = prescan(
+            "<robot name='r'><joint name='j' type='hinge'/></robot>",
+            "t",
+        )
+        .unwrap_err();
+        assert!(matches!(e, ModelError::UrdfUnknownJointType { .. }));
+        assert!(prescan("hello", "t").is_err());
+        assert!(prescan("", "t").is_err());
+        assert!(prescan("<robot a=>", "t").is_err());
+        assert!(prescan("<", "t").is_err());
+        assert!(prescan("<robot x='1", "t").is_err());
+    }
+}
