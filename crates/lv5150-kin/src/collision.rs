@@ -239,6 +239,14 @@ pub struct CollisionModel {
     margin: f64,
 }
 
+/// A pair waiting for its exact distance in [`CollisionModel::check`].
+#[derive(Debug, Clone, Copy)]
+enum Pending {
+    Link(usize, usize),
+    Table(usize),
+    Obstacle(usize, usize),
+}
+
 /// The one place where nalgebra poses become parry's (glam) poses.
 fn to_pose(m: &IsometryMatrix3<f64>) -> Pose {
     let iso = Isometry3::from_parts(
@@ -596,57 +604,84 @@ impl CollisionModel {
         f: &mut dyn FnMut(&str, &str, f64, bool),
     ) {
         let frames = arm.link_frames_m(q);
+        let centre = |b: &Body| frames[b.frame] * Point3::from(b.sphere_center);
+        // Every pair with a lower bound from the bounding spheres, nearest first: once a
+        // bound exceeds both the margin and the best distance so far, nothing after it can
+        // matter, so most pairs never reach the exact (GJK) distance.
+        let centres: Vec<Point3<f64>> = self.bodies.iter().map(centre).collect();
+        let mut pending: Vec<(f64, Pending)> = Vec::with_capacity(
+            self.pairs.links.len()
+                + self.pairs.table.len()
+                + self.obstacles.len() * self.bodies.len(),
+        );
+        for &(i, j) in &self.pairs.links {
+            let lb = (centres[i] - centres[j]).norm()
+                - self.bodies[i].sphere_radius
+                - self.bodies[j].sphere_radius;
+            pending.push((lb, Pending::Link(i, j)));
+        }
+        if self.table.is_some() {
+            for &i in &self.pairs.table {
+                pending.push((
+                    centres[i].z - self.bodies[i].sphere_radius,
+                    Pending::Table(i),
+                ));
+            }
+        }
+        for (k, o) in self.obstacles.iter().enumerate() {
+            for (i, b) in self.bodies.iter().enumerate() {
+                let lb = match o.sphere {
+                    Some((c, r)) => (centres[i].coords - c).norm() - b.sphere_radius - r,
+                    None => f64::NEG_INFINITY,
+                };
+                pending.push((lb, Pending::Obstacle(k, i)));
+            }
+        }
+        pending.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         let mut poses: [Option<Pose>; 7] = [None; 7];
         let mut pose_of =
             |i: usize| -> Pose { *poses[i].get_or_insert_with(|| to_pose(&frames[i])) };
-        let centre = |b: &Body| frames[b.frame] * Point3::from(b.sphere_center);
         let mut best = f64::INFINITY;
-        let mut consider =
-            |a: &str, b: &str, lower_bound: f64, exact: &mut dyn FnMut() -> f64| -> bool {
-                if lower_bound > self.margin && lower_bound >= best {
-                    return false;
+        for (lb, pair) in pending {
+            if lb > self.margin && lb >= best {
+                break;
+            }
+            let (a, b, d) = match pair {
+                Pending::Link(i, j) => {
+                    let (pi, pj) = (pose_of(self.bodies[i].frame), pose_of(self.bodies[j].frame));
+                    let d = self.body_distance(i, &pi, j, &pj);
+                    (
+                        self.bodies[i].name.as_str(),
+                        self.bodies[j].name.as_str(),
+                        d,
+                    )
                 }
-                let d = exact();
-                let new_min = d < best;
-                if new_min {
-                    best = d;
+                Pending::Table(i) => {
+                    let Some(t) = &self.table else { continue };
+                    let p = pose_of(self.bodies[i].frame);
+                    (
+                        self.bodies[i].name.as_str(),
+                        t.name.as_str(),
+                        self.fixed_distance(i, &p, t),
+                    )
                 }
-                f(a, b, d, new_min);
-                d <= self.margin
+                Pending::Obstacle(k, i) => {
+                    let o = &self.obstacles[k];
+                    let p = pose_of(self.bodies[i].frame);
+                    (
+                        self.bodies[i].name.as_str(),
+                        o.name.as_str(),
+                        self.fixed_distance(i, &p, o),
+                    )
+                }
             };
-        for &(i, j) in &self.pairs.links {
-            let (bi, bj) = (&self.bodies[i], &self.bodies[j]);
-            let lb = (centre(bi) - centre(bj)).norm() - bi.sphere_radius - bj.sphere_radius;
-            let (pi, pj) = (pose_of(bi.frame), pose_of(bj.frame));
-            let hit = consider(&bi.name, &bj.name, lb, &mut || {
-                self.body_distance(i, &pi, j, &pj)
-            });
-            if hit && stop_at_hit {
+            let new_min = d < best;
+            if new_min {
+                best = d;
+            }
+            f(a, b, d, new_min);
+            if d <= self.margin && stop_at_hit {
                 return;
-            }
-        }
-        if let Some(t) = &self.table {
-            for &i in &self.pairs.table {
-                let b = &self.bodies[i];
-                let lb = centre(b).z - b.sphere_radius;
-                let p = pose_of(b.frame);
-                let hit = consider(&b.name, &t.name, lb, &mut || self.fixed_distance(i, &p, t));
-                if hit && stop_at_hit {
-                    return;
-                }
-            }
-        }
-        for o in &self.obstacles {
-            for (i, b) in self.bodies.iter().enumerate() {
-                let lb = match o.sphere {
-                    Some((c, r)) => (centre(b).coords - c).norm() - b.sphere_radius - r,
-                    None => f64::NEG_INFINITY,
-                };
-                let p = pose_of(b.frame);
-                let hit = consider(&b.name, &o.name, lb, &mut || self.fixed_distance(i, &p, o));
-                if hit && stop_at_hit {
-                    return;
-                }
             }
         }
     }
