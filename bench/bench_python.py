@@ -1,0 +1,231 @@
+#!/usr/bin/env python3
+"""Speed of the lv5150 Python bindings on 10,000 poses, against a numpy closed-form FK
+measured in the same run, and roboticstoolbox-python / ikpy / Pinocchio when importable
+(they are optional and never installed by this script).
+
+    python bench/bench_python.py [--poses 10000] [--repeats 7]
+
+Prints one table: time per call or per pose (best of the repeats), the share of poses solved
+and the largest FK residual of the solutions (every lv5150 solve is exact to 1e-9 m/rad).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import time
+from pathlib import Path
+from typing import Callable, List, Optional, Tuple
+
+import numpy as np
+
+import lv5150
+
+ROOT = Path(__file__).resolve().parents[1]
+URDF = ROOT / "assets" / "lv5150" / "lv5150.urdf"
+D1, A2, A3, D5 = 0.2554, 0.19025, 0.19025, 0.115  # Table 1 of the paper on its base (m)
+
+Row = Tuple[str, float, str, Optional[float], Optional[float]]  # name, seconds, unit, solved, residual
+
+
+def best_of(fn: Callable[[], object], repeats: int) -> float:
+    """The fastest of `repeats` runs of fn (s)."""
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def fk_numpy(q: np.ndarray) -> np.ndarray:
+    """Closed-form FK of the Lab-Volt 5150 (standard DH, paper's Table 1), vectorised."""
+    t1, t2, t3, t4, t5 = q.T
+    c1, s1, c5, s5 = np.cos(t1), np.sin(t1), np.cos(t5), np.sin(t5)
+    t23 = t2 + t3
+    t234 = t23 + t4
+    c234, s234 = np.cos(t234), np.sin(t234)
+    reach = A2 * np.cos(t2) + A3 * np.cos(t23) + D5 * s234
+    T = np.zeros((len(q), 4, 4))
+    T[:, 0, 0] = c1 * c234 * c5 + s1 * s5
+    T[:, 1, 0] = s1 * c234 * c5 - c1 * s5
+    T[:, 2, 0] = s234 * c5
+    T[:, 0, 1] = -c1 * c234 * s5 + s1 * c5
+    T[:, 1, 1] = -s1 * c234 * s5 - c1 * c5
+    T[:, 2, 1] = -s234 * s5
+    T[:, 0, 2] = c1 * s234
+    T[:, 1, 2] = s1 * s234
+    T[:, 2, 2] = -c234
+    T[:, 0, 3] = c1 * reach
+    T[:, 1, 3] = s1 * reach
+    T[:, 2, 3] = D1 + A2 * np.sin(t2) + A3 * np.sin(t23) - D5 * c234
+    T[:, 3, 3] = 1.0
+    return T
+
+
+def residual(arm: lv5150.Arm, q: np.ndarray, T: np.ndarray) -> float:
+    """Largest elementwise |FK(q) - T| over the solved poses."""
+    return float(np.abs(arm.fk(q) - T).max()) if len(q) else float("nan")
+
+
+def bench_lv5150(arm: lv5150.Arm, qs: np.ndarray, Ts: np.ndarray, repeats: int) -> List[Row]:
+    n = len(qs)
+    home = arm.home
+    rows: List[Row] = []
+
+    pose_list = list(Ts)
+    out: List[np.ndarray] = []
+
+    def ik_loop() -> None:
+        out.clear()
+        ik = arm.ik
+        for T in pose_list:
+            out.append(ik(T, home))
+
+    t = best_of(ik_loop, repeats)
+    q_single = np.array(out)
+    rows.append(("lv5150 ik (one call per pose)", t / n, "call", 1.0, residual(arm, q_single, Ts)))
+
+    t = best_of(lambda: arm.ik_batch(Ts), repeats)
+    q_batch, ok = arm.ik_batch(Ts)
+    assert np.array_equal(q_batch, q_single), "ik_batch and ik disagree"
+    rows.append(("lv5150 ik_batch", t / n, "pose", float(ok.mean()), residual(arm, q_batch[ok], Ts[ok])))
+
+    t = best_of(lambda: arm.fk(qs), repeats)
+    rows.append(("lv5150 fk (batch)", t / n, "pose", None, None))
+    return rows
+
+
+def bench_numpy(arm: lv5150.Arm, qs: np.ndarray, repeats: int) -> List[Row]:
+    assert np.allclose(fk_numpy(qs), arm.fk(qs), atol=1e-12), "numpy baseline is wrong"
+    t = best_of(lambda: fk_numpy(qs), repeats)
+    return [("numpy closed-form fk (vectorised)", t / len(qs), "pose", None, None)]
+
+
+def bench_roboticstoolbox(qs: np.ndarray, Ts: np.ndarray, count: int) -> List[Row]:
+    try:
+        import roboticstoolbox as rtb  # type: ignore[import-not-found]
+    except ImportError:
+        return []
+    links = [
+        rtb.RevoluteDH(d=D1, a=0.0, alpha=np.pi / 2),
+        rtb.RevoluteDH(d=0.0, a=A2, alpha=0.0),
+        rtb.RevoluteDH(d=0.0, a=A3, alpha=0.0),
+        rtb.RevoluteDH(d=0.0, a=0.0, alpha=np.pi / 2),
+        rtb.RevoluteDH(d=D5, a=0.0, alpha=0.0),
+    ]
+    ets = rtb.DHRobot(links).ets()
+    solved, worst = 0, 0.0
+    t0 = time.perf_counter()
+    for T in Ts[:count]:
+        q, success, *_ = ets.ik_LM(T, slimit=100)
+        if success:
+            solved += 1
+            worst = max(worst, float(np.abs(ets.fkine(q).A - T).max()))
+    t = time.perf_counter() - t0
+    return [("roboticstoolbox ETS.ik_LM (C++)", t / count, "call", solved / count, worst)]
+
+
+def bench_ikpy(qs: np.ndarray, Ts: np.ndarray, count: int) -> List[Row]:
+    try:
+        from ikpy.chain import Chain  # type: ignore[import-not-found]
+    except ImportError:
+        return []
+    chain = Chain.from_urdf_file(str(URDF), base_elements=["base_link"])
+    solved, worst = 0, 0.0
+    t0 = time.perf_counter()
+    for T in Ts[:count]:
+        q = chain.inverse_kinematics_frame(T, orientation_mode="all")
+        err = float(np.abs(chain.forward_kinematics(q) - T).max())
+        if err < 1e-6:
+            solved += 1
+            worst = max(worst, err)
+    t = time.perf_counter() - t0
+    return [("ikpy inverse_kinematics_frame", t / count, "call", solved / count, worst)]
+
+
+def bench_pinocchio(qs: np.ndarray, Ts: np.ndarray, count: int) -> List[Row]:
+    try:
+        import pinocchio as pin  # type: ignore[import-not-found]
+    except ImportError:
+        return []
+    model = pin.buildModelFromUrdf(str(URDF))
+    data = model.createData()
+    frame = model.nframes - 1
+    solved, worst = 0, 0.0
+    t0 = time.perf_counter()
+    for T in Ts[:count]:
+        goal = pin.SE3(T[:3, :3], T[:3, 3])
+        q = pin.neutral(model)
+        for _ in range(200):  # CLIK with damped least squares
+            pin.framesForwardKinematics(model, data, q)
+            err = pin.log(data.oMf[frame].actInv(goal)).vector
+            if np.linalg.norm(err) < 1e-9:
+                break
+            J = pin.computeFrameJacobian(model, data, q, frame)
+            dq = J.T @ np.linalg.solve(J @ J.T + 1e-6 * np.eye(6), err)
+            q = pin.integrate(model, q, dq)
+        pin.framesForwardKinematics(model, data, q)
+        e = float(np.abs(data.oMf[frame].homogeneous - T).max())
+        if e < 1e-6:
+            solved += 1
+            worst = max(worst, e)
+    t = time.perf_counter() - t0
+    return [("pinocchio CLIK (damped LS)", t / count, "call", solved / count, worst)]
+
+
+def fmt_time(seconds: float) -> str:
+    if seconds < 1e-6:
+        return f"{seconds * 1e9:.0f} ns"
+    if seconds < 1e-3:
+        return f"{seconds * 1e6:.2f} µs"
+    return f"{seconds * 1e3:.2f} ms"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--poses", type=int, default=10_000)
+    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--others", type=int, default=1000, help="poses for the iterative solvers")
+    args = parser.parse_args()
+
+    arm = lv5150.Arm.lab_volt_5150()
+    rng = np.random.default_rng(5150)
+    lim = arm.limits
+    qs = rng.uniform(lim[:, 0], lim[:, 1], size=(args.poses, 5))
+    Ts = arm.fk(qs)
+    # Keep the poses the arm solves from home (within limits): every method sees the same set.
+    _, ok = arm.ik_batch(Ts)
+    qs, Ts = qs[ok], Ts[ok]
+    while len(qs) < args.poses:  # top up to the requested count
+        more = rng.uniform(lim[:, 0], lim[:, 1], size=(args.poses, 5))
+        more_T = arm.fk(more)
+        _, ok = arm.ik_batch(more_T)
+        qs, Ts = np.concatenate([qs, more[ok]]), np.concatenate([Ts, more_T[ok]])
+    qs, Ts = qs[: args.poses], Ts[: args.poses]
+
+    load = os.getloadavg() if hasattr(os, "getloadavg") else (float("nan"),) * 3
+    print(
+        f"lv5150 {lv5150.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
+        f"{os.cpu_count()} cores, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}; "
+        f"{len(qs)} poses, best of {args.repeats}"
+    )
+    rows = bench_lv5150(arm, qs, Ts, args.repeats) + bench_numpy(arm, qs, args.repeats)
+    for other in (bench_roboticstoolbox, bench_ikpy, bench_pinocchio):
+        rows += other(qs, Ts, min(args.others, len(qs)))
+
+    print()
+    print(f"| {'method':<36} | {'time':>14} | {'solved':>7} | {'max residual':>12} |")
+    print(f"|{'-' * 38}|{'-' * 16}:|{'-' * 8}:|{'-' * 13}:|")
+    for name, seconds, unit, solved, worst in rows:
+        s = "" if solved is None else f"{solved * 100:.1f} %"
+        r = "" if worst is None else f"{worst:.1e}"
+        print(f"| {name:<36} | {fmt_time(seconds) + ' / ' + unit:>14} | {s:>7} | {r:>12} |")
+    fk_ns = [r[1] for r in rows if r[0] == "numpy closed-form fk (vectorised)"][0]
+    lv_fk = [r[1] for r in rows if r[0] == "lv5150 fk (batch)"][0]
+    print(f"\nlv5150 fk batch is {fk_ns / lv_fk:.1f}x the numpy closed form.")
+
+
+if __name__ == "__main__":
+    main()

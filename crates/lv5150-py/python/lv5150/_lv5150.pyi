@@ -1,0 +1,126 @@
+"""Type stubs of the compiled module ``lv5150._lv5150`` (checked by ``mypy.stubtest``)."""
+
+import os
+from typing import Any, ClassVar, List, Literal, Optional, Tuple, Union, final
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from typing_extensions import TypeAlias
+
+__all__ = [
+    "Arm",
+    "Candidate",
+    "IkError",
+    "UnreachableError",
+    "JointLimitError",
+    "CollisionError",
+    "ModelError",
+    "__version__",
+]
+
+__version__: str
+
+_Float64Array: TypeAlias = NDArray[np.float64]
+_Status: TypeAlias = Literal["solution", "not_a_solution", "out_of_reach", "outside_limits", "collision"]
+
+class IkError(ValueError):
+    """No configuration reaches the target pose; the message says why, with figures."""
+
+class UnreachableError(IkError):
+    """The position is out of reach, or the orientation is one a 5-DOF arm cannot take."""
+
+class JointLimitError(IkError):
+    """Exact solutions exist, but each has a joint outside its limits."""
+
+class CollisionError(IkError):
+    """Every exact solution within the limits is blocked by a collision."""
+
+class ModelError(ValueError):
+    """An arm description (DH lengths, joints, limits, a URDF file) was refused."""
+
+@final
+class Candidate:
+    """One of the eight IK candidates, in the core's fixed order."""
+
+    @property
+    def index(self) -> int: ...
+    @property
+    def q(self) -> Optional[_Float64Array]: ...
+    @property
+    def shoulder(self) -> Literal["front", "back"]: ...
+    @property
+    def wrist(self) -> Literal["negative", "positive"]: ...
+    @property
+    def elbow(self) -> Literal["up", "down"]: ...
+    @property
+    def elbow_sign(self) -> Literal["negative", "positive"]: ...
+    @property
+    def status(self) -> _Status: ...
+    @property
+    def is_solution(self) -> bool: ...
+    @property
+    def position_error(self) -> float: ...
+    @property
+    def rotation_error(self) -> float: ...
+    @property
+    def displacement(self) -> float: ...
+    @property
+    def reach_gap(self) -> Optional[float]: ...
+    @property
+    def joints_outside_limits(self) -> List[int]: ...
+    @property
+    def roll_flipped(self) -> bool: ...
+
+@final
+class Arm:
+    """A 5-DOF arm of the Lab-Volt 5150 family. Metres and radians."""
+
+    @staticmethod
+    def lab_volt_5150() -> Arm: ...
+    @staticmethod
+    def from_urdf(path: Union[str, "os.PathLike[str]"], tool_link: Optional[str] = None) -> Arm: ...
+    @staticmethod
+    def from_dh(
+        d1: float,
+        a2: float,
+        a3: float,
+        d5: float,
+        a1: float = 0.0,
+        a4: float = 0.0,
+        offsets: Optional[ArrayLike] = None,
+        signs: Optional[ArrayLike] = None,
+        limits: Optional[ArrayLike] = None,
+        weights: Optional[ArrayLike] = None,
+        *,
+        home: Optional[ArrayLike] = None,
+        name: Optional[str] = None,
+    ) -> Arm: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def joint_names(self) -> List[str]: ...
+    @property
+    def limits(self) -> _Float64Array: ...
+    @property
+    def home(self) -> _Float64Array: ...
+    def fk(self, q: ArrayLike) -> _Float64Array: ...
+    def ik_candidates(self, T: ArrayLike, current: Optional[ArrayLike] = None) -> List[Candidate]: ...
+    def ik(self, T: ArrayLike, current: Optional[ArrayLike] = None) -> _Float64Array: ...
+    def ik_batch(
+        self, T: ArrayLike, current: Optional[ArrayLike] = None
+    ) -> Tuple[_Float64Array, NDArray[np.bool_]]: ...
+    def ik_xyzpr(
+        self, xyz: ArrayLike, pitch: float, roll: float, current: Optional[ArrayLike] = None
+    ) -> _Float64Array: ...
+    def fk_xyzpr(self, q: ArrayLike) -> Tuple[_Float64Array, float, float]: ...
+    def nearest_reachable(self, T: ArrayLike) -> Tuple[_Float64Array, float]: ...
+    def ik_nearest(
+        self, T: ArrayLike, current: Optional[ArrayLike] = None
+    ) -> Tuple[_Float64Array, _Float64Array, float]: ...
+    def jacobian(self, q: ArrayLike) -> _Float64Array: ...
+    def manipulability(self, q: ArrayLike) -> float: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    __hash__: ClassVar[None]  # type: ignore[assignment]
+    def __copy__(self) -> Arm: ...
+    def __deepcopy__(self, memo: Any) -> Arm: ...
+    def __reduce__(self) -> Tuple[Any, Tuple[str, List[Tuple[float, float]]]]: ...

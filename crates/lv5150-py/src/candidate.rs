@@ -1,0 +1,151 @@
+//! `lv5150.Candidate`: one of the paper's eight IK candidates, read-only.
+
+use lv5150_kin::{Candidate, CandidateStatus, Elbow, Shoulder, Sign};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+
+use crate::convert::joints_to_py;
+
+/// One of the eight IK candidates, in the core's fixed order
+/// (`index = 4·shoulder + 2·wrist + elbow`).
+#[pyclass(name = "Candidate", module = "lv5150", frozen)]
+pub(crate) struct PyCandidate {
+    candidate: Candidate,
+}
+
+impl From<Candidate> for PyCandidate {
+    fn from(candidate: Candidate) -> Self {
+        PyCandidate { candidate }
+    }
+}
+
+fn sign_name(sign: Sign) -> &'static str {
+    match sign {
+        Sign::Negative => "negative",
+        Sign::Positive => "positive",
+    }
+}
+
+#[pymethods]
+impl PyCandidate {
+    /// Position among the eight (0 to 7).
+    #[getter]
+    fn index(&self) -> usize {
+        self.candidate.index
+    }
+
+    /// Joint values (rad), shape (5,); None when the branch is out of reach.
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.candidate.q.as_ref().map(|q| joints_to_py(py, q))
+    }
+
+    /// `"front"` (θ1 points at the tool point) or `"back"` (θ1 + π).
+    #[getter]
+    fn shoulder(&self) -> &'static str {
+        match self.candidate.branch.shoulder {
+            Shoulder::Front => "front",
+            Shoulder::Back => "back",
+        }
+    }
+
+    /// Sign taken for S234 (eq. 35): `"negative"` or `"positive"`.
+    #[getter]
+    fn wrist(&self) -> &'static str {
+        sign_name(self.candidate.branch.wrist)
+    }
+
+    /// `"up"` or `"down"`: the elbow above or below the shoulder–wrist line.
+    #[getter]
+    fn elbow(&self) -> &'static str {
+        match self.candidate.branch.elbow() {
+            Elbow::Up => "up",
+            Elbow::Down => "down",
+        }
+    }
+
+    /// Sign taken for S3 (eq. 40): `"negative"` or `"positive"`.
+    #[getter]
+    fn elbow_sign(&self) -> &'static str {
+        sign_name(self.candidate.branch.elbow_sign)
+    }
+
+    /// `"solution"`, `"not_a_solution"`, `"out_of_reach"`, `"outside_limits"` or
+    /// `"collision"`.
+    #[getter]
+    fn status(&self) -> &'static str {
+        self.candidate.status.name()
+    }
+
+    /// Whether this candidate is a feasible solution.
+    #[getter]
+    fn is_solution(&self) -> bool {
+        self.candidate.is_solution()
+    }
+
+    /// Distance from FK's tool point to the target's (m); NaN when `q` is None.
+    #[getter]
+    fn position_error(&self) -> f64 {
+        self.candidate.position_error
+    }
+
+    /// Angle from FK's orientation to the target's (rad); NaN when `q` is None.
+    #[getter]
+    fn rotation_error(&self) -> f64 {
+        self.candidate.rotation_error
+    }
+
+    /// Weighted sum of absolute joint displacements from the current configuration (rad);
+    /// NaN when `q` is None.
+    #[getter]
+    fn displacement(&self) -> f64 {
+        self.candidate.displacement
+    }
+
+    /// For `"out_of_reach"`: how far the wrist point is from the reachable region (m).
+    #[getter]
+    fn reach_gap(&self) -> Option<f64> {
+        match self.candidate.status {
+            CandidateStatus::OutOfReach { distance } => Some(distance),
+            _ => None,
+        }
+    }
+
+    /// For `"outside_limits"`: the joints (0 to 4) outside their limits.
+    #[getter]
+    fn joints_outside_limits(&self) -> Vec<usize> {
+        match self.candidate.status {
+            CandidateStatus::OutsideLimits { joints } => joints.iter().collect(),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The roll was turned by a half turn (a symmetric tool): the same grasp.
+    #[getter]
+    fn roll_flipped(&self) -> bool {
+        self.candidate.roll_flipped
+    }
+
+    fn __repr__(&self) -> String {
+        let c = &self.candidate;
+        let q = c.q.map_or_else(
+            || "None".to_string(),
+            |q| {
+                let v: Vec<String> = q.iter().map(|x| format!("{x:.6}")).collect();
+                format!("[{}]", v.join(", "))
+            },
+        );
+        format!(
+            "Candidate(index={}, shoulder='{}', wrist='{}', elbow='{}', status='{}', q={q}, \
+             position_error={:.3e}, rotation_error={:.3e}, displacement={:.6})",
+            c.index,
+            self.shoulder(),
+            self.wrist(),
+            self.elbow(),
+            self.status(),
+            c.position_error,
+            c.rotation_error,
+            c.displacement,
+        )
+    }
+}

@@ -1,0 +1,80 @@
+"""Arm pickles, deep-copies and compares; it works in process pools."""
+
+from __future__ import annotations
+
+import copy
+import multiprocessing
+import operator
+import pickle
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+import pytest
+
+import lv5150
+
+
+def custom_arm() -> lv5150.Arm:
+    # Unlimited joints (infinite limits), signs and offsets: everything the state must carry.
+    return lv5150.Arm.from_dh(
+        0.3, 0.21, 0.18, 0.1, a1=0.01, a4=0.005, offsets=[0.1, 0.2, 0.0, 0.0, 0.3],
+        signs=[1, -1, 1, -1, 1], weights=[1, 2, 3, 4, 0.5], name="custom arm",
+    )
+
+
+@pytest.mark.parametrize("make", [lv5150.Arm.lab_volt_5150, custom_arm])
+def test_pickle_round_trip(make) -> None:
+    arm = make()
+    for protocol in range(2, pickle.HIGHEST_PROTOCOL + 1):
+        back = pickle.loads(pickle.dumps(arm, protocol=protocol))
+        assert back == arm
+        assert back is not arm
+        assert back.name == arm.name and repr(back) == repr(arm)
+        np.testing.assert_array_equal(back.limits, arm.limits)
+        np.testing.assert_array_equal(back.home, arm.home)
+    q = np.array([0.3, 0.4, -0.5, 0.6, 0.7])
+    np.testing.assert_array_equal(pickle.loads(pickle.dumps(arm)).fk(q), arm.fk(q))
+
+
+def test_copy_and_deepcopy() -> None:
+    arm = custom_arm()
+    for dup in (copy.copy(arm), copy.deepcopy(arm), copy.deepcopy([arm, arm])[0]):
+        assert dup == arm and dup is not arm
+    assert arm != lv5150.Arm.lab_volt_5150()
+    with pytest.raises(TypeError):
+        hash(arm)
+
+
+def test_repr() -> None:
+    assert repr(lv5150.Arm.lab_volt_5150()) == (
+        "Arm('Lab-Volt 5150', d1=0.2554, a1=0.0, a2=0.19025, a3=0.19025, a4=0.0, d5=0.115)"
+    )
+    assert repr(custom_arm()).startswith("Arm('custom arm', d1=0.3")
+
+
+def test_process_pool_spawn() -> None:
+    arm = custom_arm()
+    qs = np.random.default_rng(0).uniform(-1, 1, (4, 100, 5))
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=2, mp_context=ctx) as pool:
+        poses = list(pool.map(operator.methodcaller("fk", qs[0]), [arm]))
+        arms = list(pool.map(copy.copy, [arm, arm]))
+        solved = list(pool.map(lv5150.Arm.ik_batch, [arm] * 4, [arm.fk(q) for q in qs], qs))
+    np.testing.assert_array_equal(poses[0], arm.fk(qs[0]))
+    assert arms == [arm, arm]
+    for (q, ok), q0 in zip(solved, qs):
+        assert ok.all()
+        np.testing.assert_allclose(q, q0, atol=1e-8)
+
+
+@pytest.mark.skipif("fork" not in multiprocessing.get_all_start_methods(), reason="no fork")
+@pytest.mark.filterwarnings("ignore:This process .* is multi-threaded:DeprecationWarning")
+def test_process_pool_fork_after_parallel_batch() -> None:
+    # The parent's worker threads do not survive fork: a child must build its own pool.
+    arm = lv5150.Arm.lab_volt_5150()
+    Ts = np.tile(arm.fk(arm.home), (5000, 1, 1))
+    assert arm.ik_batch(Ts)[1].all()  # starts the parent's pool
+    ctx = multiprocessing.get_context("fork")
+    with ProcessPoolExecutor(max_workers=1, mp_context=ctx) as pool:
+        ok = pool.submit(operator.methodcaller("ik_batch", Ts), arm).result(timeout=60)[1]
+    assert ok.all()
