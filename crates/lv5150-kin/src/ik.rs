@@ -317,6 +317,15 @@ impl Candidates {
     }
 }
 
+/// How much of the candidate list a caller needs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Mode {
+    /// All eight, each classified (for `ik_candidates`).
+    Classify,
+    /// Only the candidates that can be chosen (for `ik` and the planners).
+    Choose,
+}
+
 /// Reduces `v` by whole periods to the representative within `[lo, hi]` nearest `current`.
 /// Returns the value, the number of periods added, and whether it is within the limits; when
 /// no representative is, the one nearest `current`.
@@ -521,11 +530,22 @@ impl Arm {
     }
 
     /// [`Arm::ik_candidates`] on a validated target.
-    #[allow(clippy::too_many_lines)] // one pass over the closed form reads best unbroken
     pub(crate) fn candidates_checked(
         &self,
         target: &IsometryMatrix3<f64>,
         current: &Joints,
+    ) -> Candidates {
+        self.candidates_mode(target, current, Mode::Classify)
+    }
+
+    /// The candidates, all eight classified (`Classify`) or only those that can be chosen
+    /// (`Choose`: the spurious wrist branches stay `NotASolution` without `q`).
+    #[allow(clippy::too_many_lines)] // one pass over the closed form reads best unbroken
+    pub(crate) fn candidates_mode(
+        &self,
+        target: &IsometryMatrix3<f64>,
+        current: &Joints,
+        mode: Mode,
     ) -> Candidates {
         let f = self.flange_in_base(target);
         let r = f.rotation.matrix();
@@ -573,16 +593,19 @@ impl Arm {
             2.0 * PI
         };
 
-        let mut out = [Candidate {
-            index: 0,
-            branch: Branch::of_index(0),
+        let mut out: [Candidate; 8] = std::array::from_fn(|index| Candidate {
+            index,
+            branch: Branch::of_index(index),
             q: None,
             status: CandidateStatus::NotASolution,
             position_error: f64::NAN,
             rotation_error: f64::NAN,
             displacement: f64::NAN,
             roll_flipped: false,
-        }; 8];
+        });
+        // S234 of the approach vector in the front shoulder's plane: the wrist sign that
+        // agrees with it (eq. 35 has two; only one reproduces the approach).
+        let s234_front = a.x * c1 + a.y * s1;
 
         for shoulder in 0..2 {
             let sigma = if shoulder == 0 { 1.0 } else { -1.0 };
@@ -606,6 +629,12 @@ impl Arm {
             let height = p.z - dh.d1;
             for wrist in 0..2 {
                 let omega = if wrist == 0 { -1.0 } else { 1.0 };
+                if mode == Mode::Choose && omega * sigma * s234_front < -ROTATION_TOLERANCE {
+                    // The spurious sign of S234: its approach is the target's mirrored about
+                    // the vertical, more than the rotation tolerance away, so it can never be
+                    // chosen. Skipped when only the choice is wanted; classified otherwise.
+                    continue;
+                }
                 let s234 = omega * s234_abs;
                 let phi = omega * phi_abs;
                 // The wrist point (on the pitch axis) in the arm's plane, eqs. (37)–(39).
@@ -761,7 +790,7 @@ impl Arm {
         current: &Joints,
         options: IkOptions,
     ) -> Result<Solution, IkError> {
-        let mut all = self.candidates_checked(target, current);
+        let mut all = self.candidates_mode(target, current, Mode::Choose);
         if options.check_collisions {
             self.mark_collisions(&mut all, true);
         }
