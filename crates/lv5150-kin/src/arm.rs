@@ -241,12 +241,12 @@ pub struct Arm {
 }
 
 impl PartialEq for Arm {
-    /// Same description, and the same collision model (the same attached instance) or none.
+    /// Same description, and collision models built from the same data (or none).
     fn eq(&self, other: &Arm) -> bool {
         self.spec == other.spec
             && match (&self.collision, &other.collision) {
                 (None, None) => true,
-                (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b),
+                (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b) || a.spec() == b.spec(),
                 _ => false,
             }
     }

@@ -237,6 +237,34 @@ pub struct CollisionModel {
     table: Option<Fixed>,
     obstacles: Vec<Fixed>,
     margin: f64,
+    /// What the model was built from, to serialise it (see [`CollisionSpec`]).
+    spec: CollisionSpec,
+}
+
+/// A collision model as plain data: what [`CollisionModel::from_spec`] rebuilds it from
+/// (without sampling again), and what serialises with an arm (the Python bindings pickle it).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CollisionSpec {
+    /// The link shapes.
+    pub shapes: Vec<LinkShape>,
+    /// Whether the table is part of the environment.
+    pub table: bool,
+    /// The obstacles.
+    pub obstacles: Vec<Obstacle>,
+    /// The safety margin (m).
+    pub margin: f64,
+    /// The pairs that are checked.
+    pub pairs: PairSet,
+}
+
+/// The table the base stands on: the half-space below the root's `z = 0`.
+fn table_fixed() -> Fixed {
+    Fixed {
+        name: "table".into(),
+        pose: Pose::IDENTITY,
+        shape: SharedShape::halfspace(Vector::Z),
+        sphere: None,
+    }
 }
 
 /// A pair waiting for its exact distance in [`CollisionModel::check`].
@@ -275,6 +303,64 @@ impl CollisionModel {
     /// [`ModelError::InvalidCollisionShape`] for a shape that is not finite, has a size that
     /// is not positive, or a frame index above 6.
     pub fn new(arm: &Arm, shapes: &[LinkShape], table: bool) -> Result<CollisionModel, ModelError> {
+        let bodies = Self::bodies(shapes)?;
+        let table = table.then(table_fixed);
+        let mut model = CollisionModel {
+            bodies,
+            pairs: PairSet::default(),
+            spec: CollisionSpec {
+                shapes: shapes.to_vec(),
+                table: table.is_some(),
+                obstacles: Vec::new(),
+                margin: 0.0,
+                pairs: PairSet::default(),
+            },
+            table,
+            obstacles: Vec::new(),
+            margin: 0.0,
+        };
+        let pairs = model.find_pairs(arm);
+        model.pairs = pairs.clone();
+        model.spec.pairs = pairs;
+        Ok(model)
+    }
+
+    /// The model as plain data.
+    #[must_use]
+    pub fn spec(&self) -> &CollisionSpec {
+        &self.spec
+    }
+
+    /// Rebuilds a model from its plain data, with the stored pairs (no sampling).
+    ///
+    /// # Errors
+    /// As [`CollisionModel::new`], [`CollisionModel::add_obstacle`],
+    /// [`CollisionModel::with_margin`] and [`CollisionModel::set_pairs`].
+    pub fn from_spec(spec: &CollisionSpec) -> Result<CollisionModel, ModelError> {
+        let bodies = Self::bodies(&spec.shapes)?;
+        let mut model = CollisionModel {
+            bodies,
+            pairs: PairSet::default(),
+            table: spec.table.then(table_fixed),
+            obstacles: Vec::new(),
+            margin: 0.0,
+            spec: CollisionSpec {
+                shapes: spec.shapes.clone(),
+                table: spec.table,
+                obstacles: Vec::new(),
+                margin: 0.0,
+                pairs: PairSet::default(),
+            },
+        };
+        model.set_pairs(spec.pairs.clone())?;
+        for o in &spec.obstacles {
+            model.add_obstacle(o)?;
+        }
+        model.with_margin(spec.margin)
+    }
+
+    /// Groups shapes into links by name, each with its parry shapes and bounding sphere.
+    fn bodies(shapes: &[LinkShape]) -> Result<Vec<Body>, ModelError> {
         let mut bodies: Vec<Body> = Vec::new();
         for s in shapes {
             if s.frame > 6 {
@@ -324,21 +410,7 @@ impl CollisionModel {
                 }),
             }
         }
-        let table = table.then(|| Fixed {
-            name: "table".into(),
-            pose: Pose::IDENTITY,
-            shape: SharedShape::halfspace(Vector::Z),
-            sphere: None,
-        });
-        let mut model = CollisionModel {
-            bodies,
-            pairs: PairSet::default(),
-            table,
-            obstacles: Vec::new(),
-            margin: 0.0,
-        };
-        model.pairs = model.find_pairs(arm);
-        Ok(model)
+        Ok(bodies)
     }
 
     /// Samples the joint limits (a fixed seed, so the result is reproducible) and keeps the
@@ -454,6 +526,7 @@ impl CollisionModel {
             });
         }
         self.margin = margin;
+        self.spec.margin = margin;
         Ok(self)
     }
 
@@ -486,6 +559,7 @@ impl CollisionModel {
                 reason: format!("link index must be below {n}"),
             });
         }
+        self.spec.pairs = pairs.clone();
         self.pairs = pairs;
         Ok(())
     }
@@ -542,6 +616,7 @@ impl CollisionModel {
         };
         self.remove_obstacle(&obstacle.name);
         self.obstacles.push(fixed);
+        self.spec.obstacles.push(obstacle.clone());
         Ok(())
     }
 
@@ -549,6 +624,7 @@ impl CollisionModel {
     pub fn remove_obstacle(&mut self, name: &str) -> bool {
         let before = self.obstacles.len();
         self.obstacles.retain(|o| o.name != name);
+        self.spec.obstacles.retain(|o| o.name != name);
         before != self.obstacles.len()
     }
 

@@ -15,8 +15,8 @@ pub use arm::{
     MotionLimits, joints_from_deg, joints_to_deg,
 };
 pub use collision::{
-    CollidingPair, CollisionModel, CollisionReport, LinkShape, MAX_MESH_BYTES, MAX_MESH_TRIANGLES,
-    Obstacle, PairSet, Shape, stl_points,
+    CollidingPair, CollisionModel, CollisionReport, CollisionSpec, LinkShape, MAX_MESH_BYTES,
+    MAX_MESH_TRIANGLES, Obstacle, PairSet, Shape, stl_points,
 };
 pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};

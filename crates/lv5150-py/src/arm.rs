@@ -3,12 +3,15 @@
 use std::path::PathBuf;
 
 use lv5150_kin::urdf::UrdfOptions;
-use lv5150_kin::{Arm, ArmSpec, DhParams, Direction, Joint, Joints, Xyzpr};
+use lv5150_kin::{
+    Arm, ArmSpec, CartesianOptions, CollisionModel, CollisionSpec, DhParams, Direction, IkOptions,
+    Joint, Joints, Obstacle, Profile, Shape, Target, Trajectory, Xyzpr,
+};
 use nalgebra::Isometry3;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::{PyString, PyType};
+use pyo3::types::{PyDict, PyString, PyType};
 use rayon::prelude::*;
 
 use crate::candidate::PyCandidate;
@@ -16,7 +19,7 @@ use crate::convert::{
     check_finite, finite_joints, float_array, frame_to_py, joints, joints_row, joints_to_py,
     matrix_to_py, pose, pose_row, poses, rows, shape_error, shape_str, vector3, write_frame,
 };
-use crate::error::{ik_error, model_error, state_error, value_error};
+use crate::error::{ik_error, model_error, plan_error, state_error, value_error};
 use crate::parallel::{CHUNK, pool};
 
 /// A 5-DOF arm of the Lab-Volt 5150 family (base yaw, three parallel pitch joints, wrist
@@ -31,8 +34,44 @@ pub(crate) struct PyArm {
 type BatchResult<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<bool>>);
 /// `ik_nearest`'s `(q, reached, angle)`.
 type NearestResult<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>, f64);
-/// `__reduce__`'s `(restore, (spec_json, limits))`.
-type Reduced<'py> = (Bound<'py, PyAny>, (String, Vec<(f64, f64)>));
+/// `__reduce__`'s `(restore, (spec_json, limits, collision_json))`.
+type Reduced<'py> = (Bound<'py, PyAny>, (String, Vec<(f64, f64)>, Option<String>));
+
+/// A trajectory as a dict of arrays: t (N,), q, qd, qdd (N, 5), and for Cartesian moves tool
+/// (N, 3).
+fn trajectory_to_py<'py>(
+    py: Python<'py>,
+    _arm: &Arm,
+    trajectory: &Trajectory,
+) -> PyResult<Bound<'py, PyDict>> {
+    let n = trajectory.samples().len();
+    let rows = |f: &dyn Fn(&lv5150_kin::Sample) -> Joints| -> Vec<f64> {
+        trajectory
+            .iter()
+            .flat_map(|s| f(s).iter().copied().collect::<Vec<_>>())
+            .collect()
+    };
+    let out = PyDict::new(py);
+    let t: Vec<f64> = trajectory.iter().map(|s| s.t).collect();
+    out.set_item("t", PyArray1::from_vec(py, t))?;
+    for (key, values) in [
+        ("q", rows(&|s| s.q)),
+        ("qd", rows(&|s| s.qd)),
+        ("qdd", rows(&|s| s.qdd)),
+    ] {
+        let array = PyArray1::from_vec(py, values).reshape([n, 5])?;
+        out.set_item(key, array)?;
+    }
+    if !trajectory.path_points().is_empty() {
+        let points: Vec<f64> = trajectory
+            .path_points()
+            .iter()
+            .flat_map(|p| [p.x, p.y, p.z])
+            .collect();
+        out.set_item("tool", PyArray1::from_vec(py, points).reshape([n, 3])?)?;
+    }
+    Ok(out)
+}
 
 /// The current configuration of a call: given, or the arm's home.
 fn current_or_home(arm: &Arm, current: Option<&Bound<'_, PyAny>>) -> PyResult<Joints> {
@@ -121,6 +160,23 @@ where
 }
 
 impl PyArm {
+    /// The attached collision model, or a `ValueError` saying how to get one.
+    fn collision_model(&self) -> PyResult<&CollisionModel> {
+        self.arm.collision().ok_or_else(|| {
+            value_error(
+                "this arm has no collision model: load it with Arm.from_urdf(path, collision=True)",
+            )
+        })
+    }
+
+    fn with_obstacle(&self, obstacle: &Obstacle) -> PyResult<Self> {
+        let mut model = self.collision_model()?.clone();
+        model.add_obstacle(obstacle).map_err(|e| model_error(&e))?;
+        Ok(PyArm {
+            arm: self.arm.with_collision(model),
+        })
+    }
+
     fn solution_to_py(
         py: Python<'_>,
         result: Result<lv5150_kin::Solution, lv5150_kin::IkError>,
@@ -225,15 +281,20 @@ impl PyArm {
     /// pitch joints, roll), whatever its link lengths, offsets, directions and limits.
     /// `tool_link` names the tool frame's link (default: the end of the chain).
     #[staticmethod]
-    #[pyo3(signature = (path, tool_link = None))]
-    fn from_urdf(path: PathBuf, tool_link: Option<String>) -> PyResult<Self> {
+    #[pyo3(signature = (path, tool_link = None, collision = false))]
+    fn from_urdf(path: PathBuf, tool_link: Option<String>, collision: bool) -> PyResult<Self> {
         let options = UrdfOptions {
             tool_link,
             ..UrdfOptions::default()
         };
-        Arm::from_urdf_file(path, &options)
-            .map(|arm| PyArm { arm })
-            .map_err(|e| model_error(&e))
+        let model = lv5150_kin::urdf::load_urdf(path, &options).map_err(|e| model_error(&e))?;
+        if !collision {
+            return Ok(PyArm { arm: model.arm });
+        }
+        let checker = CollisionModel::from_urdf(&model, true).map_err(|e| model_error(&e))?;
+        Ok(PyArm {
+            arm: model.arm.with_collision(checker),
+        })
     }
 
     /// The arm's name.
@@ -321,17 +382,153 @@ impl PyArm {
     /// Inverse kinematics of the pose T (4, 4): the solution within the limits nearest
     /// `current` (default: home), shape (5,). Raises `UnreachableError`, `JointLimitError` or
     /// `CollisionError` (all `IkError`) when there is none.
-    #[pyo3(signature = (T, current = None))]
+    /// With a collision model (`from_urdf(..., collision=True)`), colliding solutions are
+    /// skipped unless `check_collisions` is False.
+    #[pyo3(signature = (T, current = None, check_collisions = true))]
     #[allow(non_snake_case)] // the Python keyword is the contract's `T`
     fn ik<'py>(
         &self,
         py: Python<'py>,
         T: &Bound<'py, PyAny>,
         current: Option<&Bound<'py, PyAny>>,
+        check_collisions: bool,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let target = pose(T, "T")?;
         let current = current_or_home(&self.arm, current)?;
-        Self::solution_to_py(py, self.arm.ik(&target, &current))
+        let options = IkOptions { check_collisions };
+        Self::solution_to_py(py, self.arm.ik_with(&target, &current, options))
+    }
+
+    /// Whether a collision model is attached (the arm was loaded with `collision=True`).
+    #[getter]
+    fn has_collision(&self) -> bool {
+        self.arm.collision().is_some()
+    }
+
+    /// The same arm with a box obstacle: `T` (4, 4) its pose in the base frame, `size` (3,)
+    /// its edge lengths (m). Replaces an obstacle of the same name.
+    #[pyo3(signature = (name, T, size))]
+    #[allow(non_snake_case)] // `T` as everywhere in this API
+    fn with_box(
+        &self,
+        name: String,
+        T: &Bound<'_, PyAny>,
+        size: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        let frame = Target::to_frame(&pose(T, "T")?).map_err(|e| ik_error(&e))?;
+        let size = vector3(size, "size")?;
+        self.with_obstacle(&Obstacle {
+            name,
+            root_from_shape: Isometry3::from_parts(
+                frame.translation,
+                nalgebra::UnitQuaternion::from_rotation_matrix(&frame.rotation),
+            ),
+            shape: Shape::Cuboid {
+                half_extents: size * 0.5,
+            },
+        })
+    }
+
+    /// The same arm with a sphere obstacle at `center` (3,) of `radius` (m).
+    fn with_sphere(&self, name: String, center: &Bound<'_, PyAny>, radius: f64) -> PyResult<Self> {
+        let center = vector3(center, "center")?;
+        self.with_obstacle(&Obstacle {
+            name,
+            root_from_shape: Isometry3::translation(center.x, center.y, center.z),
+            shape: Shape::Sphere { radius },
+        })
+    }
+
+    /// The same arm without the obstacle `name` (unchanged when there is none).
+    fn without_obstacle(&self, name: &str) -> PyResult<Self> {
+        let mut model = self.collision_model()?.clone();
+        model.remove_obstacle(name);
+        Ok(PyArm {
+            arm: self.arm.with_collision(model),
+        })
+    }
+
+    /// Collision check at q: `{"colliding": [(a, b, distance)], "min_distance": float,
+    /// "closest": (a, b) or None}` (metres).
+    fn check_collision<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let q = finite_joints(q, "q")?;
+        let report = self.collision_model()?.check(&self.arm, &q);
+        let out = PyDict::new(py);
+        let colliding: Vec<(String, String, f64)> = report
+            .colliding
+            .into_iter()
+            .map(|p| (p.a, p.b, p.distance))
+            .collect();
+        out.set_item("colliding", colliding)?;
+        out.set_item("min_distance", report.min_distance)?;
+        out.set_item("closest", report.closest)?;
+        Ok(out)
+    }
+
+    /// A joint move from `start` to `goal` (5,) with a synchronised `profile`
+    /// ("trapezoidal" or "quintic") within the arm's motion limits, sampled at `rate_hz`:
+    /// `{"t": (N,), "q": (N, 5), "qd": (N, 5), "qdd": (N, 5)}` (s, rad, rad/s, rad/s²).
+    #[pyo3(signature = (start, goal, profile = "trapezoidal", rate_hz = 100.0))]
+    fn plan_joint<'py>(
+        &self,
+        py: Python<'py>,
+        start: &Bound<'py, PyAny>,
+        goal: &Bound<'py, PyAny>,
+        profile: &str,
+        rate_hz: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let start = finite_joints(start, "start")?;
+        let goal = finite_joints(goal, "goal")?;
+        let profile = match profile {
+            "trapezoidal" => Profile::Trapezoidal,
+            "quintic" => Profile::Quintic,
+            other => {
+                return Err(value_error(format!(
+                    "profile must be \"trapezoidal\" or \"quintic\", got {other:?}"
+                )));
+            }
+        };
+        let arm = &self.arm;
+        let trajectory = py
+            .detach(|| arm.plan_joint(&start, &goal, profile, rate_hz))
+            .map_err(|e| plan_error(&e))?;
+        trajectory_to_py(py, arm, &trajectory)
+    }
+
+    /// A straight line of the tool point from FK of `start` (5,) to the pose `T` (4, 4),
+    /// solved sample by sample with branch continuity: the dict of `plan_joint` plus
+    /// `"tool"` (N, 3), the target tool point of each sample (m). Speeds in m/s, m/s².
+    #[pyo3(signature = (start, T, speed = 0.05, acceleration = 0.1, step = 0.001, tolerance = 0.0001))]
+    #[allow(non_snake_case)] // `T` as everywhere in this API
+    #[allow(clippy::too_many_arguments)] // the keyword arguments are the Python API
+    fn plan_line<'py>(
+        &self,
+        py: Python<'py>,
+        start: &Bound<'py, PyAny>,
+        T: &Bound<'py, PyAny>,
+        speed: f64,
+        acceleration: f64,
+        step: f64,
+        tolerance: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let start = finite_joints(start, "start")?;
+        let goal = pose(T, "T")?;
+        let options = CartesianOptions {
+            speed,
+            acceleration,
+            step,
+            tolerance,
+            ..CartesianOptions::default()
+        };
+        let arm = &self.arm;
+        let trajectory = py
+            .detach(|| arm.plan_line(&start, &goal, &options))
+            .map_err(|e| plan_error(&e))?;
+        trajectory_to_py(py, arm, &trajectory)
     }
 
     /// IK of every pose of T (N, 4, 4), without the GIL on all cores: `(q, ok)` with q (N, 5)
@@ -500,16 +697,22 @@ impl PyArm {
             j.upper = 0.0;
         }
         let json = serde_json::to_string(&spec).map_err(|e| state_error(&e))?;
+        let collision = match slf.get().arm.collision() {
+            Some(model) => Some(serde_json::to_string(model.spec()).map_err(|e| state_error(&e))?),
+            None => None,
+        };
         let restore = slf.get_type().getattr(intern!(py, "_from_state"))?;
-        Ok((restore, (json, limits)))
+        Ok((restore, (json, limits, collision)))
     }
 
     /// The inverse of `__reduce__`.
     #[classmethod]
+    #[pyo3(signature = (json, limits, collision = None))]
     fn _from_state(
         _cls: &Bound<'_, PyType>,
         json: &str,
         limits: Vec<(f64, f64)>,
+        collision: Option<&str>,
     ) -> PyResult<Self> {
         let mut spec: ArmSpec = serde_json::from_str(json).map_err(|e| state_error(&e))?;
         if limits.len() != 5 {
@@ -522,8 +725,14 @@ impl PyArm {
             j.lower = lower;
             j.upper = upper;
         }
-        Arm::new(spec)
-            .map(|arm| PyArm { arm })
-            .map_err(|e| model_error(&e))
+        let arm = Arm::new(spec).map_err(|e| model_error(&e))?;
+        let Some(collision) = collision else {
+            return Ok(PyArm { arm });
+        };
+        let spec: CollisionSpec = serde_json::from_str(collision).map_err(|e| state_error(&e))?;
+        let model = CollisionModel::from_spec(&spec).map_err(|e| model_error(&e))?;
+        Ok(PyArm {
+            arm: arm.with_collision(model),
+        })
     }
 }

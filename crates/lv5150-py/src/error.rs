@@ -8,9 +8,10 @@
 //! | `IkError::NoExactSolution`, any later variant | `lv5150.IkError` |
 //! | `IkError::InvalidPose`, `IkError::InvalidCurrent` | `ValueError` |
 //! | `ModelError` | `lv5150.ModelError` |
+//! | `PlanError` | `lv5150.PlanError` |
 //!
 //! `UnreachableError`, `JointLimitError` and `CollisionError` subclass `IkError`, which
-//! subclasses `ValueError`, as does `ModelError`. Messages are the core's, with its figures.
+//! subclasses `ValueError`, as do `ModelError` and `PlanError`. Messages are the core's, with its figures.
 
 use lv5150_kin::{IkError as CoreIkError, ModelError as CoreModelError};
 use pyo3::PyErr;
@@ -42,6 +43,12 @@ pyo3::create_exception!(
 );
 pyo3::create_exception!(
     lv5150,
+    PlanError,
+    PyValueError,
+    "A motion could not be planned; the message says where (sample, time, position) and why."
+);
+pyo3::create_exception!(
+    lv5150,
     ModelError,
     PyValueError,
     "An arm description (DH lengths, joints, limits, a URDF file) was refused."
@@ -61,6 +68,11 @@ pub(crate) fn ik_error(err: &CoreIkError) -> PyErr {
         CoreIkError::Collision { .. } => CollisionError::new_err(message),
         _ => IkError::new_err(message),
     }
+}
+
+/// A core planning error as `lv5150.PlanError`.
+pub(crate) fn plan_error(err: &lv5150_kin::PlanError) -> PyErr {
+    PlanError::new_err(err.to_string())
 }
 
 /// A core model error as `lv5150.ModelError`.

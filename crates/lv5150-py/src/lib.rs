@@ -24,6 +24,7 @@ fn lv5150_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("JointLimitError", py.get_type::<error::JointLimitError>())?;
     m.add("CollisionError", py.get_type::<error::CollisionError>())?;
     m.add("ModelError", py.get_type::<error::ModelError>())?;
+    m.add("PlanError", py.get_type::<error::PlanError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

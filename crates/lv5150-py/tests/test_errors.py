@@ -201,9 +201,12 @@ def test_bad_pickle_state() -> None:
     with pytest.raises(ValueError, match="not a pickled lv5150.Arm"):
         lv5150.Arm._from_state("{", [(0.0, 1.0)] * 5)  # type: ignore[attr-defined]
     arm = lv5150.Arm.lab_volt_5150()
-    restore, (state, limits) = arm.__reduce__()
+    restore, (state, limits, collision) = arm.__reduce__()
+    assert collision is None
     with pytest.raises(ValueError, match="5 limit pairs|expected 5"):
         restore(state, limits[:3])
+    with pytest.raises(ValueError, match="not a pickled lv5150.Arm"):
+        restore(state, limits, "{")
     with pytest.raises(lv5150.ModelError):
         restore(state.replace("0.19025", "-0.19025"), limits)
     assert pickle.loads(pickle.dumps(arm)) == arm

@@ -360,3 +360,23 @@ fn lab_volt_configurations_that_must_collide() {
         "{report:?}"
     );
 }
+
+#[test]
+fn a_model_round_trips_through_its_spec() {
+    let arm = lab_volt();
+    let mut model = arm.collision().unwrap().clone().with_margin(0.002).unwrap();
+    model
+        .add_obstacle(&ball("ball", Vector3::new(0.2, 0.0, 0.1), 0.03))
+        .unwrap();
+    let json = serde_json::to_string(model.spec()).unwrap();
+    let spec: lv5150_kin::CollisionSpec = serde_json::from_str(&json).unwrap();
+    let back = CollisionModel::from_spec(&spec).unwrap();
+    assert_eq!(back.spec(), model.spec());
+    for q in [
+        arm.home(),
+        joints_from_deg([0.0, 0.0, -90.0, 90.0, 0.0]),
+        joints_from_deg([30.0, 40.0, -100.0, 60.0, 10.0]),
+    ] {
+        assert_eq!(back.check(arm, &q), model.check(arm, &q));
+    }
+}

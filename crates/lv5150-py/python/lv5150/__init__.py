@@ -18,6 +18,7 @@ from ._lv5150 import (
     IkError,
     JointLimitError,
     ModelError,
+    PlanError,
     UnreachableError,
     __version__,
 )
@@ -29,6 +30,7 @@ __all__ = [
     "IkError",
     "JointLimitError",
     "ModelError",
+    "PlanError",
     "UnreachableError",
     "__version__",
 ]

@@ -1,7 +1,7 @@
 """Type stubs of the compiled module ``lv5150._lv5150`` (checked by ``mypy.stubtest``)."""
 
 import os
-from typing import Any, ClassVar, List, Literal, Optional, Tuple, Union, final
+from typing import Any, ClassVar, Dict, List, Literal, Optional, Tuple, Union, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -15,6 +15,7 @@ __all__ = [
     "JointLimitError",
     "CollisionError",
     "ModelError",
+    "PlanError",
     "__version__",
 ]
 
@@ -34,6 +35,9 @@ class JointLimitError(IkError):
 
 class CollisionError(IkError):
     """Every exact solution within the limits is blocked by a collision."""
+
+class PlanError(ValueError):
+    """A motion could not be planned; the message says where and why."""
 
 class ModelError(ValueError):
     """An arm description (DH lengths, joints, limits, a URDF file) was refused."""
@@ -78,7 +82,9 @@ class Arm:
     @staticmethod
     def lab_volt_5150() -> Arm: ...
     @staticmethod
-    def from_urdf(path: Union[str, "os.PathLike[str]"], tool_link: Optional[str] = None) -> Arm: ...
+    def from_urdf(
+        path: Union[str, "os.PathLike[str]"], tool_link: Optional[str] = None, collision: bool = False
+    ) -> Arm: ...
     @staticmethod
     def from_dh(
         d1: float,
@@ -105,7 +111,31 @@ class Arm:
     def home(self) -> _Float64Array: ...
     def fk(self, q: ArrayLike) -> _Float64Array: ...
     def ik_candidates(self, T: ArrayLike, current: Optional[ArrayLike] = None) -> List[Candidate]: ...
-    def ik(self, T: ArrayLike, current: Optional[ArrayLike] = None) -> _Float64Array: ...
+    def ik(
+        self, T: ArrayLike, current: Optional[ArrayLike] = None, check_collisions: bool = True
+    ) -> _Float64Array: ...
+    @property
+    def has_collision(self) -> bool: ...
+    def with_box(self, name: str, T: ArrayLike, size: ArrayLike) -> Arm: ...
+    def with_sphere(self, name: str, center: ArrayLike, radius: float) -> Arm: ...
+    def without_obstacle(self, name: str) -> Arm: ...
+    def check_collision(self, q: ArrayLike) -> Dict[str, Any]: ...
+    def plan_joint(
+        self,
+        start: ArrayLike,
+        goal: ArrayLike,
+        profile: Literal["trapezoidal", "quintic"] = "trapezoidal",
+        rate_hz: float = 100.0,
+    ) -> Dict[str, _Float64Array]: ...
+    def plan_line(
+        self,
+        start: ArrayLike,
+        T: ArrayLike,
+        speed: float = 0.05,
+        acceleration: float = 0.1,
+        step: float = 0.001,
+        tolerance: float = 0.0001,
+    ) -> Dict[str, _Float64Array]: ...
     def ik_batch(
         self, T: ArrayLike, current: Optional[ArrayLike] = None
     ) -> Tuple[_Float64Array, NDArray[np.bool_]]: ...
@@ -123,4 +153,4 @@ class Arm:
     __hash__: ClassVar[None]  # type: ignore[assignment]
     def __copy__(self) -> Arm: ...
     def __deepcopy__(self, memo: Any) -> Arm: ...
-    def __reduce__(self) -> Tuple[Any, Tuple[str, List[Tuple[float, float]]]]: ...
+    def __reduce__(self) -> Tuple[Any, Tuple[str, List[Tuple[float, float]], Optional[str]]]: ...
