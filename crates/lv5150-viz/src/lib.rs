@@ -10,6 +10,11 @@ mod renderer;
 mod scene;
 pub mod shaders;
 
+#[cfg(feature = "app")]
+pub mod app;
+#[cfg(feature = "app")]
+pub mod web;
+
 pub use camera::{OrbitCamera, ViewBasis, ViewPreset};
 pub use color::Rgba;
 pub use context::RenderContext;

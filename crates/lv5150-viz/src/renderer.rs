@@ -96,6 +96,8 @@ pub struct Renderer {
     #[cfg(not(target_arch = "wasm32"))]
     offscreen: Option<offscreen::Offscreen>,
     frame_counter: u64,
+    /// Upper bound on the MSAA sample count (4 or 1).
+    max_samples: u32,
 }
 
 impl std::fmt::Debug for Renderer {
@@ -170,13 +172,28 @@ impl Renderer {
             #[cfg(not(target_arch = "wasm32"))]
             offscreen: None,
             frame_counter: 0,
+            max_samples: 4,
         }
     }
 
     /// The MSAA sample count used for a colour format (4 if supported, else 1).
     #[must_use]
     pub fn sample_count_for(&self, color_format: wgpu::TextureFormat) -> u32 {
-        sample_count_for(&self.adapter, color_format)
+        sample_count_for(&self.adapter, color_format).min(self.max_samples)
+    }
+
+    /// Caps multisampling: `1` turns MSAA off (what an interactive view on a software
+    /// rasteriser such as lavapipe wants: 4× MSAA costs it about four times the fill),
+    /// anything larger allows the 4× the adapter supports (the default).
+    pub fn set_max_samples(&mut self, samples: u32) {
+        self.max_samples = if samples <= 1 { 1 } else { 4 };
+    }
+
+    /// Whether the adapter is a CPU (software) rasteriser, such as Mesa's lavapipe or
+    /// llvmpipe, or `SwiftShader`.
+    #[must_use]
+    pub fn is_software(&self) -> bool {
+        self.adapter.get_info().device_type == wgpu::DeviceType::Cpu
     }
 
     /// Number of meshes currently held on the GPU.

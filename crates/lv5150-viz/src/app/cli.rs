@@ -1,0 +1,315 @@
+//! The `lv5150` command line.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Parser, Subcommand};
+use lv5150_kin::{Arm, Joints, Xyzpr, joints_from_deg};
+
+use super::report::{FkReport, IkReport};
+use super::state::{AppState, Mode, TargetInput};
+use super::{AppError, batch, parse_list, parse_size, parse_view};
+use crate::{RenderContext, Renderer};
+
+/// Kinematics of the Lab-Volt 5150: a 3D viewer, offscreen renders, FK and IK.
+#[derive(Debug, Parser)]
+#[command(name = "lv5150", version, about)]
+pub struct Cli {
+    /// What to do; without one, the viewer opens.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Opens the 3D viewer (the default).
+    View(ViewArgs),
+    /// Renders the arm offscreen into a PNG, without a window.
+    Render(RenderArgs),
+    /// Forward kinematics: the tool pose of joint values.
+    Fk(FkArgs),
+    /// Inverse kinematics: the eight candidates and the choice, or a CSV file of targets.
+    Ik(IkArgs),
+}
+
+/// `lv5150 view`.
+#[derive(Debug, Default, Args)]
+pub struct ViewArgs {
+    /// A robot description to show instead of the built-in Lab-Volt.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: Option<PathBuf>,
+    /// Closes the window after this many frames (for tests and benchmarks).
+    #[arg(long, value_name = "N")]
+    pub exit_after_frames: Option<u64>,
+    /// Saves the 3D view to this PNG before closing (with --exit-after-frames: at the last
+    /// frame).
+    #[arg(long, value_name = "FILE")]
+    pub screenshot: Option<PathBuf>,
+}
+
+/// `lv5150 render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// Joint values in degrees, `q1,q2,q3,q4,q5`.
+    #[arg(
+        long,
+        value_name = "DEG,...",
+        allow_hyphen_values = true,
+        conflicts_with = "target",
+        required_unless_present = "target"
+    )]
+    pub joints_deg: Option<String>,
+    /// A target `x,y,z,pitch,roll` (mm and deg): the chosen solution is drawn solid, the
+    /// other candidates as ghosts.
+    #[arg(long, value_name = "X,Y,Z,P,R", allow_hyphen_values = true)]
+    pub target: Option<String>,
+    /// Image size.
+    #[arg(long, default_value = "1280x720")]
+    pub size: String,
+    /// Camera: front, side, top or iso.
+    #[arg(long, default_value = "iso")]
+    pub view: String,
+    /// Gripper opening (mm).
+    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
+    pub gripper_mm: f64,
+    /// Draws the reachable-workspace outline for the tool's pitch.
+    #[arg(long)]
+    pub workspace: bool,
+    /// The PNG to write.
+    #[arg(long, value_name = "FILE.png")]
+    pub out: PathBuf,
+}
+
+/// `lv5150 fk`.
+#[derive(Debug, Args)]
+pub struct FkArgs {
+    /// Joint values in degrees, `q1,q2,q3,q4,q5`.
+    #[arg(long, value_name = "DEG,...", allow_hyphen_values = true)]
+    pub joints_deg: String,
+    /// Prints JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `lv5150 ik`.
+#[derive(Debug, Args)]
+pub struct IkArgs {
+    /// Target tool point `x,y,z` (mm).
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        allow_hyphen_values = true,
+        required_unless_present = "input",
+        conflicts_with = "input"
+    )]
+    pub xyz_mm: Option<String>,
+    /// Target approach pitch above the horizontal (deg).
+    #[arg(long, allow_hyphen_values = true, default_value = "-90")]
+    pub pitch_deg: String,
+    /// Target roll about the approach (deg).
+    #[arg(long, allow_hyphen_values = true, default_value = "0")]
+    pub roll_deg: String,
+    /// The current configuration (deg) the choice stays closest to; home by default.
+    #[arg(long, value_name = "DEG,...", allow_hyphen_values = true)]
+    pub current_deg: Option<String>,
+    /// Prints JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// A CSV of targets (`x_mm,y_mm,z_mm,pitch_deg,roll_deg`).
+    #[arg(long = "in", value_name = "POSES.csv", requires = "output")]
+    pub input: Option<PathBuf>,
+    /// Where to write the joints CSV.
+    #[arg(long = "out", value_name = "JOINTS.csv")]
+    pub output: Option<PathBuf>,
+}
+
+/// Runs a command, writing its report to `out`.
+///
+/// # Errors
+/// Any [`AppError`]; the caller prints it and exits non-zero.
+pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
+    match cli.command {
+        None => super::window::run_viewer(&ViewArgs::default()),
+        Some(Command::View(args)) => super::window::run_viewer(&args),
+        Some(Command::Render(args)) => {
+            let image = render_image(&args)?;
+            save_png(&image, &args.out)?;
+            writeln_out(
+                out,
+                &format!(
+                    "wrote {} ({}x{})",
+                    args.out.display(),
+                    image.width(),
+                    image.height()
+                ),
+            )
+        }
+        Some(Command::Fk(args)) => {
+            let q = joints_from_deg(parse_list::<5>("--joints-deg", &args.joints_deg)?);
+            let report = FkReport::new(&Arm::lab_volt_5150(), &q);
+            if args.json {
+                writeln_out(out, &serde_json::to_string_pretty(&report)?)
+            } else {
+                writeln_out(out, report.to_text().trim_end())
+            }
+        }
+        Some(Command::Ik(args)) => run_ik(&args, out),
+    }
+}
+
+fn writeln_out(out: &mut dyn Write, text: &str) -> Result<(), AppError> {
+    writeln!(out, "{text}").map_err(|source| AppError::Io {
+        action: "write",
+        path: PathBuf::from("<stdout>"),
+        source,
+    })
+}
+
+fn parse_number(what: &'static str, text: &str) -> Result<f64, AppError> {
+    Ok(parse_list::<1>(what, text)?[0])
+}
+
+fn current_joints(arm: &Arm, text: Option<&String>) -> Result<Joints, AppError> {
+    match text {
+        Some(t) => Ok(joints_from_deg(parse_list::<5>("--current-deg", t)?)),
+        None => Ok(arm.home()),
+    }
+}
+
+fn run_ik(args: &IkArgs, out: &mut dyn Write) -> Result<(), AppError> {
+    let arm = Arm::lab_volt_5150();
+    let current = current_joints(&arm, args.current_deg.as_ref())?;
+    if let (Some(input), Some(output)) = (&args.input, &args.output) {
+        return run_batch(&arm, input, output, &current, out);
+    }
+    let Some(xyz_text) = &args.xyz_mm else {
+        return Err(AppError::InvalidArgument {
+            what: "--xyz-mm",
+            value: String::new(),
+            reason: "give --xyz-mm x,y,z (or --in FILE --out FILE)".into(),
+        });
+    };
+    let xyz = parse_list::<3>("--xyz-mm", xyz_text)?;
+    let pitch = parse_number("--pitch-deg", &args.pitch_deg)?;
+    let roll = parse_number("--roll-deg", &args.roll_deg)?;
+    let target = Xyzpr::from_mm_deg(xyz, pitch, roll);
+    let pose = arm.pose_from_xyzpr(&target, &current)?;
+    let all = arm.ik_candidates(&pose, &current)?;
+    let report = IkReport::new(xyz, pitch, roll, &current, &all);
+    if args.json {
+        writeln_out(out, &serde_json::to_string_pretty(&report)?)
+    } else {
+        writeln_out(out, report.to_text().trim_end())
+    }
+}
+
+/// Rows above which a progress bar is shown (on a terminal).
+const PROGRESS_BAR_ROWS: usize = 2000;
+
+fn run_batch(
+    arm: &Arm,
+    input: &Path,
+    output: &Path,
+    current: &Joints,
+    out: &mut dyn Write,
+) -> Result<(), AppError> {
+    let reader = std::fs::File::open(input).map_err(|source| AppError::Io {
+        action: "read",
+        path: input.to_path_buf(),
+        source,
+    })?;
+    let writer = std::fs::File::create(output).map_err(|source| AppError::Io {
+        action: "create",
+        path: output.to_path_buf(),
+        source,
+    })?;
+    let mut bar: Option<indicatif::ProgressBar> = None;
+    let summary = batch::solve_csv(
+        arm,
+        std::io::BufReader::new(reader),
+        std::io::BufWriter::new(writer),
+        current,
+        input,
+        |done, total| {
+            if total < PROGRESS_BAR_ROWS {
+                return;
+            }
+            let bar = bar.get_or_insert_with(|| {
+                let bar = indicatif::ProgressBar::new(total as u64);
+                if let Ok(style) = indicatif::ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} rows, {per_sec}, eta {eta}",
+                ) {
+                    bar.set_style(style);
+                }
+                bar
+            });
+            bar.set_position(done as u64);
+        },
+    )?;
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    writeln_out(
+        out,
+        &format!(
+            "{} rows: {} solved, {} unreachable, {} invalid; wrote {}",
+            summary.rows,
+            summary.solved,
+            summary.unreachable,
+            summary.invalid,
+            output.display()
+        ),
+    )
+}
+
+/// The state the render command draws.
+///
+/// # Errors
+/// [`AppError::InvalidArgument`] for values that cannot be parsed.
+pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
+    let mut state = AppState::new(Arm::lab_volt_5150())?;
+    state.gripper_mm = args.gripper_mm.clamp(0.0, 60.0);
+    state.options.workspace = args.workspace;
+    state.camera.set_view(parse_view(&args.view)?);
+    if let Some(target) = &args.target {
+        let t = parse_list::<5>("--target", target)?;
+        state.mode = Mode::Ik;
+        state.set_target(TargetInput {
+            xyz_mm: [t[0], t[1], t[2]],
+            pitch_deg: t[3],
+            roll_deg: t[4],
+        });
+        // The image shows the solution itself, not the move from home.
+        if let Some(q) = state.selected_q() {
+            state.joints_deg = lv5150_kin::joints_to_deg(&q);
+            state.solve();
+        }
+    } else if let Some(joints) = &args.joints_deg {
+        state.joints_deg = parse_list::<5>("--joints-deg", joints)?;
+    }
+    Ok(state)
+}
+
+/// Renders the image of `lv5150 render` (needs a GPU or lavapipe, no window).
+///
+/// # Errors
+/// Parsing errors, [`AppError::Viz`] without an adapter or for a bad size.
+pub fn render_image(args: &RenderArgs) -> Result<image::RgbaImage, AppError> {
+    let (width, height) = parse_size(&args.size)?;
+    let state = render_state(args)?;
+    let context = RenderContext::headless()?;
+    let mut renderer = Renderer::new(&context);
+    Ok(renderer.render_to_image(&state.scene(), &state.camera, width, height)?)
+}
+
+/// Writes a PNG.
+///
+/// # Errors
+/// [`AppError::Image`] when the file cannot be written.
+pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<(), AppError> {
+    image.save(path).map_err(|source| AppError::Image {
+        path: path.to_path_buf(),
+        source,
+    })
+}

@@ -1,0 +1,247 @@
+//! Text and JSON reports of FK and IK: what `lv5150 fk`/`ik` print and the viewer shows.
+
+use std::fmt::Write as _;
+
+use lv5150_kin::{Arm, Branch, Candidate, Candidates, Joints, joints_to_deg};
+use serde::Serialize;
+
+use super::state::AppState;
+
+/// Short labels of a branch: shoulder `front`/`back`, wrist sign `+`/`−`, elbow `up`/`down`.
+#[must_use]
+pub fn branch_labels(branch: &Branch) -> (&'static str, &'static str, &'static str) {
+    let shoulder = match branch.shoulder {
+        lv5150_kin::Shoulder::Front => "front",
+        lv5150_kin::Shoulder::Back => "back",
+    };
+    let wrist = match branch.wrist {
+        lv5150_kin::Sign::Positive => "+",
+        lv5150_kin::Sign::Negative => "-",
+    };
+    let elbow = match branch.elbow() {
+        lv5150_kin::Elbow::Up => "up",
+        lv5150_kin::Elbow::Down => "down",
+    };
+    (shoulder, wrist, elbow)
+}
+
+/// The FK report.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FkReport {
+    /// The joints (deg).
+    pub joints_deg: [f64; 5],
+    /// Tool point (mm).
+    pub xyz_mm: [f64; 3],
+    /// Approach pitch (deg).
+    pub pitch_deg: f64,
+    /// Roll (deg).
+    pub roll_deg: f64,
+    /// `base_from_tool`, row-major, translation in metres.
+    pub base_from_tool: [[f64; 4]; 4],
+    /// Manipulability of the configuration.
+    pub manipulability: f64,
+}
+
+impl FkReport {
+    /// FK of `q`.
+    #[must_use]
+    pub fn new(arm: &Arm, q: &Joints) -> Self {
+        let x = arm.fk_xyzpr(q);
+        let m = arm.fk_matrix(q);
+        Self {
+            joints_deg: joints_to_deg(q),
+            xyz_mm: [x.position.x * 1e3, x.position.y * 1e3, x.position.z * 1e3],
+            pitch_deg: x.pitch.to_degrees(),
+            roll_deg: x.roll.to_degrees(),
+            base_from_tool: std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)])),
+            manipulability: arm.manipulability(q),
+        }
+    }
+
+    /// As a person reads it.
+    #[must_use]
+    pub fn to_text(&self) -> String {
+        let j = self.joints_deg;
+        let mut s = format!(
+            "joints (deg):    {:.3}, {:.3}, {:.3}, {:.3}, {:.3}\n\
+             tool point (mm): x = {:.3}, y = {:.3}, z = {:.3}\n\
+             pitch = {:.3} deg, roll = {:.3} deg\n\
+             base_from_tool (translation in m):\n",
+            j[0],
+            j[1],
+            j[2],
+            j[3],
+            j[4],
+            self.xyz_mm[0],
+            self.xyz_mm[1],
+            self.xyz_mm[2],
+            self.pitch_deg,
+            self.roll_deg
+        );
+        for row in &self.base_from_tool {
+            _ = writeln!(
+                s,
+                "  [{:>10.6} {:>10.6} {:>10.6} {:>10.6}]",
+                row[0], row[1], row[2], row[3]
+            );
+        }
+        _ = writeln!(s, "manipulability:  {:.4e}", self.manipulability);
+        s
+    }
+}
+
+/// One candidate as reported.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CandidateReport {
+    /// 0 to 7.
+    pub index: usize,
+    /// `front` / `back`.
+    pub shoulder: &'static str,
+    /// `+` / `-`: the sign of S234.
+    pub wrist: &'static str,
+    /// `up` / `down`.
+    pub elbow: &'static str,
+    /// Joint values (deg), `None` out of reach.
+    pub q_deg: Option<[f64; 5]>,
+    /// `solution`, `not_a_solution`, `out_of_reach`, `outside_limits`.
+    pub status: &'static str,
+    /// Details of the status (distance, joints).
+    pub detail: String,
+    /// Weighted joint displacement from the current configuration (rad); `None` out of reach.
+    pub displacement_rad: Option<f64>,
+    /// FK position residual (m).
+    pub position_error_m: Option<f64>,
+    /// FK rotation residual (rad).
+    pub rotation_error_rad: Option<f64>,
+}
+
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+impl CandidateReport {
+    /// From a candidate.
+    #[must_use]
+    pub fn new(c: &Candidate) -> Self {
+        let (shoulder, wrist, elbow) = branch_labels(&c.branch);
+        Self {
+            index: c.index,
+            shoulder,
+            wrist,
+            elbow,
+            q_deg: c.q.as_ref().map(joints_to_deg),
+            status: c.status.name(),
+            detail: AppState::describe_status(&c.status),
+            displacement_rad: finite(c.displacement),
+            position_error_m: finite(c.position_error),
+            rotation_error_rad: finite(c.rotation_error),
+        }
+    }
+}
+
+/// The IK report: the eight candidates and the choice.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct IkReport {
+    /// Target tool point (mm).
+    pub target_xyz_mm: [f64; 3],
+    /// Target pitch (deg).
+    pub target_pitch_deg: f64,
+    /// Target roll (deg).
+    pub target_roll_deg: f64,
+    /// The configuration the choice minimises the displacement from (deg).
+    pub current_deg: [f64; 5],
+    /// The eight candidates.
+    pub candidates: Vec<CandidateReport>,
+    /// Index of the chosen candidate.
+    pub chosen: Option<usize>,
+    /// Its joints (deg).
+    pub chosen_q_deg: Option<[f64; 5]>,
+    /// Why there is none.
+    pub failure: Option<String>,
+}
+
+impl IkReport {
+    /// From the candidates of a target.
+    #[must_use]
+    pub fn new(
+        target_xyz_mm: [f64; 3],
+        pitch_deg: f64,
+        roll_deg: f64,
+        current: &Joints,
+        all: &Candidates,
+    ) -> Self {
+        let best = all.best();
+        Self {
+            target_xyz_mm,
+            target_pitch_deg: pitch_deg,
+            target_roll_deg: roll_deg,
+            current_deg: joints_to_deg(current),
+            candidates: all.candidates.iter().map(CandidateReport::new).collect(),
+            chosen: best.map(|b| b.index),
+            chosen_q_deg: best.map(|b| joints_to_deg(&b.q)),
+            failure: best.is_none().then(|| all.failure().to_string()),
+        }
+    }
+
+    /// As a table.
+    #[must_use]
+    pub fn to_text(&self) -> String {
+        let t = self.target_xyz_mm;
+        let c = self.current_deg;
+        let mut s = format!(
+            "target: x = {:.3} mm, y = {:.3} mm, z = {:.3} mm, pitch = {:.3} deg, roll = {:.3} deg\n\
+             current (deg): {:.3}, {:.3}, {:.3}, {:.3}, {:.3}\n\n",
+            t[0],
+            t[1],
+            t[2],
+            self.target_pitch_deg,
+            self.target_roll_deg,
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            c[4]
+        );
+        s.push_str(
+            "   #  shoulder wrist elbow       q1       q2       q3       q4       q5  displ(rad)  pos err(mm)  status\n",
+        );
+        for r in &self.candidates {
+            let mark = if Some(r.index) == self.chosen {
+                "*"
+            } else {
+                " "
+            };
+            let q = match r.q_deg {
+                Some(q) => format!(
+                    "{:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3}",
+                    q[0], q[1], q[2], q[3], q[4]
+                ),
+                None => format!("{:>44}", "-"),
+            };
+            let d = r
+                .displacement_rad
+                .map_or_else(|| "-".to_string(), |d| format!("{d:.4}"));
+            let e = r
+                .position_error_m
+                .map_or_else(|| "-".to_string(), |e| format!("{:.2e}", e * 1e3));
+            _ = writeln!(
+                s,
+                "{mark}  {}  {:<8} {:<5} {:<5} {q}  {d:>10}  {e:>11}  {}",
+                r.index, r.shoulder, r.wrist, r.elbow, r.detail
+            );
+        }
+        s.push('\n');
+        match (self.chosen, self.chosen_q_deg, &self.failure) {
+            (Some(i), Some(q), _) => {
+                _ = writeln!(
+                    s,
+                    "chosen: candidate {i}: {:.3}, {:.3}, {:.3}, {:.3}, {:.3} deg (least weighted displacement)",
+                    q[0], q[1], q[2], q[3], q[4]
+                );
+            }
+            (_, _, Some(why)) => _ = writeln!(s, "no solution: {why}"),
+            _ => s.push_str("no solution\n"),
+        }
+        s
+    }
+}

@@ -1,0 +1,591 @@
+//! The viewer's state and its logic, independent of any window or GUI toolkit (so the browser
+//! build shares it): joints, target, IK candidates, the move animation, the camera.
+
+use lv5150_kin::{
+    Arm, CandidateStatus, Candidates, CartesianOptions, IkError, Joints, Profile, Xyzpr,
+    joints_from_deg, joints_to_deg, paper,
+};
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use super::arm_scene::{
+    self, ArmSceneInput, ArmVisuals, SceneOptions, WorkspaceSlice, default_camera_distance,
+    default_camera_target,
+};
+use crate::{OrbitCamera, Scene, ViewPreset, VizError};
+
+/// Which way the arm is being set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// By joint values.
+    Fk,
+    /// By a target pose.
+    Ik,
+}
+
+/// A target as a person enters it: millimetres and degrees, 5-DOF task space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TargetInput {
+    /// Tool point (mm), root frame.
+    pub xyz_mm: [f64; 3],
+    /// Approach pitch above the horizontal (deg).
+    pub pitch_deg: f64,
+    /// Roll about the approach (deg).
+    pub roll_deg: f64,
+}
+
+impl TargetInput {
+    /// As the kinematics' type.
+    #[must_use]
+    pub fn to_xyzpr(&self) -> Xyzpr {
+        Xyzpr::from_mm_deg(self.xyz_mm, self.pitch_deg, self.roll_deg)
+    }
+
+    /// From the kinematics' type.
+    #[must_use]
+    pub fn from_xyzpr(x: &Xyzpr) -> Self {
+        Self {
+            xyz_mm: [x.position.x * 1e3, x.position.y * 1e3, x.position.z * 1e3],
+            pitch_deg: x.pitch.to_degrees(),
+            roll_deg: x.roll.to_degrees(),
+        }
+    }
+}
+
+/// The result of solving the current target.
+#[derive(Clone, Debug)]
+pub struct IkView {
+    /// The target pose solved for (after any projection).
+    pub pose: Isometry3<f64>,
+    /// All eight candidates.
+    pub candidates: Candidates,
+    /// The paper's choice, if any candidate is a solution.
+    pub chosen: Option<usize>,
+    /// Why there is no solution (or `None`).
+    pub failure: Option<String>,
+    /// How far the orientation was turned to make it reachable (rad); 0 when not projected.
+    pub projected_rad: f64,
+}
+
+/// How a move goes from the current configuration to the chosen one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MoveKind {
+    /// Joint interpolation (the core's trapezoidal profile within the motion limits).
+    Joint,
+    /// A straight line of the tool point (the core's Cartesian planner).
+    Line,
+}
+
+/// A planned move: time-stamped configurations, played back at an adjustable speed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Animation {
+    /// `(t_s, q)` samples in time order, the first at 0.
+    pub samples: Vec<(f64, Joints)>,
+    /// Wall-clock time since the start (s).
+    pub elapsed_s: f64,
+    /// Playback speed: 1 plays the plan in real time, 2 twice as fast.
+    pub speed_factor: f64,
+}
+
+impl Animation {
+    /// Plans a move with the core's trajectory module (falls back to a quintic joint
+    /// interpolation of 2 s if the planner refuses, e.g. a start outside the limits);
+    /// `Err` explains a Cartesian line that cannot be followed.
+    ///
+    /// # Errors
+    /// The planner's message when a straight line is asked for and cannot be planned.
+    pub fn plan(arm: &Arm, from: &Joints, to: &Joints, kind: MoveKind) -> Result<Self, String> {
+        let planned = match kind {
+            MoveKind::Joint => arm
+                .plan_joint(from, to, Profile::Trapezoidal, 60.0)
+                .map_err(|e| e.to_string()),
+            MoveKind::Line => {
+                let goal = arm.fk(to);
+                arm.plan_line(from, &goal, &CartesianOptions::default())
+                    .map_err(|e| e.to_string())
+            }
+        };
+        let samples: Vec<(f64, Joints)> = match (planned, kind) {
+            (Ok(trajectory), _) => trajectory.iter().map(|s| (s.t, s.q)).collect(),
+            (Err(why), MoveKind::Line) => return Err(why),
+            (Err(_), MoveKind::Joint) => (0..=60)
+                .map(|k| {
+                    let t = f64::from(k) / 60.0;
+                    let s = t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
+                    (2.0 * t, from + (to - from) * s)
+                })
+                .collect(),
+        };
+        Ok(Self {
+            samples,
+            elapsed_s: 0.0,
+            speed_factor: 1.0,
+        })
+    }
+
+    /// The plan's duration (s, at speed 1).
+    #[must_use]
+    pub fn duration_s(&self) -> f64 {
+        self.samples.last().map_or(0.0, |s| s.0)
+    }
+
+    /// The configuration at the current time (linear between samples).
+    #[must_use]
+    pub fn current(&self) -> Joints {
+        let t = self.elapsed_s * self.speed_factor;
+        let i = self.samples.partition_point(|s| s.0 <= t);
+        match (self.samples.get(i.wrapping_sub(1)), self.samples.get(i)) {
+            (Some(a), Some(b)) if b.0 > a.0 => {
+                let s = ((t - a.0) / (b.0 - a.0)).clamp(0.0, 1.0);
+                a.1 + (b.1 - a.1) * s
+            }
+            (Some(a), _) => a.1,
+            (None, Some(b)) => b.1,
+            (None, None) => Joints::zeros(),
+        }
+    }
+
+    /// The last configuration.
+    #[must_use]
+    pub fn end(&self) -> Option<Joints> {
+        self.samples.last().map(|s| s.1)
+    }
+
+    /// Whether the move is over.
+    #[must_use]
+    pub fn finished(&self) -> bool {
+        self.elapsed_s * self.speed_factor >= self.duration_s()
+    }
+
+    /// Tool points along the plan, at most `max_points` of them.
+    #[must_use]
+    pub fn tool_path(&self, arm: &Arm, max_points: usize) -> Vec<Point3<f64>> {
+        let step = (self.samples.len() / max_points.max(2)).max(1);
+        let mut points: Vec<Point3<f64>> = self
+            .samples
+            .iter()
+            .step_by(step)
+            .map(|s| Point3::from(arm.fk(&s.1).translation.vector))
+            .collect();
+        if let Some(last) = self.samples.last() {
+            points.push(Point3::from(arm.fk(&last.1).translation.vector));
+        }
+        points
+    }
+}
+
+/// Manipulability below this fraction of the home value is shown as "near a singularity".
+pub const SINGULARITY_FRACTION: f64 = 0.1;
+
+/// Everything the viewer shows and edits.
+#[derive(Clone, Debug)]
+#[allow(
+    clippy::struct_excessive_bools,
+    reason = "independent switches a person toggles"
+)]
+pub struct AppState {
+    /// The arm.
+    pub arm: Arm,
+    /// Its visuals.
+    pub visuals: ArmVisuals,
+    /// Where the visuals came from (`built-in` or a file).
+    pub model_source: String,
+    /// FK or IK.
+    pub mode: Mode,
+    /// The arm's configuration (deg), what FK mode edits and what a move starts from.
+    pub joints_deg: [f64; 5],
+    /// Gripper opening between the fingers (mm).
+    pub gripper_mm: f64,
+    /// The IK target.
+    pub target: TargetInput,
+    /// Keep the target's orientation fixed in the world when dragging it (then it may need
+    /// projecting into the arm's plane).
+    pub keep_world_orientation: bool,
+    /// A fixed world rotation for the target, set when `keep_world_orientation` is on.
+    pub fixed_target_pose: Option<Isometry3<f64>>,
+    /// The solved target.
+    pub ik: Option<IkView>,
+    /// A candidate the person picked instead of the paper's choice.
+    pub picked: Option<usize>,
+    /// The move being played.
+    pub animation: Option<Animation>,
+    /// The planned move to the selected candidate (drawn as the trail), or why it failed.
+    pub plan: Option<Result<Animation, String>>,
+    /// How moves go.
+    pub move_kind: MoveKind,
+    /// Playback speed of moves (1 = the arm's motion limits in real time).
+    pub speed_factor: f64,
+    /// What the scene shows.
+    pub options: SceneOptions,
+    /// The camera.
+    pub camera: OrbitCamera,
+    /// A message for the person (errors of file loading, screenshots).
+    pub status: String,
+    manipulability_home: f64,
+}
+
+impl AppState {
+    /// The Lab-Volt at home, in FK mode, with primitive visuals.
+    ///
+    /// # Errors
+    /// [`VizError`] if the visuals cannot be built (never for the built-in arm).
+    pub fn new(arm: Arm) -> Result<Self, VizError> {
+        let visuals = ArmVisuals::primitives(&arm)?;
+        let home = arm.home();
+        let camera = OrbitCamera::preset(
+            ViewPreset::Iso,
+            default_camera_target(&arm),
+            default_camera_distance(&arm),
+        );
+        let manipulability_home = arm.manipulability(&home);
+        let target = TargetInput::from_xyzpr(&arm.fk_xyzpr(&home));
+        let mut state = Self {
+            visuals,
+            model_source: "built-in Lab-Volt 5150 (primitive visuals)".into(),
+            mode: Mode::Fk,
+            joints_deg: joints_to_deg(&home),
+            gripper_mm: 20.0,
+            target,
+            keep_world_orientation: false,
+            fixed_target_pose: None,
+            ik: None,
+            picked: None,
+            animation: None,
+            plan: None,
+            move_kind: MoveKind::Joint,
+            speed_factor: 1.0,
+            options: SceneOptions::default(),
+            camera,
+            status: String::new(),
+            manipulability_home,
+            arm,
+        };
+        state.solve();
+        Ok(state)
+    }
+
+    /// The arm's configuration (rad).
+    #[must_use]
+    pub fn q(&self) -> Joints {
+        joints_from_deg(self.joints_deg)
+    }
+
+    /// The configuration the solid arm shows: the animation's, else the chosen candidate's
+    /// in IK mode, else the current one.
+    #[must_use]
+    pub fn shown_q(&self) -> Joints {
+        if let Some(animation) = &self.animation {
+            return animation.current();
+        }
+        if self.mode == Mode::Ik
+            && let Some(q) = self.selected_q()
+        {
+            return q;
+        }
+        self.q()
+    }
+
+    /// The index of the candidate the arm would move to: the picked one, else the choice.
+    #[must_use]
+    pub fn selected(&self) -> Option<usize> {
+        let ik = self.ik.as_ref()?;
+        match self.picked {
+            Some(i)
+                if ik
+                    .candidates
+                    .candidates
+                    .get(i)
+                    .is_some_and(|c| c.q.is_some()) =>
+            {
+                Some(i)
+            }
+            _ => ik.chosen,
+        }
+    }
+
+    /// The joint values of [`AppState::selected`].
+    #[must_use]
+    pub fn selected_q(&self) -> Option<Joints> {
+        let i = self.selected()?;
+        self.ik.as_ref()?.candidates.candidates.get(i)?.q
+    }
+
+    /// Solves the current target from the current configuration, updating [`AppState::ik`].
+    pub fn solve(&mut self) {
+        let current = self.q();
+        match self.solve_inner(&current) {
+            Ok(view) => self.ik = Some(view),
+            Err(e) => {
+                // Only invalid input ends up here (non-finite numbers).
+                self.ik = None;
+                self.status = format!("cannot solve: {e}");
+            }
+        }
+        self.replan();
+    }
+
+    /// Plans the move to the selected candidate anew (after a change of target, pick or
+    /// move kind).
+    pub fn replan(&mut self) {
+        self.plan = self
+            .selected_q()
+            .map(|to| Animation::plan(&self.arm, &self.q(), &to, self.move_kind));
+    }
+
+    /// Picks candidate `i` instead of the paper's choice (`None` returns to the choice).
+    pub fn pick(&mut self, i: Option<usize>) {
+        self.picked = i;
+        self.replan();
+    }
+
+    fn solve_inner(&self, current: &Joints) -> Result<IkView, IkError> {
+        let (pose, projected_rad) = match (&self.fixed_target_pose, self.keep_world_orientation) {
+            (Some(fixed), true) => {
+                let mut wanted = *fixed;
+                wanted.translation.vector = self.target.to_xyzpr().position;
+                self.arm.nearest_reachable(&wanted)?
+            }
+            _ => (
+                self.arm.pose_from_xyzpr(&self.target.to_xyzpr(), current)?,
+                0.0,
+            ),
+        };
+        let candidates = self.arm.ik_candidates(&pose, current)?;
+        let best = candidates.best();
+        let failure = match best {
+            Some(_) => None,
+            None => Some(candidates.failure().to_string()),
+        };
+        Ok(IkView {
+            pose,
+            chosen: best.map(|b| b.index),
+            failure,
+            candidates,
+            projected_rad,
+        })
+    }
+
+    /// Sets the target and solves it.
+    pub fn set_target(&mut self, target: TargetInput) {
+        self.target = target;
+        self.picked = None;
+        self.solve();
+    }
+
+    /// Loads a Table 2 case (1 to 4): its joints in FK mode, its pose as the IK target.
+    pub fn load_table2(&mut self, case: usize) {
+        let Some(c) = paper::TABLE_2.get(case.wrapping_sub(1)) else {
+            return;
+        };
+        let q = joints_from_deg(c.joints_deg);
+        self.animation = None;
+        self.picked = None;
+        self.target = TargetInput::from_xyzpr(&self.arm.fk_xyzpr(&q));
+        if self.mode == Mode::Fk {
+            self.joints_deg = c.joints_deg;
+        }
+        self.solve();
+        self.status = format!("Table 2, case {}", c.case);
+    }
+
+    /// Starts the move from the current configuration to the selected candidate.
+    pub fn start_move(&mut self) {
+        match &self.plan {
+            Some(Ok(plan)) => {
+                let mut animation = plan.clone();
+                animation.elapsed_s = 0.0;
+                animation.speed_factor = self.speed_factor;
+                self.animation = Some(animation);
+            }
+            Some(Err(why)) => self.status = format!("cannot move: {why}"),
+            None => self.status = "nothing to move to".into(),
+        }
+    }
+
+    /// Advances the animation by `dt_s` seconds; at its end the arm is at the target and the
+    /// target is solved anew from there. Returns whether something moved.
+    pub fn advance(&mut self, dt_s: f64) -> bool {
+        let Some(animation) = &mut self.animation else {
+            return false;
+        };
+        animation.elapsed_s += dt_s.clamp(0.0, 0.25);
+        animation.speed_factor = self.speed_factor;
+        if animation.finished() {
+            let end = animation.end();
+            self.animation = None;
+            if let Some(end) = end {
+                self.joints_deg = joints_to_deg(&end);
+            }
+            self.picked = None;
+            self.solve();
+        }
+        true
+    }
+
+    /// Manipulability of the shown configuration, and its ratio to the home value.
+    #[must_use]
+    pub fn manipulability(&self) -> (f64, f64) {
+        let w = self.arm.manipulability(&self.shown_q());
+        let ratio = if self.manipulability_home > 0.0 {
+            w / self.manipulability_home
+        } else {
+            1.0
+        };
+        (w, ratio)
+    }
+
+    /// Warnings to show: unreachable target, projected orientation, near a singularity.
+    #[must_use]
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        if self.mode == Mode::Ik
+            && let Some(ik) = &self.ik
+        {
+            {
+                if let Some(why) = &ik.failure {
+                    out.push(format!("Target not reachable: {why}"));
+                }
+                if let Some(Err(why)) = &self.plan {
+                    out.push(format!("Move cannot be planned: {why}"));
+                }
+                if ik.projected_rad > 1e-9 {
+                    out.push(format!(
+                        "Orientation projected into the arm's plane by {:.2}°",
+                        ik.projected_rad.to_degrees()
+                    ));
+                }
+            }
+        }
+        let (w, ratio) = self.manipulability();
+        if ratio < SINGULARITY_FRACTION {
+            out.push(format!(
+                "Near a singularity: manipulability {w:.2e} ({:.1} % of home)",
+                ratio * 100.0
+            ));
+        }
+        out
+    }
+
+    /// The trail of the planned move (tool points), when there is one.
+    #[must_use]
+    pub fn trail(&self) -> Vec<Point3<f64>> {
+        if let Some(a) = &self.animation {
+            return a.tool_path(&self.arm, 96);
+        }
+        match (self.mode, &self.plan) {
+            (Mode::Ik, Some(Ok(plan))) => plan.tool_path(&self.arm, 96),
+            _ => Vec::new(),
+        }
+    }
+
+    /// The scene to draw now.
+    #[must_use]
+    pub fn scene(&self) -> Scene {
+        let q = self.shown_q();
+        let trail = self.trail();
+        let ik_mode = self.mode == Mode::Ik;
+        let ik = self.ik.as_ref().filter(|_| ik_mode);
+        let current = self.q();
+        let show_current_ghost = ik_mode && (q - current).amax() > 1e-6;
+        let (azimuth_rad, pitch_rad) = if ik_mode {
+            let t = self.target.to_xyzpr();
+            (t.position.y.atan2(t.position.x), t.pitch)
+        } else {
+            let x = self.arm.fk_xyzpr(&q);
+            (x.position.y.atan2(x.position.x), x.pitch)
+        };
+        let input = ArmSceneInput {
+            arm: &self.arm,
+            visuals: &self.visuals,
+            q: &q,
+            gripper_opening_m: self.gripper_mm * 1e-3,
+            target: ik.map(|v| &v.pose),
+            candidates: ik.map(|v| &v.candidates),
+            chosen: if self.animation.is_some() {
+                None
+            } else {
+                self.selected()
+            },
+            ghost_of: show_current_ghost.then_some(&current),
+            trail: &trail,
+            workspace: Some(WorkspaceSlice {
+                azimuth_rad,
+                pitch_rad,
+            }),
+        };
+        arm_scene::build_scene(&input, &self.options)
+    }
+
+    /// Moves the target so that it lies on the ray from the camera through a pixel, at the
+    /// depth it had (the drag plane faces the camera). `width`/`height` are the view's size.
+    pub fn drag_target_to_pixel(&mut self, pixel: nalgebra::Point2<f64>, width: u32, height: u32) {
+        let old = Vector3::from(self.target.xyz_mm) * 1e-3;
+        let forward = self.camera.basis_in_world().forward_in_world.into_inner();
+        let (origin, direction) = self.camera.ray_through_pixel(&pixel, width, height);
+        let denom = direction.dot(&forward);
+        if denom.abs() < 1e-9 {
+            return;
+        }
+        let t = (old - origin.coords).dot(&forward) / denom;
+        if !(t.is_finite() && t > 0.0) {
+            return;
+        }
+        let p = origin + direction.into_inner() * t;
+        let mut target = self.target;
+        target.xyz_mm = [p.x * 1e3, p.y * 1e3, p.z * 1e3];
+        self.target = target;
+        self.picked = None;
+        self.solve();
+    }
+
+    /// The status of candidate `i` as a short text with details.
+    #[must_use]
+    pub fn describe_status(status: &CandidateStatus) -> String {
+        match status {
+            CandidateStatus::OutOfReach { distance } => {
+                format!("out of reach by {:.1} mm", distance * 1e3)
+            }
+            CandidateStatus::OutsideLimits { joints } => {
+                let list: Vec<String> = joints.iter().map(|j| format!("q{}", j + 1)).collect();
+                format!("outside limits ({})", list.join(", "))
+            }
+            other => other.name().replace('_', " "),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn animation_ends_at_the_chosen_candidate() {
+        let Ok(mut state) = AppState::new(Arm::lab_volt_5150()) else {
+            return;
+        };
+        state.mode = Mode::Ik;
+        state.load_table2(3);
+        let Some(to) = state.selected_q() else {
+            panic!("case 3 is reachable");
+        };
+        state.start_move();
+        for _ in 0..1000 {
+            state.advance(0.02);
+        }
+        assert!(state.animation.is_none());
+        assert!((state.q() - to).amax() < 1e-9);
+    }
+
+    #[test]
+    fn unreachable_target_warns() {
+        let Ok(mut state) = AppState::new(Arm::lab_volt_5150()) else {
+            return;
+        };
+        state.mode = Mode::Ik;
+        state.set_target(TargetInput {
+            xyz_mm: [900.0, 0.0, 100.0],
+            pitch_deg: 0.0,
+            roll_deg: 0.0,
+        });
+        assert!(state.warnings().iter().any(|w| w.contains("not reachable")));
+    }
+}

@@ -1,0 +1,486 @@
+//! The egui panels over [`AppState`]: FK and IK controls, the candidates table, warnings,
+//! view switches, and the 3D view's mouse and touch handling. No window code: the
+//! integration (desktop or browser) hands in the 3D view's texture and acts on the returned
+//! [`UiRequests`].
+
+use std::fmt::Write as _;
+
+use egui::{Color32, RichText};
+use lv5150_kin::{joints_to_deg, paper};
+use nalgebra::Point2;
+
+use super::report::{FkReport, branch_labels};
+use super::state::{AppState, Mode, MoveKind};
+use crate::ViewPreset;
+
+/// The 3D view's texture as egui knows it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViewTexture {
+    /// egui's id of the texture.
+    pub id: egui::TextureId,
+    /// Its size in pixels.
+    pub size_px: [u32; 2],
+}
+
+/// What the UI asks the integration to do after a frame.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct UiRequests {
+    /// The size in pixels the 3D view should be rendered at.
+    pub view_size_px: [u32; 2],
+    /// Save a screenshot of the 3D view.
+    pub screenshot: bool,
+    /// Open this robot description.
+    pub open_urdf: Option<std::path::PathBuf>,
+}
+
+/// UI-only state that is not part of the arm's state.
+#[derive(Clone, Debug, Default)]
+pub struct UiState {
+    /// The path typed into the "Open URDF" field.
+    pub urdf_path: String,
+    /// A drag in the 3D view is moving the target (not the camera).
+    pub dragging_target: bool,
+}
+
+/// Pixels around the target marker within which a drag grabs the target.
+const GRAB_RADIUS_PX: f64 = 18.0;
+
+/// Draws the whole UI into `ui` (the root of the frame).
+pub fn show(
+    ui: &mut egui::Ui,
+    state: &mut AppState,
+    ui_state: &mut UiState,
+    view: Option<ViewTexture>,
+) -> UiRequests {
+    let mut requests = UiRequests::default();
+    let dropped: Vec<std::path::PathBuf> = ui.input(|i| {
+        i.raw
+            .dropped_files
+            .iter()
+            .map(|f| f.path().to_path_buf())
+            .collect()
+    });
+    if let Some(path) = dropped.into_iter().next() {
+        ui_state.urdf_path = path.display().to_string();
+        requests.open_urdf = Some(path);
+    }
+    egui::Panel::left("controls")
+        .resizable(true)
+        .default_size(430.0)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                controls(ui, state, ui_state, &mut requests);
+            });
+        });
+    egui::CentralPanel::no_frame().show(ui, |ui| {
+        view_3d(ui, state, ui_state, view, &mut requests);
+    });
+    requests
+}
+
+fn controls(
+    ui: &mut egui::Ui,
+    state: &mut AppState,
+    ui_state: &mut UiState,
+    requests: &mut UiRequests,
+) {
+    ui.heading("lv5150");
+    ui.horizontal(|ui| {
+        let before = state.mode;
+        ui.selectable_value(&mut state.mode, Mode::Fk, "FK: set joints");
+        ui.selectable_value(&mut state.mode, Mode::Ik, "IK: set a target");
+        if state.mode != before {
+            state.animation = None;
+            if state.mode == Mode::Ik {
+                state.solve();
+            }
+        }
+    });
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Table 2:");
+        for case in paper::TABLE_2 {
+            if ui.button(format!("case {}", case.case)).clicked() {
+                state.load_table2(usize::from(case.case));
+            }
+        }
+        if ui.button("home").clicked() {
+            state.animation = None;
+            state.joints_deg = joints_to_deg(&state.arm.home());
+            state.solve();
+        }
+    });
+    ui.separator();
+    match state.mode {
+        Mode::Fk => fk_controls(ui, state),
+        Mode::Ik => ik_controls(ui, state),
+    }
+    ui.separator();
+    warnings(ui, state);
+    ui.separator();
+    view_controls(ui, state, ui_state, requests);
+    if !state.status.is_empty() {
+        ui.separator();
+        ui.label(&state.status);
+    }
+}
+
+fn fk_controls(ui: &mut egui::Ui, state: &mut AppState) {
+    let mut changed = false;
+    let joints = state.arm.joints().clone();
+    egui::Grid::new("joints").num_columns(3).show(ui, |ui| {
+        for (i, joint) in joints.iter().enumerate() {
+            let range = joint.lower.to_degrees()..=joint.upper.to_degrees();
+            ui.label(format!("q{} {}", i + 1, joint.name));
+            changed |= ui
+                .add(egui::Slider::new(&mut state.joints_deg[i], range.clone()).show_value(false))
+                .changed();
+            changed |= ui
+                .add(
+                    egui::DragValue::new(&mut state.joints_deg[i])
+                        .speed(0.5)
+                        .range(range)
+                        .suffix("°")
+                        .max_decimals(3),
+                )
+                .changed();
+            ui.end_row();
+        }
+        ui.label("gripper");
+        ui.add(egui::Slider::new(&mut state.gripper_mm, 0.0..=50.0).show_value(false));
+        ui.add(
+            egui::DragValue::new(&mut state.gripper_mm)
+                .range(0.0..=50.0)
+                .suffix(" mm"),
+        );
+        ui.end_row();
+    });
+    if changed {
+        state.animation = None;
+    }
+    let report = FkReport::new(&state.arm, &state.shown_q());
+    ui.label(RichText::new("Tool pose").strong());
+    ui.monospace(format!(
+        "x = {:9.3} mm   pitch = {:8.3}°\ny = {:9.3} mm   roll  = {:8.3}°\nz = {:9.3} mm",
+        report.xyz_mm[0], report.pitch_deg, report.xyz_mm[1], report.roll_deg, report.xyz_mm[2]
+    ));
+    ui.label("base_from_tool (translation in m):");
+    let mut matrix = String::new();
+    for row in &report.base_from_tool {
+        _ = writeln!(
+            matrix,
+            "[{:>9.5} {:>9.5} {:>9.5} {:>9.5}]",
+            row[0], row[1], row[2], row[3]
+        );
+    }
+    ui.monospace(matrix.trim_end());
+}
+
+fn ik_controls(ui: &mut egui::Ui, state: &mut AppState) {
+    let mut target = state.target;
+    egui::Grid::new("target").num_columns(4).show(ui, |ui| {
+        for (label, value) in ["x", "y", "z"].into_iter().zip(target.xyz_mm.iter_mut()) {
+            ui.label(label);
+            ui.add(
+                egui::DragValue::new(value)
+                    .speed(1.0)
+                    .suffix(" mm")
+                    .max_decimals(2),
+            );
+        }
+        ui.end_row();
+        ui.label("pitch");
+        ui.add(
+            egui::DragValue::new(&mut target.pitch_deg)
+                .speed(0.5)
+                .suffix("°")
+                .max_decimals(2),
+        );
+        ui.label("roll");
+        ui.add(
+            egui::DragValue::new(&mut target.roll_deg)
+                .speed(0.5)
+                .suffix("°")
+                .max_decimals(2),
+        );
+        ui.end_row();
+    });
+    let mut keep = state.keep_world_orientation;
+    ui.checkbox(
+        &mut keep,
+        "Keep the orientation fixed in the world (may need projecting)",
+    )
+    .on_hover_text("Drag the red target marker in the 3D view to move the target.");
+    if keep != state.keep_world_orientation {
+        state.keep_world_orientation = keep;
+        state.fixed_target_pose = state.ik.as_ref().map(|ik| ik.pose);
+        state.solve();
+    }
+    if target != state.target {
+        state.set_target(target);
+    }
+    candidates_table(ui, state);
+    ui.horizontal(|ui| {
+        let can_move = matches!(state.plan, Some(Ok(_))) && state.animation.is_none();
+        if ui
+            .add_enabled(can_move, egui::Button::new("Move"))
+            .clicked()
+        {
+            state.start_move();
+        }
+        if state.animation.is_some()
+            && ui.button("Stop").clicked()
+            && let Some(a) = state.animation.take()
+        {
+            state.joints_deg = joints_to_deg(&a.current());
+            state.solve();
+        }
+        let before = state.move_kind;
+        ui.radio_value(&mut state.move_kind, MoveKind::Joint, "joint");
+        ui.radio_value(&mut state.move_kind, MoveKind::Line, "straight line");
+        if before != state.move_kind {
+            state.replan();
+        }
+    });
+    ui.add(
+        egui::Slider::new(&mut state.speed_factor, 0.1..=4.0)
+            .logarithmic(true)
+            .text("speed (× motion limits)"),
+    );
+    if let Some(Ok(plan)) = &state.plan {
+        ui.label(format!(
+            "planned move: {:.2} s at 1×, {} samples",
+            plan.duration_s(),
+            plan.samples.len()
+        ));
+    }
+}
+
+fn candidates_table(ui: &mut egui::Ui, state: &mut AppState) {
+    let Some(ik) = &state.ik else {
+        ui.label("no target");
+        return;
+    };
+    let selected = state.selected();
+    let chosen = ik.chosen;
+    let mut pick = None;
+    ui.label(RichText::new("The eight candidates").strong());
+    egui::Grid::new("candidates")
+        .striped(true)
+        .num_columns(11)
+        .show(ui, |ui| {
+            for h in [
+                "#", "shoulder", "S234", "elbow", "q1", "q2", "q3", "q4", "q5", "displ.", "status",
+            ] {
+                ui.label(RichText::new(h).small().strong());
+            }
+            ui.end_row();
+            for c in &ik.candidates.candidates {
+                let (shoulder, wrist, elbow) = branch_labels(&c.branch);
+                let mark = if Some(c.index) == chosen { "★" } else { "" };
+                let label = format!("{}{mark}", c.index);
+                let is_selected = Some(c.index) == selected;
+                let enabled = c.q.is_some();
+                if ui
+                    .add_enabled(enabled, egui::Button::selectable(is_selected, label))
+                    .on_hover_text("Click to move to this candidate instead (★ = the choice)")
+                    .clicked()
+                {
+                    pick = Some(c.index);
+                }
+                ui.label(shoulder);
+                ui.label(wrist);
+                ui.label(elbow);
+                match &c.q {
+                    Some(q) => {
+                        for d in joints_to_deg(q) {
+                            ui.monospace(format!("{d:7.2}"));
+                        }
+                        ui.monospace(format!("{:.3}", c.displacement));
+                    }
+                    None => {
+                        for _ in 0..6 {
+                            ui.label("–");
+                        }
+                    }
+                }
+                let color = match c.status {
+                    lv5150_kin::CandidateStatus::Solution => Color32::from_rgb(20, 140, 50),
+                    lv5150_kin::CandidateStatus::OutsideLimits { .. } => {
+                        Color32::from_rgb(200, 110, 0)
+                    }
+                    _ => Color32::from_rgb(190, 30, 30),
+                };
+                let residual = if c.position_error.is_finite() {
+                    format!(
+                        "residual {:.2e} mm, {:.2e}°",
+                        c.position_error * 1e3,
+                        c.rotation_error.to_degrees()
+                    )
+                } else {
+                    "no joint values".into()
+                };
+                ui.colored_label(color, AppState::describe_status(&c.status))
+                    .on_hover_text(residual);
+                ui.end_row();
+            }
+        });
+    if let Some(i) = pick {
+        state.pick(if Some(i) == chosen { None } else { Some(i) });
+    }
+}
+
+fn warnings(ui: &mut egui::Ui, state: &AppState) {
+    let (w, ratio) = state.manipulability();
+    ui.label(format!(
+        "manipulability {w:.3e} ({:.0} % of home)",
+        ratio * 100.0
+    ));
+    for warning in state.warnings() {
+        ui.colored_label(Color32::from_rgb(200, 40, 20), format!("⚠ {warning}"));
+    }
+}
+
+fn view_controls(
+    ui: &mut egui::Ui,
+    state: &mut AppState,
+    ui_state: &mut UiState,
+    requests: &mut UiRequests,
+) {
+    ui.horizontal(|ui| {
+        ui.label("view:");
+        for (preset, name) in [
+            (ViewPreset::Front, "front"),
+            (ViewPreset::Side, "side"),
+            (ViewPreset::Top, "top"),
+            (ViewPreset::Iso, "iso"),
+        ] {
+            if ui.button(name).clicked() {
+                state.camera.set_view(preset);
+            }
+        }
+    });
+    ui.label("Drag: orbit · right/middle drag or two fingers: pan · wheel or pinch: zoom");
+    ui.horizontal_wrapped(|ui| {
+        let o = &mut state.options;
+        ui.checkbox(&mut o.floor_grid, "floor");
+        ui.checkbox(&mut o.base_axes, "base axes");
+        ui.checkbox(&mut o.tool_axes, "tool axes");
+        ui.checkbox(&mut o.ghosts, "ghosts");
+        ui.checkbox(&mut o.trail, "trail");
+        ui.checkbox(&mut o.target_marker, "target");
+        ui.checkbox(&mut o.workspace, "workspace (this pitch)");
+    });
+    ui.horizontal(|ui| {
+        if ui.button("Screenshot").clicked() {
+            requests.screenshot = true;
+        }
+    });
+    ui.label(format!("model: {}", state.model_source));
+    ui.horizontal(|ui| {
+        ui.label("URDF:");
+        ui.text_edit_singleline(&mut ui_state.urdf_path)
+            .on_hover_text("A path, or drop a file on the window");
+        if ui.button("Open").clicked() && !ui_state.urdf_path.trim().is_empty() {
+            requests.open_urdf = Some(ui_state.urdf_path.trim().into());
+        }
+    });
+}
+
+#[allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    reason = "view sizes are small positive pixel counts"
+)]
+fn view_3d(
+    ui: &mut egui::Ui,
+    state: &mut AppState,
+    ui_state: &mut UiState,
+    view: Option<ViewTexture>,
+    requests: &mut UiRequests,
+) {
+    let size = ui.available_size();
+    let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+    let ppp = ui.ctx().pixels_per_point();
+    requests.view_size_px = [
+        (rect.width() * ppp).round().max(1.0) as u32,
+        (rect.height() * ppp).round().max(1.0) as u32,
+    ];
+    if let Some(view) = view {
+        ui.painter().image(
+            view.id,
+            rect,
+            egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+            Color32::WHITE,
+        );
+    }
+    let [w, h] = requests.view_size_px;
+    let to_pixel = |p: egui::Pos2| {
+        Point2::new(
+            f64::from((p.x - rect.min.x) * ppp),
+            f64::from((p.y - rect.min.y) * ppp),
+        )
+    };
+    if response.drag_started_by(egui::PointerButton::Primary) {
+        ui_state.dragging_target = false;
+        if state.mode == Mode::Ik {
+            let target = nalgebra::Point3::from(state.target.to_xyzpr().position);
+            if let (Some(pointer), Some(marker)) = (
+                response.interact_pointer_pos(),
+                state.camera.project(&target, w, h),
+            ) {
+                let shift = ui.input(|i| i.modifiers.shift);
+                ui_state.dragging_target =
+                    shift || (to_pixel(pointer) - marker).norm() < GRAB_RADIUS_PX;
+            }
+        }
+    }
+    let multi_touch = ui.input(egui::InputState::multi_touch);
+    if let Some(touch) = multi_touch {
+        // Two fingers: pan and pinch.
+        let d = touch.translation_delta;
+        let scale = state.camera.distance_m * 0.0015;
+        state
+            .camera
+            .pan(-f64::from(d.x) * scale, f64::from(d.y) * scale);
+        if touch.zoom_delta > 0.0 {
+            state.camera.zoom(1.0 / f64::from(touch.zoom_delta));
+        }
+    } else if response.dragged_by(egui::PointerButton::Primary) {
+        if ui_state.dragging_target {
+            if let Some(pointer) = response.interact_pointer_pos() {
+                state.drag_target_to_pixel(to_pixel(pointer), w, h);
+            }
+        } else {
+            let d = response.drag_delta();
+            state
+                .camera
+                .orbit(-f64::from(d.x) * 0.01, f64::from(d.y) * 0.01);
+        }
+    } else if response.dragged_by(egui::PointerButton::Secondary)
+        || response.dragged_by(egui::PointerButton::Middle)
+    {
+        let d = response.drag_delta();
+        let scale = state.camera.distance_m * 0.0015;
+        state
+            .camera
+            .pan(-f64::from(d.x) * scale, f64::from(d.y) * scale);
+    }
+    if response.hovered() && multi_touch.is_none() {
+        let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+        if scroll != 0.0 {
+            state.camera.zoom((-f64::from(scroll) * 0.002).exp());
+        }
+        if (zoom - 1.0).abs() > 1e-6 && zoom > 0.0 {
+            state.camera.zoom(1.0 / f64::from(zoom));
+        }
+    }
+    if state.mode == Mode::Ik {
+        ui.painter().text(
+            rect.left_top() + egui::vec2(8.0, 8.0),
+            egui::Align2::LEFT_TOP,
+            "Drag the red target marker (or shift-drag) to move the target",
+            egui::FontId::proportional(13.0),
+            Color32::from_gray(60),
+        );
+    }
+}

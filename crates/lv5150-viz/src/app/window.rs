@@ -1,0 +1,438 @@
+//! The desktop viewer: a winit window with a wgpu surface, egui on top, and the 3D view
+//! rendered by [`crate::Renderer`] into a texture that egui shows.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Instant;
+
+use lv5150_kin::Arm;
+use winit::application::ApplicationHandler;
+use winit::event::WindowEvent;
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::window::{Window, WindowId};
+
+use super::cli::ViewArgs;
+use super::state::AppState;
+use super::ui::{self, UiState, ViewTexture};
+use super::{AppError, fonts};
+use crate::{RenderContext, Renderer};
+
+/// Colour format of the 3D view's texture: what egui samples (gamma-encoded bytes).
+const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// Opens the viewer and runs it until the window closes (or `--exit-after-frames`).
+///
+/// # Errors
+/// [`AppError::NoDisplay`] when no window can be opened (the message points to
+/// `lv5150 render`), [`AppError::Window`] / [`AppError::Viz`] when the GPU or surface fails.
+pub fn run_viewer(args: &ViewArgs) -> Result<(), AppError> {
+    #[cfg(all(unix, not(target_os = "macos")))]
+    if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
+        return Err(AppError::NoDisplay {
+            reason: "neither DISPLAY nor WAYLAND_DISPLAY is set".into(),
+        });
+    }
+    let event_loop = EventLoop::new().map_err(|e| AppError::NoDisplay {
+        reason: format!("the window system is not available ({e})"),
+    })?;
+    let mut state = AppState::new(Arm::lab_volt_5150())?;
+    if let Some(path) = &args.urdf {
+        super::load_urdf(&mut state, path)?;
+    }
+    let mut app = ViewerApp {
+        state,
+        ui_state: UiState::default(),
+        exit_after_frames: args.exit_after_frames,
+        screenshot: args.screenshot.clone(),
+        gpu: None,
+        error: None,
+        frames: 0,
+        last_frame: Instant::now(),
+        started: Instant::now(),
+    };
+    event_loop.run_app(&mut app).map_err(|e| AppError::Window {
+        reason: e.to_string(),
+    })?;
+    match app.error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+struct Gpu {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    context: RenderContext,
+    renderer: Renderer,
+    egui_ctx: egui::Context,
+    egui_winit: egui_winit::State,
+    egui_renderer: egui_wgpu::Renderer,
+    view: Option<(wgpu::Texture, ViewTexture)>,
+}
+
+struct ViewerApp {
+    state: AppState,
+    ui_state: UiState,
+    exit_after_frames: Option<u64>,
+    screenshot: Option<PathBuf>,
+    gpu: Option<Gpu>,
+    error: Option<AppError>,
+    frames: u64,
+    last_frame: Instant,
+    started: Instant,
+}
+
+impl ViewerApp {
+    fn fail(&mut self, event_loop: &ActiveEventLoop, error: AppError) {
+        self.error = Some(error);
+        event_loop.exit();
+    }
+
+    fn create_gpu(event_loop: &ActiveEventLoop) -> Result<Gpu, AppError> {
+        let attributes = Window::default_attributes()
+            .with_title("lv5150 — Lab-Volt 5150 kinematics")
+            .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 800.0));
+        let window =
+            Arc::new(
+                event_loop
+                    .create_window(attributes)
+                    .map_err(|e| AppError::NoDisplay {
+                        reason: format!("cannot create a window ({e})"),
+                    })?,
+            );
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_with_display_handle_from_env(
+                Box::new(event_loop.owned_display_handle()),
+            ));
+        let surface =
+            instance
+                .create_surface(Arc::clone(&window))
+                .map_err(|e| AppError::NoDisplay {
+                    reason: format!("cannot draw into the window ({e})"),
+                })?;
+        let context = pollster::block_on(RenderContext::new_async(instance, Some(&surface)))?;
+        let size = window.inner_size();
+        let caps = surface.get_capabilities(context.adapter());
+        let format = caps
+            .formats
+            .iter()
+            .copied()
+            .find(|f| !f.is_srgb())
+            .or_else(|| caps.formats.first().copied())
+            .ok_or_else(|| AppError::NoDisplay {
+                reason: format!(
+                    "the adapter {} cannot present to this window",
+                    context.adapter_description()
+                ),
+            })?;
+        let config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            color_space: wgpu::SurfaceColorSpace::Auto,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode: wgpu::PresentMode::Fifo,
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps
+                .alpha_modes
+                .first()
+                .copied()
+                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            view_formats: vec![],
+        };
+        surface.configure(context.device(), &config);
+        let mut renderer = Renderer::new(&context);
+        if renderer.is_software() {
+            // Interactive frames on a software rasteriser: no MSAA (a quarter of the fill).
+            renderer.set_max_samples(1);
+        }
+        let egui_ctx = egui::Context::default();
+        fonts::install(&egui_ctx);
+        egui_ctx.set_visuals(egui::Visuals::light());
+        let max_side = usize::try_from(context.max_image_side_px()).ok();
+        let egui_winit = egui_winit::State::new(
+            egui_ctx.clone(),
+            egui::ViewportId::ROOT,
+            &window,
+            #[allow(clippy::cast_possible_truncation, reason = "a scale factor is small")]
+            Some(window.scale_factor() as f32),
+            None,
+            max_side,
+        );
+        let egui_renderer = egui_wgpu::Renderer::new(
+            context.device(),
+            format,
+            egui_wgpu::RendererOptions::default(),
+        );
+        eprintln!("lv5150 viewer on {}", context.adapter_description());
+        Ok(Gpu {
+            window,
+            surface,
+            config,
+            context,
+            renderer,
+            egui_ctx,
+            egui_winit,
+            egui_renderer,
+            view: None,
+        })
+    }
+
+    /// One frame: UI, 3D view, egui, present. Returns whether to keep redrawing.
+    #[allow(
+        clippy::too_many_lines,
+        reason = "the steps of one frame, in order; splitting them would scatter the borrows"
+    )]
+    fn frame(&mut self) -> Result<bool, AppError> {
+        let Some(gpu) = self.gpu.as_mut() else {
+            return Ok(false);
+        };
+        let now = Instant::now();
+        let dt = now.duration_since(self.last_frame).as_secs_f64();
+        self.last_frame = now;
+        let moving = self.state.advance(dt);
+
+        let raw_input = gpu.egui_winit.take_egui_input(&gpu.window);
+        let view = gpu.view.as_ref().map(|(_, v)| *v);
+        let state = &mut self.state;
+        let ui_state = &mut self.ui_state;
+        let mut requests = ui::UiRequests::default();
+        let mut full_output = gpu.egui_ctx.run_ui(raw_input, |ui| {
+            requests = ui::show(ui, state, ui_state, view);
+        });
+        // Apply egui's texture changes now, whatever happens to this frame later.
+        for (id, deltas) in &full_output.textures_delta.set {
+            for delta in deltas {
+                gpu.egui_renderer.update_texture(
+                    gpu.context.device(),
+                    gpu.context.queue(),
+                    *id,
+                    delta,
+                );
+            }
+        }
+        let textures_to_free = std::mem::take(&mut full_output.textures_delta.free);
+        full_output.textures_delta.clear();
+        gpu.egui_winit
+            .handle_platform_output(&gpu.window, full_output.platform_output);
+
+        if let Some(path) = requests.open_urdf.take() {
+            match super::load_urdf(&mut self.state, &path) {
+                Ok(()) => self.state.status = format!("opened {}", path.display()),
+                Err(e) => self.state.status = e.to_string(),
+            }
+        }
+
+        // The 3D view texture, at the size the UI asked for.
+        let [w, h] = requests.view_size_px;
+        let max = gpu.context.max_image_side_px();
+        let (w, h) = (w.clamp(1, max), h.clamp(1, max));
+        if gpu.view.as_ref().is_none_or(|(_, v)| v.size_px != [w, h]) {
+            let texture = gpu
+                .context
+                .device()
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some("3D view"),
+                    size: wgpu::Extent3d {
+                        width: w,
+                        height: h,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: VIEW_FORMAT,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                        | wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                });
+            let texture_view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+            let id = match gpu.view.as_ref() {
+                Some((_, old)) => {
+                    gpu.egui_renderer.update_egui_texture_from_wgpu_texture(
+                        gpu.context.device(),
+                        &texture_view,
+                        wgpu::FilterMode::Linear,
+                        old.id,
+                    );
+                    old.id
+                }
+                None => gpu.egui_renderer.register_native_texture(
+                    gpu.context.device(),
+                    &texture_view,
+                    wgpu::FilterMode::Linear,
+                ),
+            };
+            gpu.view = Some((
+                texture,
+                ViewTexture {
+                    id,
+                    size_px: [w, h],
+                },
+            ));
+        }
+
+        let scene = self.state.scene();
+        let frame = match gpu.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(frame)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                gpu.surface.configure(gpu.context.device(), &gpu.config);
+                return Ok(true);
+            }
+            other => {
+                // Timeout, occluded, validation: skip this frame.
+                let _ = other;
+                return Ok(true);
+            }
+        };
+        let surface_view = frame
+            .texture
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let mut encoder =
+            gpu.context
+                .device()
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("viewer frame"),
+                });
+        if let Some((texture, view)) = &gpu.view {
+            let target = texture.create_view(&wgpu::TextureViewDescriptor::default());
+            gpu.renderer.encode(
+                &mut encoder,
+                &scene,
+                &self.state.camera,
+                &target,
+                VIEW_FORMAT,
+                view.size_px[0],
+                view.size_px[1],
+            )?;
+        }
+        let pixels_per_point = full_output.pixels_per_point;
+        let paint_jobs = gpu
+            .egui_ctx
+            .tessellate(full_output.shapes, pixels_per_point);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [gpu.config.width, gpu.config.height],
+            pixels_per_point,
+        };
+        let user_buffers = gpu.egui_renderer.update_buffers(
+            gpu.context.device(),
+            gpu.context.queue(),
+            &mut encoder,
+            &paint_jobs,
+            &screen,
+        );
+        {
+            let mut pass = encoder
+                .begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("egui"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: &surface_view,
+                        depth_slice: None,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                            store: wgpu::StoreOp::Store,
+                        },
+                    })],
+                    depth_stencil_attachment: None,
+                    timestamp_writes: None,
+                    occlusion_query_set: None,
+                    multiview_mask: None,
+                })
+                .forget_lifetime();
+            gpu.egui_renderer.render(&mut pass, &paint_jobs, &screen);
+        }
+        gpu.context
+            .queue()
+            .submit(user_buffers.into_iter().chain([encoder.finish()]));
+        gpu.window.pre_present_notify();
+        gpu.context.queue().present(frame);
+        for id in &textures_to_free {
+            gpu.egui_renderer.free_texture(id);
+        }
+        self.frames += 1;
+        if self.frames == 1 {
+            eprintln!(
+                "first frame after {:.0} ms",
+                self.started.elapsed().as_secs_f64() * 1e3
+            );
+        }
+
+        let last_frame = self.exit_after_frames.is_some_and(|n| self.frames >= n);
+        if requests.screenshot || (last_frame && self.screenshot.is_some()) {
+            let path = self
+                .screenshot
+                .clone()
+                .unwrap_or_else(|| PathBuf::from(format!("lv5150-{}.png", self.frames)));
+            let [w, h] = gpu.view.as_ref().map_or([1280, 720], |(_, v)| v.size_px);
+            let image = gpu
+                .renderer
+                .render_to_image(&scene, &self.state.camera, w, h)?;
+            super::cli::save_png(&image, &path)?;
+            self.state.status = format!("saved {}", path.display());
+            eprintln!("saved screenshot {}", path.display());
+        }
+        let repaint_now = full_output
+            .viewport_output
+            .get(&egui::ViewportId::ROOT)
+            .is_some_and(|v| v.repaint_delay.is_zero());
+        Ok(moving || repaint_now || self.exit_after_frames.is_some())
+    }
+}
+
+impl ApplicationHandler for ViewerApp {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.gpu.is_some() {
+            return;
+        }
+        match Self::create_gpu(event_loop) {
+            Ok(gpu) => {
+                gpu.window.request_redraw();
+                self.gpu = Some(gpu);
+            }
+            Err(e) => self.fail(event_loop, e),
+        }
+    }
+
+    fn window_event(
+        &mut self,
+        event_loop: &ActiveEventLoop,
+        _window_id: WindowId,
+        event: WindowEvent,
+    ) {
+        let Some(gpu) = self.gpu.as_mut() else {
+            return;
+        };
+        let response = gpu.egui_winit.on_window_event(&gpu.window, &event);
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => {
+                gpu.config.width = size.width.max(1);
+                gpu.config.height = size.height.max(1);
+                gpu.surface.configure(gpu.context.device(), &gpu.config);
+                gpu.window.request_redraw();
+            }
+            WindowEvent::RedrawRequested => match self.frame() {
+                Ok(again) => {
+                    if self.exit_after_frames.is_some_and(|n| self.frames >= n) {
+                        event_loop.exit();
+                    } else if let (true, Some(gpu)) = (again, self.gpu.as_ref()) {
+                        gpu.window.request_redraw();
+                    }
+                }
+                Err(e) => self.fail(event_loop, e),
+            },
+            _ => {
+                if response.repaint {
+                    gpu.window.request_redraw();
+                }
+            }
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        event_loop.set_control_flow(ControlFlow::Wait);
+    }
+}

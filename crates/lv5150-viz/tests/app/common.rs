@@ -1,0 +1,90 @@
+//! Shared set-up.
+
+use std::path::PathBuf;
+
+use lv5150_kin::{Arm, joints_from_deg, paper};
+use lv5150_viz::app::arm_scene::{ArmSceneInput, ArmVisuals, SceneOptions, build_scene};
+use lv5150_viz::{OrbitCamera, RenderContext, Renderer, Rgba, Scene, ViewPreset};
+use nalgebra::Point3;
+
+/// A renderer, or `None` when there is no adapter and `LV5150_SKIP_GPU=1`.
+pub fn renderer() -> Option<Renderer> {
+    match RenderContext::headless() {
+        Ok(context) => Some(Renderer::new(&context)),
+        Err(error) if std::env::var("LV5150_SKIP_GPU").is_ok_and(|v| v == "1") => {
+            eprintln!("skipping a GPU test because LV5150_SKIP_GPU=1: {error}");
+            None
+        }
+        Err(error) => panic!(
+            "this GPU test needs a graphics adapter: {error}\n\
+             run `scripts/install-system-deps` as root, or set LV5150_SKIP_GPU=1"
+        ),
+    }
+}
+
+/// The `lv5150` binary.
+pub fn bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_lv5150"))
+}
+
+/// A scratch directory for this test run.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Table 2, case `n` (1 to 4), in radians.
+pub fn table2(n: usize) -> lv5150_kin::Joints {
+    joints_from_deg(paper::TABLE_2[n - 1].joints_deg)
+}
+
+/// The camera of the pixel tests: side view, framing the arm.
+pub fn camera(arm: &Arm) -> OrbitCamera {
+    OrbitCamera::preset(
+        ViewPreset::Iso,
+        lv5150_viz::app::arm_scene::default_camera_target(arm),
+        0.9,
+    )
+}
+
+/// The arm alone at `q`, flat colours, gripper closed.
+pub fn arm_scene(arm: &Arm, visuals: &ArmVisuals, q: &lv5150_kin::Joints) -> Scene {
+    build_scene(
+        &ArmSceneInput {
+            arm,
+            visuals,
+            q,
+            gripper_opening_m: 0.0,
+            target: None,
+            candidates: None,
+            chosen: None,
+            ghost_of: None,
+            trail: &[],
+            workspace: None,
+        },
+        &SceneOptions::arm_only_flat(),
+    )
+}
+
+/// Whether a pixel shows `color` (flat-lit), within `tolerance` per channel.
+pub fn shows(pixel: [u8; 4], color: Rgba, tolerance: u8) -> bool {
+    let c = color.to_srgba8();
+    pixel
+        .iter()
+        .zip(c)
+        .take(3)
+        .all(|(a, b)| a.abs_diff(b) <= tolerance)
+}
+
+/// A point of the world as a pixel of a `w` × `h` image, panicking off-screen.
+pub fn project(camera: &OrbitCamera, p: &Point3<f64>, w: u32, h: u32) -> (u32, u32) {
+    let px = camera.project(p, w, h).expect("in front of the camera");
+    assert!(px.x >= 0.0 && px.y >= 0.0 && px.x < f64::from(w) && px.y < f64::from(h));
+    #[allow(
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss,
+        reason = "checked"
+    )]
+    (px.x.floor() as u32, px.y.floor() as u32)
+}

@@ -1,0 +1,16 @@
+//! Integration tests of the app side (scene, CLI, viewer), as one binary.
+//!
+//! GPU tests need an adapter (Mesa's lavapipe from `scripts/install-system-deps`); without one
+//! they fail unless `LV5150_SKIP_GPU=1`. The viewer test needs `Xvfb`; without it it fails
+//! unless `LV5150_SKIP_XVFB=1`. `LV5150_BLESS=1` rewrites the golden images.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests report failure by panicking"
+)]
+
+mod cli;
+mod common;
+mod pixels;
+mod viewer;

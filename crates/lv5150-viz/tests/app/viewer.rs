@@ -1,0 +1,83 @@
+//! The viewer under Xvfb: starts, renders frames, takes a screenshot, exits.
+
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use crate::common::{bin, scratch};
+
+struct Xvfb(Child);
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn start_xvfb() -> Option<(Xvfb, String)> {
+    for n in 90..110 {
+        if std::path::Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
+            continue;
+        }
+        let display = format!(":{n}");
+        let Ok(child) = Command::new("Xvfb")
+            .args([
+                display.as_str(),
+                "-screen",
+                "0",
+                "1280x800x24",
+                "-nolisten",
+                "tcp",
+            ])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+        else {
+            return None;
+        };
+        let guard = Xvfb(child);
+        let socket = format!("/tmp/.X11-unix/X{n}");
+        let start = Instant::now();
+        while start.elapsed() < Duration::from_secs(10) {
+            if std::path::Path::new(&socket).exists() {
+                return Some((guard, display));
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+    None
+}
+
+#[test]
+fn viewer_starts_renders_screenshots_and_exits() {
+    let Some((_xvfb, display)) = start_xvfb() else {
+        if std::env::var("LV5150_SKIP_XVFB").is_ok_and(|v| v == "1") {
+            eprintln!("skipping: no Xvfb and LV5150_SKIP_XVFB=1");
+            return;
+        }
+        panic!("this test needs Xvfb: run scripts/install-system-deps, or set LV5150_SKIP_XVFB=1");
+    };
+    let shot = scratch("viewer").join("viewer.png");
+    let _ = std::fs::remove_file(&shot);
+    let out = Command::new(bin())
+        .args(["view", "--exit-after-frames", "6", "--screenshot"])
+        .arg(&shot)
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "viewer failed: {stderr}");
+    assert!(stderr.contains("first frame after"), "{stderr}");
+    let image = image::open(&shot).unwrap().to_rgba8();
+    assert!(image.width() > 300 && image.height() > 300);
+    // The arm's colours are in it (not a blank or black frame).
+    let orange = image
+        .pixels()
+        .filter(|p| p.0[0] > 200 && p.0[1] > 110 && p.0[1] < 190 && p.0[2] < 80)
+        .count();
+    assert!(
+        orange > 200,
+        "only {orange} upper-arm pixels in the screenshot"
+    );
+}
