@@ -134,6 +134,10 @@ impl WebViewer {
     ///
     /// # Errors
     /// A JS `Error` saying why when neither API gives a device, or the font is not a font.
+    #[allow(
+        clippy::too_many_lines,
+        reason = "the start-up steps in order: instance, surface, device, egui, state"
+    )]
     pub async fn create(
         canvas: HtmlCanvasElement,
         font: Vec<u8>,
@@ -174,6 +178,11 @@ impl WebViewer {
             .set_device_lost_callback(move |reason, message| {
                 *sink.lock().unwrap_or_else(PoisonError::into_inner) =
                     Some(format!("{reason:?}: {message}"));
+                // Wake the page's frame loop, which then shows the message.
+                let wake = js_sys::Reflect::get(&js_sys::global(), &"lv5150DeviceLost".into());
+                if let Ok(Some(f)) = wake.map(|v| v.dyn_into::<js_sys::Function>().ok()) {
+                    let _ = f.call0(&JsValue::NULL);
+                }
             });
         let caps = surface.get_capabilities(context.adapter());
         let format = caps
@@ -300,9 +309,9 @@ impl WebViewer {
         self.input.wheel(dx, dy, mode);
     }
 
-    /// The modifier keys now.
-    pub fn modifiers(&mut self, shift: bool, ctrl: bool, alt: bool, meta: bool) {
-        self.input.set_modifiers(shift, ctrl, alt, meta);
+    /// The modifier keys now: 1 shift, 2 ctrl, 4 alt, 8 meta.
+    pub fn modifiers(&mut self, bits: u8) {
+        self.input.set_modifiers(bits);
     }
 
     /// A key by its DOM name; returns whether the viewer uses it (then the page prevents the
@@ -327,6 +336,10 @@ impl WebViewer {
     /// # Errors
     /// A JS `Error` when the GPU device was lost or the surface cannot be drawn; the page
     /// shows it instead of the canvas.
+    #[allow(
+        clippy::too_many_lines,
+        reason = "one frame's steps in order, as the desktop window's frame"
+    )]
     pub fn frame(&mut self, time_s: f64) -> Result<f64, JsValue> {
         if let Some(why) = self
             .lost
@@ -521,8 +534,8 @@ impl WebViewer {
     ///
     /// # Errors
     /// Unless there are five finite angles within ±100 000°.
-    pub fn set_joints(&mut self, joints_deg: Vec<f64>) -> Result<(), JsValue> {
-        let q: [f64; 5] = joints_deg.as_slice().try_into().map_err(|_| {
+    pub fn set_joints(&mut self, joints_deg: &[f64]) -> Result<(), JsValue> {
+        let q: [f64; 5] = joints_deg.try_into().map_err(|_| {
             js_error(format!(
                 "setJoints: expected 5 angles (deg), got {}",
                 joints_deg.len()

@@ -30,7 +30,9 @@ impl InputQueue {
         }
     }
 
-    pub fn set_modifiers(&mut self, shift: bool, ctrl: bool, alt: bool, meta: bool) {
+    /// `bits`: 1 shift, 2 ctrl, 4 alt, 8 meta (the page packs the DOM event's flags).
+    pub fn set_modifiers(&mut self, bits: u8) {
+        let (shift, ctrl, alt, meta) = (bits & 1 != 0, bits & 2 != 0, bits & 4 != 0, bits & 8 != 0);
         let modifiers = Modifiers {
             alt,
             ctrl,

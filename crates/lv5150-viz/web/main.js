@@ -1,0 +1,307 @@
+// The lv5150 web viewer's page: loads the wasm module, opens the viewer on the canvas
+// (WebGPU, else WebGL2), forwards DOM input, runs the frame loop, and publishes
+// `window.lv5150` for scripts and tests. All the logic is in Rust (src/web/entry.rs).
+import init, { WebViewer } from './lv5150_viz.js';
+
+const messageBox = document.getElementById('message');
+const openButton = document.getElementById('open-urdf');
+const fileInput = document.getElementById('urdf-file');
+
+let viewer = null;
+let readyResolve;
+const frameWaiters = [];
+
+/** Shows a message over the page instead of the canvas (never a blank page). */
+function fatal(text) {
+  messageBox.textContent = text;
+  messageBox.classList.add('error');
+  messageBox.hidden = false;
+  openButton.hidden = true;
+  api.error = text;
+  readyResolve({ error: text });
+  for (const w of frameWaiters.splice(0)) w.reject(new Error(text));
+}
+
+function need() {
+  if (!viewer) throw new Error(api.error || 'lv5150: the viewer is not running yet (await lv5150.ready)');
+  return viewer;
+}
+
+/** Runs `f` on the viewer, then draws a frame; returns the new state. */
+function act(f) {
+  const v = need();
+  f(v);
+  kick();
+  return api.state();
+}
+
+const api = {
+  /** True once a frame showed the 3D view. */
+  firstFrame: false,
+  /** Milliseconds from navigation to that frame. */
+  firstFrameMs: null,
+  /** `webgpu` or `webgl2` once running. */
+  backend: null,
+  /** The message shown when the viewer could not start or stopped. */
+  error: null,
+  /** Resolves with the state after the first frame, or with `{ error }`. */
+  ready: new Promise((resolve) => { readyResolve = resolve; }),
+  state: () => JSON.parse(need().state_json()),
+  setJoints(deg) {
+    if (!Array.isArray(deg) && !ArrayBuffer.isView(deg)) {
+      throw new TypeError('setJoints: expected an array of 5 angles (deg)');
+    }
+    return act((v) => v.set_joints(Float64Array.from(deg, Number)));
+  },
+  setTarget: (x, y, z, pitch, roll) =>
+    act((v) => v.set_target(Number(x), Number(y), Number(z), Number(pitch), Number(roll))),
+  setGripper: (mm) => act((v) => v.set_gripper(Number(mm))),
+  setMode: (mode) => act((v) => v.set_mode(String(mode))),
+  setView: (view) => act((v) => v.set_view(String(view))),
+  table2: (n) => act((v) => v.table2(Math.trunc(Number(n)) >>> 0)),
+  move: () => { const started = need().start_move(); kick(); return started; },
+  loadUrdf(text, name = 'model.urdf') {
+    const summary = need().load_urdf(String(name), String(text));
+    kick();
+    return summary;
+  },
+  /** Resolves after the next frame that drew the 3D view. */
+  nextFrame: () => new Promise((resolve, reject) => {
+    if (api.error) { reject(new Error(api.error)); return; }
+    frameWaiters.push({ resolve, reject });
+    kick();
+  }),
+};
+window.lv5150 = api;
+// Called by the viewer when WebGPU loses its device: the next frame shows the message.
+window.lv5150DeviceLost = () => kick();
+
+// Frame loop: a frame when something changed, as many as an animation needs, none when idle.
+let scheduled = false;
+let timer = null;
+function kick() {
+  if (!scheduled && viewer) {
+    scheduled = true;
+    requestAnimationFrame(tick);
+  }
+}
+
+let lastCursor = '';
+function tick(timeMs) {
+  scheduled = false;
+  if (!viewer) return;
+  let delayMs;
+  try {
+    delayMs = viewer.frame(timeMs / 1000);
+  } catch (e) {
+    const v = viewer;
+    viewer = null;
+    fatal(String((e && e.message) || e));
+    try { v.free(); } catch { /* already gone */ }
+    return;
+  }
+  const cursor = viewer.cursor();
+  if (cursor !== lastCursor) { canvas.style.cursor = cursor; lastCursor = cursor; }
+  const copied = viewer.take_copied_text();
+  if (copied !== undefined && navigator.clipboard) navigator.clipboard.writeText(copied).catch(() => {});
+  if (viewer.take_screenshot_request()) saveScreenshot();
+  const first = viewer.first_frame_s();
+  if (first !== undefined) {
+    if (!api.firstFrame) {
+      api.firstFrame = true;
+      api.firstFrameMs = first * 1000;
+      messageBox.hidden = true;
+      openButton.hidden = false;
+      readyResolve(api.state());
+    }
+    for (const w of frameWaiters.splice(0)) w.resolve(api.state());
+  }
+  clearTimeout(timer);
+  if (delayMs === 0) kick();
+  else if (delayMs < 1e7) timer = setTimeout(kick, delayMs);
+}
+
+function saveScreenshot() {
+  // Right after the frame, in the same task: the canvas still holds it.
+  canvas.toBlob((blob) => {
+    if (!blob) return;
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(blob);
+    a.download = `lv5150-${new Date().toISOString().replace(/[:.]/g, '-')}.png`;
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  }, 'image/png');
+}
+
+// Input.
+let canvas = document.getElementById('view');
+
+function sizeCanvas() {
+  const dpr = window.devicePixelRatio || 1;
+  const w = Math.max(1, Math.round(canvas.clientWidth * dpr));
+  const h = Math.max(1, Math.round(canvas.clientHeight * dpr));
+  if (canvas.width !== w) canvas.width = w;
+  if (canvas.height !== h) canvas.height = h;
+  if (viewer) { viewer.resize(w, h, dpr); kick(); }
+}
+
+function local(e) {
+  const r = canvas.getBoundingClientRect();
+  return [e.clientX - r.left, e.clientY - r.top];
+}
+
+function modifiers(e) {
+  viewer.modifiers((e.shiftKey ? 1 : 0) | (e.ctrlKey ? 2 : 0) | (e.altKey ? 4 : 0) | (e.metaKey ? 8 : 0));
+}
+
+function wireInput() {
+  const touchPhase = { pointerdown: 0, pointermove: 1, pointerup: 2, pointercancel: 3 };
+  const onPointer = (e) => {
+    if (!viewer) return;
+    const [x, y] = local(e);
+    modifiers(e);
+    if (e.type === 'pointerdown') {
+      canvas.focus();
+      try { canvas.setPointerCapture(e.pointerId); } catch { /* not capturable */ }
+    }
+    if (e.pointerType === 'touch') viewer.touch(e.pointerId >>> 0, touchPhase[e.type], x, y);
+    if (e.pointerType !== 'touch' || e.isPrimary) {
+      viewer.pointer_move(x, y);
+      if (e.type === 'pointerdown') viewer.pointer_button(x, y, e.button, true);
+      if (e.type === 'pointerup' || e.type === 'pointercancel') {
+        viewer.pointer_button(x, y, Math.max(0, e.button), false);
+        if (e.pointerType === 'touch') viewer.pointer_leave();
+      }
+    }
+    e.preventDefault();
+    kick();
+  };
+  for (const t of ['pointerdown', 'pointermove', 'pointerup', 'pointercancel']) {
+    canvas.addEventListener(t, onPointer);
+  }
+  canvas.addEventListener('pointerleave', (e) => {
+    if (viewer && e.pointerType !== 'touch') { viewer.pointer_leave(); kick(); }
+  });
+  canvas.addEventListener('wheel', (e) => {
+    if (!viewer) return;
+    modifiers(e);
+    viewer.wheel(e.deltaX, e.deltaY, e.deltaMode);
+    e.preventDefault();
+    kick();
+  }, { passive: false });
+  canvas.addEventListener('contextmenu', (e) => e.preventDefault());
+  // WebGL reports a lost context on the canvas (WebGPU's device loss reaches Rust's callback).
+  canvas.addEventListener('webglcontextlost', (e) => {
+    e.preventDefault();
+    const v = viewer;
+    viewer = null;
+    fatal('The graphics device was lost (the WebGL2 context was lost). Reload the page to start again.');
+    if (v) setTimeout(() => { try { v.free(); } catch { /* already gone */ } }, 0);
+  });
+  const onKey = (e) => {
+    if (!viewer || e.target === fileInput) return;
+    modifiers(e);
+    const used = viewer.key(e.key, e.type === 'keydown', e.repeat);
+    const shortcut = (e.ctrlKey || e.metaKey) && ['c', 'v', 'x'].includes(e.key.toLowerCase());
+    if ((used || e.key.length === 1) && !shortcut) e.preventDefault();
+    kick();
+  };
+  window.addEventListener('keydown', onKey);
+  window.addEventListener('keyup', onKey);
+  window.addEventListener('paste', (e) => {
+    if (!viewer) return;
+    const text = e.clipboardData && e.clipboardData.getData('text/plain');
+    if (text) { viewer.paste(text); e.preventDefault(); kick(); }
+  });
+  window.addEventListener('focus', () => { if (viewer) { viewer.focus(true); kick(); } });
+  window.addEventListener('blur', () => { if (viewer) { viewer.focus(false); kick(); } });
+  new ResizeObserver(sizeCanvas).observe(canvas);
+  window.addEventListener('resize', sizeCanvas);
+
+  // Another robot description: the file picker, or a file dropped on the page.
+  fileInput.addEventListener('change', () => {
+    const file = fileInput.files && fileInput.files[0];
+    if (file) openFiles([file]);
+    fileInput.value = '';
+  });
+  document.addEventListener('dragover', (e) => {
+    e.preventDefault();
+    document.body.classList.add('dragging');
+  });
+  document.addEventListener('dragleave', () => document.body.classList.remove('dragging'));
+  document.addEventListener('drop', (e) => {
+    e.preventDefault();
+    document.body.classList.remove('dragging');
+    const files = e.dataTransfer ? Array.from(e.dataTransfer.files) : [];
+    if (files.length) openFiles(files);
+  });
+}
+
+const MAX_URDF_BYTES = 8 * 1024 * 1024;
+
+async function openFiles(files) {
+  if (!viewer) return;
+  const urdf = files.find((f) => /\.(urdf|xml)$/i.test(f.name)) || files[0];
+  try {
+    if (urdf.size > MAX_URDF_BYTES) throw new Error(`${urdf.name} is larger than 8 MB`);
+    const summary = viewer.load_urdf(urdf.name, await urdf.text());
+    const others = files.length - 1;
+    if (others > 0) {
+      viewer.set_status(`opened ${urdf.name}: ${summary}; ${others} other file(s) not used (meshes are not loaded in the browser)`);
+    }
+  } catch (e) {
+    // The viewer's status line already says why; keep the console informed too.
+    console.warn(`lv5150: ${(e && e.message) || e}`);
+    if (viewer) viewer.set_status(`cannot open ${urdf.name}: ${(e && e.message) || e}`);
+  }
+  kick();
+}
+
+async function start() {
+  const params = new URLSearchParams(location.search);
+  const forceWebgl = ['webgl', 'webgl2', 'gl'].includes((params.get('backend') || '').toLowerCase());
+  let font;
+  try {
+    await init({ module_or_path: new URL('lv5150_viz_bg.wasm', import.meta.url) });
+    const response = await fetch(new URL('assets/DejaVuSans.ttf', import.meta.url));
+    if (!response.ok) throw new Error(`the UI font: HTTP ${response.status}`);
+    font = new Uint8Array(await response.arrayBuffer());
+  } catch (e) {
+    fatal(`The viewer could not be loaded: ${(e && e.message) || e}`);
+    return;
+  }
+  sizeCanvas();
+  const reasons = [];
+  try {
+    viewer = await WebViewer.create(canvas, font, location.search, forceWebgl);
+  } catch (e) {
+    reasons.push(String((e && e.message) || e));
+  }
+  if (!viewer && !forceWebgl && navigator.gpu) {
+    // WebGPU was offered but failed: WebGL2 on a fresh canvas (a canvas keeps its first
+    // context type).
+    const fresh = canvas.cloneNode(false);
+    canvas.replaceWith(fresh);
+    canvas = fresh;
+    sizeCanvas();
+    try {
+      viewer = await WebViewer.create(canvas, font, location.search, true);
+    } catch (e) {
+      reasons.push(String((e && e.message) || e));
+    }
+  }
+  if (!viewer) {
+    fatal('This browser gives the viewer neither WebGPU nor WebGL2, so it cannot draw the arm.\n'
+      + 'Try a current Chrome, Edge, Firefox or Safari with hardware acceleration on.\n\n'
+      + `(${reasons.join('; ')})`);
+    return;
+  }
+  api.backend = viewer.backend();
+  document.documentElement.dataset.backend = api.backend;
+  wireInput();
+  sizeCanvas();
+  canvas.focus();
+  kick();
+}
+
+start();

@@ -1,0 +1,297 @@
+// Browser tests of the lv5150 web viewer (run by scripts/test-web, which builds and serves
+// web-dist/ and sets LV5150_WEB_URL and CHROMIUM).
+//
+// Debian's Chromium, headless, driven by playwright-core (which never downloads a browser
+// here). For each backend — WebGPU on SwiftShader, and WebGL2 forced by ?backend=webgl — the
+// page must load without console errors, report its backend, take joints and targets through
+// window.lv5150, and show the arm where the kinematics put it: the FK tool point, projected
+// with the page's own camera, lands on gripper pixels (dark grey, far from the background);
+// a corner of the 3D view is background; changing the joints moves the gripper.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, dirname } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { inflateSync } from 'node:zlib';
+import { chromium } from 'playwright-core';
+
+const here = dirname(fileURLToPath(import.meta.url));
+const BASE = process.env.LV5150_WEB_URL || 'http://127.0.0.1:8080/';
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+// The budget (issue 6); LV5150_WEB_FIRST_FRAME_MS raises it on a machine known to be slower.
+const FIRST_FRAME_BUDGET_MS = Number(process.env.LV5150_WEB_FIRST_FRAME_MS || 3000);
+const VIEWPORT = { width: 1280, height: 720 };
+
+const BASE_FLAGS = [
+  '--headless', '--no-sandbox', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync',
+];
+const GPU_FLAGS = [
+  '--enable-unsafe-webgpu', '--enable-features=Vulkan', '--use-vulkan=swiftshader',
+  '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+];
+
+// Table 2 of the paper, case 1 (deg), and its mirror image across the base's x axis.
+const CASE1 = [45, 24, -128, 104, 0];
+const CASE2 = [-45, 24, -128, 104, 0];
+
+const profiles = [];
+async function launch(extraFlags) {
+  const profile = mkdtempSync(join(tmpdir(), 'lv5150-chromium-'));
+  profiles.push(profile);
+  return chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    headless: true,
+    viewport: VIEWPORT,
+    deviceScaleFactor: 1,
+    args: [...BASE_FLAGS, ...extraFlags],
+  });
+}
+
+after(() => {
+  for (const p of profiles) rmSync(p, { recursive: true, force: true });
+});
+
+/** Opens the page; returns it with the console errors it logs. */
+async function open(context, query) {
+  const page = await context.newPage();
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(`page error: ${e.message}`));
+  await page.goto(new URL(`index.html${query}`, BASE).href);
+  await page.waitForFunction(() => window.lv5150 && (window.lv5150.firstFrame || window.lv5150.error),
+    null, { timeout: 90_000 });
+  return { page, errors };
+}
+
+// A minimal PNG decoder (8-bit RGB/RGBA, not interlaced: what Chromium's screenshots are).
+function decodePng(buf) {
+  let pos = 8;
+  let width = 0, height = 0, colorType = 0;
+  const idat = [];
+  while (pos < buf.length) {
+    const len = buf.readUInt32BE(pos);
+    const type = buf.toString('ascii', pos + 4, pos + 8);
+    const data = buf.subarray(pos + 8, pos + 8 + len);
+    if (type === 'IHDR') {
+      width = data.readUInt32BE(0); height = data.readUInt32BE(4);
+      assert.equal(data[8], 8, 'PNG bit depth'); colorType = data[9];
+      assert.equal(data[12], 0, 'PNG interlace');
+    } else if (type === 'IDAT') idat.push(data);
+    else if (type === 'IEND') break;
+    pos += 12 + len;
+  }
+  const bpp = colorType === 6 ? 4 : colorType === 2 ? 3 : assert.fail(`PNG colour type ${colorType}`);
+  const raw = inflateSync(Buffer.concat(idat));
+  const stride = width * bpp;
+  const out = Buffer.alloc(width * height * 4);
+  let prev = Buffer.alloc(stride);
+  for (let y = 0; y < height; y++) {
+    const filter = raw[y * (stride + 1)];
+    const line = Buffer.from(raw.subarray(y * (stride + 1) + 1, (y + 1) * (stride + 1)));
+    for (let i = 0; i < stride; i++) {
+      const a = i >= bpp ? line[i - bpp] : 0, b = prev[i], c = i >= bpp ? prev[i - bpp] : 0;
+      let p;
+      switch (filter) {
+        case 0: p = 0; break;
+        case 1: p = a; break;
+        case 2: p = b; break;
+        case 3: p = (a + b) >> 1; break;
+        case 4: { const q = a + b - c, pa = Math.abs(q - a), pb = Math.abs(q - b), pc = Math.abs(q - c);
+          p = pa <= pb && pa <= pc ? a : pb <= pc ? b : c; break; }
+        default: assert.fail(`PNG filter ${filter}`);
+      }
+      line[i] = (line[i] + p) & 255;
+    }
+    for (let x = 0; x < width; x++) {
+      for (let k = 0; k < 3; k++) out[(y * width + x) * 4 + k] = line[x * bpp + k];
+      out[(y * width + x) * 4 + 3] = bpp === 4 ? line[x * bpp + 3] : 255;
+    }
+    prev = line;
+  }
+  return { width, height, pixel: (x, y) => [...out.subarray((y * width + x) * 4, (y * width + x) * 4 + 3)] };
+}
+
+const dist = (a, b) => Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+
+/** Pixels of the 5×5 patch around (x, y) that look like the gripper: dark grey, not background. */
+function gripperPixels(img, [x, y], background) {
+  const hits = [];
+  for (let dy = -2; dy <= 2; dy++) {
+    for (let dx = -2; dx <= 2; dx++) {
+      const px = Math.round(x) + dx, py = Math.round(y) + dy;
+      if (px < 0 || py < 0 || px >= img.width || py >= img.height) continue;
+      const c = img.pixel(px, py);
+      if (Math.max(...c) < 110 && dist(c, background) > 100) hits.push(c);
+    }
+  }
+  return hits;
+}
+
+/** Fraction of a 24×24 patch at the 3D view's top-right corner that is background. */
+function backgroundFraction(img, view, background) {
+  let n = 0, bg = 0;
+  const x0 = Math.round(view.x + view.width) - 40, y0 = Math.round(view.y) + 40;
+  for (let y = y0; y < y0 + 24; y++) {
+    for (let x = x0; x < x0 + 24; x++) {
+      n++;
+      if (dist(img.pixel(x, y), background) <= 6) bg++;
+    }
+  }
+  return bg / n;
+}
+
+async function shot(page) {
+  return decodePng(await page.screenshot({ type: 'png' }));
+}
+
+async function setAndDraw(page, fn, ...args) {
+  return page.evaluate(async ([fn, args]) => {
+    window.lv5150[fn](...args);
+    return window.lv5150.nextFrame();
+  }, [fn, args]);
+}
+
+const BACKENDS = [
+  { name: 'webgpu', query: '', expect: 'webgpu' },
+  { name: 'webgl2', query: '?backend=webgl', expect: 'webgl2' },
+];
+
+let context;
+before(async () => { context = await launch(GPU_FLAGS); });
+after(async () => { if (context) await context.close(); });
+
+for (const backend of BACKENDS) {
+  test(`${backend.name}: loads, reports its backend, draws the arm where FK puts it`, async (t) => {
+    const { page, errors } = await open(context, backend.query);
+    const error = await page.evaluate(() => window.lv5150.error);
+    assert.equal(error, null, `the viewer did not start: ${error}`);
+    const state0 = await page.evaluate(() => window.lv5150.state());
+    assert.equal(state0.backend, backend.expect, `backend (adapter ${state0.adapter})`);
+    const firstMs = await page.evaluate(() => window.lv5150.firstFrameMs);
+    t.diagnostic(`${backend.name}: first frame ${Math.round(firstMs)} ms after navigation; adapter ${state0.adapter}`);
+    assert.ok(firstMs <= FIRST_FRAME_BUDGET_MS, `first frame after ${Math.round(firstMs)} ms (budget ${FIRST_FRAME_BUDGET_MS} ms)`);
+
+    await page.evaluate(() => window.lv5150.setGripper(0));
+    const s1 = await setAndDraw(page, 'setJoints', CASE1);
+    assert.deepEqual(s1.joints_deg, CASE1);
+    assert.equal(s1.mode, 'fk');
+    // FK of Table 2 case 1 (the paper's pose), in mm.
+    assert.ok(Math.abs(s1.tool_mm[0] - s1.tool_mm[1]) < 1e-6, 'q1 = 45° puts the tool on x = y');
+    const img1 = await shot(page);
+    const bg = s1.background_srgb8;
+    assert.ok(s1.tool_tip_css, 'the tool point is in front of the camera');
+    const hits1 = gripperPixels(img1, s1.tool_tip_css, bg);
+    assert.ok(hits1.length >= 3, `gripper pixels at the projected tool point ${s1.tool_tip_css}: ${hits1.length}`);
+    const bgFrac = backgroundFraction(img1, s1.view_css, bg);
+    assert.ok(bgFrac > 0.9, `the view's top-right corner is background (${bgFrac})`);
+
+    const s2 = await setAndDraw(page, 'setJoints', CASE2);
+    const img2 = await shot(page);
+    const moved = Math.hypot(s2.tool_tip_css[0] - s1.tool_tip_css[0], s2.tool_tip_css[1] - s1.tool_tip_css[1]);
+    assert.ok(moved > 30, `the tool point moved on screen (${moved} px)`);
+    assert.ok(gripperPixels(img2, s2.tool_tip_css, bg).length >= 3, 'gripper at the new tool point');
+    assert.ok(gripperPixels(img2, s1.tool_tip_css, bg).length < hits1.length,
+      'the gripper left the old tool point');
+
+    // IK through the API: the tool pose of case 1 as a target gives eight candidates and a choice.
+    const target = [s1.tool_mm[0], s1.tool_mm[1], s1.tool_mm[2], s1.tool_pitch_deg, s1.tool_roll_deg];
+    const s3 = await setAndDraw(page, 'setTarget', ...target);
+    assert.equal(s3.mode, 'ik');
+    assert.equal(s3.candidates.length, 8);
+    assert.notEqual(s3.chosen, null, `a chosen candidate (${s3.failure})`);
+    const chosen = s3.candidates[s3.chosen].q_deg;
+    const back = s3.shown_joints_deg;
+    assert.deepEqual(chosen.map((v) => v.toFixed(6)), back.map((v) => v.toFixed(6)), 'the solid arm shows the choice');
+
+    // Bad input through the API is an exception with a sentence, and changes nothing.
+    const bad = await page.evaluate(() => {
+      const out = [];
+      for (const f of [() => window.lv5150.setJoints([1, 2]), () => window.lv5150.setJoints(['a', 0, 0, 0, 0]),
+        () => window.lv5150.setJoints(null), () => window.lv5150.setTarget(1, 2, NaN, 0, 0),
+        () => window.lv5150.setGripper(-5), () => window.lv5150.table2(9), () => window.lv5150.setMode('xyz')]) {
+        try { f(); out.push('accepted'); } catch (e) { out.push(String(e.message)); }
+      }
+      return { out, state: window.lv5150.state() };
+    });
+    for (const m of bad.out) assert.notEqual(m, 'accepted');
+    assert.equal(bad.state.mode, 'ik');
+    await page.evaluate(() => window.lv5150.nextFrame());
+    assert.deepEqual(errors, [], 'no console errors');
+    await page.close();
+  });
+
+  test(`${backend.name}: a link carries a pose`, async () => {
+    const sep = backend.query ? '&' : '?';
+    const { page, errors } = await open(context, `${backend.query}${sep}joints_deg=${CASE2.join(',')}&gripper_mm=0`);
+    const s = await page.evaluate(() => window.lv5150.state());
+    assert.equal(s.backend, backend.expect);
+    assert.deepEqual(s.joints_deg, CASE2);
+    const img = await shot(page);
+    assert.ok(gripperPixels(img, s.tool_tip_css, s.background_srgb8).length >= 3, 'gripper at the tool point');
+    const { page: p2, errors: e2 } = await open(context, `${backend.query}${sep}target=250,40,100,-60,15`);
+    const s2 = await p2.evaluate(() => window.lv5150.state());
+    assert.equal(s2.mode, 'ik');
+    assert.deepEqual(s2.target.xyz_mm, [250, 40, 100]);
+    assert.equal(s2.candidates.length, 8);
+    assert.deepEqual([...errors, ...e2], [], 'no console errors');
+    await page.close();
+    await p2.close();
+  });
+}
+
+test('webgl2: Table 2 presets, the move animation, a URDF from the file picker', async () => {
+  const { page, errors } = await open(context, '?backend=webgl');
+  const s = await page.evaluate(async () => {
+    window.lv5150.setMode('ik');
+    window.lv5150.table2(3);
+    return window.lv5150.nextFrame();
+  });
+  assert.equal(s.mode, 'ik');
+  assert.notEqual(s.chosen, null);
+  const started = await page.evaluate(() => window.lv5150.move());
+  assert.ok(started, 'the move starts');
+  await page.waitForFunction(() => !window.lv5150.state().animating, null, { timeout: 60_000 });
+  const end = await page.evaluate(() => window.lv5150.state());
+  const goal = s.candidates[s.chosen].q_deg;
+  for (let i = 0; i < 5; i++) assert.ok(Math.abs(end.joints_deg[i] - goal[i]) < 1e-6, `joint ${i + 1} at the goal`);
+
+  await page.setInputFiles('#urdf-file', join(here, '../../assets/lv5150/lv5150.urdf'));
+  await page.waitForFunction(() => window.lv5150.state().model.includes('lv5150.urdf'), null, { timeout: 30_000 });
+  const loaded = await page.evaluate(() => window.lv5150.nextFrame());
+  assert.match(loaded.model, /primitive visuals/);
+  // A file that is not a URDF: an explanation, the arm stays.
+  await page.setInputFiles('#urdf-file', { name: 'bad.urdf', mimeType: 'text/xml', buffer: Buffer.from('<robot name="x"><link') });
+  await page.waitForFunction(() => /cannot/i.test(window.lv5150.state().status), null, { timeout: 30_000 });
+  assert.match((await page.evaluate(() => window.lv5150.state())).model, /lv5150\.urdf/);
+  assert.deepEqual(errors, [], 'no console errors');
+  await page.close();
+});
+
+test('webgl2: a lost device is a visible message, not a blank page', async () => {
+  const { page } = await open(context, '?backend=webgl');
+  await page.evaluate(() => {
+    const gl = document.getElementById('view').getContext('webgl2');
+    gl.getExtension('WEBGL_lose_context').loseContext();
+  });
+  await page.waitForFunction(() => window.lv5150.error, null, { timeout: 30_000 });
+  const text = await page.locator('#message').innerText();
+  assert.match(text, /graphics device was lost/);
+  assert.ok(await page.locator('#message').isVisible());
+  await page.close();
+});
+
+test('without WebGPU and WebGL2 the page says so (no blank page)', async () => {
+  const bare = await launch(['--disable-3d-apis', '--disable-gpu']);
+  try {
+    const page = await bare.newPage();
+    await page.goto(new URL('index.html', BASE).href);
+    await page.waitForFunction(() => window.lv5150 && window.lv5150.error, null, { timeout: 90_000 });
+    const text = await page.locator('#message').innerText();
+    assert.match(text, /neither WebGPU nor WebGL2/);
+    assert.ok(await page.locator('#message').isVisible());
+  } finally {
+    await bare.close();
+  }
+});
