@@ -18,6 +18,10 @@ pub const ROTATION_TOLERANCE: f64 = 1e-9;
 /// A joint value this close outside a limit (rad) counts as at the limit: rounding of a
 /// solution computed exactly at a limit must not lose it.
 pub const LIMIT_TOLERANCE: f64 = 1e-9;
+/// Largest excess over a limit (rad) of a pitch joint of an exact solution that is put back
+/// on the limit and refitted (see `refit_at_limit`): well above the √ε ≈ 1.5e-8 to which a
+/// stretched or folded elbow determines the pitch joints.
+const REFIT_SLACK: f64 = 1e-6;
 
 /// Which way the arm faces the target: θ1 = atan2(Py, Px) (eq. 28) or θ1 + π (eq. 29).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -342,17 +346,19 @@ fn reduce(v: f64, period: f64, current: f64, lo: f64, hi: f64) -> (f64, f64, boo
     };
     let nearest = v + k * period;
     let (lo_t, hi_t) = (lo - LIMIT_TOLERANCE, hi + LIMIT_TOLERANCE);
+    // After many turns (a current value far from the limits) `x` can round a hair past
+    // the bound it was moved to; it is put back on it.
     if nearest > hi_t {
         let m = ((nearest - hi_t) / period).ceil();
         let x = nearest - m * period;
         if x >= lo_t {
-            return (x, k - m, true);
+            return (x.min(hi_t), k - m, true);
         }
     } else if nearest < lo_t {
         let m = ((lo_t - nearest) / period).ceil();
         let x = nearest + m * period;
         if x <= hi_t {
-            return (x, k + m, true);
+            return (x.max(lo_t), k + m, true);
         }
     } else {
         return (nearest, k, true);
@@ -529,6 +535,78 @@ impl Arm {
         }
     }
 
+    /// Near a stretched or folded elbow the pitch joints of an exact solution are determined
+    /// only to about √ε (the residual is quadratic in their error there), so a solution with
+    /// a pitch joint exactly at its limit can come out just beyond it. When only pitch joints
+    /// (2, 3, 4) are outside their limits, each by at most [`REFIT_SLACK`], returns the DH
+    /// angles with those joints on their limits and the others solved again: for one, the
+    /// other two for the same wrist point `(x, z)` (in the arm's plane, from the shoulder
+    /// axis) and θ234 = `phi`; for two, the third for θ234. The caller keeps them only if FK
+    /// still reproduces the target.
+    fn refit_at_limit(
+        &self,
+        thetas: &[f64; 5],
+        q: &Joints,
+        outside: JointSet,
+        x: f64,
+        z: f64,
+        phi: f64,
+    ) -> Option<[f64; 5]> {
+        let (a2, a3) = (self.dh().a2, self.dh().a3);
+        let mut th = *thetas;
+        let mut on_limit = [false; 3];
+        for i in outside.iter() {
+            if !(1..=3).contains(&i) {
+                return None;
+            }
+            let j = &self.joints()[i];
+            // The limit nearest a representative of q[i] (the value reported is the one
+            // nearest `current` when none is within the limits).
+            let wrap = |d: f64| d - 2.0 * PI * (d / (2.0 * PI)).round();
+            let (to_lower, to_upper) = (wrap(j.lower - q[i]), wrap(j.upper - q[i]));
+            let delta = if to_lower.abs() <= to_upper.abs() {
+                to_lower
+            } else {
+                to_upper
+            };
+            if delta.is_nan() || delta.abs() > REFIT_SLACK {
+                return None;
+            }
+            th[i] += j.direction.sign() * delta;
+            on_limit[i - 1] = true;
+        }
+        match on_limit {
+            [true, false, false] => {
+                // θ2 given: the forearm points from the elbow to the wrist point.
+                let (s2, c2) = libm::sincos(th[1]);
+                let th23 = atan2(z - a2 * s2, x - a2 * c2);
+                th[2] = th23 - th[1];
+                th[3] = phi - th23;
+            }
+            [false, true, false] => {
+                // θ3 given: θ2 as in the closed form.
+                let (s3, c3) = libm::sincos(th[2]);
+                th[1] = atan2(z, x) - atan2(a3 * s3, a2 + a3 * c3);
+                th[3] = phi - th[1] - th[2];
+            }
+            [false, false, true] => {
+                // θ4 given, so θ23 = θ234 − θ4: the upper arm points from the shoulder to the
+                // elbow.
+                let th23 = phi - th[3];
+                let (s23, c23) = libm::sincos(th23);
+                th[1] = atan2(z - a3 * s23, x - a3 * c23);
+                th[2] = th23 - th[1];
+            }
+            // Two on their limits: the third keeps θ234.
+            [true, true, false] => th[3] = phi - th[1] - th[2],
+            [true, false, true] => th[2] = phi - th[1] - th[3],
+            [false, true, true] => th[1] = phi - th[2] - th[3],
+            // All three on their limits: nothing is left to solve.
+            _ => {}
+        }
+        Some(th)
+    }
+
     /// [`Arm::ik_candidates`] on a validated target.
     pub(crate) fn candidates_checked(
         &self,
@@ -591,6 +669,39 @@ impl Arm {
             PI
         } else {
             2.0 * PI
+        };
+
+        // FK residual of a candidate's angles against the target.
+        let errors = |trig: &Trig| {
+            let (rc, pc) = flange_from_trig(self, trig);
+            let position_error = match (tool_t, p_tool) {
+                (Some(t), Some(pt)) => (pc + rc * t - pt).norm(),
+                _ => (pc - p).norm(),
+            };
+            (position_error, rotation_angle(&rc, r))
+        };
+        // DH angles to joint values reduced to the limits nearest `current`: the values, the
+        // joints outside their limits, the weighted displacement, and a half-turned roll.
+        let to_joints = |thetas: &[f64; 5]| {
+            let mut q = Joints::zeros();
+            let mut outside = JointSet::EMPTY;
+            let mut displacement = 0.0;
+            let mut flipped = false;
+            for i in 0..5 {
+                let j = &joints[i];
+                let v = j.q_of_theta(thetas[i]);
+                let period = if i == 4 { roll_period } else { 2.0 * PI };
+                let (x, turns, within) = reduce(v, period, current[i], j.lower, j.upper);
+                if i == 4 && period < 6.0 {
+                    flipped = turns.rem_euclid(2.0) != 0.0;
+                }
+                if !within {
+                    outside.insert(i);
+                }
+                q[i] = x;
+                displacement += j.weight * (x - current[i]).abs();
+            }
+            (q, outside, displacement, flipped)
         };
 
         let mut out: [Candidate; 8] = std::array::from_fn(|index| Candidate {
@@ -688,12 +799,7 @@ impl Arm {
                         c5: c5k,
                         s5: s5k,
                     };
-                    let (rc, pc) = flange_from_trig(self, &trig);
-                    let position_error = match (tool_t, p_tool) {
-                        (Some(t), Some(pt)) => (pc + rc * t - pt).norm(),
-                        _ => (pc - p).norm(),
-                    };
-                    let rotation_error = rotation_angle(&rc, r);
+                    let (mut position_error, mut rotation_error) = errors(&trig);
                     let exact = position_error <= POSITION_TOLERANCE
                         && rotation_error <= ROTATION_TOLERANCE;
                     let cand = &mut out[index];
@@ -704,23 +810,57 @@ impl Arm {
                         continue;
                     }
                     let thetas = [th1, th2, th3, th4, th5];
-                    let mut q = Joints::zeros();
-                    let mut outside = JointSet::EMPTY;
-                    let mut displacement = 0.0;
-                    for i in 0..5 {
-                        let j = &joints[i];
-                        let v = j.q_of_theta(thetas[i]);
-                        let period = if i == 4 { roll_period } else { 2.0 * PI };
-                        let (x, turns, within) = reduce(v, period, current[i], j.lower, j.upper);
-                        if i == 4 && period < 6.0 {
-                            cand.roll_flipped = turns.rem_euclid(2.0) != 0.0;
+                    let (mut q, mut outside, mut displacement, mut flipped) = to_joints(&thetas);
+                    if exact
+                        && !outside.is_empty()
+                        && let Some(th) = self.refit_at_limit(&thetas, &q, outside, x, z, phi)
+                    {
+                        let (q2, outside2, displacement2, flipped2) = to_joints(&th);
+                        let (pe, re) = errors(&Trig::from_thetas(&th));
+                        if outside2.is_empty()
+                            && pe <= POSITION_TOLERANCE
+                            && re <= ROTATION_TOLERANCE
+                        {
+                            (q, outside, displacement, flipped) =
+                                (q2, outside2, displacement2, flipped2);
+                            (position_error, rotation_error) = (pe, re);
                         }
-                        if !within {
-                            outside.insert(i);
-                        }
-                        q[i] = x;
-                        displacement += j.weight * (x - current[i]).abs();
                     }
+                    if exact && !outside.is_empty() && rw < free_r {
+                        // The wrist on the shoulder axis: θ2 is free and was taken from
+                        // `current`. When that puts joint 2 or 4 outside its limits, the
+                        // nearest θ2 that does not is on a bound of one of them.
+                        let mut best: Option<(Joints, f64, bool, f64, f64)> = None;
+                        for (i, bound) in [
+                            (1, joints[1].lower),
+                            (1, joints[1].upper),
+                            (3, joints[3].lower),
+                            (3, joints[3].upper),
+                        ] {
+                            if !bound.is_finite() {
+                                continue;
+                            }
+                            let at = joints[i].theta(bound);
+                            let mut th = thetas;
+                            th[1] = if i == 1 { at } else { phi - th3 - at };
+                            th[3] = phi - th[1] - th3;
+                            let (q2, outside2, displacement2, flipped2) = to_joints(&th);
+                            let (pe, re) = errors(&Trig::from_thetas(&th));
+                            if outside2.is_empty()
+                                && pe <= POSITION_TOLERANCE
+                                && re <= ROTATION_TOLERANCE
+                                && best.is_none_or(|b| displacement2 < b.1)
+                            {
+                                best = Some((q2, displacement2, flipped2, pe, re));
+                            }
+                        }
+                        if let Some((q2, displacement2, flipped2, pe, re)) = best {
+                            (q, outside, displacement, flipped) =
+                                (q2, JointSet::EMPTY, displacement2, flipped2);
+                            (position_error, rotation_error) = (pe, re);
+                        }
+                    }
+                    cand.roll_flipped = flipped;
                     cand.q = Some(q);
                     cand.position_error = position_error;
                     cand.rotation_error = rotation_error;

@@ -488,6 +488,9 @@ struct Line {
 /// point of the Lab-Volt (at most 0.56 m from any joint axis) moves more than 5 mm unchecked.
 pub const COLLISION_STEP_RAD: f64 = 0.5 * PI / 180.0;
 
+/// Cap of the normalised speed and acceleration limits of a joint move (1/s, 1/s²).
+const NORMALISED_LIMIT_CAP: f64 = 1e300;
+
 /// Equivalent length of a pure rotation (m per rad), so that a move that only turns the tool
 /// is timed and sampled too.
 const ROTATION_LENGTH_M_PER_RAD: f64 = 0.05;
@@ -717,9 +720,19 @@ impl Arm {
                 path_points: Vec::new(),
             });
         }
+        // A displacement below ~1e-300 rad divides the limits into infinities; capped, the
+        // time law stays finite (and slower than the limits allow, by nothing measurable).
+        let (v, a) = (v.min(NORMALISED_LIMIT_CAP), a.min(NORMALISED_LIMIT_CAP));
         let law = TimeLaw::fastest(profile, v, a);
         let dt = 1.0 / rate_hz;
-        let n = (law.duration / dt).ceil();
+        if !dt.is_finite() {
+            return Err(PlanError::InvalidInput {
+                reason: format!("rate_hz = {rate_hz:e}: the sample period is not finite"),
+            });
+        }
+        // At least one interval, so that the first sample is the start and the last the goal
+        // even when the move is shorter than a sample period by hundreds of orders.
+        let n = (law.duration / dt).ceil().max(1.0);
         if n > 1e7 {
             return Err(PlanError::InvalidInput {
                 reason: format!("{n} samples: lower the rate or shorten the move"),
