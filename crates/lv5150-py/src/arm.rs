@@ -20,7 +20,7 @@ use crate::convert::{
     matrix_to_py, pose, pose_row, poses, rows, shape_error, shape_str, vector3, write_frame,
 };
 use crate::error::{ik_error, model_error, plan_error, state_error, value_error};
-use crate::parallel::{CHUNK, pool};
+use crate::parallel::{CHUNK, SLICE, pool};
 
 /// A 5-DOF arm of the Lab-Volt 5150 family (base yaw, three parallel pitch joints, wrist
 /// roll), with exact closed-form FK and the paper's eight-candidate IK. Metres and radians.
@@ -132,30 +132,41 @@ where
 {
     let n = ok.len();
     let pool = if n > CHUNK { Some(pool()?) } else { None };
-    py.detach(|| {
-        let run_chunk = |(c, (out_c, ok_c)): (usize, (&mut [f64], &mut [bool]))| {
-            for (k, (row, flag)) in out_c
-                .chunks_exact_mut(width)
-                .zip(ok_c.iter_mut())
-                .enumerate()
-            {
-                *flag = fill(c * CHUNK + k, row);
-            }
-        };
-        match &pool {
-            Some(pool) => pool.install(|| {
-                out.par_chunks_mut(CHUNK * width)
-                    .zip(ok.par_chunks_mut(CHUNK))
+    // Slices of SLICE rows without the GIL, with a look at Python's signals between them, so
+    // that Ctrl-C (KeyboardInterrupt) stops a long batch within one slice (tens of ms).
+    for (s, (out_s, ok_s)) in out
+        .chunks_mut(SLICE * width)
+        .zip(ok.chunks_mut(SLICE))
+        .enumerate()
+    {
+        let base = s * SLICE;
+        py.detach(|| {
+            let run_chunk = |(c, (out_c, ok_c)): (usize, (&mut [f64], &mut [bool]))| {
+                for (k, (row, flag)) in out_c
+                    .chunks_exact_mut(width)
+                    .zip(ok_c.iter_mut())
                     .enumerate()
-                    .for_each(run_chunk);
-            }),
-            None => out
-                .chunks_mut(CHUNK * width)
-                .zip(ok.chunks_mut(CHUNK))
-                .enumerate()
-                .for_each(run_chunk),
-        }
-    });
+                {
+                    *flag = fill(base + c * CHUNK + k, row);
+                }
+            };
+            match &pool {
+                Some(pool) => pool.install(|| {
+                    out_s
+                        .par_chunks_mut(CHUNK * width)
+                        .zip(ok_s.par_chunks_mut(CHUNK))
+                        .enumerate()
+                        .for_each(run_chunk);
+                }),
+                None => out_s
+                    .chunks_mut(CHUNK * width)
+                    .zip(ok_s.chunks_mut(CHUNK))
+                    .enumerate()
+                    .for_each(run_chunk),
+            }
+        });
+        py.check_signals()?;
+    }
     Ok(())
 }
 

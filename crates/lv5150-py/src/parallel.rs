@@ -16,6 +16,10 @@ use rayon::ThreadPool;
 /// balance two to a few dozen cores.
 pub(crate) const CHUNK: usize = 512;
 
+/// Rows solved between two checks for Python signals (a multiple of [`CHUNK`]): about 30 ms
+/// of IK on two cores, so a `KeyboardInterrupt` stops a long batch promptly.
+pub(crate) const SLICE: usize = 128 * CHUNK;
+
 static POOL: Mutex<Option<(u32, Arc<ThreadPool>)>> = Mutex::new(None);
 
 /// The process's pool, one thread per core (`RAYON_NUM_THREADS` overrides).

@@ -74,3 +74,24 @@ def test_outputs_are_fresh_float64(arm: lv5150.Arm) -> None:
     assert arm.home[0] == 0.0
     T = arm.fk(arm.home)
     assert T.dtype == np.float64 and T.flags.c_contiguous and T.flags.writeable
+
+
+def test_keyboard_interrupt_stops_a_long_batch_promptly() -> None:
+    """A SIGINT during a long ik_batch raises KeyboardInterrupt well before the batch ends."""
+    import os
+    import signal
+    import threading
+    import time
+
+    arm = lv5150.Arm.lab_volt_5150()
+    q = np.radians([10.0, 60.0, -70.0, 40.0, 20.0])
+    poses = np.ascontiguousarray(np.broadcast_to(arm.fk(q), (1_500_000, 4, 4)))
+    sent = []
+    timer = threading.Timer(0.05, lambda: (sent.append(time.perf_counter()), os.kill(os.getpid(), signal.SIGINT)))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        arm.ik_batch(poses)
+    stopped = time.perf_counter()
+    timer.join()
+    # The whole batch takes a second or more; the interrupt lands within a slice of it.
+    assert sent and stopped - sent[0] < 0.5, stopped - sent[0]
