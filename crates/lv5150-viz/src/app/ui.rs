@@ -22,6 +22,53 @@ pub struct ViewTexture {
     pub size_px: [u32; 2],
 }
 
+/// Colour format of the 3D view's texture: what egui samples (gamma-encoded bytes; the
+/// renderer encodes sRGB itself).
+pub const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// Makes `view` a texture of `size_px` that egui can show (reusing its egui id when there was
+/// one), unless it already is. Shared by the window and the browser integrations.
+pub fn ensure_view_texture(
+    device: &wgpu::Device,
+    egui_renderer: &mut egui_wgpu::Renderer,
+    view: &mut Option<(wgpu::Texture, ViewTexture)>,
+    size_px: [u32; 2],
+) {
+    if view.as_ref().is_some_and(|(_, v)| v.size_px == size_px) {
+        return;
+    }
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("3D view"),
+        size: wgpu::Extent3d {
+            width: size_px[0],
+            height: size_px[1],
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: VIEW_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    });
+    let texture_view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let id = match view.as_ref() {
+        Some((_, old)) => {
+            egui_renderer.update_egui_texture_from_wgpu_texture(
+                device,
+                &texture_view,
+                wgpu::FilterMode::Linear,
+                old.id,
+            );
+            old.id
+        }
+        None => {
+            egui_renderer.register_native_texture(device, &texture_view, wgpu::FilterMode::Linear)
+        }
+    };
+    *view = Some((texture, ViewTexture { id, size_px }));
+}
+
 /// What the UI asks the integration to do after a frame.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct UiRequests {

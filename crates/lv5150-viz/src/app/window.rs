@@ -13,12 +13,10 @@ use winit::window::{Window, WindowId};
 
 use super::cli::ViewArgs;
 use super::state::AppState;
-use super::ui::{self, UiState, ViewTexture};
+use super::ui::{self, UiState, VIEW_FORMAT, ViewTexture};
 use super::{AppError, fonts};
 use crate::{RenderContext, Renderer};
 
-/// Colour format of the 3D view's texture: what egui samples (gamma-encoded bytes).
-const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// Opens the viewer and runs it until the window closes (or `--exit-after-frames`).
 ///
@@ -228,50 +226,12 @@ impl ViewerApp {
         let [w, h] = requests.view_size_px;
         let max = gpu.context.max_image_side_px();
         let (w, h) = (w.clamp(1, max), h.clamp(1, max));
-        if gpu.view.as_ref().is_none_or(|(_, v)| v.size_px != [w, h]) {
-            let texture = gpu
-                .context
-                .device()
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some("3D view"),
-                    size: wgpu::Extent3d {
-                        width: w,
-                        height: h,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: VIEW_FORMAT,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                        | wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
-                });
-            let texture_view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-            let id = match gpu.view.as_ref() {
-                Some((_, old)) => {
-                    gpu.egui_renderer.update_egui_texture_from_wgpu_texture(
-                        gpu.context.device(),
-                        &texture_view,
-                        wgpu::FilterMode::Linear,
-                        old.id,
-                    );
-                    old.id
-                }
-                None => gpu.egui_renderer.register_native_texture(
-                    gpu.context.device(),
-                    &texture_view,
-                    wgpu::FilterMode::Linear,
-                ),
-            };
-            gpu.view = Some((
-                texture,
-                ViewTexture {
-                    id,
-                    size_px: [w, h],
-                },
-            ));
-        }
+        ui::ensure_view_texture(
+            gpu.context.device(),
+            &mut gpu.egui_renderer,
+            &mut gpu.view,
+            [w, h],
+        );
 
         let scene = self.state.scene();
         let frame = match gpu.surface.get_current_texture() {

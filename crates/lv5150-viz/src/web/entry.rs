@@ -18,11 +18,9 @@ use super::urdf_visuals::load_urdf_text;
 use crate::app::parse_view;
 use crate::app::report::branch_labels;
 use crate::app::state::{AppState, Mode, TargetInput};
-use crate::app::ui::{self, UiRequests, UiState, ViewTexture};
+use crate::app::ui::{self, UiRequests, UiState, VIEW_FORMAT, ViewTexture};
 use crate::{RenderContext, Renderer};
 
-/// Colour format of the 3D view's texture: what egui samples (gamma-encoded bytes).
-const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// Largest joint angle or target coordinate the JS API takes (deg, mm): beyond any arm.
 const MAX_API_MAGNITUDE: f64 = 1.0e5;
@@ -784,48 +782,12 @@ impl WebViewer {
     }
 
     fn make_view_texture(gpu: &mut Gpu, w: u32, h: u32) {
-        let texture = gpu
-            .context
-            .device()
-            .create_texture(&wgpu::TextureDescriptor {
-                label: Some("3D view"),
-                size: wgpu::Extent3d {
-                    width: w,
-                    height: h,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: VIEW_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                    | wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            });
-        let texture_view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        let id = match gpu.view.as_ref() {
-            Some((_, old)) => {
-                gpu.egui_renderer.update_egui_texture_from_wgpu_texture(
-                    gpu.context.device(),
-                    &texture_view,
-                    wgpu::FilterMode::Linear,
-                    old.id,
-                );
-                old.id
-            }
-            None => gpu.egui_renderer.register_native_texture(
-                gpu.context.device(),
-                &texture_view,
-                wgpu::FilterMode::Linear,
-            ),
-        };
-        gpu.view = Some((
-            texture,
-            ViewTexture {
-                id,
-                size_px: [w, h],
-            },
-        ));
+        ui::ensure_view_texture(
+            gpu.context.device(),
+            &mut gpu.egui_renderer,
+            &mut gpu.view,
+            [w, h],
+        );
     }
 }
 
