@@ -69,6 +69,54 @@ pub fn ensure_view_texture(
     *view = Some((texture, ViewTexture { id, size_px }));
 }
 
+/// Tessellates egui's output and records its pass onto `target` (cleared to white) in
+/// `encoder`; returns the command buffers egui's callbacks made, to submit before `encoder`.
+/// Shared by the window and the browser integrations.
+#[allow(clippy::too_many_arguments, reason = "the pieces of one egui frame")]
+pub fn encode_egui(
+    context: &crate::RenderContext,
+    egui_ctx: &egui::Context,
+    egui_renderer: &mut egui_wgpu::Renderer,
+    encoder: &mut wgpu::CommandEncoder,
+    shapes: Vec<egui::epaint::ClippedShape>,
+    pixels_per_point: f32,
+    size_in_pixels: [u32; 2],
+    target: &wgpu::TextureView,
+) -> Vec<wgpu::CommandBuffer> {
+    let paint_jobs = egui_ctx.tessellate(shapes, pixels_per_point);
+    let screen = egui_wgpu::ScreenDescriptor {
+        size_in_pixels,
+        pixels_per_point,
+    };
+    let user_buffers = egui_renderer.update_buffers(
+        context.device(),
+        context.queue(),
+        encoder,
+        &paint_jobs,
+        &screen,
+    );
+    let mut pass = encoder
+        .begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("egui"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+        .forget_lifetime();
+    egui_renderer.render(&mut pass, &paint_jobs, &screen);
+    user_buffers
+}
+
 /// What the UI asks the integration to do after a frame.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct UiRequests {

@@ -21,7 +21,6 @@ use crate::app::state::{AppState, Mode, TargetInput};
 use crate::app::ui::{self, UiRequests, UiState, VIEW_FORMAT, ViewTexture};
 use crate::{RenderContext, Renderer};
 
-
 /// Largest joint angle or target coordinate the JS API takes (deg, mm): beyond any arm.
 const MAX_API_MAGNITUDE: f64 = 1.0e5;
 
@@ -439,42 +438,16 @@ impl WebViewer {
         } else {
             false
         };
-        let pixels_per_point = full_output.pixels_per_point;
-        let paint_jobs = gpu
-            .egui_ctx
-            .tessellate(full_output.shapes, pixels_per_point);
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [gpu.config.width, gpu.config.height],
-            pixels_per_point,
-        };
-        let user_buffers = gpu.egui_renderer.update_buffers(
-            gpu.context.device(),
-            gpu.context.queue(),
+        let user_buffers = ui::encode_egui(
+            &gpu.context,
+            &gpu.egui_ctx,
+            &mut gpu.egui_renderer,
             &mut encoder,
-            &paint_jobs,
-            &screen,
+            full_output.shapes,
+            full_output.pixels_per_point,
+            [gpu.config.width, gpu.config.height],
+            &surface_view,
         );
-        {
-            let mut pass = encoder
-                .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("egui"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &surface_view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                })
-                .forget_lifetime();
-            gpu.egui_renderer.render(&mut pass, &paint_jobs, &screen);
-        }
         gpu.context
             .queue()
             .submit(user_buffers.into_iter().chain([encoder.finish()]));
