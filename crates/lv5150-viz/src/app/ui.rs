@@ -69,6 +69,25 @@ pub fn ensure_view_texture(
     *view = Some((texture, ViewTexture { id, size_px }));
 }
 
+/// Applies egui's new and changed textures to `egui_renderer` now (whatever happens to the
+/// frame later) and returns the ids to free once the frame is submitted.
+pub fn apply_texture_deltas(
+    context: &crate::RenderContext,
+    egui_renderer: &mut egui_wgpu::Renderer,
+    textures_delta: &mut egui::TexturesDelta,
+) -> Vec<egui::TextureId> {
+    for (id, deltas) in &textures_delta.set {
+        for delta in deltas {
+            egui_renderer.update_texture(context.device(), context.queue(), *id, delta);
+        }
+    }
+    let free = std::mem::take(&mut textures_delta.free)
+        .into_iter()
+        .collect();
+    textures_delta.clear();
+    free
+}
+
 /// Tessellates egui's output and records its pass onto `target` (cleared to white) in
 /// `encoder`; returns the command buffers egui's callbacks made, to submit before `encoder`.
 /// Shared by the window and the browser integrations.

@@ -198,19 +198,11 @@ impl ViewerApp {
         let mut full_output = gpu.egui_ctx.run_ui(raw_input, |ui| {
             requests = ui::show(ui, state, ui_state, view);
         });
-        // Apply egui's texture changes now, whatever happens to this frame later.
-        for (id, deltas) in &full_output.textures_delta.set {
-            for delta in deltas {
-                gpu.egui_renderer.update_texture(
-                    gpu.context.device(),
-                    gpu.context.queue(),
-                    *id,
-                    delta,
-                );
-            }
-        }
-        let textures_to_free = std::mem::take(&mut full_output.textures_delta.free);
-        full_output.textures_delta.clear();
+        let textures_to_free = ui::apply_texture_deltas(
+            &gpu.context,
+            &mut gpu.egui_renderer,
+            &mut full_output.textures_delta,
+        );
         gpu.egui_winit
             .handle_platform_output(&gpu.window, full_output.platform_output);
 

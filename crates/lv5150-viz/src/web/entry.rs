@@ -361,18 +361,11 @@ impl WebViewer {
         let mut full_output = gpu.egui_ctx.run_ui(raw_input, |ui| {
             requests = ui::show(ui, state, ui_state, view);
         });
-        for (id, deltas) in &full_output.textures_delta.set {
-            for delta in deltas {
-                gpu.egui_renderer.update_texture(
-                    gpu.context.device(),
-                    gpu.context.queue(),
-                    *id,
-                    delta,
-                );
-            }
-        }
-        let textures_to_free = std::mem::take(&mut full_output.textures_delta.free);
-        full_output.textures_delta.clear();
+        let textures_to_free = ui::apply_texture_deltas(
+            &gpu.context,
+            &mut gpu.egui_renderer,
+            &mut full_output.textures_delta,
+        );
         self.cursor = css_cursor(full_output.platform_output.cursor_icon);
         for command in &full_output.platform_output.commands {
             if let egui::OutputCommand::CopyText(text) = command {
