@@ -709,49 +709,16 @@ impl Tree {
         roots: &mesh::MeshRoots<'_>,
     ) -> Result<Tree, ModelError> {
         let f = || file.to_owned();
-        // Links: unique, non-empty names.
-        let mut link_index: HashMap<&str, usize> = HashMap::new();
-        for (i, l) in robot.links.iter().enumerate() {
-            if l.name.trim().is_empty() {
-                return Err(ModelError::UrdfMissingAttribute {
-                    file: f(),
-                    element: "link".into(),
-                    attribute: "name",
-                    offset: 0,
-                });
-            }
-            if link_index.insert(l.name.as_str(), i).is_some() {
-                return Err(ModelError::UrdfDuplicateName {
-                    file: f(),
-                    kind: "link",
-                    name: l.name.clone(),
-                });
-            }
-        }
+        // Links and joints: unique, non-empty names.
+        let link_index = unique_names(robot.links.iter().map(|l| l.name.as_str()), "link", file)?;
         if robot.links.is_empty() {
             return Err(ModelError::UrdfRoot {
                 file: f(),
                 roots: Vec::new(),
             });
         }
-        let mut joint_index: HashMap<&str, usize> = HashMap::new();
-        for (i, j) in robot.joints.iter().enumerate() {
-            if j.name.trim().is_empty() {
-                return Err(ModelError::UrdfMissingAttribute {
-                    file: f(),
-                    element: "joint".into(),
-                    attribute: "name",
-                    offset: 0,
-                });
-            }
-            if joint_index.insert(j.name.as_str(), i).is_some() {
-                return Err(ModelError::UrdfDuplicateName {
-                    file: f(),
-                    kind: "joint",
-                    name: j.name.clone(),
-                });
-            }
-        }
+        let joint_index =
+            unique_names(robot.joints.iter().map(|j| j.name.as_str()), "joint", file)?;
         // Joints: links exist, one parent per link, values sane.
         let mut parent_of: Vec<Option<usize>> = vec![None; robot.links.len()];
         let mut joints = Vec::with_capacity(robot.joints.len());
@@ -1001,4 +968,32 @@ impl Tree {
         }
         Ok(Tree { links, joints })
     }
+}
+
+/// Index of each name, refusing an empty name or one given twice (`element`: `link` or
+/// `joint`).
+fn unique_names<'a>(
+    names: impl Iterator<Item = &'a str>,
+    element: &'static str,
+    file: &str,
+) -> Result<HashMap<&'a str, usize>, ModelError> {
+    let mut index = HashMap::new();
+    for (i, name) in names.enumerate() {
+        if name.trim().is_empty() {
+            return Err(ModelError::UrdfMissingAttribute {
+                file: file.to_owned(),
+                element: element.into(),
+                attribute: "name",
+                offset: 0,
+            });
+        }
+        if index.insert(name, i).is_some() {
+            return Err(ModelError::UrdfDuplicateName {
+                file: file.to_owned(),
+                kind: element,
+                name: name.to_owned(),
+            });
+        }
+    }
+    Ok(index)
 }
