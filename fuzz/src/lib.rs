@@ -189,6 +189,7 @@ fn general() -> Arm {
         symmetric_tool: false,
         home: [0.0; 5],
         motion: MotionLimits::default(),
+        chain: None,
     };
     Arm::new(spec).unwrap_or_else(|_| Arm::lab_volt_5150())
 }

@@ -209,6 +209,11 @@ pub struct ArmSpec {
     /// Joint speed and acceleration limits for motion planning.
     #[serde(default)]
     pub motion: MotionLimits,
+    /// The chain of the URDF the DH model above was derived from, and the fit between them
+    /// (`None` for the preset and DH arms). When the fit is not exact, FK is this chain's and
+    /// IK refines each closed-form candidate on it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chain: Option<crate::ChainFit>,
 }
 
 /// A validated 5-DOF arm of the family: base yaw, three parallel pitch joints, wrist roll.
@@ -292,6 +297,29 @@ pub(crate) fn check_rigid(which: &'static str, t: &Isometry3<f64>) -> Result<(),
             which,
             reason: format!("rotation quaternion has norm {norm}, not 1"),
         });
+    }
+    Ok(())
+}
+
+/// A file's chain: rigid frames, unit axes, a finite fit.
+fn check_chain(fit: &crate::ChainFit) -> Result<(), ModelError> {
+    for (name, v) in [
+        ("position_m", fit.fit.position_m),
+        ("rotation_rad", fit.fit.rotation_rad),
+    ] {
+        check_finite(|| format!("chain.fit.{name}"), v, MAX_LENGTH)?;
+    }
+    for f in &fit.chain.frames {
+        check_rigid("chain frame", f)?;
+    }
+    for a in &fit.chain.axes {
+        let n = a.norm();
+        if !(n.is_finite() && (n - 1.0).abs() <= 1e-9) {
+            return Err(ModelError::InvalidTransform {
+                which: "chain axis",
+                reason: format!("axis {:?} is not a unit vector", a.into_inner()),
+            });
+        }
     }
     Ok(())
 }
@@ -385,6 +413,9 @@ impl Arm {
         }
         check_rigid("mount", &spec.mount)?;
         check_rigid("tool", &spec.tool)?;
+        if let Some(fit) = &spec.chain {
+            check_chain(fit)?;
+        }
         if spec.symmetric_tool {
             let t = &spec.tool;
             let z = t.rotation * Vector3::z();
@@ -455,6 +486,7 @@ impl Arm {
             symmetric_tool: false,
             home: [0.0, deg(90.0), deg(-90.0), 0.0, 0.0],
             motion: MotionLimits::default(),
+            chain: None,
         };
         // The preset is a constant that the unit tests validate; a failure here is a bug in
         // this function, not bad input, and `new` cannot fail on it.

@@ -127,6 +127,16 @@ impl Arm {
     #[inline]
     #[must_use]
     pub fn fk_frame(&self, q: &Joints) -> IsometryMatrix3<f64> {
+        if let Some(chain) = self.refined() {
+            let t = chain.fk(q);
+            return IsometryMatrix3::from_parts(t.translation, t.rotation.to_rotation_matrix());
+        }
+        self.fk_dh_frame(q)
+    }
+
+    /// The closed-form FK of the DH model, also for an arm whose FK is a file's chain.
+    #[inline]
+    pub(crate) fn fk_dh_frame(&self, q: &Joints) -> IsometryMatrix3<f64> {
         let f = self.flange_frame(q);
         match &self.tool_m {
             Some(t) => f * t,
@@ -134,7 +144,14 @@ impl Arm {
         }
     }
 
-    /// Forward kinematics: `base_from_tool` for joint values `q` (rad), in closed form.
+    /// The closed-form FK of the DH model as an isometry (the file's chain may differ by the
+    /// [fit](Arm::urdf_fit)).
+    pub(crate) fn fk_dh(&self, q: &Joints) -> Isometry3<f64> {
+        to_isometry(&self.fk_dh_frame(q))
+    }
+
+    /// Forward kinematics: `base_from_tool` for joint values `q` (rad), in closed form (for
+    /// an arm that the family fits only within a tolerance, the URDF's own chain).
     ///
     /// "Base" is the arm's root frame: for the Lab-Volt the table top under the base axis
     /// (the frame of the paper's Table 2), x forward, z up.
@@ -209,6 +226,9 @@ impl Arm {
     /// ```
     #[must_use]
     pub fn jacobian(&self, q: &Joints) -> Matrix6x5<f64> {
+        if let Some(chain) = self.refined() {
+            return chain.jacobian(q);
+        }
         let f = self.link_frames_m(q);
         let p = f[6].translation.vector;
         let mut j = Matrix6x5::zeros();

@@ -18,6 +18,9 @@ pub const ROTATION_TOLERANCE: f64 = 1e-9;
 /// A joint value this close outside a limit (rad) counts as at the limit: rounding of a
 /// solution computed exactly at a limit must not lose it.
 pub const LIMIT_TOLERANCE: f64 = 1e-9;
+/// The largest position (m) and rotation (rad) error of a solution refined on a file's own
+/// chain (an arm the family fits only within a tolerance).
+pub const REFINED_TOLERANCE: f64 = 1e-10;
 /// Largest excess over a limit (rad) of a pitch joint of an exact solution that is put back
 /// on the limit and refitted (see `refit_at_limit`): well above the √ε ≈ 1.5e-8 to which a
 /// stretched or folded elbow determines the pitch joints.
@@ -125,6 +128,10 @@ pub enum CandidateStatus {
         /// How many pairs collide.
         pairs: usize,
     },
+    /// For an arm the family fits only within a tolerance: the closed-form seed of this
+    /// branch, refined on the file's own chain, did not reproduce the target within
+    /// [`REFINED_TOLERANCE`]; `position_error` and `rotation_error` say by how much.
+    NotConverged,
 }
 
 impl CandidateStatus {
@@ -138,6 +145,7 @@ impl CandidateStatus {
             CandidateStatus::OutOfReach { .. } => "out_of_reach",
             CandidateStatus::OutsideLimits { .. } => "outside_limits",
             CandidateStatus::Collision { .. } => "collision",
+            CandidateStatus::NotConverged => "not_converged",
         }
     }
 }
@@ -617,13 +625,64 @@ impl Arm {
     }
 
     /// The candidates, all eight classified (`Classify`) or only those that can be chosen
-    /// (`Choose`: the spurious wrist branches stay `NotASolution` without `q`).
-    #[allow(clippy::too_many_lines)] // one pass over the closed form reads best unbroken
+    /// (`Choose`: the spurious wrist branches stay `NotASolution` without `q`). For an arm
+    /// the family fits only within a tolerance, the closed form seeds a refinement on the
+    /// file's chain.
     pub(crate) fn candidates_mode(
         &self,
         target: &IsometryMatrix3<f64>,
         current: &Joints,
         mode: Mode,
+    ) -> Candidates {
+        match self.refined() {
+            Some(chain) => self.candidates_refined(chain, target, current, mode),
+            None => self.closed_form(target, current, mode, false),
+        }
+    }
+
+    /// The joint values of `q` reduced, joint by joint, to the representative within the
+    /// limits nearest `current` (by whole turns; half turns of roll for a symmetric tool):
+    /// the values, the joints outside their limits, the weighted displacement, and whether
+    /// the roll was turned by a half turn.
+    #[inline]
+    pub(crate) fn reduce_to_limits(
+        &self,
+        q: &Joints,
+        current: &Joints,
+    ) -> (Joints, JointSet, f64, bool) {
+        let roll_period = if self.spec().symmetric_tool {
+            PI
+        } else {
+            2.0 * PI
+        };
+        let mut out = Joints::zeros();
+        let mut outside = JointSet::EMPTY;
+        let mut displacement = 0.0;
+        let mut flipped = false;
+        for (i, j) in self.joints().iter().enumerate() {
+            let period = if i == 4 { roll_period } else { 2.0 * PI };
+            let (x, turns, within) = reduce(q[i], period, current[i], j.lower, j.upper);
+            if i == 4 && period < 6.0 {
+                flipped = turns.rem_euclid(2.0) != 0.0;
+            }
+            if !within {
+                outside.insert(i);
+            }
+            out[i] = x;
+            displacement += j.weight * (x - current[i]).abs();
+        }
+        (out, outside, displacement, flipped)
+    }
+
+    /// The closed form: the eight candidates of the DH model. With `seeds`, candidates just
+    /// out of reach keep the joints of the nearest pose (a seed for refinement).
+    #[allow(clippy::too_many_lines)] // one pass over the closed form reads best unbroken
+    pub(crate) fn closed_form(
+        &self,
+        target: &IsometryMatrix3<f64>,
+        current: &Joints,
+        mode: Mode,
+        seeds: bool,
     ) -> Candidates {
         let f = self.flange_in_base(target);
         let r = f.rotation.matrix();
@@ -665,11 +724,6 @@ impl Arm {
         let (l_sum, l_diff) = (dh.a2 + dh.a3, (dh.a2 - dh.a3).abs());
         let free_r = 1e-12 * self.scale;
         let joints = self.joints();
-        let roll_period = if self.spec().symmetric_tool {
-            PI
-        } else {
-            2.0 * PI
-        };
 
         // FK residual of a candidate's angles against the target.
         let errors = |trig: &Trig| {
@@ -683,25 +737,8 @@ impl Arm {
         // DH angles to joint values reduced to the limits nearest `current`: the values, the
         // joints outside their limits, the weighted displacement, and a half-turned roll.
         let to_joints = |thetas: &[f64; 5]| {
-            let mut q = Joints::zeros();
-            let mut outside = JointSet::EMPTY;
-            let mut displacement = 0.0;
-            let mut flipped = false;
-            for i in 0..5 {
-                let j = &joints[i];
-                let v = j.q_of_theta(thetas[i]);
-                let period = if i == 4 { roll_period } else { 2.0 * PI };
-                let (x, turns, within) = reduce(v, period, current[i], j.lower, j.upper);
-                if i == 4 && period < 6.0 {
-                    flipped = turns.rem_euclid(2.0) != 0.0;
-                }
-                if !within {
-                    outside.insert(i);
-                }
-                q[i] = x;
-                displacement += j.weight * (x - current[i]).abs();
-            }
-            (q, outside, displacement, flipped)
+            let q = Joints::from_fn(|i, _| joints[i].q_of_theta(thetas[i]));
+            self.reduce_to_limits(&q, current)
         };
 
         let mut out: [Candidate; 8] = std::array::from_fn(|index| Candidate {
@@ -805,11 +842,21 @@ impl Arm {
                     let cand = &mut out[index];
                     cand.index = index;
                     cand.branch = Branch::of_index(index);
+                    let thetas = [th1, th2, th3, th4, th5];
                     if gap > 0.0 && !exact {
                         cand.status = CandidateStatus::OutOfReach { distance: gap };
+                        if seeds {
+                            // Just out of reach of the family model: the elbow stretched or
+                            // folded. Each elbow branch seeds from its own side of it, so that
+                            // both reach the file's solutions when the file reaches the pose.
+                            let bent = if big_a <= 0.0 { 0.02 } else { PI - 0.02 };
+                            let mut th = thetas;
+                            th[2] = eps * bent;
+                            th[3] = phi - th[1] - th[2];
+                            cand.q = Some(to_joints(&th).0);
+                        }
                         continue;
                     }
-                    let thetas = [th1, th2, th3, th4, th5];
                     let (mut q, mut outside, mut displacement, mut flipped) = to_joints(&thetas);
                     if exact
                         && !outside.is_empty()
@@ -962,11 +1009,12 @@ impl Arm {
         target: &impl Target,
     ) -> Result<(Isometry3<f64>, f64), IkError> {
         let t = target.to_frame()?;
-        let (reachable, angle) = self.nearest_reachable_frame(&t);
+        let (reachable, angle) = self.nearest_reachable_any(&t, &self.home());
         Ok((to_isometry(&reachable), angle))
     }
 
-    pub(crate) fn nearest_reachable_frame(
+    /// The family model's nearest reachable pose (the approach turned into the plane).
+    pub(crate) fn nearest_reachable_dh(
         &self,
         target: &IsometryMatrix3<f64>,
     ) -> (IsometryMatrix3<f64>, f64) {
@@ -1016,9 +1064,7 @@ impl Arm {
     ) -> Result<(Solution, Isometry3<f64>, f64), IkError> {
         let t = target.to_frame()?;
         check_current(current)?;
-        let (reachable, angle) = self.nearest_reachable_frame(&t);
-        let solution = self.choose(&reachable, current, IkOptions::default())?;
-        Ok((solution, to_isometry(&reachable), angle))
+        self.ik_nearest_frame(&t, current)
     }
 
     /// The tool pose (`base_from_tool`) of a task-space pose. When the tool point is on the
@@ -1084,8 +1130,7 @@ impl Arm {
     /// # Errors
     /// As [`Arm::ik`].
     pub fn ik_xyzpr(&self, xyzpr: &Xyzpr, current: &Joints) -> Result<Solution, IkError> {
-        let t = self.frame_from_xyzpr(xyzpr, current)?;
-        self.choose(&t, current, IkOptions::default())
+        self.ik_xyzpr_any(xyzpr, current)
     }
 
     /// The task-space pose (position, pitch, roll) of joint values `q`. When the tool point is
@@ -1093,7 +1138,12 @@ impl Arm {
     #[must_use]
     pub fn fk_xyzpr(&self, q: &Joints) -> Xyzpr {
         let th = self.thetas(q);
-        let (r, p) = flange_from_trig(self, &Trig::from_thetas(&th));
+        let (r, p) = if self.refined().is_some() {
+            let f = self.flange_in_base(&self.fk_frame(q));
+            (*f.rotation.matrix(), f.translation.vector)
+        } else {
+            flange_from_trig(self, &Trig::from_thetas(&th))
+        };
         let ph = len2(p.x, p.y);
         let (c1, s1) = if ph > POSITION_TOLERANCE {
             (p.x / ph, p.y / ph)

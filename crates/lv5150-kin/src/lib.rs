@@ -1,12 +1,14 @@
 #![doc = include_str!("../README.md")]
 
 mod arm;
+mod chain;
 mod collision;
 mod error;
 mod fk;
 mod ik;
 pub mod paper;
 mod pose;
+mod refine;
 mod trajectory;
 pub mod urdf;
 
@@ -14,6 +16,7 @@ pub use arm::{
     Arm, ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH,
     MotionLimits, joints_from_deg, joints_to_deg,
 };
+pub use chain::{ChainFit, SerialChain, UrdfFit};
 pub use collision::{
     CollidingPair, CollisionModel, CollisionReport, CollisionSpec, LinkShape, MAX_MESH_BYTES,
     MAX_MESH_TRIANGLES, Obstacle, PairSet, Shape, stl_points,
@@ -22,7 +25,7 @@ pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{
     Branch, Candidate, CandidateStatus, Candidates, Elbow, IkOptions, LIMIT_TOLERANCE,
-    POSITION_TOLERANCE, ROTATION_TOLERANCE, Shoulder, Sign, Solution,
+    POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, Shoulder, Sign, Solution,
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use trajectory::{

@@ -917,7 +917,7 @@ impl Arm {
         };
         let pose = path.pose(u);
         let position = pose.translation.vector;
-        let (reachable, _) = self.nearest_reachable_frame(&pose);
+        let (reachable, _) = self.nearest_reachable_any(&pose, previous);
         let all = self.candidates_mode(&reachable, previous, crate::ik::Mode::Choose);
         let solution = all.best().ok_or_else(|| PlanError::Unreachable {
             index,

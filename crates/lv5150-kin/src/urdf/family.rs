@@ -16,10 +16,11 @@
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use super::{JointKind, Tree, UrdfModel, dh_frame};
-use crate::{Arm, ArmSpec, DhParams, Direction, Joint, Joints, ModelError, MotionLimits};
-
-use super::UrdfOptions;
+use super::{JointKind, Tree, UrdfModel, UrdfOptions, dh_frame, select};
+use crate::{
+    Arm, ArmSpec, ChainFit, DhParams, Direction, Joint, Joints, ModelError, MotionLimits,
+    SerialChain, UrdfFit,
+};
 
 fn not_family(file: &str, joint: &str, condition: impl Into<String>, value: f64) -> ModelError {
     ModelError::UrdfNotFamily {
@@ -28,97 +29,6 @@ fn not_family(file: &str, joint: &str, condition: impl Into<String>, value: f64)
         condition: condition.into(),
         value,
     }
-}
-
-/// Whether a single-DOF joint that is not a mimic: one that the arm or a user drives.
-fn is_driven_revolute(tree: &Tree, ji: usize) -> bool {
-    let j = &tree.joints[ji];
-    matches!(j.kind, JointKind::Revolute | JointKind::Continuous) && j.mimic.is_none()
-}
-
-/// The default tool link: down from the root through the only branch that has revolute
-/// joints, then through fixed joints while there is exactly one.
-fn default_tool(tree: &Tree, file: &str) -> Result<usize, ModelError> {
-    let n = tree.links.len();
-    let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
-    for (ji, j) in tree.joints.iter().enumerate() {
-        children[j.parent].push(ji);
-    }
-    // Links are parents first: a reverse pass fills "has a driven revolute joint below".
-    let mut below = vec![false; n];
-    for l in (0..n).rev() {
-        below[l] = children[l]
-            .iter()
-            .any(|&ji| is_driven_revolute(tree, ji) || below[tree.joints[ji].child]);
-    }
-    let mut link = 0;
-    loop {
-        let arm: Vec<usize> = children[link]
-            .iter()
-            .copied()
-            .filter(|&ji| is_driven_revolute(tree, ji) || below[tree.joints[ji].child])
-            .collect();
-        let next = match arm.as_slice() {
-            [one] => *one,
-            [] => {
-                let fixed: Vec<usize> = children[link]
-                    .iter()
-                    .copied()
-                    .filter(|&ji| tree.joints[ji].kind == JointKind::Fixed)
-                    .collect();
-                match fixed.as_slice() {
-                    [] => return Ok(link),
-                    [one] => *one,
-                    many => {
-                        return Err(ModelError::UrdfAmbiguousChain {
-                            file: file.to_owned(),
-                            link: tree.links[link].name.clone(),
-                            condition: format!(
-                                "the chain ends in {} fixed links ({})",
-                                many.len(),
-                                names(tree, many)
-                            ),
-                        });
-                    }
-                }
-            }
-            many => {
-                return Err(ModelError::UrdfAmbiguousChain {
-                    file: file.to_owned(),
-                    link: tree.links[link].name.clone(),
-                    condition: format!(
-                        "the tree branches into {} chains with revolute joints ({})",
-                        many.len(),
-                        names(tree, many)
-                    ),
-                });
-            }
-        };
-        link = tree.joints[next].child;
-    }
-}
-
-fn names(tree: &Tree, joints: &[usize]) -> String {
-    joints
-        .iter()
-        .map(|&ji| format!("{:?}", tree.joints[ji].name))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// Joints from the root down to `link`.
-fn path_to(tree: &Tree, link: usize) -> Vec<usize> {
-    let mut path = Vec::new();
-    let mut l = link;
-    while let Some(ji) = tree.links[l].parent_joint {
-        path.push(ji);
-        l = tree.joints[ji].parent;
-        if path.len() > tree.joints.len() {
-            break; // unreachable on a validated tree
-        }
-    }
-    path.reverse();
-    path
 }
 
 /// The signed angle from `a` to `b` about `n` (all unit, `a`, `b` perpendicular to `n`).
@@ -147,7 +57,6 @@ fn clean(t: Isometry3<f64>) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(v), r)
 }
 
-#[allow(clippy::too_many_lines)] // the derivation reads best as one sequence
 pub(super) fn derive(
     mut tree: Tree,
     robot_name: &str,
@@ -155,74 +64,84 @@ pub(super) fn derive(
     options: &UrdfOptions,
 ) -> Result<UrdfModel, ModelError> {
     let tol = if options.tolerance.is_finite() && options.tolerance > 0.0 {
-        options.tolerance
+        options.tolerance.min(0.1)
     } else {
-        1e-9
+        UrdfOptions::DEFAULT_TOLERANCE
     };
-    let tool_link = match &options.tool_link {
-        Some(name) => tree
-            .links
-            .iter()
-            .position(|l| &l.name == name)
-            .ok_or_else(|| ModelError::UrdfUnknownLink {
-                file: file.to_owned(),
-                link: name.clone(),
-            })?,
-        None => default_tool(&tree, file)?,
-    };
-    let path = path_to(&tree, tool_link);
-    let mut arm_joints = Vec::new();
-    for &ji in &path {
-        let j = &tree.joints[ji];
-        match j.kind {
-            JointKind::Fixed => {}
-            JointKind::Revolute | JointKind::Continuous => {
-                if j.mimic.is_some() {
-                    return Err(not_family(
-                        file,
-                        &j.name,
-                        "a mimic joint in the arm's chain (the family's joints are independent)",
-                        0.0,
-                    ));
-                }
-                arm_joints.push(ji);
-            }
-            k => {
-                return Err(not_family(
-                    file,
-                    &j.name,
-                    format!(
-                        "a {} joint in the arm's chain (the family has only revolute joints)",
-                        k.name()
-                    ),
-                    0.0,
-                ));
-            }
-        }
-    }
-    let Ok(arm_joints) = <[usize; 5]>::try_from(arm_joints.as_slice()) else {
-        return Err(ModelError::UrdfJointCount {
-            file: file.to_owned(),
-            root: tree.links[0].name.clone(),
-            tool: tree.links[tool_link].name.clone(),
-            count: arm_joints.len(),
-            joints: arm_joints
-                .iter()
-                .map(|&ji| tree.joints[ji].name.clone())
-                .collect(),
-        });
-    };
+    let found = select::find(
+        &tree,
+        file,
+        options.base_link.as_deref(),
+        options.tool_link.as_deref(),
+    )?;
+    let arm_joints = found.arm_joints;
     for (k, &ji) in arm_joints.iter().enumerate() {
         tree.joints[ji].arm_joint = Some(k);
     }
-    let name = |k: usize| tree.joints[arm_joints[k]].name.as_str();
-
-    // Every link at the zero configuration.
+    // Every link in the base link's frame at the zero configuration.
     let zero = vec![0.0; tree.joints.len()];
     let root_from_link = chain(&tree, &zero);
+    let base_from_root = root_from_link[found.base].inverse();
+    let base_from_link: Vec<Isometry3<f64>> =
+        root_from_link.iter().map(|t| base_from_root * t).collect();
+    let mut spec = fit_family(
+        &tree,
+        &arm_joints,
+        &base_from_link,
+        found.tool,
+        robot_name,
+        file,
+        tol,
+    )?;
+    let file_chain = serial_chain(&tree, &arm_joints, &base_from_link, found.tool);
+    let fit = measure_fit(&Arm::new(spec.clone())?, &file_chain);
+    let scale = 1.0 + Arm::new(spec.clone())?.scale();
+    if fit.position_m / scale > 20.0 * tol || fit.rotation_rad > 20.0 * tol {
+        return Err(not_family(
+            file,
+            &tree.joints[arm_joints[4]].name,
+            "the nearest family model disagrees with the URDF chain by more than the tolerance              allows (a structure the checks missed)",
+            fit.position_m.max(fit.rotation_rad),
+        ));
+    }
+    spec.chain = Some(ChainFit {
+        chain: file_chain,
+        fit,
+    });
+    let arm = Arm::new(spec)?;
+    assign_links(&mut tree, &arm, &base_from_link, file)?;
+    Ok(UrdfModel {
+        arm,
+        name: robot_name.to_owned(),
+        source: None,
+        links: tree.links,
+        joints: tree.joints,
+        arm_joints,
+        tool_link: found.tool,
+        base_link: found.base,
+        base_from_root,
+        gripper_joints: found.gripper_joints,
+        tool_link_alternatives: found.alternatives,
+        missing_meshes: tree.missing,
+    })
+}
+
+/// The family model nearest the chain: DH parameters, joint offsets and directions, mount
+/// and tool, from the joint axes at the zero configuration (see the module documentation).
+#[allow(clippy::too_many_lines)] // the derivation reads best as one sequence of frames
+fn fit_family(
+    tree: &Tree,
+    arm_joints: &[usize; 5],
+    base_from_link: &[Isometry3<f64>],
+    tool_link: usize,
+    robot_name: &str,
+    file: &str,
+    tol: f64,
+) -> Result<ArmSpec, ModelError> {
+    let name = |k: usize| tree.joints[arm_joints[k]].name.as_str();
     let joint_frame = |k: usize| {
         let j = &tree.joints[arm_joints[k]];
-        root_from_link[j.parent] * j.parent_from_joint
+        base_from_link[j.parent] * j.parent_from_joint
     };
     let frames: [Isometry3<f64>; 5] = std::array::from_fn(joint_frame);
     let w: [Vector3<f64>; 5] =
@@ -325,7 +244,7 @@ pub(super) fn derive(
             lateral,
         ));
     }
-    let tool0 = root_from_link[tool_link];
+    let tool0 = base_from_link[tool_link];
     let mut z4 = orthogonal(&w[4], &z1);
     let c4 = c[4] - lateral * z1;
     let o4 = c4 + (o3 - c4).dot(&z4) * z4;
@@ -406,65 +325,126 @@ pub(super) fn derive(
         tool: Isometry3::identity(),
         symmetric_tool: false,
         home,
-        motion: motion_limits(&tree, &arm_joints),
+        motion: motion_limits(tree, arm_joints),
+        chain: None,
     };
     let flange = Arm::new(spec.clone())?.link_frames(&Joints::zeros()).links[4];
     spec.tool = clean(flange.inverse() * tool0);
-    let arm = Arm::new(spec)?;
+    Ok(spec)
+}
 
-    // The derived model must be the chain: check on a few configurations.
-    let scale = 1.0 + arm.scale();
-    for case in 0..6 {
-        let q = Joints::from_fn(|i, _| 2.5 * (1.3 * f64::from(case) + 0.7 * i as f64 + 0.4).sin());
-        let mut values = zero.clone();
-        for (k, &ji) in arm_joints.iter().enumerate() {
-            values[ji] = q[k];
-        }
-        let reference = chain(&tree, &values)[tool_link];
-        let analytic = arm.fk(&q);
-        let dp = (reference.translation.vector - analytic.translation.vector).norm() / scale;
-        let dr = reference.rotation.angle_to(&analytic.rotation);
-        if dp.max(dr) > 10.0 * tol + 1e-12 {
-            return Err(not_family(
-                file,
-                name(4),
-                "the derived model disagrees with the URDF chain (a structure the checks missed)",
-                dp.max(dr),
-            ));
-        }
+/// The file's own chain: the fixed transforms between the arm's joint frames at zero.
+fn serial_chain(
+    tree: &Tree,
+    arm_joints: &[usize; 5],
+    base_from_link: &[Isometry3<f64>],
+    tool_link: usize,
+) -> SerialChain {
+    let joint_frame = |k: usize| {
+        let j = &tree.joints[arm_joints[k]];
+        base_from_link[j.parent] * j.parent_from_joint
+    };
+    let at: [Isometry3<f64>; 5] = std::array::from_fn(joint_frame);
+    let mut frames = [Isometry3::identity(); 6];
+    frames[0] = at[0];
+    for k in 1..5 {
+        frames[k] = at[k - 1].inverse() * at[k];
     }
+    frames[5] = at[4].inverse() * base_from_link[tool_link];
+    SerialChain {
+        frames,
+        axes: std::array::from_fn(|k| tree.joints[arm_joints[k]].axis),
+    }
+}
 
-    // Each link's DH frame and fixed transform, at the zero configuration.
+/// The largest tool-pose difference between the DH model and the file's chain, over the
+/// corners of the joint limits and 256 configurations spread within them (an unlimited joint
+/// over one turn).
+fn measure_fit(arm: &Arm, chain: &SerialChain) -> UrdfFit {
+    // A low-discrepancy sequence (fractional parts of multiples of irrational numbers).
+    const STEPS: [f64; 5] = [0.618_034, 0.414_214, 0.732_051, 0.236_068, 0.645_751];
+    let range: [(f64, f64); 5] = std::array::from_fn(|i| {
+        let j = &arm.joints()[i];
+        if j.lower.is_finite() && j.upper.is_finite() {
+            (j.lower, j.upper)
+        } else {
+            (-std::f64::consts::PI, std::f64::consts::PI)
+        }
+    });
+    let mut fit = UrdfFit {
+        position_m: 0.0,
+        rotation_rad: 0.0,
+    };
+    let mut check = |q: &Joints| {
+        let a = arm.fk_dh(q);
+        let b = chain.fk(q);
+        fit.position_m = fit
+            .position_m
+            .max((a.translation.vector - b.translation.vector).norm());
+        fit.rotation_rad = fit.rotation_rad.max(a.rotation.angle_to(&b.rotation));
+    };
+    for corner in 0..32u32 {
+        let q = Joints::from_fn(|i, _| {
+            if corner >> i & 1 == 0 {
+                range[i].0
+            } else {
+                range[i].1
+            }
+        });
+        check(&q);
+    }
+    for n in 0..256u32 {
+        let q = Joints::from_fn(|i, _| {
+            let u = (f64::from(n) * STEPS[i] + 0.5).fract();
+            range[i].0 + u * (range[i].1 - range[i].0)
+        });
+        check(&q);
+    }
+    fit
+}
+
+/// Each link's DH frame, its fixed transform on it, and the joints that move it past the
+/// arm's last joint before it (a finger's), in one pass over the links (parents first).
+fn assign_links(
+    tree: &mut Tree,
+    arm: &Arm,
+    base_from_link: &[Isometry3<f64>],
+    file: &str,
+) -> Result<(), ModelError> {
+    /// Joints that may move a link past the arm's frame it rides on (fingers of a gripper):
+    /// more is no gripper, and would make this pass quadratic.
+    const MAX_MOVING: usize = 32;
     let frames0 = arm.link_frames(&Joints::zeros());
-    for (l, root_from_this) in root_from_link.iter().enumerate() {
-        let p = path_to(&tree, l);
-        let dh = p
-            .iter()
-            .filter(|&&ji| tree.joints[ji].arm_joint.is_some())
-            .count();
-        let after_last_arm = p
-            .iter()
-            .rposition(|&ji| tree.joints[ji].arm_joint.is_some())
-            .map_or(0, |i| i + 1);
-        let moving = p[after_last_arm..]
-            .iter()
-            .copied()
-            .filter(|&ji| tree.joints[ji].kind != JointKind::Fixed)
-            .collect();
+    for (l, base_from_this) in base_from_link.iter().enumerate() {
+        let (dh, moving) = if let Some(ji) = tree.links[l].parent_joint {
+            let j = &tree.joints[ji];
+            let parent = &tree.links[j.parent];
+            if let Some(k) = j.arm_joint {
+                (k + 1, Vec::new())
+            } else {
+                let mut moving = parent.moving_joints.clone();
+                if j.kind != JointKind::Fixed {
+                    moving.push(ji);
+                }
+                if moving.len() > MAX_MOVING {
+                    return Err(not_family(
+                        file,
+                        &j.name,
+                        format!("more than {MAX_MOVING} movable joints past the arm's last joint"),
+                        0.0,
+                    ));
+                }
+                (parent.dh_frame, moving)
+            }
+        } else {
+            (0, Vec::new())
+        };
         let link = &mut tree.links[l];
         link.dh_frame = dh;
-        link.dh_frame_from_link = clean(dh_frame(&frames0, dh).inverse() * root_from_this);
+        link.dh_frame_from_link = clean(dh_frame(&frames0, dh).inverse() * base_from_this);
         link.moving_joints = moving;
     }
-    Ok(UrdfModel {
-        arm,
-        name: robot_name.to_owned(),
-        source: None,
-        links: tree.links,
-        joints: tree.joints,
-        arm_joints,
-        tool_link,
-    })
+    Ok(())
 }
 
 /// The URDF's velocity and acceleration limits where given (finite, > 0), the defaults of

@@ -9,7 +9,8 @@ use crate::ModelError;
 /// Where mesh references may resolve to.
 pub(crate) struct MeshRoots<'a> {
     pub file: &'a str,
-    /// The URDF's folder: relative paths resolve here, `package://` looks here and upwards.
+    /// The URDF's folder: relative paths resolve here, `package://` looks below it (and in
+    /// ancestors that are ROS packages of the name).
     pub base_dir: Option<PathBuf>,
     /// The caller's search path, then `ROS_PACKAGE_PATH`: folders holding packages (or
     /// packages themselves).
@@ -58,7 +59,9 @@ impl MeshRoots<'_> {
         rel: &str,
     ) -> Result<Option<PathBuf>, ModelError> {
         let candidate = root.join(rel);
-        if !candidate.is_file() {
+        // Regular files only (a FIFO or a device would block or never end); `metadata`
+        // follows symbolic links, which the canonical-path check below then bounds.
+        if !std::fs::metadata(&candidate).is_ok_and(|m| m.is_file()) {
             return Ok(None);
         }
         let (Ok(root_real), Ok(file_real)) = (root.canonicalize(), candidate.canonicalize()) else {
@@ -79,36 +82,49 @@ impl MeshRoots<'_> {
         }
     }
 
+    /// The folders a `package://NAME/` reference may resolve in, in search order: `NAME`
+    /// below the URDF's folder (or that folder itself, when it is the package), the search
+    /// folders (each a package or a folder of packages), and an ancestor of the URDF's folder
+    /// only when it is a ROS package of that name (a folder `NAME` holding a `package.xml`
+    /// whose `<name>` is `NAME`), or holds one. Nothing else is searched.
+    fn package_roots(&self, package: &str) -> Vec<PathBuf> {
+        let mut roots = Vec::new();
+        if let Some(base) = &self.base_dir {
+            roots.push(base.join(package));
+            if base.file_name().is_some_and(|n| n == package) {
+                roots.push(base.clone());
+            }
+            for a in base.ancestors().skip(1) {
+                for candidate in [a.to_path_buf(), a.join(package)] {
+                    if candidate.file_name().is_some_and(|n| n == package)
+                        && is_ros_package(&candidate, package)
+                    {
+                        roots.push(candidate);
+                    }
+                }
+            }
+        }
+        for p in &self.search {
+            if p.file_name().is_some_and(|n| n == package) {
+                roots.push(p.clone());
+            }
+            roots.push(p.join(package));
+        }
+        roots
+    }
+
     /// The file a mesh reference of `link` names.
     pub(crate) fn resolve(&self, link: &str, mesh: &str) -> Result<PathBuf, ModelError> {
-        let mut searched = Vec::new();
+        let searched: Vec<PathBuf>;
+        let rel;
         if let Some(rest) = mesh.strip_prefix("package://") {
-            let (package, rel) = rest.split_once('/').unwrap_or((rest, ""));
+            let (package, r) = rest.split_once('/').unwrap_or((rest, ""));
             if package.is_empty() || package == "." || package == ".." || package.contains('\\') {
                 return Err(self.refuse(link, mesh, "the package name is empty or not a name"));
             }
-            self.check_relative(link, mesh, rel)?;
-            let mut packages: Vec<PathBuf> = Vec::new();
-            if let Some(base) = &self.base_dir {
-                for a in base.ancestors() {
-                    if a.file_name().is_some_and(|n| n == package) {
-                        packages.push(a.to_path_buf());
-                    }
-                    packages.push(a.join(package));
-                }
-            }
-            for p in &self.search {
-                if p.file_name().is_some_and(|n| n == package) {
-                    packages.push(p.clone());
-                }
-                packages.push(p.join(package));
-            }
-            for root in packages {
-                if let Some(found) = self.inside(link, mesh, &root, rel)? {
-                    return Ok(found);
-                }
-                searched.push(root.join(rel).display().to_string());
-            }
+            self.check_relative(link, mesh, r)?;
+            rel = r;
+            searched = self.package_roots(package);
         } else if mesh.starts_with("file://") {
             return Err(self.refuse(link, mesh, "absolute file:// references are not accepted"));
         } else if mesh.contains("://") {
@@ -119,18 +135,39 @@ impl MeshRoots<'_> {
             ));
         } else {
             self.check_relative(link, mesh, mesh)?;
-            if let Some(base) = &self.base_dir {
-                if let Some(found) = self.inside(link, mesh, base, mesh)? {
-                    return Ok(found);
-                }
-                searched.push(base.join(mesh).display().to_string());
+            rel = mesh;
+            searched = self.base_dir.iter().cloned().collect();
+        }
+        for root in &searched {
+            if let Some(found) = self.inside(link, mesh, root, rel)? {
+                return Ok(found);
             }
         }
         Err(ModelError::UrdfMeshNotFound {
             file: self.file.to_owned(),
             link: link.to_owned(),
             mesh: mesh.to_owned(),
-            searched,
+            searched: searched
+                .iter()
+                .map(|r| r.join(rel).display().to_string())
+                .collect(),
         })
     }
+}
+
+/// Whether `dir/package.xml` exists and names the package `name` (`<name>NAME</name>`).
+fn is_ros_package(dir: &Path, name: &str) -> bool {
+    let manifest = dir.join("package.xml");
+    let Ok(meta) = std::fs::metadata(&manifest) else {
+        return false;
+    };
+    if !meta.is_file() || meta.len() > 1 << 20 {
+        return false;
+    }
+    std::fs::read_to_string(&manifest).is_ok_and(|text| {
+        text.split("<name>")
+            .nth(1)
+            .and_then(|rest| rest.split("</name>").next())
+            .is_some_and(|n| n.trim() == name)
+    })
 }

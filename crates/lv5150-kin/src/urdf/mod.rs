@@ -18,6 +18,7 @@
 mod family;
 mod mesh;
 mod scan;
+mod select;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -32,10 +33,13 @@ pub use scan::{MAX_BYTES, MAX_DEPTH, MAX_ELEMENTS};
 /// How to load a URDF.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UrdfOptions {
-    /// The link whose frame is the tool frame. `None`: the last link of the chain (from the
-    /// root down through the only branch with revolute joints, then through fixed joints
-    /// while there is exactly one).
+    /// The link whose frame is the tool frame. `None`: chosen by the rule of the module
+    /// documentation (a link fixed to the fifth joint whose name says it is the tool point,
+    /// else the deepest such link that is not a sensor frame).
     pub tool_link: Option<String>,
+    /// The link whose frame poses are given in and the chain starts from. `None`: the
+    /// URDF's root link. A link other than the root must hang from it by fixed joints only.
+    pub base_link: Option<String>,
     /// Folders to look in for `package://NAME/...` meshes (each holding packages, or a
     /// package itself), after the URDF's folder and its parents.
     pub package_paths: Vec<PathBuf>,
@@ -46,7 +50,9 @@ pub struct UrdfOptions {
     pub base_dir: Option<PathBuf>,
     /// Largest deviation accepted from the family's structure: the sine of the angle
     /// between axes that must be parallel or perpendicular, and the offset (m) of the roll
-    /// axis from the arm's plane. Default 1e-9.
+    /// axis from the arm's plane. Default [`UrdfOptions::DEFAULT_TOLERANCE`]; a file within
+    /// it loads as the nearest family member, its fit measured ([`Arm::urdf_fit`]) and its IK
+    /// made exact to the file by refinement.
     pub tolerance: f64,
 }
 
@@ -54,15 +60,38 @@ impl Default for UrdfOptions {
     fn default() -> Self {
         UrdfOptions {
             tool_link: None,
+            base_link: None,
             package_paths: Vec::new(),
             use_ros_package_path: true,
             base_dir: None,
-            tolerance: 1e-9,
+            tolerance: UrdfOptions::DEFAULT_TOLERANCE,
         }
     }
 }
 
 impl UrdfOptions {
+    /// The default tolerance, 1e-3: a milliradian between axes (as a sine) and a millimetre
+    /// of offset. CAD exports round angles to 4–6 digits (1.5708 is 3.7e-6 rad from π/2) and
+    /// place frames to a few micrometres; a real misalignment of a degree (0.017) or a
+    /// centimetre is refused as not of the family.
+    pub const DEFAULT_TOLERANCE: f64 = 1e-3;
+    /// The strict tolerance, 1e-9: only files whose geometry is of the family to rounding.
+    pub const STRICT_TOLERANCE: f64 = 1e-9;
+
+    /// The options with the base link named.
+    #[must_use]
+    pub fn with_base_link(mut self, link: impl Into<String>) -> Self {
+        self.base_link = Some(link.into());
+        self
+    }
+
+    /// The options with another tolerance (see [`UrdfOptions::tolerance`]).
+    #[must_use]
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
+        self
+    }
+
     /// The options with the tool link named.
     #[must_use]
     pub fn with_tool_link(mut self, link: impl Into<String>) -> Self {
@@ -283,10 +312,23 @@ pub struct UrdfLink {
     pub collisions: Vec<Collision>,
 }
 
+/// A mesh reference that could not be resolved: the geometry is left out, the rest loads.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct MissingMesh {
+    /// The link it belongs to.
+    pub link: String,
+    /// The reference as written in the URDF.
+    pub reference: String,
+    /// Whether it is a `<collision>` (else a `<visual>`).
+    pub collision: bool,
+    /// Why it is missing, a sentence for a person.
+    pub reason: String,
+}
+
 /// An arm loaded from URDF, with every link's geometry.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct UrdfModel {
-    /// The arm (its root frame is the URDF's root link frame).
+    /// The arm (its root frame is the base link's frame).
     pub arm: Arm,
     /// The robot's name.
     pub name: String,
@@ -300,6 +342,21 @@ pub struct UrdfModel {
     pub arm_joints: [usize; 5],
     /// Index of the tool link.
     pub tool_link: usize,
+    /// Index of the base link: poses are in its frame.
+    pub base_link: usize,
+    /// `base_from_root`: the URDF root link in the base link's frame (identity when the base
+    /// link is the root).
+    pub base_from_root: Isometry3<f64>,
+    /// Driven joints below the arm's fifth joint, left out of the chain (a gripper's jaw or
+    /// fingers; mimic joints are not listed, they follow these), indices in
+    /// [`UrdfModel::joints`].
+    pub gripper_joints: Vec<usize>,
+    /// Other links the default tool-link rule could have picked as well (empty when the
+    /// choice was clear, or the tool link was named): name one in
+    /// [`UrdfOptions::tool_link`] to choose it.
+    pub tool_link_alternatives: Vec<String>,
+    /// Mesh references that could not be resolved, left out of the visuals and collisions.
+    pub missing_meshes: Vec<MissingMesh>,
 }
 
 /// `root_from_frame` of DH frame `k` (0 base, 1–5 links, anything larger the tool).
@@ -358,13 +415,13 @@ impl UrdfModel {
         v
     }
 
-    /// `root_from_link` of every link by the generic URDF chain: each joint's origin times
-    /// its motion about (or along) its axis, composed from the root. The reference the
-    /// analytic model is checked against. `values` as from [`UrdfModel::joint_values`];
+    /// `base_from_link` of every link by the generic URDF chain: each joint's origin times
+    /// its motion about (or along) its axis, composed from the root. The file's own FK, which
+    /// the analytic model is checked against. `values` as from [`UrdfModel::joint_values`];
     /// missing values are zero.
     #[must_use]
     pub fn chain_fk(&self, values: &[f64]) -> Vec<Isometry3<f64>> {
-        let mut out = vec![Isometry3::identity(); self.links.len()];
+        let mut out = vec![self.base_from_root; self.links.len()];
         for (i, link) in self.links.iter().enumerate() {
             if let Some(ji) = link.parent_joint {
                 let j = &self.joints[ji];
@@ -375,12 +432,21 @@ impl UrdfModel {
         out
     }
 
-    /// `root_from_link` of every link by the analytic model: rigid links from
+    /// `base_from_link` of every link by the analytic model: rigid links from
     /// [`Arm::link_frames`] and [`UrdfLink::dh_frame_from_link`], moving ones (fingers) from
     /// their parent and their joint. `values` as from [`UrdfModel::joint_values`] (only the
-    /// values of moving joints are read; the arm's come from `q`).
+    /// values of moving joints are read; the arm's come from `q`). For an arm the family
+    /// fits only within the tolerance, the file's own chain ([`UrdfModel::chain_fk`]).
     #[must_use]
     pub fn world_from_links(&self, q: &Joints, values: &[f64]) -> Vec<Isometry3<f64>> {
+        if self.arm.spec().chain.is_some() {
+            let mut all = values.to_vec();
+            all.resize(self.joints.len(), 0.0);
+            for (k, &i) in self.arm_joints.iter().enumerate() {
+                all[i] = q[k];
+            }
+            return self.chain_fk(&all);
+        }
         let frames = self.arm.link_frames(q);
         let mut out = vec![Isometry3::identity(); self.links.len()];
         for (i, link) in self.links.iter().enumerate() {
@@ -396,7 +462,8 @@ impl UrdfModel {
     }
 }
 
-const STRING_SOURCE: &str = "<string>";
+/// How a URDF given as text is named in messages.
+const STRING_SOURCE: &str = "the URDF text";
 
 /// Loads a URDF file: the arm and every link's geometry.
 ///
@@ -417,6 +484,14 @@ pub fn load_urdf(path: impl AsRef<Path>, options: &UrdfOptions) -> Result<UrdfMo
         size,
         max: MAX_BYTES,
     };
+    // Regular files only: opening a FIFO blocks until a writer comes, a device never ends.
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(ModelError::UrdfIo {
+            file: file.clone(),
+            reason: "not a regular file".into(),
+        });
+    }
     let f = std::fs::File::open(path).map_err(io)?;
     let meta = f.metadata().map_err(io)?;
     if meta.len() > MAX_BYTES {
@@ -526,6 +601,7 @@ fn load(
 pub(crate) struct Tree {
     pub links: Vec<UrdfLink>,
     pub joints: Vec<UrdfJoint>,
+    pub missing: Vec<MissingMesh>,
 }
 
 fn bad(
@@ -762,18 +838,7 @@ impl Tree {
                 urdf_rs::JointType::Spherical => JointKind::Spherical,
             };
             let parent_from_joint = pose(file, &element, &j.origin)?;
-            let a = j.axis.xyz.0;
-            check_values(file, &element, "axis", &a, 1e6, false)?;
-            let v = Vector3::from(a);
-            let norm = v.norm();
-            if norm.is_nan() || norm <= 1e-9 {
-                return Err(ModelError::UrdfZeroAxis {
-                    file: f(),
-                    joint: j.name.clone(),
-                    axis: a,
-                });
-            }
-            let axis = Unit::new_normalize(v);
+            let axis = joint_axis(file, j, kind)?;
             let (lower, upper) = match kind {
                 JointKind::Revolute | JointKind::Prismatic => {
                     let (lo, hi) = (j.limit.lower, j.limit.upper);
@@ -931,15 +996,22 @@ impl Tree {
             .map(|m| (m.name.as_str(), m))
             .collect();
         let mut links = Vec::with_capacity(order.len());
+        let mut missing = Vec::new();
         for &old in &order {
             let l = &robot.links[old];
             let mut visuals = Vec::new();
             for (k, v) in l.visual.iter().enumerate() {
                 let element = || format!("link {:?} visual {k}", l.name);
+                let found = geometry(file, &element, &l.name, &v.geometry, roots);
+                let Some(geometry) =
+                    keep_missing(found, &l.name, &v.geometry, false, &mut missing)?
+                else {
+                    continue;
+                };
                 visuals.push(Visual {
                     name: v.name.clone(),
                     link_from_geometry: pose(file, &element, &v.origin)?,
-                    geometry: geometry(file, &element, &l.name, &v.geometry, roots)?,
+                    geometry,
                     material: v
                         .material
                         .as_ref()
@@ -950,10 +1022,15 @@ impl Tree {
             let mut collisions = Vec::new();
             for (k, c) in l.collision.iter().enumerate() {
                 let element = || format!("link {:?} collision {k}", l.name);
+                let found = geometry(file, &element, &l.name, &c.geometry, roots);
+                let Some(geometry) = keep_missing(found, &l.name, &c.geometry, true, &mut missing)?
+                else {
+                    continue;
+                };
                 collisions.push(Collision {
                     name: c.name.clone(),
                     link_from_geometry: pose(file, &element, &c.origin)?,
-                    geometry: geometry(file, &element, &l.name, &c.geometry, roots)?,
+                    geometry,
                 });
             }
             links.push(UrdfLink {
@@ -966,8 +1043,80 @@ impl Tree {
                 collisions,
             });
         }
-        Ok(Tree { links, joints })
+        Ok(Tree {
+            links,
+            joints,
+            missing,
+        })
     }
+}
+
+/// A resolved geometry, or `None` with the mesh listed in `missing` when its reference
+/// cannot be resolved (kinematics needs no mesh); other errors pass through.
+fn keep_missing(
+    found: Result<Geometry, ModelError>,
+    link: &str,
+    g: &urdf_rs::Geometry,
+    collision: bool,
+    missing: &mut Vec<MissingMesh>,
+) -> Result<Option<Geometry>, ModelError> {
+    let reason = match found {
+        Ok(g) => return Ok(Some(g)),
+        Err(ModelError::UrdfMeshNotFound { searched, .. }) => {
+            if searched.is_empty() {
+                "not found: a URDF given as text resolves meshes only with a base folder".into()
+            } else {
+                let mut list = searched
+                    .iter()
+                    .take(4)
+                    .cloned()
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                if searched.len() > 4 {
+                    list = format!("{list} and {} more", searched.len() - 4);
+                }
+                format!("not found (looked for {list})")
+            }
+        }
+        Err(ModelError::UrdfMeshOutsideRoots { condition, .. }) => format!("refused: {condition}"),
+        Err(e) => return Err(e),
+    };
+    let reference = match g {
+        urdf_rs::Geometry::Mesh { filename, .. } => filename.clone(),
+        _ => String::new(),
+    };
+    missing.push(MissingMesh {
+        link: link.to_owned(),
+        reference,
+        collision,
+        reason,
+    });
+    Ok(None)
+}
+
+/// The unit axis of a joint: as given for a movable joint (URDF's default is x), refused
+/// when zero; ignored (x) for a fixed joint, whose axis means nothing.
+fn joint_axis(
+    file: &str,
+    j: &urdf_rs::Joint,
+    kind: JointKind,
+) -> Result<Unit<Vector3<f64>>, ModelError> {
+    if !kind.is_single_dof() {
+        return Ok(Vector3::x_axis());
+    }
+    let a = j.axis.xyz.0;
+    let element = || format!("joint {:?}", j.name);
+    check_values(file, &element, "axis", &a, 1e6, false)?;
+    let v = Vector3::from(a);
+    let norm = v.norm();
+    if norm.is_nan() || norm <= 1e-9 {
+        return Err(ModelError::UrdfZeroAxis {
+            file: file.to_owned(),
+            joint: j.name.clone(),
+            axis: a,
+        });
+    }
+    Ok(Unit::new_normalize(v))
 }
 
 /// Index of each name, refusing an empty name or one given twice (`element`: `link` or

@@ -105,6 +105,7 @@ pub fn family_member() -> impl Strategy<Value = Arm> {
                     symmetric_tool: false,
                     home: [0.0; 5],
                     motion: MotionLimits::default(),
+                    chain: None,
                 };
                 Arm::new(spec).expect("valid random arm")
             },

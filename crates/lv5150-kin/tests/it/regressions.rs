@@ -268,6 +268,7 @@ fn free_shoulder_at_a_folded_elbow_respects_the_limits() {
         symmetric_tool: false,
         home: [0.0, 0.0, 0.0, 0.1, 0.0],
         motion: MotionLimits::default(),
+        chain: None,
     };
     let arm = Arm::new(spec).unwrap();
     let q = Joints::new(1e-12, -1.5 * pi, -1e-12, 1e-12, 1e-12);
@@ -331,6 +332,7 @@ fn free_waist_on_the_base_axis_respects_the_roll_limits() {
         symmetric_tool: false,
         home: [0.0, 0.0, 0.0, 0.0, 5e-4],
         motion: MotionLimits::default(),
+        chain: None,
     };
     let arm = Arm::new(spec).unwrap();
     let q = Joints::new(-3.0 * pi, -3.0 * pi, -3.0 * pi, -3.0 * pi, 0.000_500_000_5);

@@ -92,9 +92,6 @@ const CASES: &[(&str, Expect)] = &[
             }
         )
     }),
-    ("six_joints", |e| {
-        matches!(e, ModelError::UrdfJointCount { count: 6, .. })
-    }),
     ("four_joints", |e| {
         matches!(e, ModelError::UrdfJointCount { count: 4, .. })
     }),
@@ -120,26 +117,51 @@ const CASES: &[(&str, Expect)] = &[
     ("entity_bomb", |e| {
         matches!(e, ModelError::UrdfDoctype { .. })
     }),
-    (
-        "mesh_parent_dir",
-        |e| matches!(e, ModelError::UrdfMeshOutsideRoots { link, condition, .. } if link == "l2" && condition.contains("..")),
-    ),
-    (
-        "mesh_package_parent_dir",
-        |e| matches!(e, ModelError::UrdfMeshOutsideRoots { condition, .. } if condition.contains("..")),
-    ),
-    (
-        "mesh_absolute",
-        |e| matches!(e, ModelError::UrdfMeshOutsideRoots { condition, .. } if condition.contains("absolute")),
-    ),
-    (
-        "mesh_file_uri",
-        |e| matches!(e, ModelError::UrdfMeshOutsideRoots { condition, .. } if condition.contains("file://")),
-    ),
-    ("mesh_missing", |e| {
-        matches!(e, ModelError::UrdfMeshNotFound { .. })
+];
+
+type Loads = fn(&lv5150_kin::urdf::UrdfModel) -> bool;
+
+fn missing_reason(m: &lv5150_kin::urdf::UrdfModel, link: &str, text: &str) -> bool {
+    m.missing_meshes
+        .iter()
+        .any(|x| x.link == link && x.reason.contains(text))
+}
+
+/// Corpus files that load (kinematics needs no mesh; a joint after the fifth is a gripper's),
+/// and what the model must say.
+const LOADS: &[(&str, Loads)] = &[
+    ("six_joints", |m| {
+        m.gripper_joints.len() == 1 && m.joints[m.gripper_joints[0]].name == "j6"
+    }),
+    ("mesh_parent_dir", |m| missing_reason(m, "l2", "..")),
+    ("mesh_package_parent_dir", |m| {
+        m.missing_meshes.iter().any(|x| x.reason.contains(".."))
+    }),
+    ("mesh_absolute", |m| {
+        m.missing_meshes
+            .iter()
+            .any(|x| x.reason.contains("absolute"))
+    }),
+    ("mesh_file_uri", |m| {
+        m.missing_meshes
+            .iter()
+            .any(|x| x.reason.contains("file://"))
+    }),
+    ("mesh_missing", |m| {
+        m.missing_meshes
+            .iter()
+            .any(|x| x.reason.contains("not found"))
     }),
 ];
+
+#[test]
+fn corpus_files_that_load_say_what_they_left_out() {
+    for (name, check) in LOADS {
+        let (r, _) = load_timed(&corpus().join(format!("{name}.urdf")));
+        let model = r.unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(check(&model), "{name}: {:?}", model.missing_meshes);
+    }
+}
 
 fn load_timed(
     path: &std::path::Path,
@@ -168,7 +190,12 @@ fn every_corpus_file_gives_its_error() {
         .filter(|n| n != "valid_minimal")
         .collect();
     files.sort();
-    let mut listed: Vec<String> = CASES.iter().map(|(n, _)| (*n).to_owned()).collect();
+    let mut listed: Vec<String> = CASES
+        .iter()
+        .map(|(n, _)| *n)
+        .chain(LOADS.iter().map(|(n, _)| *n))
+        .map(str::to_owned)
+        .collect();
     listed.sort();
     assert_eq!(
         files, listed,
@@ -247,8 +274,9 @@ fn missing_file_is_an_io_error() {
     assert!(matches!(r, Err(ModelError::UrdfIo { .. })), "{r:?}");
 }
 
-/// `package://` meshes resolve against the URDF's folder and parents and the search path;
-/// a symbolic link out of the package is refused.
+/// `package://` meshes resolve below the URDF's folder, in ROS packages above it and in the
+/// search path; what does not resolve (or a symbolic link out of the package) is left out
+/// and listed, and the arm still loads.
 #[test]
 fn package_meshes_resolve_inside_their_roots() {
     let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("urdf_mesh_roots");
@@ -258,6 +286,12 @@ fn package_meshes_resolve_inside_their_roots() {
     std::fs::create_dir_all(pkg.join("meshes")).unwrap();
     std::fs::create_dir_all(root.join("elsewhere/other_pkg/meshes")).unwrap();
     std::fs::write(pkg.join("meshes/l2.stl"), "solid l2\nendsolid l2\n").unwrap();
+    // The URDF's package is found above its folder only as a ROS package of that name.
+    std::fs::write(
+        pkg.join("package.xml"),
+        "<package format=\"3\">\n  <name>my_arm</name>\n</package>\n",
+    )
+    .unwrap();
     std::fs::write(
         root.join("elsewhere/other_pkg/meshes/l3.stl"),
         "solid\nendsolid\n",
@@ -281,11 +315,14 @@ fn package_meshes_resolve_inside_their_roots() {
     let urdf = pkg.join("urdf/arm.urdf");
     std::fs::write(&urdf, &with_meshes).unwrap();
     let options = UrdfOptions::default().with_package_path(root.join("elsewhere"));
-    // `..` is refused even when it would stay in the package.
-    let r = load_urdf(&urdf, &options);
+    // `..` is refused even when it would stay in the package: that mesh is left out.
+    let r = load_urdf(&urdf, &options).unwrap();
     assert!(
-        matches!(r, Err(ModelError::UrdfMeshOutsideRoots { ref link, .. }) if link == "l4"),
-        "{r:?}"
+        r.missing_meshes
+            .iter()
+            .any(|m| m.link == "l4" && m.collision && m.reason.contains("..")),
+        "{:?}",
+        r.missing_meshes
     );
     let fixed = with_meshes.replace("../meshes/l2.stl", "package://my_arm/meshes/l2.stl");
     std::fs::write(&urdf, &fixed).unwrap();
@@ -297,11 +334,21 @@ fn package_meshes_resolve_inside_their_roots() {
             ..UrdfOptions::default()
         },
     );
+    let r = r.unwrap();
     assert!(
-        matches!(r, Err(ModelError::UrdfMeshNotFound { ref mesh, .. }) if mesh.contains("other_pkg")),
-        "{r:?}"
+        r.missing_meshes
+            .iter()
+            .any(|m| m.reference.contains("other_pkg") && m.reason.contains("not found")),
+        "{:?}",
+        r.missing_meshes
     );
     let model = load_urdf(&urdf, &options).unwrap();
+    assert!(
+        model.missing_meshes.is_empty(),
+        "{:?}",
+        model.missing_meshes
+    );
+
     let l2 = &model.links[model.link_index("l2").unwrap()];
     let lv5150_kin::urdf::Geometry::Mesh { path, scale, .. } = &l2.visuals[0].geometry else {
         panic!("mesh")
@@ -317,10 +364,13 @@ fn package_meshes_resolve_inside_their_roots() {
             "package://my_arm/meshes/link.stl\" scale",
         );
         std::fs::write(&urdf, linked).unwrap();
-        let r = load_urdf(&urdf, &options);
+        let r = load_urdf(&urdf, &options).unwrap();
         assert!(
-            matches!(r, Err(ModelError::UrdfMeshOutsideRoots { ref condition, .. }) if condition.contains("symbolic")),
-            "{r:?}"
+            r.missing_meshes
+                .iter()
+                .any(|m| m.link == "l2" && m.reason.contains("symbolic")),
+            "{:?}",
+            r.missing_meshes
         );
     }
     // Relative paths resolve against the URDF's folder; from a string, against base_dir.
@@ -328,12 +378,64 @@ fn package_meshes_resolve_inside_their_roots() {
         r#"<link name="l2"/>"#,
         r#"<link name="l2"><visual><geometry><mesh filename="meshes/l2.stl"/></geometry></visual></link>"#,
     );
-    assert!(matches!(
-        load_urdf_str(&relative, &UrdfOptions::default()),
-        Err(ModelError::UrdfMeshNotFound { .. })
-    ));
+    let from_text = load_urdf_str(&relative, &UrdfOptions::default()).unwrap();
+    assert!(from_text.missing_meshes[0].reason.contains("base folder"));
     let model = load_urdf_str(&relative, &UrdfOptions::default().with_base_dir(&pkg)).unwrap();
     assert!(model.source.is_none());
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+/// An ancestor of the URDF's folder is a package root only as a ROS package of that name;
+/// `package://etc/...` reaches nothing, and the reason lists no path outside the roots.
+#[test]
+fn package_names_do_not_climb_out() {
+    let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("urdf_mesh_escape");
+    let _ = std::fs::remove_dir_all(&root);
+    let pkg = root.join("my_arm");
+    std::fs::create_dir_all(pkg.join("urdf")).unwrap();
+    std::fs::create_dir_all(pkg.join("meshes")).unwrap();
+    std::fs::write(pkg.join("meshes/l2.stl"), "solid l2\nendsolid l2\n").unwrap();
+    let minimal = std::fs::read_to_string(corpus().join("valid_minimal.urdf")).unwrap();
+    let text = minimal
+        .replace(
+            r#"<link name="l2"/>"#,
+            r#"<link name="l2"><visual><geometry><mesh filename="package://my_arm/meshes/l2.stl"/></geometry></visual></link>"#,
+        )
+        .replace(
+            r#"<link name="l3"/>"#,
+            r#"<link name="l3"><visual><geometry><mesh filename="package://etc/passwd"/></geometry></visual></link>"#,
+        );
+    let urdf = pkg.join("urdf/arm.urdf");
+    std::fs::write(&urdf, &text).unwrap();
+    let options = UrdfOptions {
+        use_ros_package_path: false,
+        ..UrdfOptions::default()
+    };
+    let r = load_urdf(&urdf, &options).unwrap();
+    assert!(
+        r.missing_meshes.iter().any(|m| m.link == "l2"),
+        "{:?}",
+        r.missing_meshes
+    );
+    let m = r.missing_meshes.iter().find(|m| m.link == "l3").unwrap();
+    let listed = m
+        .reason
+        .trim_start_matches("not found (looked for ")
+        .trim_end_matches(')');
+    for path in listed.split(", ") {
+        assert!(path.starts_with(root.to_str().unwrap()), "{m:?}");
+    }
+    std::fs::write(
+        pkg.join("package.xml"),
+        "<package format=\"3\"><name>my_arm</name></package>",
+    )
+    .unwrap();
+    let r = load_urdf(&urdf, &options).unwrap();
+    assert!(
+        !r.missing_meshes.iter().any(|m| m.link == "l2"),
+        "{:?}",
+        r.missing_meshes
+    );
     std::fs::remove_dir_all(&root).unwrap();
 }
 

@@ -3,6 +3,7 @@
 mod assets;
 mod corpus;
 mod properties;
+mod real;
 mod writer;
 
 use lv5150_kin::Joints;

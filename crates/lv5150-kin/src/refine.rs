@@ -1,0 +1,135 @@
+//! IK exact to a file that the family fits only within a tolerance (CAD-rounded axes, a roll
+//! axis a fraction of a millimetre off the arm's plane): the closed form on the nearest family
+//! model gives the eight branches, and each is refined on the file's own chain by a few
+//! Gauss–Newton steps, so every reported solution reproduces the target by the file's FK
+//! within [`REFINED_TOLERANCE`].
+
+use nalgebra::{Isometry3, IsometryMatrix3};
+
+use crate::fk::to_isometry;
+use crate::ik::{Candidates, Mode, REFINED_TOLERANCE};
+use crate::{Arm, CandidateStatus, IkError, IkOptions, Joints, SerialChain, Solution, Xyzpr};
+
+impl Arm {
+    /// The candidates of an arm whose FK is a file's chain (see the module documentation).
+    pub(crate) fn candidates_refined(
+        &self,
+        chain: &SerialChain,
+        target: &IsometryMatrix3<f64>,
+        current: &Joints,
+        mode: Mode,
+    ) -> Candidates {
+        // The closed form needs a pose of the family model: the target turned into its plane.
+        let (seed_target, angle) = self.nearest_reachable_dh(target);
+        let mut all = self.closed_form(&seed_target, current, mode, true);
+        let fit = self.urdf_fit().map_or(0.0, |f| f.position_m);
+        let goal = to_isometry(target);
+        let mut converged = false;
+        for cand in &mut all.candidates {
+            let Some(seed) = cand.q else { continue };
+            match cand.status {
+                CandidateStatus::Solution | CandidateStatus::OutsideLimits { .. } => {}
+                CandidateStatus::OutOfReach { distance } if distance <= 100.0 * fit + 1e-6 => {}
+                _ => continue,
+            }
+            let (q, dp, dr) = chain.refine(&goal, &seed);
+            cand.position_error = dp;
+            cand.rotation_error = dr;
+            if !(dp <= REFINED_TOLERANCE && dr <= REFINED_TOLERANCE) {
+                if !matches!(cand.status, CandidateStatus::OutOfReach { .. }) {
+                    cand.status = CandidateStatus::NotConverged;
+                }
+                continue;
+            }
+            converged = true;
+            let (q, outside, displacement, flipped) = self.reduce_to_limits(&q, current);
+            cand.q = Some(q);
+            cand.displacement = displacement;
+            cand.roll_flipped = flipped;
+            cand.status = if outside.is_empty() {
+                CandidateStatus::Solution
+            } else {
+                CandidateStatus::OutsideLimits { joints: outside }
+            };
+        }
+        for cand in &mut all.candidates {
+            if matches!(cand.status, CandidateStatus::OutOfReach { .. }) {
+                cand.q = None;
+            }
+        }
+        all.plane_angle = if converged { 0.0 } else { angle };
+        all
+    }
+
+    /// The nearest pose the file's chain reaches with the target's position, from the
+    /// family's nearest reachable pose; `None` when no branch reaches the position.
+    fn nearest_reachable_refined(
+        &self,
+        chain: &SerialChain,
+        target: &IsometryMatrix3<f64>,
+        current: &Joints,
+    ) -> Option<IsometryMatrix3<f64>> {
+        let (seed_target, _) = self.nearest_reachable_dh(target);
+        let seeds = self.closed_form(&seed_target, current, Mode::Choose, true);
+        let goal = to_isometry(target);
+        let mut best: Option<(f64, f64, Joints)> = None;
+        for cand in &seeds.candidates {
+            let Some(seed) = cand.q else { continue };
+            let (q, dp, dr) = chain.refine_position_first(&goal, &seed);
+            if dp > REFINED_TOLERANCE {
+                continue;
+            }
+            let moved = self.reduce_to_limits(&q, current).2;
+            if best.is_none_or(|(r, d, _)| (dr, moved) < (r - 1e-12, d)) {
+                best = Some((dr, moved, q));
+            }
+        }
+        best.map(|(_, _, q)| self.fk_frame(&q))
+    }
+
+    /// [`Arm::nearest_reachable`] for any arm: the family's projection, or for a file's chain
+    /// the nearest pose it reaches with the target's position.
+    pub(crate) fn nearest_reachable_any(
+        &self,
+        target: &IsometryMatrix3<f64>,
+        current: &Joints,
+    ) -> (IsometryMatrix3<f64>, f64) {
+        let (dh, angle) = self.nearest_reachable_dh(target);
+        let Some(chain) = self.refined() else {
+            return (dh, angle);
+        };
+        match self.nearest_reachable_refined(chain, target, current) {
+            Some(reached) => {
+                let turned = reached.rotation.angle_to(&target.rotation);
+                (reached, turned)
+            }
+            None => (dh, angle),
+        }
+    }
+
+    /// Solves the nearest reachable pose of `target` (the position kept).
+    pub(crate) fn ik_nearest_frame(
+        &self,
+        target: &IsometryMatrix3<f64>,
+        current: &Joints,
+    ) -> Result<(Solution, Isometry3<f64>, f64), IkError> {
+        let (reachable, angle) = self.nearest_reachable_any(target, current);
+        let solution = self.choose(&reachable, current, IkOptions::default())?;
+        Ok((solution, to_isometry(&reachable), angle))
+    }
+
+    /// [`Arm::ik_xyzpr`]: for a file's chain, the position exactly and the orientation
+    /// nearest the pitch and roll asked (the file's roll axis need not lie in the plane the
+    /// pitch is measured in).
+    pub(crate) fn ik_xyzpr_any(
+        &self,
+        xyzpr: &Xyzpr,
+        current: &Joints,
+    ) -> Result<Solution, IkError> {
+        let t = self.frame_from_xyzpr(xyzpr, current)?;
+        if self.refined().is_some() {
+            return self.ik_nearest_frame(&t, current).map(|(s, _, _)| s);
+        }
+        self.choose(&t, current, IkOptions::default())
+    }
+}
