@@ -197,6 +197,14 @@ pub enum ModelError {
         /// The missing link (or joint).
         link: String,
     },
+    /// Mimic joints follow each other in a circle.
+    #[error("{file}: joint {joint:?} mimics itself through a circle of mimic joints")]
+    UrdfMimicCycle {
+        /// The file (or `the URDF text`).
+        file: String,
+        /// A joint on the circle.
+        joint: String,
+    },
     /// A link is the child of two joints.
     #[error("{file}: link {link:?} is the child of two joints, {first:?} and {second:?}")]
     UrdfTwoParents {

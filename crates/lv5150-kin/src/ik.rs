@@ -431,12 +431,12 @@ impl Arm {
     ///
     /// From the tool point when it is clear of the base axis; otherwise from whichever of the
     /// wrist point and the approach vector is the better conditioned; when all lie on the
-    /// axis θ1 is free and the current θ1 is kept.
-    fn facing(&self, r: &Matrix3<f64>, p: &Vector3<f64>, current_theta1: f64) -> (f64, f64) {
+    /// axis θ1 is free and the current θ1 is kept (the flag says so).
+    fn facing(&self, r: &Matrix3<f64>, p: &Vector3<f64>, current_theta1: f64) -> (f64, f64, bool) {
         let scale = self.scale;
         let ph = len2(p.x, p.y);
         if ph >= 1e-6 * scale {
-            return (p.x / ph, p.y / ph);
+            return (p.x / ph, p.y / ph, false);
         }
         let a = r.column(2);
         let w = p - a * self.dh().d5;
@@ -453,10 +453,10 @@ impl Arm {
             (quality, x, y, h)
         };
         if quality > 1e-13 {
-            (x / h, y / h)
+            (x / h, y / h, false)
         } else {
             let (s, c) = current_theta1.sin_cos();
-            (c, s)
+            (c, s, true)
         }
     }
 
@@ -615,6 +615,31 @@ impl Arm {
         Some(th)
     }
 
+    /// With the tool point, the wrist and the approach all on the base axis, only θ1 − θ5
+    /// (approach down, C234 = 1) or θ1 + θ5 (up) is fixed by the target: returns the DH
+    /// angles with the roll on the bound of its limits nearest `q[4]` and θ1 turned to keep
+    /// the orientation. The caller keeps them only if FK still reproduces the target.
+    fn turn_roll_into_limits(&self, thetas: &[f64; 5], q: &Joints, c234: f64) -> Option<[f64; 5]> {
+        let j = &self.joints()[4];
+        let wrap = |d: f64| d - 2.0 * PI * (d / (2.0 * PI)).round();
+        let (to_lower, to_upper) = (wrap(j.lower - q[4]), wrap(j.upper - q[4]));
+        let to_inside = |d: f64| if d.is_finite() { d } else { f64::INFINITY };
+        let delta = if to_inside(to_lower).abs() <= to_inside(to_upper).abs() {
+            // Just inside the bound, so rounding keeps it within.
+            to_lower + 0.5 * LIMIT_TOLERANCE
+        } else {
+            to_upper - 0.5 * LIMIT_TOLERANCE
+        };
+        if !delta.is_finite() {
+            return None;
+        }
+        let d5 = j.direction.sign() * delta;
+        let mut th = *thetas;
+        th[4] += d5;
+        th[0] += c234.signum() * d5;
+        Some(th)
+    }
+
     /// [`Arm::ik_candidates`] on a validated target.
     pub(crate) fn candidates_checked(
         &self,
@@ -693,7 +718,7 @@ impl Arm {
         let tool_t = self.tool_m.map(|t| t.translation.vector);
         let p_tool = tool_t.map(|t| p + r * t);
 
-        let (c1, s1) = self.facing(r, &p, cur_th[0]);
+        let (c1, s1, theta1_free) = self.facing(r, &p, cur_th[0]);
         let theta1 = atan2(s1, c1);
 
         // The plane through the base axis and the tool point, and the approach's angle to it.
@@ -904,6 +929,22 @@ impl Arm {
                         if let Some((q2, displacement2, flipped2, pe, re)) = best {
                             (q, outside, displacement, flipped) =
                                 (q2, JointSet::EMPTY, displacement2, flipped2);
+                            (position_error, rotation_error) = (pe, re);
+                        }
+                    }
+                    if exact
+                        && theta1_free
+                        && outside.contains(4)
+                        && let Some(th) = self.turn_roll_into_limits(&thetas, &q, c234)
+                    {
+                        let (q2, outside2, displacement2, flipped2) = to_joints(&th);
+                        let (pe, re) = errors(&Trig::from_thetas(&th));
+                        if outside2.is_empty()
+                            && pe <= POSITION_TOLERANCE
+                            && re <= ROTATION_TOLERANCE
+                        {
+                            (q, outside, displacement, flipped) =
+                                (q2, outside2, displacement2, flipped2);
                             (position_error, rotation_error) = (pe, re);
                         }
                     }

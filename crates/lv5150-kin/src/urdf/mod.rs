@@ -882,8 +882,16 @@ impl Tree {
                 ("limit velocity", j.limit.velocity),
                 ("limit acceleration", j.limit.acceleration),
             ] {
-                if x.is_nan() || x < 0.0 {
-                    return Err(bad(file, element(), field, x, "must be a number >= 0"));
+                // +inf is how urdf-rs reports a missing acceleration; a finite value above
+                // 1e6 (rad/s, m/s, per second) is no real joint's.
+                if x.is_nan() || x < 0.0 || (x.is_finite() && x > 1e6) {
+                    return Err(bad(
+                        file,
+                        element(),
+                        field,
+                        x,
+                        "must be a number from 0 (not given) to 1e6",
+                    ));
                 }
             }
             let mimic = match &j.mimic {
@@ -937,6 +945,7 @@ impl Tree {
                 arm_joint: None,
             });
         }
+        check_mimic_cycles(&joints, file)?;
         // One root, every link reachable from it (else a cycle).
         let root_links: Vec<usize> = (0..robot.links.len())
             .filter(|&i| parent_of[i].is_none())
@@ -1049,6 +1058,34 @@ impl Tree {
             missing,
         })
     }
+}
+
+/// Refuses mimic joints that follow each other in a circle (no value would satisfy them).
+fn check_mimic_cycles(joints: &[UrdfJoint], file: &str) -> Result<(), ModelError> {
+    // 0: not visited, 1: on the current path, 2: done (leads to a joint that is not a mimic).
+    let mut state = vec![0u8; joints.len()];
+    for start in 0..joints.len() {
+        let mut path = Vec::new();
+        let mut i = start;
+        while state[i] == 0 {
+            state[i] = 1;
+            path.push(i);
+            match &joints[i].mimic {
+                Some(m) => i = m.joint,
+                None => break,
+            }
+        }
+        if state[i] == 1 && joints[i].mimic.is_some() && path.contains(&i) {
+            return Err(ModelError::UrdfMimicCycle {
+                file: file.to_owned(),
+                joint: joints[i].name.clone(),
+            });
+        }
+        for p in path {
+            state[p] = 2;
+        }
+    }
+    Ok(())
 }
 
 /// A resolved geometry, or `None` with the mesh listed in `missing` when its reference

@@ -287,13 +287,11 @@ fn free_shoulder_at_a_folded_elbow_respects_the_limits() {
     }
 }
 
-/// `from_dh`, NOT FIXED YET: with a1 = a4 = d5 = 0 and a folded elbow (a2 = a3) the tool
-/// point is on the base axis and θ1 is free; the solver keeps the current θ1, and θ5, which
-/// then compensates, lands 90° outside the narrow roll limits [1e-9, 1e-3] rad, though
-/// another θ1 satisfies them. The fix is the analogue of the free-θ2 one (try the θ1 that
-/// puts θ5 on a bound of its limits); kept ignored until it is made.
+/// `from_dh`: with a1 = a4 = d5 = 0 and a folded elbow (a2 = a3) the tool point is on the
+/// base axis and θ1 is free; the solver kept the current θ1, and θ5, which then compensates,
+/// landed 90° outside the narrow roll limits [1e-9, 1e-3] rad, though another θ1 satisfies
+/// them. Now θ5 goes on the nearest bound of its limits and θ1 turns to keep the pose.
 #[test]
-#[ignore = "known: free θ1 on the base axis does not consider the roll limits"]
 fn free_waist_on_the_base_axis_respects_the_roll_limits() {
     use lv5150_kin::{ArmSpec, DhParams, Direction, Joint, MotionLimits};
     use nalgebra::Isometry3;
@@ -343,4 +341,5 @@ fn free_waist_on_the_base_axis_respects_the_roll_limits() {
         .unwrap_or_else(|e| panic!("FK of {q:?} unreachable: {e}"));
     let (dp, dr) = residual(&arm, &s.q, &target);
     assert!(dp <= 1e-9 && dr <= 1e-9);
+    assert!(arm.limit_violations(&s.q).is_empty(), "{:?}", s.q);
 }

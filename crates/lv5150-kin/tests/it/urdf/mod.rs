@@ -1,5 +1,6 @@
 //! URDF loading: the assets, generated family members, the hostile corpus.
 
+mod allowed;
 mod assets;
 mod corpus;
 mod properties;

@@ -24,6 +24,7 @@ fn disguise() -> impl Strategy<Value = Disguise> {
             spins,
             shifts,
             fixed,
+            digits: None,
         })
 }
 
@@ -54,6 +55,48 @@ proptest! {
             let (dp, dr) = residual(loaded, &qc, &target);
             prop_assert!(dp <= 1e-9 && dr <= 1e-9, "residual {dp:e} m {dr:e} rad");
             prop_assert!(pose_diff(&loaded.fk(&qc), &target) <= 1e-9);
+            found |= same_mod_2pi(&qc, &q, 1e-6);
+        }
+        prop_assert!(found, "{q:?} not among the solutions {:#?}", all.candidates);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(120))]
+
+    /// Family members written with every number rounded to 4 or 5 decimals, joints tip
+    /// first: they load with no options as the nearest family member, report a fit of the
+    /// size the rounding implies, and solve exactly to the file's own chain.
+    #[test]
+    fn rounded_family_members_load_as_fits_and_solve_exactly_to_the_file(
+        arm in family_member(),
+        d in disguise(),
+        digits in 4usize..=5,
+        q in prop::array::uniform5(-PI..PI),
+        current in prop::array::uniform5(-PI..PI),
+    ) {
+        let (q, current) = (Joints::from(q), Joints::from(current));
+        let xml = urdf_of(&arm, &Disguise { digits: Some(digits), ..d });
+        let model = load_urdf_str(&xml, &UrdfOptions::default())
+            .map_err(|e| TestCaseError::fail(format!("{e}\n{xml}")))?;
+        let loaded = &model.arm;
+        let fit = loaded.urdf_fit().unwrap();
+        prop_assert!(!fit.is_exact(), "{fit:?}");
+        // Rounding moves each of ~7 origins by half a unit of the last digit, over lever arms
+        // of about a metre.
+        let unit = 10f64.powi(-i32::try_from(digits).unwrap());
+        prop_assert!(fit.position_m <= 60.0 * unit && fit.rotation_rad <= 60.0 * unit, "{fit:?}");
+        // FK of the loaded arm is the file's.
+        let values = model.joint_values(&q, &[]);
+        let file = model.chain_fk(&values)[model.tool_link];
+        prop_assert!(pose_diff(&loaded.fk(&q), &file) <= 1e-12);
+        // IK: every solution reproduces the target by the file's FK, the original among them.
+        let all = loaded.ik_candidates(&file, &current).unwrap();
+        let mut found = false;
+        for c in all.solutions() {
+            let qc = c.q.unwrap();
+            let reached = model.chain_fk(&model.joint_values(&qc, &[]))[model.tool_link];
+            prop_assert!(pose_diff(&reached, &file) <= 1e-10, "{:e}", pose_diff(&reached, &file));
             found |= same_mod_2pi(&qc, &q, 1e-6);
         }
         prop_assert!(found, "{q:?} not among the solutions {:#?}", all.candidates);

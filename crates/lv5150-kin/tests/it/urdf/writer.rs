@@ -14,14 +14,30 @@ pub struct Disguise {
     pub spins: [[f64; 3]; 5],
     pub shifts: [f64; 5],
     pub fixed: ([f64; 3], [f64; 3]),
+    /// Every number rounded to this many decimals (as CAD exports do), and the joints listed
+    /// tip first; `None`: exact numbers in chain order.
+    pub digits: Option<usize>,
 }
 
-fn origin(t: &Isometry3<f64>) -> String {
+fn num(x: f64, digits: Option<usize>) -> String {
+    match digits {
+        Some(d) => format!("{x:.d$}"),
+        None => format!("{x}"),
+    }
+}
+
+fn origin(t: &Isometry3<f64>, d: Option<usize>) -> String {
     let v = t.translation.vector;
     let (r, p, y) = t.rotation.euler_angles();
+    let n = |x| num(x, d);
     format!(
-        r#"<origin xyz="{} {} {}" rpy="{r} {p} {y}"/>"#,
-        v.x, v.y, v.z
+        r#"<origin xyz="{} {} {}" rpy="{} {} {}"/>"#,
+        n(v.x),
+        n(v.y),
+        n(v.z),
+        n(r),
+        n(p),
+        n(y)
     )
 }
 
@@ -42,6 +58,9 @@ pub fn urdf_of(arm: &Arm, d: &Disguise) -> String {
     for l in ["root", "l1", "l1b", "l2", "l3", "l4", "l5", "tip"] {
         writeln!(s, r#"  <link name="{l}"/>"#).unwrap();
     }
+    let digits = d.digits;
+    let n = |x| num(x, digits);
+    let mut lines = Vec::new();
     let mut prev = Isometry3::identity();
     let parents = ["root", "l1b", "l2", "l3", "l4"];
     let children = ["l1", "l2", "l3", "l4", "l5"];
@@ -54,12 +73,10 @@ pub fn urdf_of(arm: &Arm, d: &Disguise) -> String {
         let mut parent_frame = prev;
         if k == 1 {
             // A fixed joint l1 -> l1b before the shoulder.
-            writeln!(
-                s,
+            lines.push(format!(
                 r#"  <joint name="fixed_1" type="fixed"><parent link="l1"/><child link="l1b"/>{}</joint>"#,
-                origin(&fixed)
-            )
-            .unwrap();
+                origin(&fixed, digits)
+            ));
             parent_frame = prev * fixed;
         }
         let o = parent_frame.inverse() * joint_frames[k];
@@ -75,27 +92,29 @@ pub fn urdf_of(arm: &Arm, d: &Disguise) -> String {
         } else {
             ("continuous", String::new())
         };
-        writeln!(
-            s,
+        lines.push(format!(
             r#"  <joint name="{}" type="{kind}"><parent link="{}"/><child link="{}"/>{}<axis xyz="{} {} {}"/>{limit}</joint>"#,
             j.name,
             parents[k],
             children[k],
-            origin(&o),
-            a.x,
-            a.y,
-            a.z
-        )
-        .unwrap();
+            origin(&o, digits),
+            n(a.x),
+            n(a.y),
+            n(a.z)
+        ));
         prev = joint_frames[k];
     }
     let tip = prev.inverse() * frames.tool;
-    writeln!(
-        s,
+    lines.push(format!(
         r#"  <joint name="tip_joint" type="fixed"><parent link="l5"/><child link="tip"/>{}</joint>"#,
-        origin(&tip)
-    )
-    .unwrap();
+        origin(&tip, digits)
+    ));
+    if digits.is_some() {
+        lines.reverse();
+    }
+    for line in lines {
+        writeln!(s, "{line}").unwrap();
+    }
     s.push_str("</robot>\n");
     s
 }
