@@ -59,8 +59,8 @@ impl SerialChain {
     /// Refines `seed` by Gauss–Newton steps on this chain towards `target` (`root_from_tool`).
     ///
     /// Returns the joints and the final position (m) and rotation (rad) errors. Stops when
-    /// both are below `1e-14` relative to the chain's size, when a step no longer improves, or
-    /// after a few steps; the caller judges convergence by the errors.
+    /// both are below `1e-13`, when no step improves, or after a few steps; the caller judges
+    /// convergence by the errors.
     #[must_use]
     pub fn refine(&self, target: &Isometry3<f64>, seed: &Joints) -> (Joints, f64, f64) {
         let mut q = *seed;
@@ -69,8 +69,14 @@ impl SerialChain {
         // Levenberg–Marquardt: Gauss–Newton steps (tiny damping) while they improve, more
         // damping when one does not (near singular sets, where full steps overshoot).
         let mut lambda = 1e-12;
-        for _ in 0..MAX_STEPS {
-            if e.fixed_rows::<3>(0).norm() < 1e-15 && e.fixed_rows::<3>(3).norm() < 1e-15 {
+        for step in 0..MAX_STEPS {
+            // Converging from a seed within the fit takes a few steps; far off after several,
+            // the target is not this branch's (or not the chain's) to reach.
+            if step >= 6 && cost > 1e-8 {
+                break;
+            }
+            // Well within any tolerance a caller asks (one more step from 1e-7 gets here).
+            if e.fixed_rows::<3>(0).norm() < 1e-13 && e.fixed_rows::<3>(3).norm() < 1e-13 {
                 break;
             }
             let j = jacobian_of(&self.axes, &frames);
@@ -95,6 +101,10 @@ impl SerialChain {
                     (q, frames, e, cost) = (next, next_frames, next_e, next_cost);
                     lambda = (lambda * 0.01).max(1e-12);
                     improved = true;
+                    break;
+                }
+                if cost < 1e-22 {
+                    // At rounding already: no step can improve, none needs to.
                     break;
                 }
                 lambda *= 100.0;

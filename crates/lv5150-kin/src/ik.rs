@@ -416,6 +416,14 @@ pub(crate) fn check_current(current: &Joints) -> Result<(), IkError> {
 
 impl Arm {
     /// The flange (DH frame 5) pose in the DH base frame for a tool pose in the root frame.
+    pub(crate) fn flange_in_base_frame(
+        &self,
+        target: &IsometryMatrix3<f64>,
+    ) -> IsometryMatrix3<f64> {
+        self.flange_in_base(target)
+    }
+
+    /// The flange (DH frame 5) pose in the DH base frame for a tool pose in the root frame.
     fn flange_in_base(&self, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
         let mut f = match &self.mount_m {
             Some(m) => m.inverse() * target,
@@ -661,7 +669,7 @@ impl Arm {
     ) -> Candidates {
         match self.refined() {
             Some(chain) => self.candidates_refined(chain, target, current, mode),
-            None => self.closed_form(target, current, mode, false),
+            None => self.closed_form(target, current, mode, false, None),
         }
     }
 
@@ -700,7 +708,8 @@ impl Arm {
     }
 
     /// The closed form: the eight candidates of the DH model. With `seeds`, candidates just
-    /// out of reach keep the joints of the nearest pose (a seed for refinement).
+    /// out of reach keep the joints of the nearest pose (a seed for refinement); `theta1`
+    /// replaces the facing direction found from the target (a seed's).
     #[allow(clippy::too_many_lines)] // one pass over the closed form reads best unbroken
     pub(crate) fn closed_form(
         &self,
@@ -708,6 +717,7 @@ impl Arm {
         current: &Joints,
         mode: Mode,
         seeds: bool,
+        theta1: Option<f64>,
     ) -> Candidates {
         let f = self.flange_in_base(target);
         let r = f.rotation.matrix();
@@ -718,7 +728,13 @@ impl Arm {
         let tool_t = self.tool_m.map(|t| t.translation.vector);
         let p_tool = tool_t.map(|t| p + r * t);
 
-        let (c1, s1, theta1_free) = self.facing(r, &p, cur_th[0]);
+        let (c1, s1, theta1_free) = match theta1 {
+            Some(t) => {
+                let (s, c) = libm::sincos(t);
+                (c, s, false)
+            }
+            None => self.facing(r, &p, cur_th[0]),
+        };
         let theta1 = atan2(s1, c1);
 
         // The plane through the base axis and the tool point, and the approach's angle to it.
@@ -1061,17 +1077,30 @@ impl Arm {
     ) -> (IsometryMatrix3<f64>, f64) {
         let f = self.flange_in_base(target);
         let p = f.translation.vector;
-        let a = f.rotation.matrix().column(2).into_owned();
         let ph = len2(p.x, p.y);
         if ph <= POSITION_TOLERANCE {
             return (*target, 0.0);
         }
-        let normal = Vector3::new(-p.y / ph, p.x / ph, 0.0);
+        self.approach_into_plane(target, p.y.atan2(p.x))
+    }
+
+    /// The target with its approach turned, about the tool point, into the vertical plane
+    /// through the base axis at azimuth `facing` (DH base frame), and the angle turned.
+    pub(crate) fn approach_into_plane(
+        &self,
+        target: &IsometryMatrix3<f64>,
+        facing: f64,
+    ) -> (IsometryMatrix3<f64>, f64) {
+        let f = self.flange_in_base(target);
+        let p = f.translation.vector;
+        let a = f.rotation.matrix().column(2).into_owned();
+        let (s, c) = libm::sincos(facing);
+        let normal = Vector3::new(-s, c, 0.0);
         let off = a.dot(&normal);
         let mut projected = a - normal * off;
         if projected.norm() < 1e-12 {
             // Approach perpendicular to the plane: turn it outward, away from the base axis.
-            projected = Vector3::new(p.x / ph, p.y / ph, 0.0);
+            projected = Vector3::new(c, s, 0.0);
         }
         // The rotation about a × projected, with an angle exact for tiny tilts (nalgebra's
         // `rotation_between` uses acos, which rounds tilts below ~1e-8 rad to zero).

@@ -4,11 +4,18 @@
 //! Gauss–Newton steps, so every reported solution reproduces the target by the file's FK
 //! within [`REFINED_TOLERANCE`].
 
+use std::f64::consts::PI;
+
 use nalgebra::{Isometry3, IsometryMatrix3};
 
 use crate::fk::to_isometry;
 use crate::ik::{Candidates, Mode, REFINED_TOLERANCE};
 use crate::{Arm, CandidateStatus, IkError, IkOptions, Joints, SerialChain, Solution, Xyzpr};
+
+/// How much farther (weighted rad) than the best refined solution a seed may be and still be
+/// refined for the choice: refinement moves a seed by about the fit (a millimetre, a
+/// milliradian) divided by a lever arm, far less than this.
+const CHOICE_MARGIN: f64 = 0.05;
 
 impl Arm {
     /// The candidates of an arm whose FK is a file's chain (see the module documentation).
@@ -21,16 +28,111 @@ impl Arm {
     ) -> Candidates {
         // The closed form needs a pose of the family model: the target turned into its plane.
         let (seed_target, angle) = self.nearest_reachable_dh(target);
-        let mut all = self.closed_form(&seed_target, current, mode, true);
+        let mut all = self.refine_pass(chain, target, &seed_target, current, mode, None);
+        // Near the base axis the facing direction from the tool point is off by about the
+        // fit over the distance: seed again from the wrist point and the approach.
+        for hint in self.theta1_hints(target) {
+            let (hinted, _) = self.approach_into_plane(target, hint);
+            let other = self.refine_pass(chain, target, &hinted, current, mode, Some(hint));
+            for (mine, theirs) in all.candidates.iter_mut().zip(other.candidates) {
+                let exact = |c: &crate::Candidate| {
+                    matches!(
+                        c.status,
+                        CandidateStatus::Solution | CandidateStatus::OutsideLimits { .. }
+                    )
+                };
+                let better = match (exact(mine), exact(&theirs)) {
+                    (false, true) => true,
+                    (true, true) => {
+                        matches!(theirs.status, CandidateStatus::Solution)
+                            && (!matches!(mine.status, CandidateStatus::Solution)
+                                || theirs.displacement < mine.displacement)
+                    }
+                    _ => false,
+                };
+                if better {
+                    *mine = theirs;
+                }
+            }
+        }
+        let converged = all.candidates.iter().any(|c| {
+            matches!(
+                c.status,
+                CandidateStatus::Solution | CandidateStatus::OutsideLimits { .. }
+            )
+        });
+        all.plane_angle = if converged { 0.0 } else { angle };
+        all
+    }
+
+    /// Other facing directions to seed from when the family's flange point is within a few
+    /// few tens of fits of the base axis: those of the wrist point and of the approach.
+    fn theta1_hints(&self, target: &IsometryMatrix3<f64>) -> Vec<f64> {
+        let fit = self.urdf_fit().map_or(0.0, |f| f.position_m);
+        let f = self.flange_in_base_frame(target);
+        let p = f.translation.vector;
+        if p.xy().norm() > 30.0 * fit {
+            return Vec::new();
+        }
+        let a = f.rotation.matrix().column(2).into_owned();
+        let w = p - a * self.dh().d5;
+        let mut hints = Vec::new();
+        for v in [w, a] {
+            if v.xy().norm() > 1e-6 {
+                let t = libm::atan2(v.y, v.x);
+                hints.push(t);
+                hints.push(if t > 0.0 { t - PI } else { t + PI });
+            }
+        }
+        hints
+    }
+
+    /// One pass of the closed form (facing `theta1` when given) and the refinement.
+    fn refine_pass(
+        &self,
+        chain: &SerialChain,
+        target: &IsometryMatrix3<f64>,
+        seed_target: &IsometryMatrix3<f64>,
+        current: &Joints,
+        mode: Mode,
+        theta1: Option<f64>,
+    ) -> Candidates {
+        let mut all = self.closed_form(seed_target, current, mode, true, theta1);
         let fit = self.urdf_fit().map_or(0.0, |f| f.position_m);
         let goal = to_isometry(target);
-        let mut converged = false;
-        for cand in &mut all.candidates {
+        // Nearest seeds first. For the choice alone, a seed farther than the best refined
+        // solution by more than refinement can move it (the fit bounds that) is not refined.
+        let mut order: [usize; 8] = std::array::from_fn(|i| i);
+        order.sort_unstable_by(|&a, &b| {
+            let key = |i: usize| {
+                let c = &all.candidates[i];
+                if c.q.is_some() {
+                    c.displacement
+                } else {
+                    f64::INFINITY
+                }
+            };
+            key(a).total_cmp(&key(b)).then(a.cmp(&b))
+        });
+        let mut best = f64::INFINITY;
+        for index in order {
+            let cand = &mut all.candidates[index];
             let Some(seed) = cand.q else { continue };
             match cand.status {
                 CandidateStatus::Solution | CandidateStatus::OutsideLimits { .. } => {}
-                CandidateStatus::OutOfReach { distance } if distance <= 100.0 * fit + 1e-6 => {}
+                CandidateStatus::OutOfReach { distance } if distance <= 2.0 * fit + 1e-9 => {}
+                // A hinted facing puts the seed target a fit off the family's plane: its
+                // candidates are near solutions, not exact ones.
+                CandidateStatus::NotASolution
+                    if theta1.is_some()
+                        && cand.position_error <= 10.0 * fit + 1e-9
+                        && cand.rotation_error <= 0.1 => {}
                 _ => continue,
+            }
+            if mode == Mode::Choose && cand.displacement > best + CHOICE_MARGIN {
+                cand.q = None;
+                cand.status = CandidateStatus::NotASolution;
+                continue;
             }
             let (q, dp, dr) = chain.refine(&goal, &seed);
             cand.position_error = dp;
@@ -41,12 +143,12 @@ impl Arm {
                 }
                 continue;
             }
-            converged = true;
             let (q, outside, displacement, flipped) = self.reduce_to_limits(&q, current);
             cand.q = Some(q);
             cand.displacement = displacement;
             cand.roll_flipped = flipped;
             cand.status = if outside.is_empty() {
+                best = best.min(displacement);
                 CandidateStatus::Solution
             } else {
                 CandidateStatus::OutsideLimits { joints: outside }
@@ -57,7 +159,6 @@ impl Arm {
                 cand.q = None;
             }
         }
-        all.plane_angle = if converged { 0.0 } else { angle };
         all
     }
 
@@ -70,7 +171,7 @@ impl Arm {
         current: &Joints,
     ) -> Option<IsometryMatrix3<f64>> {
         let (seed_target, _) = self.nearest_reachable_dh(target);
-        let seeds = self.closed_form(&seed_target, current, Mode::Choose, true);
+        let seeds = self.closed_form(&seed_target, current, Mode::Choose, true, None);
         let goal = to_isometry(target);
         let mut best: Option<(f64, f64, Joints)> = None;
         for cand in &seeds.candidates {
