@@ -858,12 +858,19 @@ impl CollisionModel {
     /// ```
     ///
     /// # Errors
-    /// [`ModelError::InvalidCollisionShape`] for a shape that cannot be used.
+    /// [`ModelError::InvalidCollisionShape`] for a shape that cannot be used, or a collision
+    /// mesh that the loader could not resolve (naming the link and the reference).
     pub fn from_urdf(
         model: &crate::urdf::UrdfModel,
         table: bool,
     ) -> Result<CollisionModel, ModelError> {
         use crate::urdf::Geometry;
+        if let Some(m) = model.missing_meshes.iter().find(|m| m.collision) {
+            return Err(ModelError::InvalidCollisionShape {
+                body: m.link.clone(),
+                reason: format!("collision mesh {:?} is {}", m.reference, m.reason),
+            });
+        }
         let mut shapes = Vec::new();
         for link in &model.links {
             for c in &link.collisions {

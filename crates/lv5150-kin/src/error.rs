@@ -103,7 +103,7 @@ pub enum ModelError {
     /// A URDF file could not be read.
     #[error("{file}: cannot read the URDF: {reason}")]
     UrdfIo {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The operating system's reason.
         reason: String,
@@ -111,7 +111,7 @@ pub enum ModelError {
     /// A URDF is larger than the loader accepts (bytes or XML elements).
     #[error("{file}: the URDF has {size} {what}, more than the {max} accepted")]
     UrdfTooLarge {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// `bytes` or `elements`.
         what: &'static str,
@@ -125,7 +125,7 @@ pub enum ModelError {
         "{file}: XML elements nest {depth} deep at byte {offset}, more than the {max} accepted"
     )]
     UrdfTooDeep {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The depth reached.
         depth: usize,
@@ -140,7 +140,7 @@ pub enum ModelError {
         "{file}: document type declarations and entities are not accepted in a URDF (byte {offset})"
     )]
     UrdfDoctype {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// Byte offset of the declaration.
         offset: usize,
@@ -148,7 +148,7 @@ pub enum ModelError {
     /// The text is not well-formed XML, or not a URDF `<robot>` as urdf-rs reads it.
     #[error("{file}: not a well-formed URDF: {reason}")]
     UrdfSyntax {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// What the scanner or the parser found.
         reason: String,
@@ -156,7 +156,7 @@ pub enum ModelError {
     /// A `<link>` or `<joint>` lacks a required attribute, or it is empty.
     #[error("{file}: a <{element}> has no {attribute:?} attribute (byte {offset})")]
     UrdfMissingAttribute {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// `link` or `joint`.
         element: String,
@@ -168,7 +168,7 @@ pub enum ModelError {
     /// A joint has a type URDF does not define.
     #[error("{file}: joint {joint:?} has the unknown type {value:?}")]
     UrdfUnknownJointType {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The joint.
         joint: String,
@@ -178,7 +178,7 @@ pub enum ModelError {
     /// Two links or two joints have the same name.
     #[error("{file}: two {kind}s are named {name:?}")]
     UrdfDuplicateName {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// `link` or `joint`.
         kind: &'static str,
@@ -188,7 +188,7 @@ pub enum ModelError {
     /// A joint refers to a link (or a mimic to a joint) that does not exist.
     #[error("{file}: joint {joint:?} refers to the {role} {link:?}, which does not exist")]
     UrdfDanglingJoint {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The joint.
         joint: String,
@@ -208,7 +208,7 @@ pub enum ModelError {
     /// A link is the child of two joints.
     #[error("{file}: link {link:?} is the child of two joints, {first:?} and {second:?}")]
     UrdfTwoParents {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The link.
         link: String,
@@ -220,7 +220,7 @@ pub enum ModelError {
     /// The joints form a cycle.
     #[error("{file}: the joints form a cycle through link {link:?}")]
     UrdfCycle {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// A link on the cycle.
         link: String,
@@ -228,7 +228,7 @@ pub enum ModelError {
     /// The URDF has no links, or more than one root link (links that are no joint's child).
     #[error("{file}: a URDF needs exactly one root link, found {}: {roots:?}", roots.len())]
     UrdfRoot {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The root links found.
         roots: Vec<String>,
@@ -236,7 +236,7 @@ pub enum ModelError {
     /// A number in the URDF is NaN, infinite, absurdly large, or out of its range.
     #[error("{file}: {element}: {field} = {value} is refused: {condition}")]
     UrdfBadValue {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The element, e.g. `joint "elbow"` or `link "base" visual 0`.
         element: String,
@@ -250,7 +250,7 @@ pub enum ModelError {
     /// A joint's axis is the zero vector.
     #[error("{file}: joint {joint:?} has a zero axis {axis:?}")]
     UrdfZeroAxis {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The joint.
         joint: String,
@@ -262,7 +262,7 @@ pub enum ModelError {
         "{file}: {kind} joint {joint:?} has no limits (lower = upper = {value}); use a continuous joint for an unlimited one"
     )]
     UrdfMissingLimits {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The joint.
         joint: String,
@@ -274,15 +274,17 @@ pub enum ModelError {
     /// The tool link named in the options does not exist.
     #[error("{file}: there is no link {link:?}")]
     UrdfUnknownLink {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The link asked for.
         link: String,
     },
     /// The arm's chain cannot be found without naming the tool link.
-    #[error("{file}: link {link:?}: {condition}; name the tool link in UrdfOptions")]
+    #[error(
+        "{file}: link {link:?}: {condition}; name the tool link (the `tool_link` option, `--tool-link` on the command line)"
+    )]
     UrdfAmbiguousChain {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The link where the chain branches.
         link: String,
@@ -291,10 +293,10 @@ pub enum ModelError {
     },
     /// The chain from the root to the tool link does not have five revolute joints.
     #[error(
-        "{file}: the chain from {root:?} to {tool:?} has {count} revolute joints {joints:?}, the family has 5"
+        "{file}: the chain from {root:?} to {tool:?} has {count} revolute joints {joints:?}; the family has 5 (yaw, three parallel pitches, roll): name the base or tool link if the arm starts or ends elsewhere"
     )]
     UrdfJointCount {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The root link.
         root: String,
@@ -309,7 +311,7 @@ pub enum ModelError {
     /// pitch joints and a roll, or a roll axis out of the arm's plane).
     #[error("{file}: joint {joint:?}: {condition} (value {value:e})")]
     UrdfNotFamily {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The joint whose condition failed.
         joint: String,
@@ -322,7 +324,7 @@ pub enum ModelError {
     /// `package://`, or resolves (through a symbolic link) outside its root.
     #[error("{file}: link {link:?}: mesh {mesh:?} is refused: {condition}")]
     UrdfMeshOutsideRoots {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The link.
         link: String,
@@ -332,9 +334,11 @@ pub enum ModelError {
         condition: String,
     },
     /// A mesh reference resolves to no file in the allowed roots.
-    #[error("{file}: link {link:?}: mesh {mesh:?} not found (searched {searched:?})")]
+    #[error(
+        "{file}: link {link:?}: mesh {mesh:?} not found in the URDF's folder or the package paths"
+    )]
     UrdfMeshNotFound {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The link.
         link: String,

@@ -143,3 +143,23 @@ fn a_chain_that_is_not_of_the_family_says_what_was_found() {
     );
     assert!(!text.contains("<string>"), "{text}");
 }
+
+#[test]
+fn a_missing_mesh_never_blocks_the_arm_but_a_collision_model_names_it() {
+    let xml = minimal().replace(
+        r#"<link name="l2"/>"#,
+        r#"<link name="l2"><visual><geometry><mesh filename="meshes/gone.dae"/></geometry></visual><collision><geometry><mesh filename="meshes/none.stl"/></geometry></collision></link>"#,
+    );
+    let model = load_urdf_str(&xml, &UrdfOptions::default().with_base_dir("/nonexistent")).unwrap();
+    assert_eq!(model.missing_meshes.len(), 2, "{:?}", model.missing_meshes);
+    assert!(
+        model.links[model.link_index("l2").unwrap()]
+            .visuals
+            .is_empty()
+    );
+    let r = lv5150_kin::CollisionModel::from_urdf(&model, false);
+    assert!(
+        matches!(&r, Err(ModelError::InvalidCollisionShape { body, reason }) if body == "l2" && reason.contains("none.stl")),
+        "{r:?}"
+    );
+}
