@@ -21,6 +21,13 @@ pub const LIMIT_TOLERANCE: f64 = 1e-9;
 /// The largest position (m) and rotation (rad) error of a solution refined on a file's own
 /// chain (an arm the family fits only within a tolerance).
 pub const REFINED_TOLERANCE: f64 = 1e-10;
+/// The largest angle (rad) between a target's approach and the arm's plane that [`Arm::ik`]
+/// and [`Arm::ik_candidates`] solve, by turning the approach into the plane (reported in
+/// [`Candidates::plane_angle`]): ten times [`crate::ORTHONORMAL_TOLERANCE`], the rounding a
+/// rotation may carry at the door, so that poses rounded to float32 or to six decimals
+/// solve. Farther off, the pose is [`IkError::OrientationUnreachable`]; [`Arm::ik_nearest`]
+/// solves any orientation.
+pub const PLANE_TOLERANCE: f64 = 10.0 * crate::ORTHONORMAL_TOLERANCE;
 /// Largest excess over a limit (rad) of a pitch joint of an exact solution that is put back
 /// on the limit and refitted (see `refit_at_limit`): well above the √ε ≈ 1.5e-8 to which a
 /// stretched or folded elbow determines the pitch joints.
@@ -208,7 +215,9 @@ pub struct Candidates {
     /// The candidates in the fixed order of [`Branch::of_index`].
     pub candidates: [Candidate; 8],
     /// Angle between the target's approach vector and the vertical plane through the base
-    /// axis and the tool point (rad): zero when a 5-DOF arm can take the orientation.
+    /// axis and the tool point (rad): zero when a 5-DOF arm can take the orientation. Up to
+    /// [`PLANE_TOLERANCE`] the candidates are those of the target turned into the plane by
+    /// this angle (their errors are measured against that pose).
     pub plane_angle: f64,
     /// For each candidate with status [`CandidateStatus::Collision`], the colliding pairs.
     collisions: [Vec<crate::CollidingPair>; 8],
@@ -298,7 +307,7 @@ impl Candidates {
         if !violations.is_empty() {
             return IkError::OutsideLimits { violations };
         }
-        if self.plane_angle > ROTATION_TOLERANCE {
+        if self.plane_angle > PLANE_TOLERANCE {
             return IkError::OrientationUnreachable {
                 angle: self.plane_angle,
             };
@@ -667,10 +676,19 @@ impl Arm {
         current: &Joints,
         mode: Mode,
     ) -> Candidates {
-        match self.refined() {
-            Some(chain) => self.candidates_refined(chain, target, current, mode),
-            None => self.closed_form(target, current, mode, false, None),
+        if let Some(chain) = self.refined() {
+            return self.candidates_refined(chain, target, current, mode);
         }
+        let all = self.closed_form(target, current, mode, false, None);
+        if all.plane_angle > ROTATION_TOLERANCE && all.plane_angle <= PLANE_TOLERANCE {
+            // Off the plane by no more than rounding at the door allows: solve the pose
+            // turned into it, and report by how much.
+            let (projected, angle) = self.nearest_reachable_dh(target);
+            let mut again = self.closed_form(&projected, current, mode, false, None);
+            again.plane_angle = angle;
+            return again;
+        }
+        all
     }
 
     /// The joint values of `q` reduced, joint by joint, to the representative within the

@@ -25,7 +25,8 @@ pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{
     Branch, Candidate, CandidateStatus, Candidates, Elbow, IkOptions, LIMIT_TOLERANCE,
-    POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, Shoulder, Sign, Solution,
+    PLANE_TOLERANCE, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, Shoulder, Sign,
+    Solution,
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use trajectory::{

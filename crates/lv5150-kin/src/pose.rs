@@ -10,8 +10,9 @@ use crate::IkError;
 
 /// Largest deviation from orthonormality accepted in a rotation given as a matrix:
 /// `max |RᵀR − I|` elementwise. Within it the rotation is projected onto the nearest proper
-/// rotation; beyond it the pose is refused with [`IkError::InvalidPose`].
-pub const ORTHONORMAL_TOLERANCE: f64 = 1e-6;
+/// rotation; beyond it the pose is refused with [`IkError::InvalidPose`]. 1e-5 accepts a
+/// rotation written with six decimals (each element off by up to 5e-7) or cast to float32.
+pub const ORTHONORMAL_TOLERANCE: f64 = 1e-5;
 
 /// Largest magnitude of a target coordinate (m): far beyond any arm, small enough that no
 /// intermediate value of the solver overflows.

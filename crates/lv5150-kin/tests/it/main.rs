@@ -19,6 +19,7 @@ mod meshes;
 mod paper;
 mod properties;
 mod regressions;
+mod rounded_targets;
 mod singular;
 mod trajectory;
 mod urdf;
