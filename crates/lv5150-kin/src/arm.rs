@@ -16,6 +16,12 @@ pub const MAX_LENGTH: f64 = 1.0e3;
 /// `q + 2πk` exact to far better than the solver's tolerances.
 pub const MAX_JOINT_MAGNITUDE: f64 = 1.0e4;
 
+/// Shortest upper arm or forearm (`a2`, `a3`) accepted: a micron (m).
+pub const MIN_LINK: f64 = 1.0e-6;
+
+/// Largest joint weight accepted in the displacement the choice minimises.
+pub const MAX_WEIGHT: f64 = 1.0e6;
+
 /// The DH lengths of the family (standard DH, `A_i = Rz(θi)·Tz(di)·Tx(ai)·Rx(αi)`), in metres.
 ///
 /// | row | α | a | d |
@@ -353,7 +359,8 @@ impl Arm {
             check_finite(|| format!("dh.{name}"), v, MAX_LENGTH)?;
         }
         for (name, v) in [("a2", dh.a2), ("a3", dh.a3)] {
-            if v <= 0.0 {
+            // Below a micron the two-link solve divides by rounding, not by a length.
+            if v < MIN_LINK {
                 return Err(ModelError::NonPositiveLength {
                     field: format!("dh.{name}"),
                     value: v,
@@ -378,7 +385,8 @@ impl Arm {
                     upper: j.upper,
                 });
             }
-            if !(j.weight.is_finite() && j.weight >= 0.0) {
+            // Bounded so that a sum of weighted displacements cannot overflow.
+            if !(j.weight.is_finite() && (0.0..=MAX_WEIGHT).contains(&j.weight)) {
                 return Err(ModelError::InvalidWeight {
                     joint: i,
                     name: j.name.clone(),

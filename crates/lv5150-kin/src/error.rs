@@ -30,8 +30,9 @@ pub enum ModelError {
         /// The largest magnitude accepted.
         max: f64,
     },
-    /// A length or a motion limit that must be positive is zero or negative.
-    #[error("{field} must be positive, got {value}")]
+    /// A length or a motion limit that must be positive is zero, negative, or (for `a2`,
+    /// `a3`) shorter than [`crate::MIN_LINK`].
+    #[error("{field} must be positive (a2 and a3 at least a micron), got {value:e}")]
     NonPositiveLength {
         /// The parameter, e.g. `dh.a3`.
         field: String,
@@ -52,8 +53,8 @@ pub enum ModelError {
         /// Upper limit given (rad).
         upper: f64,
     },
-    /// A joint's displacement weight is negative or not finite.
-    #[error("joint {joint} ({name}): the displacement weight must be finite and >= 0, got {value}")]
+    /// A joint's displacement weight is negative, not finite, or above [`crate::MAX_WEIGHT`].
+    #[error("joint {joint} ({name}): the displacement weight must be from 0 to 1e6, got {value:e}")]
     InvalidWeight {
         /// Index of the joint, 0 to 4.
         joint: usize,

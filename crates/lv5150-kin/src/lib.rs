@@ -14,7 +14,7 @@ pub mod urdf;
 
 pub use arm::{
     Arm, ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH,
-    MotionLimits, joints_from_deg, joints_to_deg,
+    MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
 };
 pub use chain::{ChainFit, SerialChain, UrdfFit};
 pub use collision::{

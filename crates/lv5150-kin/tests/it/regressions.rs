@@ -343,3 +343,27 @@ fn free_waist_on_the_base_axis_respects_the_roll_limits() {
     assert!(dp <= 1e-9 && dr <= 1e-9);
     assert!(arm.limit_violations(&s.q).is_empty(), "{:?}", s.q);
 }
+
+/// Accepted nonsense now refused with a reason: weights that overflow the displacement
+/// (1e308 each: the nearest solution was not chosen) and links too short to solve with.
+#[test]
+fn absurd_weights_and_links_are_refused() {
+    use lv5150_kin::{ArmSpec, ModelError};
+    let base: ArmSpec = Arm::lab_volt_5150().spec().clone();
+    let mut heavy = base.clone();
+    for j in &mut heavy.joints {
+        j.weight = 1e308;
+    }
+    assert!(matches!(
+        Arm::new(heavy),
+        Err(ModelError::InvalidWeight { joint: 0, .. })
+    ));
+    let mut tiny = base;
+    tiny.dh.a2 = 1e-300;
+    let e = Arm::new(tiny).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::NonPositiveLength { field, .. } if field == "dh.a2"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("1e-300"), "{e}");
+}
