@@ -227,12 +227,17 @@ pub enum ModelError {
         link: String,
     },
     /// The URDF has no links, or more than one root link (links that are no joint's child).
-    #[error("{file}: a URDF needs exactly one root link, found {}: {roots:?}", roots.len())]
+    #[error(
+        "{file}: a URDF needs exactly one root link, found {count}{}: {roots:?}",
+        if *count > roots.len() { format!(", the first {}", roots.len()) } else { String::new() }
+    )]
     UrdfRoot {
         /// The file (or `the URDF text`).
         file: String,
-        /// The root links found.
+        /// The first root links found (at most ten).
         roots: Vec<String>,
+        /// How many root links there are.
+        count: usize,
     },
     /// A number in the URDF is NaN, infinite, absurdly large, or out of its range.
     #[error("{file}: {element}: {field} = {value} is refused: {condition}")]

@@ -61,8 +61,16 @@ impl MeshRoots<'_> {
         let candidate = root.join(rel);
         // Regular files only (a FIFO or a device would block or never end); `metadata`
         // follows symbolic links, which the canonical-path check below then bounds.
-        if !std::fs::metadata(&candidate).is_ok_and(|m| m.is_file()) {
-            return Ok(None);
+        match std::fs::metadata(&candidate) {
+            Err(_) => return Ok(None),
+            Ok(m) if !m.is_file() => {
+                return Err(self.refuse(
+                    link,
+                    mesh,
+                    "it is not a regular file (a folder, a FIFO or a device)",
+                ));
+            }
+            Ok(_) => {}
         }
         let (Ok(root_real), Ok(file_real)) = (root.canonicalize(), candidate.canonicalize()) else {
             return Ok(None);

@@ -572,7 +572,7 @@ fn load(
         Ok(Err(e)) => {
             return Err(ModelError::UrdfSyntax {
                 file: file.to_owned(),
-                reason: e.to_string(),
+                reason: bounded(&e.to_string(), 300),
             });
         }
         Err(_) => {
@@ -595,6 +595,19 @@ fn load(
     };
     let tree = Tree::build(&robot, file, &roots)?;
     family::derive(tree, &robot.name, file, options)
+}
+
+/// `text` cut to at most `max` characters (the parser echoes the offending input, which
+/// can be megabytes), with the length said when cut.
+fn bounded(text: &str, max: usize) -> String {
+    match text.char_indices().nth(max) {
+        Some((end, _)) => format!(
+            "{}… ({} characters in all)",
+            &text[..end],
+            text.chars().count()
+        ),
+        None => text.to_owned(),
+    }
 }
 
 /// The validated tree, links ordered parents first.
@@ -791,6 +804,7 @@ impl Tree {
             return Err(ModelError::UrdfRoot {
                 file: f(),
                 roots: Vec::new(),
+                count: 0,
             });
         }
         let joint_index =
@@ -986,8 +1000,10 @@ impl Tree {
                 file: f(),
                 roots: root_links
                     .iter()
+                    .take(10)
                     .map(|&i| robot.links[i].name.clone())
                     .collect(),
+                count: root_links.len(),
             });
         }
         // Renumber links parents first.

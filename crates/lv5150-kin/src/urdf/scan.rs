@@ -64,7 +64,18 @@ pub(crate) fn prescan(text: &str, file: &str) -> Result<(), ModelError> {
     let mut seen_root = false;
     let mut i = 0;
     while i < b.len() {
-        let Some(lt) = b[i..].iter().position(|&c| c == b'<').map(|p| p + i) else {
+        let lt = b[i..].iter().position(|&c| c == b'<').map(|p| p + i);
+        if seen_root && stack.is_empty() {
+            // After </robot>: comments and white space only.
+            let end = lt.unwrap_or(b.len());
+            if let Some(k) = b[i..end].iter().position(|&c| !is_space(c)) {
+                return Err(syntax(
+                    file,
+                    format!("text after the closing </robot> at byte {}", i + k),
+                ));
+            }
+        }
+        let Some(lt) = lt else {
             break;
         };
         let rest = &b[lt..];

@@ -3,6 +3,7 @@
 mod allowed;
 mod assets;
 mod corpus;
+mod hostile;
 mod properties;
 mod real;
 mod writer;
