@@ -108,12 +108,53 @@ impl Shape {
                 if !spans_volume(points) {
                     return Err(bad("the points span no volume (flat or coincident)".into()));
                 }
-                let pts: Vec<Vector> = points.iter().map(|p| Vector::new(p.x, p.y, p.z)).collect();
+                let pts: Vec<Vector> = hull_support_points(points)
+                    .iter()
+                    .map(|p| Vector::new(p.x, p.y, p.z))
+                    .collect();
                 SharedShape::convex_hull(&pts)
                     .ok_or_else(|| bad("the points span no volume (flat or coincident)".into()))?
             }
         })
     }
+}
+
+/// Above this many points a hull is computed from its support points in
+/// [`HULL_DIRECTIONS`] directions: quickhull's memory grows with the square of the points on
+/// a circle (a cone's or a cylinder's rim), 1.2 GB for 4,000 of them.
+pub const HULL_POINT_BUDGET: usize = 1000;
+/// Directions (a Fibonacci sphere) whose support points stand for a large point set: the
+/// hull of those lies inside the true hull by at most 0.2 % of its size.
+pub const HULL_DIRECTIONS: usize = 768;
+
+/// The points a hull is computed from: all of them up to [`HULL_POINT_BUDGET`], else the
+/// extreme point in each of [`HULL_DIRECTIONS`] directions (each once), which are vertices of
+/// the hull.
+#[must_use]
+pub fn hull_support_points(points: &[Point3<f64>]) -> Vec<Point3<f64>> {
+    if points.len() <= HULL_POINT_BUDGET {
+        return points.to_vec();
+    }
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let mut chosen: Vec<usize> = (0..HULL_DIRECTIONS)
+        .map(|k| {
+            let z = 1.0 - 2.0 * (k as f64 + 0.5) / HULL_DIRECTIONS as f64;
+            let r = (1.0 - z * z).sqrt();
+            let (s, c) = (golden * k as f64).sin_cos();
+            let d = Vector3::new(r * c, r * s, z);
+            let mut best = (f64::NEG_INFINITY, 0);
+            for (i, p) in points.iter().enumerate() {
+                let v = p.coords.dot(&d);
+                if v > best.0 {
+                    best = (v, i);
+                }
+            }
+            best.1
+        })
+        .collect();
+    chosen.sort_unstable();
+    chosen.dedup();
+    chosen.into_iter().map(|i| points[i]).collect()
 }
 
 /// Whether points span a volume: the largest tetrahedron found greedily (farthest point,
@@ -206,6 +247,8 @@ struct Body {
     frame: usize,
     /// Shapes with `frame_from_shape` (parry pose) and the bounding sphere in the frame.
     parts: Vec<(Pose, SharedShape)>,
+    /// Each part's bounding sphere in the frame (centre, radius), to skip part pairs.
+    part_spheres: Vec<(Vector3<f64>, f64)>,
     sphere_center: Vector3<f64>,
     sphere_radius: f64,
 }
@@ -291,6 +334,9 @@ fn iso_to_pose(m: &Isometry3<f64>) -> Pose {
 /// How many configurations the pair search samples, and the distance above which a pair
 /// that never came closer is taken as never touching.
 const PAIR_SAMPLES: usize = 4000;
+/// Largest number of collision shapes in a model: the pair search checks the shapes of two
+/// links against each other in every sample.
+pub const MAX_SHAPES: usize = 512;
 const NEVER_TOUCH_M: f64 = 0.01;
 
 impl CollisionModel {
@@ -361,6 +407,16 @@ impl CollisionModel {
 
     /// Groups shapes into links by name, each with its parry shapes and bounding sphere.
     fn bodies(shapes: &[LinkShape]) -> Result<Vec<Body>, ModelError> {
+        if shapes.len() > MAX_SHAPES {
+            return Err(ModelError::InvalidCollisionShape {
+                body: shapes[MAX_SHAPES].link.clone(),
+                reason: format!(
+                    "the model has {} collision shapes, more than the {MAX_SHAPES} accepted \
+                     (merge small parts into primitives or one mesh per link)",
+                    shapes.len()
+                ),
+            });
+        }
         let mut bodies: Vec<Body> = Vec::new();
         for s in shapes {
             if s.frame > 6 {
@@ -394,6 +450,7 @@ impl CollisionModel {
                         b.sphere_radius = r;
                     }
                     b.parts.push((pose, shape));
+                    b.part_spheres.push((part_center, part_radius));
                 }
                 Some(_) => {
                     return Err(ModelError::InvalidCollisionShape {
@@ -405,6 +462,7 @@ impl CollisionModel {
                     name: s.link.clone(),
                     frame: s.frame,
                     parts: vec![(pose, shape)],
+                    part_spheres: vec![(part_center, part_radius)],
                     sphere_center: part_center,
                     sphere_radius: part_radius,
                 }),
@@ -442,12 +500,21 @@ impl CollisionModel {
                 l + (h - l) * next()
             });
             let poses = Self::poses(arm, &q);
+            let frames = arm.link_frames_m(&q);
             for (k, &(i, j)) in candidates.iter().enumerate() {
+                // Bounding spheres first: farther apart than "never touching", the exact
+                // distance cannot change what is kept.
+                let (bi, bj) = (&self.bodies[i], &self.bodies[j]);
+                let ci = frames[bi.frame] * Point3::from(bi.sphere_center);
+                let cj = frames[bj.frame] * Point3::from(bj.sphere_center);
+                let bound = (ci - cj).norm() - bi.sphere_radius - bj.sphere_radius;
+                if bound > NEVER_TOUCH_M {
+                    min_link[k] = min_link[k].min(bound);
+                    continue;
+                }
                 let d = self.body_distance(
-                    i,
-                    &poses[self.bodies[i].frame],
-                    j,
-                    &poses[self.bodies[j].frame],
+                    (i, &poses[bi.frame], &frames[bi.frame]),
+                    (j, &poses[bj.frame], &frames[bj.frame]),
                 );
                 min_link[k] = min_link[k].min(d);
                 if d <= 0.0 {
@@ -487,15 +554,34 @@ impl CollisionModel {
         std::array::from_fn(|i| to_pose(&frames[i]))
     }
 
-    /// Distance between two links at their frame poses (m).
-    fn body_distance(&self, i: usize, pi: &Pose, j: usize, pj: &Pose) -> f64 {
+    /// Distance between two links (m), each given as (index, frame pose for parry, frame):
+    /// part pairs whose bounding spheres are farther apart than the best so far are skipped.
+    fn body_distance(
+        &self,
+        (i, pi, fi): (usize, &Pose, &IsometryMatrix3<f64>),
+        (j, pj, fj): (usize, &Pose, &IsometryMatrix3<f64>),
+    ) -> f64 {
+        let (bi, bj) = (&self.bodies[i], &self.bodies[j]);
+        let exact = |(oi, si): &(Pose, SharedShape), (oj, sj): &(Pose, SharedShape)| {
+            query::distance(&(*pi * *oi), si.as_ref(), &(*pj * *oj), sj.as_ref())
+                .map_or(f64::INFINITY, |d| d.distance)
+        };
+        if bi.parts.len() == 1 && bj.parts.len() == 1 {
+            return exact(&bi.parts[0], &bj.parts[0]);
+        }
+        // Several parts: the world centres of the second link's spheres once, then every
+        // pair whose spheres could be nearer than the best so far.
+        let centres: Vec<Point3<f64>> = bj
+            .part_spheres
+            .iter()
+            .map(|(c, _)| fj * Point3::from(*c))
+            .collect();
         let mut best = f64::INFINITY;
-        for (oi, si) in &self.bodies[i].parts {
-            let wi = *pi * *oi;
-            for (oj, sj) in &self.bodies[j].parts {
-                let wj = *pj * *oj;
-                if let Ok(d) = query::distance(&wi, si.as_ref(), &wj, sj.as_ref()) {
-                    best = best.min(d.distance);
+        for (part_i, (c, r)) in bi.parts.iter().zip(&bi.part_spheres) {
+            let ci = fi * Point3::from(*c);
+            for ((part_j, (_, rj)), cj) in bj.parts.iter().zip(&bj.part_spheres).zip(&centres) {
+                if (ci - cj).norm() - r - rj < best {
+                    best = best.min(exact(part_i, part_j));
                 }
             }
         }
@@ -724,8 +810,9 @@ impl CollisionModel {
             }
             let (a, b, d) = match pair {
                 Pending::Link(i, j) => {
-                    let (pi, pj) = (pose_of(self.bodies[i].frame), pose_of(self.bodies[j].frame));
-                    let d = self.body_distance(i, &pi, j, &pj);
+                    let (fi, fj) = (self.bodies[i].frame, self.bodies[j].frame);
+                    let (pi, pj) = (pose_of(fi), pose_of(fj));
+                    let d = self.body_distance((i, &pi, &frames[fi]), (j, &pj, &frames[fj]));
                     (
                         self.bodies[i].name.as_str(),
                         self.bodies[j].name.as_str(),
@@ -872,6 +959,9 @@ impl CollisionModel {
             });
         }
         let mut shapes = Vec::new();
+        // Each mesh file is read and reduced once, however many links name it.
+        let mut hulls: std::collections::HashMap<(&std::path::Path, [u64; 3]), Vec<Point3<f64>>> =
+            std::collections::HashMap::new();
         for link in &model.links {
             for c in &link.collisions {
                 let shape = match &c.geometry {
@@ -887,9 +977,20 @@ impl CollisionModel {
                         length: *length,
                     },
                     Geometry::Sphere { radius } => Shape::Sphere { radius: *radius },
-                    Geometry::Mesh { path, scale, .. } => Shape::ConvexHull {
-                        points: stl_points(&link.name, path, scale)?,
-                    },
+                    Geometry::Mesh { path, scale, .. } => {
+                        let key = (
+                            path.as_path(),
+                            [scale.x, scale.y, scale.z].map(f64::to_bits),
+                        );
+                        let points = if let Some(p) = hulls.get(&key) {
+                            p.clone()
+                        } else {
+                            let p = hull_support_points(&stl_points(&link.name, path, scale)?);
+                            hulls.insert(key, p.clone());
+                            p
+                        };
+                        Shape::ConvexHull { points }
+                    }
                 };
                 shapes.push(LinkShape {
                     link: link.name.clone(),

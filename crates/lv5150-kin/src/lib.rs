@@ -18,8 +18,9 @@ pub use arm::{
 };
 pub use chain::{ChainFit, SerialChain, UrdfFit};
 pub use collision::{
-    CollidingPair, CollisionModel, CollisionReport, CollisionSpec, LinkShape, MAX_MESH_BYTES,
-    MAX_MESH_TRIANGLES, Obstacle, PairSet, Shape, stl_points,
+    CollidingPair, CollisionModel, CollisionReport, CollisionSpec, HULL_DIRECTIONS,
+    HULL_POINT_BUDGET, LinkShape, MAX_MESH_BYTES, MAX_MESH_TRIANGLES, MAX_SHAPES, Obstacle,
+    PairSet, Shape, hull_support_points, stl_points,
 };
 pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};

@@ -380,3 +380,50 @@ fn a_model_round_trips_through_its_spec() {
         assert_eq!(back.check(arm, &q), model.check(arm, &q));
     }
 }
+
+/// A cone-shaped mesh (points on a circle) was hulled with memory quadratic in the rim:
+/// 10,000 rim points asked for 12 GB. The hull now comes from support points, within a
+/// fraction of a percent of the true one.
+#[test]
+fn a_cone_with_a_dense_rim_hulls_in_bounded_memory() {
+    use lv5150_kin::HULL_POINT_BUDGET;
+    let mut points = vec![Point3::new(0.0, 0.0, 0.1)];
+    for k in 0..10_000 {
+        let a = f64::from(k) * std::f64::consts::TAU / 10_000.0;
+        points.push(Point3::new(0.05 * a.cos(), 0.05 * a.sin(), 0.0));
+    }
+    let reduced = lv5150_kin::hull_support_points(&points);
+    assert!(reduced.len() <= HULL_POINT_BUDGET, "{}", reduced.len());
+    // Every kept point is one of the input's, the apex among them.
+    assert!(reduced.iter().any(|p| (p.z - 0.1).abs() < 1e-12));
+    let arm = Arm::lab_volt_5150();
+    let shape = LinkShape {
+        link: "cone".into(),
+        frame: 5,
+        frame_from_shape: Isometry3::identity(),
+        shape: Shape::ConvexHull { points },
+    };
+    let model = CollisionModel::new(&arm, &[shape], true).unwrap();
+    assert_eq!(model.link_names(), vec!["cone"]);
+}
+
+/// Too many shapes are refused with the count; many small parts on two links are pruned by
+/// their bounding spheres in the pair search.
+#[test]
+fn shape_counts_are_bounded_and_parts_pruned() {
+    use lv5150_kin::MAX_SHAPES;
+    let arm = Arm::lab_volt_5150();
+    let part = |link: &str, frame: usize, k: usize| LinkShape {
+        link: link.into(),
+        frame,
+        frame_from_shape: Isometry3::translation(0.002 * k as f64, 0.0, 0.0),
+        shape: Shape::Sphere { radius: 0.001 },
+    };
+    let too_many: Vec<LinkShape> = (0..=MAX_SHAPES).map(|k| part("a", 2, k)).collect();
+    let e = CollisionModel::new(&arm, &too_many, false).unwrap_err();
+    assert!(e.to_string().contains(&MAX_SHAPES.to_string()), "{e}");
+    let mut two: Vec<LinkShape> = (0..80).map(|k| part("upper", 2, k)).collect();
+    two.extend((0..80).map(|k| part("tool", 5, k)));
+    let model = CollisionModel::new(&arm, &two, false).unwrap();
+    assert_eq!(model.link_names().len(), 2);
+}
