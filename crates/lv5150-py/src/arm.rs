@@ -8,19 +8,18 @@ use lv5150_kin::{
     Joint, Joints, Obstacle, Profile, Shape, Target, Trajectory, Xyzpr,
 };
 use nalgebra::Isometry3;
-use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString, PyType};
-use rayon::prelude::*;
+use pyo3::types::{PyDict, PyString, PyTuple, PyType};
 
+use crate::batch;
 use crate::candidate::PyCandidate;
 use crate::convert::{
-    check_finite, finite_joints, float_array, frame_to_py, joints, joints_row, joints_to_py,
-    matrix_to_py, pose, pose_row, poses, rows, shape_error, shape_str, vector3, write_frame,
+    check_finite, finite_joints, float_array, frame_to_py, joints, joints_to_py, matrix_to_py,
+    pose, shape_error, vector3,
 };
 use crate::error::{ik_error, model_error, plan_error, state_error, value_error};
-use crate::parallel::{CHUNK, SLICE, pool};
 
 /// A 5-DOF arm of the Lab-Volt 5150 family (base yaw, three parallel pitch joints, wrist
 /// roll), with exact closed-form FK and the paper's eight-candidate IK. Metres and radians.
@@ -30,8 +29,6 @@ pub(crate) struct PyArm {
     arm: Arm,
 }
 
-/// `ik_batch`'s `(q, ok)`.
-type BatchResult<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<bool>>);
 /// `ik_nearest`'s `(q, reached, angle)`.
 type NearestResult<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>, f64);
 /// `__reduce__`'s `(restore, (spec_json, limits, collision_json))`.
@@ -100,74 +97,6 @@ fn limit_pairs(obj: Option<&Bound<'_, PyAny>>) -> PyResult<[(f64, f64); 5]> {
         return Err(shape_error("limits", "(5, 2)", view.shape()));
     }
     Ok(std::array::from_fn(|i| (view[[i, 0]], view[[i, 1]])))
-}
-
-/// The configurations of a batch call: one for every pose, or one per pose.
-enum Currents<'a> {
-    One(Joints),
-    Rows(numpy::ndarray::ArrayView2<'a, f64>),
-}
-
-impl Currents<'_> {
-    #[inline]
-    fn get(&self, i: usize) -> Joints {
-        match self {
-            Currents::One(q) => *q,
-            Currents::Rows(view) => joints_row(view, i),
-        }
-    }
-}
-
-/// Runs `fill(i, row_of_out)` for every row `i` of `out` (`width` values a row), without the
-/// GIL, in parallel when the batch is large enough to gain from it.
-fn fill_rows<F>(
-    py: Python<'_>,
-    out: &mut [f64],
-    ok: &mut [bool],
-    width: usize,
-    fill: F,
-) -> PyResult<()>
-where
-    F: Fn(usize, &mut [f64]) -> bool + Sync,
-{
-    let n = ok.len();
-    let pool = if n > CHUNK { Some(pool()?) } else { None };
-    // Slices of SLICE rows without the GIL, with a look at Python's signals between them, so
-    // that Ctrl-C (KeyboardInterrupt) stops a long batch within one slice (tens of ms).
-    for (s, (out_s, ok_s)) in out
-        .chunks_mut(SLICE * width)
-        .zip(ok.chunks_mut(SLICE))
-        .enumerate()
-    {
-        let base = s * SLICE;
-        py.detach(|| {
-            let run_chunk = |(c, (out_c, ok_c)): (usize, (&mut [f64], &mut [bool]))| {
-                for (k, (row, flag)) in out_c
-                    .chunks_exact_mut(width)
-                    .zip(ok_c.iter_mut())
-                    .enumerate()
-                {
-                    *flag = fill(base + c * CHUNK + k, row);
-                }
-            };
-            match &pool {
-                Some(pool) => pool.install(|| {
-                    out_s
-                        .par_chunks_mut(CHUNK * width)
-                        .zip(ok_s.par_chunks_mut(CHUNK))
-                        .enumerate()
-                        .for_each(run_chunk);
-                }),
-                None => out_s
-                    .chunks_mut(CHUNK * width)
-                    .zip(ok_s.chunks_mut(CHUNK))
-                    .enumerate()
-                    .for_each(run_chunk),
-            }
-        });
-        py.check_signals()?;
-    }
-    Ok(())
 }
 
 impl PyArm {
@@ -338,38 +267,17 @@ impl PyArm {
         joints_to_py(py, &self.arm.home())
     }
 
-    /// Forward kinematics `base_from_tool`: q (5,) gives a (4, 4) matrix; q (N, 5) gives
-    /// (N, 4, 4), computed without the GIL on all cores (rows with NaN or infinities give NaN
-    /// matrices).
+    /// Forward kinematics `base_from_tool`: q (5,) gives a (4, 4) matrix; q (..., 5) gives
+    /// (..., 4, 4), computed without the GIL on all cores (rows with NaN or infinities give
+    /// NaN matrices).
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let array = float_array(q, "q")?;
-        let view = array.as_array();
-        match view.shape() {
-            [5] => {
-                let q = Joints::from_iterator(view.iter().copied());
-                check_finite(q.as_slice(), "q")?;
-                Ok(frame_to_py(py, &self.arm.fk_frame(&q))?.into_any())
-            }
-            [n, 5] => {
-                let n = *n;
-                let qs = rows(view, "q", 5)?;
-                let mut out = vec![0.0; n * 16];
-                let mut finite = vec![false; n];
-                let arm = &self.arm;
-                fill_rows(py, &mut out, &mut finite, 16, |i, row| {
-                    let q = joints_row(&qs, i);
-                    if q.iter().all(|v| v.is_finite()) {
-                        write_frame(&arm.fk_frame(&q), row);
-                        true
-                    } else {
-                        row.fill(f64::NAN);
-                        false
-                    }
-                })?;
-                Ok(PyArray1::from_vec(py, out).reshape([n, 4, 4])?.into_any())
-            }
-            shape => Err(shape_error("q", "(5,) or (N, 5)", shape)),
+        if array.shape() == [5] {
+            let q = Joints::from_iterator(array.as_array().iter().copied());
+            check_finite(q.as_slice(), "q")?;
+            return Ok(frame_to_py(py, &self.arm.fk_frame(&q))?.into_any());
         }
+        batch::fk_batch(py, &self.arm, array.as_any())
     }
 
     /// The paper's eight candidates for the pose T (4, 4), each with its joints, branch
@@ -542,9 +450,10 @@ impl PyArm {
         trajectory_to_py(py, arm, &trajectory)
     }
 
-    /// IK of every pose of T (N, 4, 4), without the GIL on all cores: `(q, ok)` with q (N, 5)
-    /// and ok (N,) bool; rows that are not solved (unreachable, or bad input such as NaN or a
-    /// rotation that is not orthonormal) are NaN with ok False. `current` is (5,) or (N, 5).
+    /// IK of every pose of T (..., 4, 4), without the GIL on all cores: `(q, ok)` with q
+    /// (..., 5) and ok (...) bool; rows that are not solved (unreachable, or bad input such as
+    /// NaN or a rotation that is not orthonormal) are NaN with ok False. `current` is (5,) or
+    /// (..., 5), broadcast against T's leading dimensions.
     #[pyo3(signature = (T, current = None))]
     #[allow(non_snake_case)] // the Python keyword is the contract's `T`
     fn ik_batch<'py>(
@@ -552,46 +461,30 @@ impl PyArm {
         py: Python<'py>,
         T: &Bound<'py, PyAny>,
         current: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<BatchResult<'py>> {
-        let t_array = float_array(T, "T")?;
-        let targets = poses(t_array.as_array(), "T")?;
-        let n = targets.shape()[0];
-        let current_array = match current {
-            Some(c) => Some(float_array(c, "current")?),
-            None => None,
-        };
-        let currents = match &current_array {
-            None => Currents::One(self.arm.home()),
-            Some(a) => {
-                let view = a.as_array();
-                match view.shape() {
-                    [5] => Currents::One(Joints::from_iterator(view.iter().copied())),
-                    [m, 5] if *m == n => Currents::Rows(rows(view, "current", 5)?),
-                    shape => {
-                        return Err(value_error(format!(
-                            "current must have shape (5,) or ({n}, 5) to match T, got {}",
-                            shape_str(shape)
-                        )));
-                    }
-                }
-            }
-        };
-        let mut q = vec![f64::NAN; n * 5];
-        let mut ok = vec![false; n];
-        let arm = &self.arm;
-        fill_rows(py, &mut q, &mut ok, 5, |i, row| {
-            match arm.ik(&pose_row(&targets, i), &currents.get(i)) {
-                Ok(solution) => {
-                    row.copy_from_slice(solution.q.as_slice());
-                    true
-                }
-                Err(_) => false,
-            }
-        })?;
-        Ok((
-            PyArray1::from_vec(py, q).reshape([n, 5])?,
-            PyArray1::from_vec(py, ok),
-        ))
+    ) -> PyResult<batch::IkBatch<'py>> {
+        batch::ik_batch(py, &self.arm, T, current)
+    }
+
+    /// The eight candidates of every pose of T (..., 4, 4): `(q, status)` with q (..., 8, 5)
+    /// (NaN where a branch has no joints) and status (..., 8) int8 codes, in the core's
+    /// candidate order; a code indexes `Arm.CANDIDATE_STATUSES`, -1 marks a pose that is not
+    /// valid. `current` as in `ik_batch`.
+    #[pyo3(signature = (T, current = None))]
+    #[allow(non_snake_case)] // the Python keyword is the contract's `T`
+    fn ik_candidates_batch<'py>(
+        &self,
+        py: Python<'py>,
+        T: &Bound<'py, PyAny>,
+        current: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<batch::CandidatesBatch<'py>> {
+        batch::ik_candidates_batch(py, &self.arm, T, current)
+    }
+
+    /// The names of `ik_candidates_batch`'s status codes, by code.
+    #[classattr]
+    #[allow(non_snake_case)]
+    fn CANDIDATE_STATUSES(py: Python<'_>) -> PyResult<Bound<'_, PyTuple>> {
+        PyTuple::new(py, batch::STATUS_NAMES)
     }
 
     /// IK of a task-space pose: the tool point xyz (3,) (m), the pitch of the approach above

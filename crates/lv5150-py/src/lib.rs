@@ -5,6 +5,7 @@
 //! Every kinematic computation is the core's.
 
 mod arm;
+mod batch;
 mod candidate;
 mod convert;
 mod error;

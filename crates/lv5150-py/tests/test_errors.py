@@ -104,16 +104,18 @@ def test_invalid_current(arm: lv5150.Arm) -> None:
 @pytest.mark.parametrize(
     ("call", "message"),
     [
-        (lambda a: a.fk(np.zeros(4)), r"q must have shape \(5,\) or \(N, 5\), got \(4,\)"),
-        (lambda a: a.fk(np.zeros((2, 3, 5))), r"got \(2, 3, 5\)"),
+        (lambda a: a.fk(np.zeros(4)), r"q must have shape \(\.\.\., 5\), got \(4,\)"),
+        (lambda a: a.fk(np.zeros((2, 3, 4))), r"got \(2, 3, 4\)"),
         (lambda a: a.fk(np.zeros((2, 6))), r"got \(2, 6\)"),
         (lambda a: a.ik(np.eye(3)), r"T must have shape \(4, 4\), got \(3, 3\)"),
         (lambda a: a.ik(np.zeros((1, 4, 4))), r"T must have shape \(4, 4\), got \(1, 4, 4\)"),
-        (lambda a: a.ik_batch(np.eye(4)), r"T must have shape \(N, 4, 4\), got \(4, 4\)"),
+        (lambda a: a.ik_batch(np.eye(3)), r"T must have shape \(\.\.\., 4, 4\), got \(3, 3\)"),
+        (lambda a: a.ik_candidates_batch(np.zeros(16)), r"T must have shape \(\.\.\., 4, 4\), got \(16,\)"),
         (
             lambda a: a.ik_batch(np.tile(np.eye(4), (3, 1, 1)), current=np.zeros((2, 5))),
-            r"current must have shape \(5,\) or \(3, 5\) to match T, got \(2, 5\)",
+            r"current has the batch shape \(2,\), which does not broadcast against T's \(3,\)",
         ),
+        (lambda a: a.ik_batch(np.eye(4), current=np.zeros((2, 4))), r"current must have shape \(\.\.\., 5\)"),
         (lambda a: a.ik_xyzpr([0.2, 0.0], 0.0, 0.0), r"xyz must have shape \(3,\), got \(2,\)"),
         (lambda a: a.fk_xyzpr(np.zeros((2, 5))), r"q must have shape \(5,\)"),
         (lambda a: a.jacobian([0, 0, 0]), r"q must have shape \(5,\)"),

@@ -139,6 +139,10 @@ class Arm:
     def ik_batch(
         self, T: ArrayLike, current: Optional[ArrayLike] = None
     ) -> Tuple[_Float64Array, NDArray[np.bool_]]: ...
+    def ik_candidates_batch(
+        self, T: ArrayLike, current: Optional[ArrayLike] = None
+    ) -> Tuple[_Float64Array, NDArray[np.int8]]: ...
+    CANDIDATE_STATUSES: ClassVar[Tuple[str, str, str, str, str]]
     def ik_xyzpr(
         self, xyz: ArrayLike, pitch: float, roll: float, current: Optional[ArrayLike] = None
     ) -> _Float64Array: ...

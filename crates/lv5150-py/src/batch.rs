@@ -1,0 +1,320 @@
+//! The batch functions: leading dimensions broadcast by numpy's rules, rows computed by the
+//! core without the GIL, in parallel when the batch is large enough to gain from it.
+
+use lv5150_kin::{Arm, Joints};
+use numpy::ndarray::{ArrayView2, ArrayView3};
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::intern;
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+use rayon::prelude::*;
+
+use crate::convert::{float_array, joints_row, pose_row, poses, rows, shape_str, write_frame};
+use crate::error::value_error;
+use crate::parallel::{CHUNK, SLICE, pool};
+
+/// The names of the candidate status codes of `ik_candidates_batch`, by code.
+pub(crate) const STATUS_NAMES: [&str; 5] = [
+    "solution",
+    "not_a_solution",
+    "out_of_reach",
+    "outside_limits",
+    "collision",
+];
+
+/// `ik_batch`'s `(q, ok)`.
+pub(crate) type IkBatch<'py> = (Bound<'py, PyAny>, Bound<'py, PyAny>);
+/// `ik_candidates_batch`'s `(q, status)`.
+pub(crate) type CandidatesBatch<'py> = (Bound<'py, PyAny>, Bound<'py, PyAny>);
+
+/// An array argument of a batch call with the shape `(..., inner)`: the array and its
+/// leading (batch) shape.
+struct Batched<'py> {
+    array: PyReadonlyArrayDyn<'py, f64>,
+    lead: Vec<usize>,
+}
+
+impl<'py> Batched<'py> {
+    fn new(obj: &Bound<'py, PyAny>, what: &str, inner: &[usize]) -> PyResult<Self> {
+        let array = float_array(obj, what)?;
+        let shape = array.shape().to_vec();
+        let k = shape.len().saturating_sub(inner.len());
+        if shape.len() < inner.len() || shape[k..] != *inner {
+            let inner: Vec<String> = inner.iter().map(ToString::to_string).collect();
+            return Err(value_error(format!(
+                "{what} must have shape (..., {}), got {}",
+                inner.join(", "),
+                shape_str(&shape)
+            )));
+        }
+        Ok(Batched {
+            array,
+            lead: shape[..k].to_vec(),
+        })
+    }
+
+    /// The array broadcast to `lead` and flattened to `(N, inner...)` (a copy only where
+    /// broadcasting or the strides need one).
+    fn flat(&self, lead: &[usize], inner: &[usize]) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+        let py = self.array.py();
+        let n: usize = lead.iter().product();
+        let full: Vec<usize> = lead.iter().chain(inner).copied().collect();
+        let flat: Vec<usize> = std::iter::once(n).chain(inner.iter().copied()).collect();
+        let mut a: Bound<'py, PyAny> = self.array.as_any().clone();
+        if self.lead != lead {
+            let np = py.import(intern!(py, "numpy"))?;
+            a = np.call_method1(intern!(py, "broadcast_to"), (a, PyTuple::new(py, &full)?))?;
+        }
+        let a = a.call_method1(intern!(py, "reshape"), (PyTuple::new(py, &flat)?,))?;
+        Ok(a.cast_into::<PyArrayDyn<f64>>()?.readonly())
+    }
+}
+
+/// numpy's broadcast of two leading shapes, or an error naming both.
+fn broadcast(a: &[usize], b: &[usize], what_a: &str, what_b: &str) -> PyResult<Vec<usize>> {
+    let n = a.len().max(b.len());
+    let at = |s: &[usize], i: usize| {
+        if i + s.len() < n {
+            1
+        } else {
+            s[i + s.len() - n]
+        }
+    };
+    (0..n)
+        .map(|i| match (at(a, i), at(b, i)) {
+            (x, y) if x == y || y == 1 => Ok(x),
+            (1, y) => Ok(y),
+            _ => Err(value_error(format!(
+                "{what_b} has the batch shape {}, which does not broadcast against {what_a}'s {}",
+                shape_str(b),
+                shape_str(a)
+            ))),
+        })
+        .collect()
+}
+
+/// The configurations of a batch call: one for every pose, or one per pose.
+enum Currents<'a> {
+    One(Joints),
+    Rows(ArrayView2<'a, f64>),
+}
+
+impl Currents<'_> {
+    #[inline]
+    fn get(&self, i: usize) -> Joints {
+        match self {
+            Currents::One(q) => *q,
+            Currents::Rows(view) => joints_row(view, i),
+        }
+    }
+}
+
+/// Runs `fill(i, row_of_out)` for every row `i` of `out` (`width` values a row), without the
+/// GIL, in parallel when the batch is large enough to gain from it.
+pub(crate) fn fill_rows<F>(
+    py: Python<'_>,
+    out: &mut [f64],
+    ok: &mut [bool],
+    width: usize,
+    fill: F,
+) -> PyResult<()>
+where
+    F: Fn(usize, &mut [f64]) -> bool + Sync,
+{
+    let n = ok.len();
+    let pool = if n > CHUNK { Some(pool()?) } else { None };
+    // Slices of SLICE rows without the GIL, with a look at Python's signals between them, so
+    // that Ctrl-C (KeyboardInterrupt) stops a long batch within one slice (tens of ms).
+    for (s, (out_s, ok_s)) in out
+        .chunks_mut(SLICE * width)
+        .zip(ok.chunks_mut(SLICE))
+        .enumerate()
+    {
+        let base = s * SLICE;
+        py.detach(|| {
+            let run_chunk = |(c, (out_c, ok_c)): (usize, (&mut [f64], &mut [bool]))| {
+                for (k, (row, flag)) in out_c
+                    .chunks_exact_mut(width)
+                    .zip(ok_c.iter_mut())
+                    .enumerate()
+                {
+                    *flag = fill(base + c * CHUNK + k, row);
+                }
+            };
+            match &pool {
+                Some(pool) => pool.install(|| {
+                    out_s
+                        .par_chunks_mut(CHUNK * width)
+                        .zip(ok_s.par_chunks_mut(CHUNK))
+                        .enumerate()
+                        .for_each(run_chunk);
+                }),
+                None => out_s
+                    .chunks_mut(CHUNK * width)
+                    .zip(ok_s.chunks_mut(CHUNK))
+                    .enumerate()
+                    .for_each(run_chunk),
+            }
+        });
+        py.check_signals()?;
+    }
+    Ok(())
+}
+
+/// A flat vector as an array of shape `lead + inner`.
+fn shaped<'py, T: numpy::Element>(
+    py: Python<'py>,
+    values: Vec<T>,
+    lead: &[usize],
+    inner: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    let shape: Vec<usize> = lead.iter().chain(inner).copied().collect();
+    Ok(PyArray1::from_vec(py, values).reshape(shape)?.into_any())
+}
+
+/// FK of q (..., 5): (..., 4, 4); rows with NaN or infinities give NaN matrices.
+pub(crate) fn fk_batch<'py>(
+    py: Python<'py>,
+    arm: &Arm,
+    q: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let q = Batched::new(q, "q", &[5])?;
+    let lead = q.lead.clone();
+    let flat = q.flat(&lead, &[5])?;
+    let qs = rows(flat.as_array(), "q", 5)?;
+    let n = qs.nrows();
+    let mut out = vec![0.0; n * 16];
+    let mut finite = vec![false; n];
+    fill_rows(py, &mut out, &mut finite, 16, |i, row| {
+        let q = joints_row(&qs, i);
+        if q.iter().all(|v| v.is_finite()) {
+            write_frame(&arm.fk_frame(&q), row);
+            true
+        } else {
+            row.fill(f64::NAN);
+            false
+        }
+    })?;
+    shaped(py, out, &lead, &[4, 4])
+}
+
+/// The poses and configurations of a batch IK call, broadcast against each other.
+struct IkInputs<'py> {
+    lead: Vec<usize>,
+    targets: PyReadonlyArrayDyn<'py, f64>,
+    currents: Option<PyReadonlyArrayDyn<'py, f64>>,
+    one: Joints,
+}
+
+impl<'py> IkInputs<'py> {
+    fn new(
+        arm: &Arm,
+        t: &Bound<'py, PyAny>,
+        current: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Self> {
+        let t = Batched::new(t, "T", &[4, 4])?;
+        let current = current
+            .map(|c| Batched::new(c, "current", &[5]))
+            .transpose()?;
+        let lead = match &current {
+            Some(c) => broadcast(&t.lead, &c.lead, "T", "current")?,
+            None => t.lead.clone(),
+        };
+        let targets = t.flat(&lead, &[4, 4])?;
+        let (currents, one) = match current {
+            Some(c) if c.lead.is_empty() => (
+                None,
+                Joints::from_iterator(c.array.as_array().iter().copied()),
+            ),
+            Some(c) => (Some(c.flat(&lead, &[5])?), arm.home()),
+            None => (None, arm.home()),
+        };
+        Ok(IkInputs {
+            lead,
+            targets,
+            currents,
+            one,
+        })
+    }
+
+    fn views(&self) -> PyResult<(ArrayView3<'_, f64>, Currents<'_>)> {
+        let targets = poses(self.targets.as_array(), "T")?;
+        let currents = match &self.currents {
+            Some(c) => Currents::Rows(rows(c.as_array(), "current", 5)?),
+            None => Currents::One(self.one),
+        };
+        Ok((targets, currents))
+    }
+}
+
+/// IK of T (..., 4, 4) from current (5,) or (..., 5): q (..., 5) (NaN rows where not solved)
+/// and ok (...).
+pub(crate) fn ik_batch<'py>(
+    py: Python<'py>,
+    arm: &Arm,
+    t: &Bound<'py, PyAny>,
+    current: Option<&Bound<'py, PyAny>>,
+) -> PyResult<IkBatch<'py>> {
+    let inputs = IkInputs::new(arm, t, current)?;
+    let (targets, currents) = inputs.views()?;
+    let n = targets.shape()[0];
+    let mut q = vec![f64::NAN; n * 5];
+    let mut ok = vec![false; n];
+    fill_rows(py, &mut q, &mut ok, 5, |i, row| {
+        match arm.ik(&pose_row(&targets, i), &currents.get(i)) {
+            Ok(solution) => {
+                row.copy_from_slice(solution.q.as_slice());
+                true
+            }
+            Err(_) => false,
+        }
+    })?;
+    Ok((
+        shaped(py, q, &inputs.lead, &[5])?,
+        shaped(py, ok, &inputs.lead, &[])?,
+    ))
+}
+
+/// The eight candidates of every pose: q (..., 8, 5) (NaN where a branch has none) and
+/// status codes (..., 8) (indices in [`STATUS_NAMES`], -1 for a pose that is not valid).
+pub(crate) fn ik_candidates_batch<'py>(
+    py: Python<'py>,
+    arm: &Arm,
+    t: &Bound<'py, PyAny>,
+    current: Option<&Bound<'py, PyAny>>,
+) -> PyResult<CandidatesBatch<'py>> {
+    const WIDTH: usize = 8 * 5 + 8;
+    let inputs = IkInputs::new(arm, t, current)?;
+    let (targets, currents) = inputs.views()?;
+    let n = targets.shape()[0];
+    let mut out = vec![f64::NAN; n * WIDTH];
+    let mut ok = vec![false; n];
+    fill_rows(py, &mut out, &mut ok, WIDTH, |i, row| {
+        let Ok(all) = arm.ik_candidates(&pose_row(&targets, i), &currents.get(i)) else {
+            row[40..].fill(-1.0);
+            return false;
+        };
+        for (k, c) in all.candidates.iter().enumerate() {
+            if let Some(q) = &c.q {
+                row[5 * k..5 * k + 5].copy_from_slice(q.as_slice());
+            }
+            let code = STATUS_NAMES
+                .iter()
+                .position(|&name| name == c.status.name())
+                .unwrap_or(STATUS_NAMES.len());
+            row[40 + k] = f64::from(u8::try_from(code).unwrap_or(u8::MAX));
+        }
+        true
+    })?;
+    let mut q = Vec::with_capacity(n * 40);
+    let mut status = Vec::with_capacity(n * 8);
+    for row in out.chunks_exact(WIDTH) {
+        q.extend_from_slice(&row[..40]);
+        #[allow(clippy::cast_possible_truncation)] // small integers written above
+        status.extend(row[40..].iter().map(|&s| s as i8));
+    }
+    Ok((
+        shaped(py, q, &inputs.lead, &[8, 5])?,
+        shaped(py, status, &inputs.lead, &[8])?,
+    ))
+}
