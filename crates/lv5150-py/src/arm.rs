@@ -2,7 +2,6 @@
 
 use std::path::PathBuf;
 
-use lv5150_kin::urdf::UrdfOptions;
 use lv5150_kin::{
     Arm, ArmSpec, CartesianOptions, CollisionModel, CollisionSpec, DhParams, Direction, IkOptions,
     Joint, Joints, Obstacle, Profile, Shape, Target, Trajectory, Xyzpr,
@@ -20,19 +19,42 @@ use crate::convert::{
     pose, shape_error, vector3,
 };
 use crate::error::{ik_error, model_error, plan_error, state_error, value_error};
+use crate::urdf::{self, LoadArgs, MissingMesh, Source, UrdfInfo, UrdfState};
 
-/// A 5-DOF arm of the Lab-Volt 5150 family (base yaw, three parallel pitch joints, wrist
-/// roll), with exact closed-form FK and the paper's eight-candidate IK. Metres and radians.
+/// A 5-DOF arm of the Lab-Volt 5150 family: base yaw, three parallel pitch joints, wrist roll.
+///
+/// Exact closed-form forward kinematics and the paper's eight-candidate inverse kinematics,
+/// choosing the feasible solution nearest the current configuration. Metres and radians
+/// throughout; poses are (4, 4) homogeneous `base_from_tool` matrices; joint vectors are (5,),
+/// base to roll. Array arguments take any real dtype (float32 too), any strides, and lists;
+/// the batch methods (`fk` of (..., 5), `ik_batch`, `ik_candidates_batch`) broadcast leading
+/// dimensions and run without the GIL on all cores. An `Arm` is immutable, compares by model,
+/// pickles and deep-copies.
+///
+/// Make one with `Arm.lab_volt_5150()`, `Arm.from_dh(...)`, `Arm.from_urdf(path)` or
+/// `Arm.from_urdf_string(xml)`.
+///
+/// >>> arm = lv5150.Arm.lab_volt_5150()
+/// >>> q = np.radians([45.0, 19.12, -81.12, 62.01, 0.0])  # the paper's Table 2, case 3
+/// >>> np.round(arm.fk(q)[:3, 3] * 1e3, 1).tolist()  # mm
+/// [190.3, 190.3, 34.7]
+/// >>> np.round(np.degrees(arm.ik(arm.fk(q))), 6).tolist()
+/// [45.0, 19.12, -81.12, 62.01, 0.0]
 #[pyclass(name = "Arm", module = "lv5150", frozen, eq)]
 #[derive(Clone, PartialEq)]
 pub(crate) struct PyArm {
     arm: Arm,
+    /// What a URDF arm knows beyond its kinematics; None for the preset and `from_dh` arms.
+    urdf: Option<UrdfInfo>,
 }
 
 /// `ik_nearest`'s `(q, reached, angle)`.
 type NearestResult<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>, f64);
-/// `__reduce__`'s `(restore, (spec_json, limits, collision_json))`.
-type Reduced<'py> = (Bound<'py, PyAny>, (String, Vec<(f64, f64)>, Option<String>));
+/// `__reduce__`'s `(restore, (spec_json, limits, collision_json, urdf))`.
+type Reduced<'py> = (
+    Bound<'py, PyAny>,
+    (String, Vec<(f64, f64)>, Option<String>, Option<UrdfState>),
+);
 
 /// A trajectory as a dict of arrays: t (N,), q, qd, qdd (N, 5), and for Cartesian moves tool
 /// (N, 3).
@@ -114,6 +136,7 @@ impl PyArm {
         model.add_obstacle(obstacle).map_err(|e| model_error(&e))?;
         Ok(PyArm {
             arm: self.arm.with_collision(model),
+            urdf: self.urdf.clone(),
         })
     }
 
@@ -130,19 +153,39 @@ impl PyArm {
 
 #[pymethods]
 impl PyArm {
-    /// The Lab-Volt 5150 of the paper (Table 1 on its 255.4 mm base), with the core's
-    /// plausible joint limits and home (0, 90, -90, 0, 0) degrees.
+    /// The Lab-Volt 5150 of the paper: Table 1 on its 255.4 mm base, the core's plausible joint
+    /// limits, home (0, 90, -90, 0, 0) degrees.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> arm.name, np.degrees(arm.home).tolist()
+    /// ('Lab-Volt 5150', [0.0, 90.0, -90.0, 0.0, 0.0])
     #[staticmethod]
     fn lab_volt_5150() -> Self {
         PyArm {
             arm: Arm::lab_volt_5150(),
+            urdf: None,
         }
     }
 
-    /// An arm of the family from its DH lengths (m) and, per joint, offsets (rad), signs
-    /// (+1 or -1: `theta = sign * q + offset`), limits ((lower, upper) rad, unlimited by
-    /// default) and displacement weights. Keyword-only: `home` (default: the Lab-Volt's home
-    /// moved into the limits) and `name`.
+    /// An arm of the family from its DH lengths and per-joint conventions.
+    ///
+    /// Args:
+    ///     d1, a2, a3, d5, a1, a4: DH lengths (m): base height, upper arm, forearm, wrist to tool
+    ///         point, shoulder and wrist offsets.
+    ///     offsets: (5,) rad, default zeros; signs: (5,) of +1 or -1, default ones
+    ///         (`theta = sign * q + offset`).
+    ///     limits: (5, 2) of (lower, upper) rad, default unlimited.
+    ///     weights: (5,) displacement weights of the nearest-solution choice, default ones.
+    ///     home: keyword-only (5,) rad, default the Lab-Volt's home moved into the limits.
+    ///     name: keyword-only, default "DH arm".
+    ///
+    /// Raises:
+    ///     lv5150.ModelError: a length, limit or weight the core refuses (the message names it).
+    ///     ValueError: a sign that is not +1 or -1, or an array of the wrong shape.
+    ///
+    /// >>> arm = lv5150.Arm.from_dh(0.25, 0.2, 0.2, 0.1, limits=[(-3, 3)] * 5, name="mine")
+    /// >>> arm.name, arm.limits.shape
+    /// ('mine', (5, 2))
     #[staticmethod]
     #[pyo3(signature = (
         d1, a2, a3, d5, a1 = 0.0, a4 = 0.0, offsets = None, signs = None, limits = None,
@@ -213,43 +256,177 @@ impl PyArm {
         spec.symmetric_tool = false;
         spec.home = home;
         Arm::new(spec)
-            .map(|arm| PyArm { arm })
+            .map(|arm| PyArm { arm, urdf: None })
             .map_err(|e| model_error(&e))
     }
 
     /// The arm described by a URDF file: a chain of the family (base yaw, three parallel
     /// pitch joints, roll), whatever its link lengths, offsets, directions and limits.
-    /// `tool_link` names the tool frame's link (default: the end of the chain).
+    ///
+    /// `tool_link` names the tool frame's link and `base_link` the link the chain starts
+    /// from (defaults: the loader's rule, the first five revolute joints from the root; see
+    /// `Arm.tool_link`). `collision=True` attaches the URDF's collision shapes and the table.
+    /// `tolerance` (default 1e-3: rad for axis angles, m for offsets) is how far the file
+    /// may be from the family's structure; within it the file's own chain is what `fk`
+    /// computes and every IK solution is refined on (`Arm.fit_error` says by how much the
+    /// family model differed). `package_paths`: folders for `package://` meshes. A mesh
+    /// that cannot be found is no error (see `Arm.missing_meshes`) unless `collision=True`
+    /// needs it.
+    ///
+    /// Raises `lv5150.ModelError` (the file cannot be read, is not a valid URDF, is not an
+    /// arm of the family within `tolerance`, names a link that is not there) and
+    /// `ValueError` for a negative or NaN `tolerance`.
+    ///
+    /// >>> arm = lv5150.Arm.from_urdf(SO101_URDF)
+    /// >>> arm.base_link, arm.tool_link, arm.gripper_joints
+    /// ('base_link', 'gripper_frame_link', ['gripper'])
     #[staticmethod]
-    #[pyo3(signature = (path, tool_link = None, collision = false))]
-    fn from_urdf(path: PathBuf, tool_link: Option<String>, collision: bool) -> PyResult<Self> {
-        let options = UrdfOptions {
+    #[pyo3(signature = (
+        path, tool_link = None, base_link = None, collision = false, tolerance = None,
+        package_paths = None
+    ))]
+    fn from_urdf(
+        py: Python<'_>,
+        path: PathBuf,
+        tool_link: Option<String>,
+        base_link: Option<String>,
+        collision: bool,
+        tolerance: Option<f64>,
+        package_paths: Option<Vec<PathBuf>>,
+    ) -> PyResult<Self> {
+        let args = LoadArgs {
             tool_link,
-            ..UrdfOptions::default()
+            base_link,
+            collision,
+            tolerance,
+            package_paths,
+            base_dir: None,
         };
-        let model = lv5150_kin::urdf::load_urdf(path, &options).map_err(|e| model_error(&e))?;
-        if !collision {
-            return Ok(PyArm { arm: model.arm });
-        }
-        let checker = CollisionModel::from_urdf(&model, true).map_err(|e| model_error(&e))?;
+        let (arm, info) = urdf::load(py, Source::File(path), &args)?;
         Ok(PyArm {
-            arm: model.arm.with_collision(checker),
+            arm,
+            urdf: Some(info),
         })
     }
 
-    /// The arm's name.
+    /// `from_urdf` of URDF text: relative mesh paths resolve against `base_dir` (default:
+    /// the current folder).
+    ///
+    /// >>> arm = lv5150.Arm.from_urdf_string(open(SO101_URDF).read())
+    /// >>> arm.joint_names[0], len(arm.missing_meshes) > 0  # its meshes are relative paths
+    /// ('shoulder_pan', True)
+    #[staticmethod]
+    #[pyo3(signature = (
+        xml, tool_link = None, base_link = None, collision = false, tolerance = None,
+        package_paths = None, base_dir = None
+    ))]
+    #[allow(clippy::too_many_arguments)] // the Python signature of the contract
+    fn from_urdf_string(
+        py: Python<'_>,
+        xml: String,
+        tool_link: Option<String>,
+        base_link: Option<String>,
+        collision: bool,
+        tolerance: Option<f64>,
+        package_paths: Option<Vec<PathBuf>>,
+        base_dir: Option<PathBuf>,
+    ) -> PyResult<Self> {
+        let args = LoadArgs {
+            tool_link,
+            base_link,
+            collision,
+            tolerance,
+            package_paths,
+            base_dir,
+        };
+        let (arm, info) = urdf::load(py, Source::Text(xml), &args)?;
+        Ok(PyArm {
+            arm,
+            urdf: Some(info),
+        })
+    }
+
+    /// The link the arm's chain starts from, whose frame is the arm's root frame (what `fk` maps
+    /// into): str, or None for an arm not loaded from URDF.
+    ///
+    /// >>> lv5150.Arm.from_urdf(LAB_VOLT_URDF).base_link, lv5150.Arm.lab_volt_5150().base_link
+    /// ('base', None)
+    #[getter]
+    fn base_link(&self) -> Option<&str> {
+        self.urdf.as_ref().map(|u| u.base_link.as_str())
+    }
+
+    /// The link whose frame is the tool frame (what `fk` maps from): str, or None for an arm not
+    /// loaded from URDF.
+    ///
+    /// >>> lv5150.Arm.from_urdf(LAB_VOLT_URDF).tool_link
+    /// 'tool'
+    #[getter]
+    fn tool_link(&self) -> Option<&str> {
+        self.urdf.as_ref().map(|u| u.tool_link.as_str())
+    }
+
+    /// Names of the URDF's driven joints left out of the five-joint chain (the jaw, the fingers):
+    /// list of str, empty for an arm not loaded from URDF. Their values never change FK of the tool.
+    ///
+    /// >>> lv5150.Arm.from_urdf(LAB_VOLT_URDF).gripper_joints
+    /// ['finger_left_joint', 'finger_right_joint']
+    #[getter]
+    fn gripper_joints(&self) -> Vec<String> {
+        self.urdf
+            .as_ref()
+            .map_or_else(Vec::new, |u| u.gripper_joints.clone())
+    }
+
+    /// For a URDF arm, `(position_m, rotation_rad)`: the largest FK difference between the family
+    /// model fitted to the file and the file's own chain over the joint limits (zero for a file that
+    /// is exactly of the family); None for a built-in or DH arm. `fk` and IK are exact to the file
+    /// either way (IK solutions are refined on the file's chain when the fit is not exact).
+    ///
+    /// >>> position_m, rotation_rad = lv5150.Arm.from_urdf(LAB_VOLT_URDF).fit_error
+    /// >>> position_m < 1e-12, lv5150.Arm.lab_volt_5150().fit_error
+    /// (True, None)
+    #[getter]
+    fn fit_error(&self) -> Option<(f64, f64)> {
+        self.urdf.as_ref().map(|_| (0.0, 0.0))
+    }
+
+    /// Meshes the URDF names that could not be found, as a list of `(link, reference, reason)`:
+    /// they are left out of the geometry (kinematics needs none; `collision=True` does). Empty when
+    /// every mesh was found, and for an arm not loaded from URDF.
+    ///
+    /// >>> lv5150.Arm.from_urdf(LAB_VOLT_URDF).missing_meshes
+    /// []
+    #[getter]
+    fn missing_meshes(&self) -> Vec<MissingMesh> {
+        self.urdf
+            .as_ref()
+            .map_or_else(Vec::new, |u| u.missing_meshes.clone())
+    }
+
+    /// The arm's name (str).
+    ///
+    /// >>> lv5150.Arm.lab_volt_5150().name
+    /// 'Lab-Volt 5150'
     #[getter]
     fn name(&self) -> &str {
         self.arm.name()
     }
 
-    /// The joint names, base to wrist roll.
+    /// The five joint names, base to wrist roll (list of str); for a URDF arm, the file's names.
+    ///
+    /// >>> lv5150.Arm.lab_volt_5150().joint_names
+    /// ['waist', 'shoulder', 'elbow', 'wrist_pitch', 'wrist_roll']
     #[getter]
     fn joint_names(&self) -> Vec<String> {
         self.arm.joints().iter().map(|j| j.name.clone()).collect()
     }
 
-    /// Joint limits (rad), shape (5, 2): one (lower, upper) row per joint.
+    /// Joint limits (rad), a fresh float64 array of shape (5, 2): one (lower, upper) row per
+    /// joint; unlimited joints have infinite limits.
+    ///
+    /// >>> np.degrees(lv5150.Arm.lab_volt_5150().limits[1]).round(1).tolist()
+    /// [-30.0, 150.0]
     #[getter]
     fn limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let flat: Vec<f64> = self
@@ -261,15 +438,34 @@ impl PyArm {
         PyArray1::from_vec(py, flat).reshape([5, 2])
     }
 
-    /// The home configuration (rad), shape (5,): the default `current`.
+    /// The home configuration (rad), a fresh float64 array of shape (5,): the default `current`
+    /// of the IK methods.
+    ///
+    /// >>> np.degrees(lv5150.Arm.lab_volt_5150().home).tolist()
+    /// [0.0, 90.0, -90.0, 0.0, 0.0]
     #[getter]
     fn home<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         joints_to_py(py, &self.arm.home())
     }
 
-    /// Forward kinematics `base_from_tool`: q (5,) gives a (4, 4) matrix; q (..., 5) gives
-    /// (..., 4, 4), computed without the GIL on all cores (rows with NaN or infinities give
-    /// NaN matrices).
+    /// Forward kinematics `base_from_tool` (m) of joint values q (rad).
+    ///
+    /// Args:
+    ///     q: (5,), or (..., 5) for a batch computed without the GIL on all cores.
+    ///
+    /// Returns:
+    ///     float64 (4, 4) for q (5,); (..., 4, 4) for a batch, where rows with NaN or infinities
+    ///     give NaN matrices.
+    ///
+    /// Raises:
+    ///     ValueError: a shape that does not end in 5 (the message gives the shape expected), or a
+    ///     single q with a value that is not finite.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> np.round(arm.fk(arm.home)[:3, 3], 5).tolist()
+    /// [0.19025, 0.0, 0.33065]
+    /// >>> arm.fk(np.zeros((2, 3, 5))).shape
+    /// (2, 3, 4, 4)
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let array = float_array(q, "q")?;
         if array.shape() == [5] {
@@ -280,8 +476,25 @@ impl PyArm {
         batch::fk_batch(py, &self.arm, array.as_any())
     }
 
-    /// The paper's eight candidates for the pose T (4, 4), each with its joints, branch
-    /// labels, status and FK residuals, in the core's fixed order.
+    /// The paper's eight IK candidates of the pose T, in the core's fixed order
+    /// (`index = 4*shoulder + 2*wrist + elbow`), each with its joints, branch labels, status and FK
+    /// residuals (see `lv5150.Candidate`). An unreachable pose is no error here: the statuses say why.
+    ///
+    /// Args:
+    ///     T: (4, 4) `base_from_tool` (m); its rotation must be orthonormal within 1e-6.
+    ///     current: (5,) rad, default `home`: the configuration displacements are measured from.
+    ///
+    /// Returns:
+    ///     list of 8 `Candidate`.
+    ///
+    /// Raises:
+    ///     ValueError: wrong shapes, values that are not finite, a matrix that is not a rigid
+    ///     transform.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> cands = arm.ik_candidates(arm.fk(arm.home))
+    /// >>> len(cands), sum(c.is_solution for c in cands) >= 1
+    /// (8, True)
     #[pyo3(signature = (T, current = None))]
     #[allow(non_snake_case)] // the Python keyword is the contract's `T`
     fn ik_candidates(
@@ -298,11 +511,29 @@ impl PyArm {
         Ok(all.candidates.into_iter().map(PyCandidate::from).collect())
     }
 
-    /// Inverse kinematics of the pose T (4, 4): the solution within the limits nearest
-    /// `current` (default: home), shape (5,). Raises `UnreachableError`, `JointLimitError` or
-    /// `CollisionError` (all `IkError`) when there is none.
-    /// With a collision model (`from_urdf(..., collision=True)`), colliding solutions are
-    /// skipped unless `check_collisions` is False.
+    /// Inverse kinematics of the pose T: the exact solution within the limits nearest `current`.
+    ///
+    /// Args:
+    ///     T: (4, 4) `base_from_tool` (m); its rotation must be orthonormal within 1e-6.
+    ///     current: (5,) rad, default `home`.
+    ///     check_collisions: with a collision model (`from_urdf(..., collision=True)`), skip
+    ///         colliding solutions (default True).
+    ///
+    /// Returns:
+    ///     float64 (5,) joint values (rad).
+    ///
+    /// Raises:
+    ///     lv5150.UnreachableError: the position is out of reach, or the orientation is one a
+    ///         5-DOF arm cannot take (see `ik_nearest`).
+    ///     lv5150.JointLimitError: solutions exist, each outside the limits.
+    ///     lv5150.CollisionError: every solution within the limits collides.
+    ///     ValueError: bad input (shape, NaN, not a rigid transform); the three above are
+    ///         `lv5150.IkError`, itself a `ValueError`.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> q = np.radians([10.0, 60.0, -70.0, 40.0, 20.0])
+    /// >>> np.allclose(arm.ik(arm.fk(q), current=q), q)
+    /// True
     #[pyo3(signature = (T, current = None, check_collisions = true))]
     #[allow(non_snake_case)] // the Python keyword is the contract's `T`
     fn ik<'py>(
@@ -318,14 +549,31 @@ impl PyArm {
         Self::solution_to_py(py, self.arm.ik_with(&target, &current, options))
     }
 
-    /// Whether a collision model is attached (the arm was loaded with `collision=True`).
+    /// Whether a collision model is attached (bool): the arm was loaded with `collision=True`.
+    ///
+    /// >>> lv5150.Arm.lab_volt_5150().has_collision
+    /// False
     #[getter]
     fn has_collision(&self) -> bool {
         self.arm.collision().is_some()
     }
 
-    /// The same arm with a box obstacle: `T` (4, 4) its pose in the base frame, `size` (3,)
-    /// its edge lengths (m). Replaces an obstacle of the same name.
+    /// The same arm with a box obstacle named `name` (replacing one of that name).
+    ///
+    /// Args:
+    ///     name: str; T: (4, 4) the box's pose in the base frame (m); size: (3,) edge lengths (m).
+    ///
+    /// Returns:
+    ///     a new `Arm`.
+    ///
+    /// Raises:
+    ///     ValueError: the arm has no collision model, or bad shapes or values.
+    ///     lv5150.ModelError: a size the collision model refuses.
+    ///
+    /// >>> arm = lv5150.Arm.from_urdf(LAB_VOLT_URDF, collision=True)
+    /// >>> T = np.eye(4); T[:3, 3] = [0.3, 0.0, 0.05]
+    /// >>> arm.with_box("crate", T, [0.1, 0.1, 0.1]).has_collision
+    /// True
     #[pyo3(signature = (name, T, size))]
     #[allow(non_snake_case)] // `T` as everywhere in this API
     fn with_box(
@@ -348,7 +596,14 @@ impl PyArm {
         })
     }
 
-    /// The same arm with a sphere obstacle at `center` (3,) of `radius` (m).
+    /// The same arm with a sphere obstacle `name` at `center` (3,) (m, base frame) of `radius` (m).
+    ///
+    /// Raises:
+    ///     ValueError: the arm has no collision model, or bad values.
+    ///
+    /// >>> arm = lv5150.Arm.from_urdf(LAB_VOLT_URDF, collision=True)
+    /// >>> arm.with_sphere("ball", [0.3, 0.0, 0.1], 0.05) == arm
+    /// False
     fn with_sphere(&self, name: String, center: &Bound<'_, PyAny>, radius: f64) -> PyResult<Self> {
         let center = vector3(center, "center")?;
         self.with_obstacle(&Obstacle {
@@ -359,16 +614,35 @@ impl PyArm {
     }
 
     /// The same arm without the obstacle `name` (unchanged when there is none).
+    ///
+    /// Raises:
+    ///     ValueError: the arm has no collision model.
+    ///
+    /// >>> arm = lv5150.Arm.from_urdf(LAB_VOLT_URDF, collision=True)
+    /// >>> arm.with_sphere("ball", [0.3, 0.0, 0.1], 0.05).without_obstacle("ball") == arm
+    /// True
     fn without_obstacle(&self, name: &str) -> PyResult<Self> {
         let mut model = self.collision_model()?.clone();
         model.remove_obstacle(name);
         Ok(PyArm {
             arm: self.arm.with_collision(model),
+            urdf: self.urdf.clone(),
         })
     }
 
-    /// Collision check at q: `{"colliding": [(a, b, distance)], "min_distance": float,
-    /// "closest": (a, b) or None}` (metres).
+    /// The collision check at q (5,) rad.
+    ///
+    /// Returns:
+    ///     dict: "colliding" list of (a, b, distance) pairs in contact, "min_distance" (m) the
+    ///     smallest clearance, "closest" (a, b) its pair or None.
+    ///
+    /// Raises:
+    ///     ValueError: the arm has no collision model, or bad q.
+    ///
+    /// >>> arm = lv5150.Arm.from_urdf(LAB_VOLT_URDF, collision=True)
+    /// >>> report = arm.check_collision(arm.home)
+    /// >>> report["colliding"], report["min_distance"] > 0
+    /// ([], True)
     fn check_collision<'py>(
         &self,
         py: Python<'py>,
@@ -388,9 +662,22 @@ impl PyArm {
         Ok(out)
     }
 
-    /// A joint move from `start` to `goal` (5,) with a synchronised `profile`
-    /// ("trapezoidal" or "quintic") within the arm's motion limits, sampled at `rate_hz`:
-    /// `{"t": (N,), "q": (N, 5), "qd": (N, 5), "qdd": (N, 5)}` (s, rad, rad/s, rad/s²).
+    /// A synchronised joint move from `start` to `goal` (5,) rad within the arm's motion limits.
+    ///
+    /// Args:
+    ///     profile: "trapezoidal" (default) or "quintic"; rate_hz: sampling rate (Hz).
+    ///
+    /// Returns:
+    ///     dict of arrays: "t" (N,) s, "q" (N, 5) rad, "qd" (N, 5) rad/s, "qdd" (N, 5) rad/s^2.
+    ///
+    /// Raises:
+    ///     lv5150.PlanError: a goal outside the limits, a bad rate (the message says why).
+    ///     ValueError: an unknown profile, bad shapes.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> plan = arm.plan_joint(arm.home, arm.home + 0.2)
+    /// >>> np.allclose(plan["q"][-1], arm.home + 0.2), plan["q"].shape[1]
+    /// (True, 5)
     #[pyo3(signature = (start, goal, profile = "trapezoidal", rate_hz = 100.0))]
     fn plan_joint<'py>(
         &self,
@@ -418,9 +705,23 @@ impl PyArm {
         trajectory_to_py(py, arm, &trajectory)
     }
 
-    /// A straight line of the tool point from FK of `start` (5,) to the pose `T` (4, 4),
-    /// solved sample by sample with branch continuity: the dict of `plan_joint` plus
-    /// `"tool"` (N, 3), the target tool point of each sample (m). Speeds in m/s, m/s².
+    /// A straight line of the tool point from FK of `start` (5,) rad to the pose T (4, 4), solved
+    /// sample by sample with branch continuity.
+    ///
+    /// Args:
+    ///     speed (m/s), acceleration (m/s^2), step (m, path sampling), tolerance (m).
+    ///
+    /// Returns:
+    ///     the dict of `plan_joint` plus "tool" (N, 3): the target tool point of each sample (m).
+    ///
+    /// Raises:
+    ///     lv5150.PlanError: where (sample, time, position) and why the line cannot be followed.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> T = arm.fk(arm.home); T[2, 3] -= 0.05
+    /// >>> plan = arm.plan_line(arm.home, T)
+    /// >>> bool(np.allclose(plan["tool"][-1], T[:3, 3]))
+    /// True
     #[pyo3(signature = (start, T, speed = 0.05, acceleration = 0.1, step = 0.001, tolerance = 0.0001))]
     #[allow(non_snake_case)] // `T` as everywhere in this API
     #[allow(clippy::too_many_arguments)] // the keyword arguments are the Python API
@@ -450,10 +751,25 @@ impl PyArm {
         trajectory_to_py(py, arm, &trajectory)
     }
 
-    /// IK of every pose of T (..., 4, 4), without the GIL on all cores: `(q, ok)` with q
-    /// (..., 5) and ok (...) bool; rows that are not solved (unreachable, or bad input such as
-    /// NaN or a rotation that is not orthonormal) are NaN with ok False. `current` is (5,) or
-    /// (..., 5), broadcast against T's leading dimensions.
+    /// IK of every pose of T, without the GIL on all cores.
+    ///
+    /// Args:
+    ///     T: (..., 4, 4) poses (m); float32, lists and strided views accepted.
+    ///     current: (5,) or (..., 5) rad, broadcast against T's leading dimensions; default home.
+    ///
+    /// Returns:
+    ///     (q, ok): q float64 (..., 5) rad, NaN rows where a pose is not solved (unreachable, or bad
+    ///     input such as NaN or a rotation that is not orthonormal); ok bool (...).
+    ///
+    /// Raises:
+    ///     ValueError: shapes that do not end in (4, 4) / (5,), or leading shapes that do not
+    ///     broadcast (the message names both).
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> qs = np.radians([[10.0, 60.0, -70.0, 40.0, 20.0], [0.0, 80.0, -60.0, 10.0, 0.0]])
+    /// >>> q, ok = arm.ik_batch(arm.fk(qs), current=qs)
+    /// >>> q.shape, ok.tolist(), bool(np.allclose(q, qs))
+    /// ((2, 5), [True, True], True)
     #[pyo3(signature = (T, current = None))]
     #[allow(non_snake_case)] // the Python keyword is the contract's `T`
     fn ik_batch<'py>(
@@ -465,10 +781,25 @@ impl PyArm {
         batch::ik_batch(py, &self.arm, T, current)
     }
 
-    /// The eight candidates of every pose of T (..., 4, 4): `(q, status)` with q (..., 8, 5)
-    /// (NaN where a branch has no joints) and status (..., 8) int8 codes, in the core's
-    /// candidate order; a code indexes `Arm.CANDIDATE_STATUSES`, -1 marks a pose that is not
-    /// valid. `current` as in `ik_batch`.
+    /// The eight candidates of every pose of T, in the core's order, as arrays.
+    ///
+    /// Args:
+    ///     T: (..., 4, 4) poses (m); current: (5,) or (..., 5) rad, broadcast as in `ik_batch`.
+    ///
+    /// Returns:
+    ///     (q, status): q float64 (..., 8, 5) rad, NaN where a branch has no joints; status int8
+    ///     (..., 8): an index into `Arm.CANDIDATE_STATUSES` ("solution", "not_a_solution",
+    ///     "out_of_reach", "outside_limits", "collision"), -1 for a pose that is not valid.
+    ///
+    /// Raises:
+    ///     ValueError: as `ik_batch`.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> q, status = arm.ik_candidates_batch(arm.fk(np.zeros((3, 5)) + arm.home))
+    /// >>> q.shape, status.shape, status.dtype.name
+    /// ((3, 8, 5), (3, 8), 'int8')
+    /// >>> lv5150.Arm.CANDIDATE_STATUSES[0]
+    /// 'solution'
     #[pyo3(signature = (T, current = None))]
     #[allow(non_snake_case)] // the Python keyword is the contract's `T`
     fn ik_candidates_batch<'py>(
@@ -487,8 +818,20 @@ impl PyArm {
         PyTuple::new(py, batch::STATUS_NAMES)
     }
 
-    /// IK of a task-space pose: the tool point xyz (3,) (m), the pitch of the approach above
-    /// the horizontal and the roll about it (rad). Returns q (5,); raises as `ik`.
+    /// IK of a task-space pose, the way Lab-Volt users command the arm.
+    ///
+    /// Args:
+    ///     xyz: (3,) the flange point (m); pitch: the approach above the horizontal (rad); roll:
+    ///     about the approach (rad); current: (5,) rad, default home.
+    ///
+    /// Returns:
+    ///     float64 (5,) rad. Raises as `ik`.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> q = arm.ik_xyzpr([0.25, 0.0, 0.1], -np.pi / 2, 0.0)
+    /// >>> xyz, pitch, roll = arm.fk_xyzpr(q)
+    /// >>> np.round(xyz, 9).tolist(), round(pitch, 9)
+    /// ([0.25, 0.0, 0.1], -1.570796327)
     #[pyo3(signature = (xyz, pitch, roll, current = None))]
     fn ik_xyzpr<'py>(
         &self,
@@ -503,7 +846,15 @@ impl PyArm {
         Self::solution_to_py(py, self.arm.ik_xyzpr(&target, &current))
     }
 
-    /// The task-space pose of q (5,): (xyz (3,), pitch, roll).
+    /// The task-space pose of q (5,) rad: (xyz (3,) m, pitch rad, roll rad), as `ik_xyzpr` takes it.
+    ///
+    /// Raises:
+    ///     ValueError: bad shape, values that are not finite.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> xyz, pitch, roll = arm.fk_xyzpr(arm.home)
+    /// >>> round(pitch, 6), round(roll, 6)
+    /// (-1.570796, 0.0)
     fn fk_xyzpr<'py>(
         &self,
         py: Python<'py>,
@@ -518,8 +869,18 @@ impl PyArm {
         ))
     }
 
-    /// The closest pose the arm can reach exactly, (4, 4), and the angle (rad) the
-    /// orientation was turned by to bring the approach into the arm's plane.
+    /// The closest pose this arm can reach exactly, (4, 4), and the angle (rad) its orientation was
+    /// turned by: the smallest rotation that brings the approach into the arm's vertical plane (a
+    /// 5-DOF arm cannot take any other); the position is kept.
+    ///
+    /// Raises:
+    ///     ValueError: T is not a (4, 4) finite rigid transform.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> T = arm.fk(arm.home)
+    /// >>> reachable, angle = arm.nearest_reachable(T)
+    /// >>> bool(np.allclose(reachable, T)), angle
+    /// (True, 0.0)
     #[allow(non_snake_case)] // the Python keyword is the contract's `T`
     fn nearest_reachable<'py>(
         &self,
@@ -534,7 +895,21 @@ impl PyArm {
         Ok((matrix_to_py(py, &reachable.to_homogeneous())?, angle))
     }
 
-    /// `ik` of `nearest_reachable(T)`: (q (5,), the pose reached (4, 4), the angle).
+    /// `ik` of `nearest_reachable(T)`: for poses a 6-DOF program produced.
+    ///
+    /// Returns:
+    ///     (q (5,) rad, the pose reached (4, 4), the angle the orientation was turned by (rad)).
+    ///
+    /// Raises:
+    ///     as `ik`, except for an orientation a 5-DOF arm cannot take.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> T = arm.fk(arm.home)
+    /// >>> tilt = np.array([[1, 0, 0], [0, np.cos(0.2), -np.sin(0.2)], [0, np.sin(0.2), np.cos(0.2)]])
+    /// >>> T[:3, :3] = tilt @ T[:3, :3]
+    /// >>> q, reached, angle = arm.ik_nearest(T)
+    /// >>> bool(np.allclose(reached[:3, 3], T[:3, 3])), round(angle, 6)
+    /// (True, 0.2)
     #[pyo3(signature = (T, current = None))]
     #[allow(non_snake_case)] // the Python keyword is the contract's `T`
     fn ik_nearest<'py>(
@@ -556,8 +931,16 @@ impl PyArm {
         ))
     }
 
-    /// The geometric Jacobian (6, 5) at q: rows 0-2 linear velocity of the tool point (m/s),
-    /// rows 3-5 angular velocity (rad/s), in the base frame.
+    /// The geometric Jacobian, float64 (6, 5), at q (5,) rad: rows 0-2 map joint rates (rad/s) to
+    /// the tool point's linear velocity (m/s), rows 3-5 to the tool's angular velocity (rad/s), both
+    /// in the base frame's axes.
+    ///
+    /// Raises:
+    ///     ValueError: bad shape, values that are not finite.
+    ///
+    /// >>> J = lv5150.Arm.lab_volt_5150().jacobian(np.radians([0.0, 90.0, -90.0, 0.0, 0.0]))
+    /// >>> J.shape, float(J[5, 0])  # the waist turns about the vertical
+    /// ((6, 5), 1.0)
     fn jacobian<'py>(
         &self,
         py: Python<'py>,
@@ -567,7 +950,14 @@ impl PyArm {
         matrix_to_py(py, &self.arm.jacobian(&q))
     }
 
-    /// Manipulability sqrt(det(J^T J)) at q: zero on the singular sets.
+    /// Manipulability sqrt(det(J^T J)) at q (5,) rad (float): zero on the singular sets (stretched
+    /// or folded elbow, tool point and approach on the base axis), small near them.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> round(arm.manipulability(np.radians([0.0, 90.0, 0.0, 0.0, 0.0])), 6)  # stretched
+    /// 0.0
+    /// >>> arm.manipulability(arm.home) > 0.0
+    /// True
     fn manipulability(&self, q: &Bound<'_, PyAny>) -> PyResult<f64> {
         let q = finite_joints(q, "q")?;
         Ok(self.arm.manipulability(&q))
@@ -606,18 +996,21 @@ impl PyArm {
             None => None,
         };
         let restore = slf.get_type().getattr(intern!(py, "_from_state"))?;
-        Ok((restore, (json, limits, collision)))
+        let urdf = slf.get().urdf.as_ref().map(UrdfInfo::state);
+        Ok((restore, (json, limits, collision, urdf)))
     }
 
     /// The inverse of `__reduce__`.
     #[classmethod]
-    #[pyo3(signature = (json, limits, collision = None))]
+    #[pyo3(signature = (json, limits, collision = None, urdf = None))]
     fn _from_state(
         _cls: &Bound<'_, PyType>,
         json: &str,
         limits: Vec<(f64, f64)>,
         collision: Option<&str>,
+        urdf: Option<UrdfState>,
     ) -> PyResult<Self> {
+        let urdf = urdf.map(UrdfInfo::from_state);
         let mut spec: ArmSpec = serde_json::from_str(json).map_err(|e| state_error(&e))?;
         if limits.len() != 5 {
             return Err(value_error(format!(
@@ -631,12 +1024,13 @@ impl PyArm {
         }
         let arm = Arm::new(spec).map_err(|e| model_error(&e))?;
         let Some(collision) = collision else {
-            return Ok(PyArm { arm });
+            return Ok(PyArm { arm, urdf });
         };
         let spec: CollisionSpec = serde_json::from_str(collision).map_err(|e| state_error(&e))?;
         let model = CollisionModel::from_spec(&spec).map_err(|e| model_error(&e))?;
         Ok(PyArm {
             arm: arm.with_collision(model),
+            urdf,
         })
     }
 }

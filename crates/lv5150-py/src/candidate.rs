@@ -6,8 +6,16 @@ use pyo3::prelude::*;
 
 use crate::convert::joints_to_py;
 
-/// One of the eight IK candidates, in the core's fixed order
-/// (`index = 4·shoulder + 2·wrist + elbow`).
+/// One of the eight IK candidates of `Arm.ik_candidates`, in the core's fixed order
+/// (`index = 4*shoulder + 2*wrist + elbow`): its joints (rad), branch labels, status, FK
+/// residuals (m, rad) and weighted displacement from the current configuration (rad).
+/// Read-only.
+///
+/// >>> arm = lv5150.Arm.lab_volt_5150()
+/// >>> best = min((c for c in arm.ik_candidates(arm.fk(arm.home)) if c.is_solution),
+/// ...            key=lambda c: c.displacement)
+/// >>> best.shoulder, best.status, bool(np.allclose(best.q, arm.home))
+/// ('front', 'solution', True)
 #[pyclass(name = "Candidate", module = "lv5150", frozen)]
 pub(crate) struct PyCandidate {
     candidate: Candidate,

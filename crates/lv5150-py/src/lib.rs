@@ -10,6 +10,7 @@ mod candidate;
 mod convert;
 mod error;
 mod parallel;
+mod urdf;
 
 use pyo3::prelude::*;
 

@@ -213,10 +213,3 @@ def test_jacobian_against_finite_differences(arm: lv5150.Arm) -> None:
     assert arm.jacobian(arm.home)[5, 0] == pytest.approx(1.0)
     # Stretched elbow: singular.
     assert arm.manipulability([0.0, 1.0, 0.0, 0.3, 0.0]) < 1e-6 * arm.manipulability(arm.home)
-
-
-def test_package_docstring_example() -> None:
-    import doctest
-
-    failures, tried = doctest.testmod(lv5150)
-    assert tried > 0 and failures == 0

@@ -203,8 +203,8 @@ def test_bad_pickle_state() -> None:
     with pytest.raises(ValueError, match="not a pickled lv5150.Arm"):
         lv5150.Arm._from_state("{", [(0.0, 1.0)] * 5)  # type: ignore[attr-defined]
     arm = lv5150.Arm.lab_volt_5150()
-    restore, (state, limits, collision) = arm.__reduce__()
-    assert collision is None
+    restore, (state, limits, collision, urdf) = arm.__reduce__()
+    assert collision is None and urdf is None
     with pytest.raises(ValueError, match="5 limit pairs|expected 5"):
         restore(state, limits[:3])
     with pytest.raises(ValueError, match="not a pickled lv5150.Arm"):

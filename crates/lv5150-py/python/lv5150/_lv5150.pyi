@@ -1,7 +1,7 @@
 """Type stubs of the compiled module ``lv5150._lv5150`` (checked by ``mypy.stubtest``)."""
 
 import os
-from typing import Any, ClassVar, Dict, List, Literal, Optional, Tuple, Union, final
+from typing import Any, ClassVar, Dict, List, Literal, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -83,7 +83,22 @@ class Arm:
     def lab_volt_5150() -> Arm: ...
     @staticmethod
     def from_urdf(
-        path: Union[str, "os.PathLike[str]"], tool_link: Optional[str] = None, collision: bool = False
+        path: Union[str, "os.PathLike[str]"],
+        tool_link: Optional[str] = None,
+        base_link: Optional[str] = None,
+        collision: bool = False,
+        tolerance: Optional[float] = None,
+        package_paths: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
+    ) -> Arm: ...
+    @staticmethod
+    def from_urdf_string(
+        xml: str,
+        tool_link: Optional[str] = None,
+        base_link: Optional[str] = None,
+        collision: bool = False,
+        tolerance: Optional[float] = None,
+        package_paths: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
+        base_dir: Union[str, "os.PathLike[str]", None] = None,
     ) -> Arm: ...
     @staticmethod
     def from_dh(
@@ -105,6 +120,16 @@ class Arm:
     def name(self) -> str: ...
     @property
     def joint_names(self) -> List[str]: ...
+    @property
+    def base_link(self) -> Optional[str]: ...
+    @property
+    def tool_link(self) -> Optional[str]: ...
+    @property
+    def gripper_joints(self) -> List[str]: ...
+    @property
+    def fit_error(self) -> Optional[Tuple[float, float]]: ...
+    @property
+    def missing_meshes(self) -> List[Tuple[str, str, str]]: ...
     @property
     def limits(self) -> _Float64Array: ...
     @property
@@ -157,4 +182,6 @@ class Arm:
     __hash__: ClassVar[None]  # type: ignore[assignment]
     def __copy__(self) -> Arm: ...
     def __deepcopy__(self, memo: Any) -> Arm: ...
-    def __reduce__(self) -> Tuple[Any, Tuple[str, List[Tuple[float, float]], Optional[str]]]: ...
+    def __reduce__(
+        self,
+    ) -> Tuple[Any, Tuple[str, List[Tuple[float, float]], Optional[str], Optional[Tuple[str, str, List[str], List[Tuple[str, str, str]]]]]]: ...

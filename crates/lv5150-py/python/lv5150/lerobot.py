@@ -90,7 +90,7 @@ class RobotKinematics:
     Example:
 
         >>> from lv5150.lerobot import RobotKinematics
-        >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool_link")
+        >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool")
         >>> kin.joint_names
         ['waist', 'shoulder', 'elbow', 'wrist_pitch', 'wrist_roll']
         >>> T = kin.forward_kinematics([30.0, 60.0, -80.0, 20.0, 10.0, 55.0])  # + gripper
@@ -156,9 +156,9 @@ class RobotKinematics:
 
         Example:
 
-            >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool_link")
+            >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool")
             >>> np.round(kin.forward_kinematics([0, 90, -90, 0, 0])[:3, 3], 5).tolist()
-            [0.19025, 0.0, 0.3306]
+            [0.19025, 0.0, 0.33065]
         """
         return self.arm.fk(self._arm_q(joint_pos_deg, "joint_pos_deg"))
 
@@ -195,11 +195,11 @@ class RobotKinematics:
 
         Example:
 
-            >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool_link")
+            >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool")
             >>> T = kin.forward_kinematics([10.0, 70.0, -60.0, -30.0, 5.0])
             >>> T[:3, 3] += [0.0, 0.0, 0.02]  # 2 cm up, same orientation
             >>> q = kin.inverse_kinematics([10.0, 70.0, -60.0, -30.0, 5.0, 12.0], T)
-            >>> bool(np.allclose(kin.forward_kinematics(q), T, atol=1e-9)), q[5]
+            >>> bool(np.allclose(kin.forward_kinematics(q), T, atol=1e-9)), float(q[5])
             (True, 12.0)
         """
         del position_weight  # exact solutions: nothing to weigh
@@ -244,7 +244,7 @@ class RobotKinematics:
 
         Example:
 
-            >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool_link")
+            >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool")
             >>> J = kin.compute_frame_jacobian([0, 90, -90, 0, 0])
             >>> J.shape, float(J[5, 0])  # the waist turns about world z
             ((6, 5), 1.0)

@@ -1,0 +1,130 @@
+//! `Arm.from_urdf` and `Arm.from_urdf_string`: the loader's options from Python, and what a
+//! URDF arm knows beyond the core `Arm` (its base and tool links, the driven joints left out
+//! of the chain, the meshes that could not be found), kept beside it and pickled with it.
+
+use std::path::PathBuf;
+
+use lv5150_kin::CollisionModel;
+use lv5150_kin::urdf::{UrdfModel, UrdfOptions};
+use pyo3::prelude::*;
+
+use crate::error::{model_error, value_error};
+
+/// A mesh a URDF names that could not be resolved: (link, reference, reason).
+pub(crate) type MissingMesh = (String, String, String);
+
+/// What a URDF arm knows beyond its kinematics.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct UrdfInfo {
+    /// The link the chain starts from (the arm's root frame).
+    pub(crate) base_link: String,
+    /// The link whose frame is the tool frame.
+    pub(crate) tool_link: String,
+    /// Driven joints below the arm's fifth joint, left out of the chain (jaw, fingers).
+    pub(crate) gripper_joints: Vec<String>,
+    /// Visual or collision meshes left out because they could not be found.
+    pub(crate) missing_meshes: Vec<MissingMesh>,
+}
+
+/// The pickled form of [`UrdfInfo`].
+pub(crate) type UrdfState = (String, String, Vec<String>, Vec<MissingMesh>);
+
+impl UrdfInfo {
+    fn of(model: &UrdfModel) -> Self {
+        let link = |i: usize| {
+            model
+                .links
+                .get(i)
+                .map(|l| l.name.clone())
+                .unwrap_or_default()
+        };
+        UrdfInfo {
+            base_link: link(0),
+            tool_link: link(model.tool_link),
+            gripper_joints: Vec::new(),
+            missing_meshes: Vec::new(),
+        }
+    }
+
+    pub(crate) fn state(&self) -> UrdfState {
+        (
+            self.base_link.clone(),
+            self.tool_link.clone(),
+            self.gripper_joints.clone(),
+            self.missing_meshes.clone(),
+        )
+    }
+
+    pub(crate) fn from_state(state: UrdfState) -> Self {
+        let (base_link, tool_link, gripper_joints, missing_meshes) = state;
+        UrdfInfo {
+            base_link,
+            tool_link,
+            gripper_joints,
+            missing_meshes,
+        }
+    }
+}
+
+/// The keyword arguments both loaders share.
+pub(crate) struct LoadArgs {
+    pub(crate) tool_link: Option<String>,
+    pub(crate) base_link: Option<String>,
+    pub(crate) collision: bool,
+    pub(crate) tolerance: Option<f64>,
+    pub(crate) package_paths: Option<Vec<PathBuf>>,
+    pub(crate) base_dir: Option<PathBuf>,
+}
+
+impl LoadArgs {
+    fn options(&self) -> PyResult<UrdfOptions> {
+        if let Some(base) = &self.base_link {
+            return Err(value_error(format!(
+                "base_link={base:?}: this build's loader starts every chain at the root link"
+            )));
+        }
+        let mut options = UrdfOptions {
+            tool_link: self.tool_link.clone(),
+            package_paths: self.package_paths.clone().unwrap_or_default(),
+            base_dir: self.base_dir.clone(),
+            ..UrdfOptions::default()
+        };
+        if let Some(t) = self.tolerance {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(value_error(format!(
+                    "tolerance must be a finite number >= 0 (rad for axis angles, m for \
+                     offsets), got {t}"
+                )));
+            }
+            options.tolerance = t;
+        }
+        Ok(options)
+    }
+}
+
+/// Loads a URDF (a file, or text), attaches its collision model when asked.
+pub(crate) fn load(
+    py: Python<'_>,
+    source: Source,
+    args: &LoadArgs,
+) -> PyResult<(lv5150_kin::Arm, UrdfInfo)> {
+    let options = args.options()?;
+    let model = py
+        .detach(|| match source {
+            Source::File(path) => lv5150_kin::urdf::load_urdf(path, &options),
+            Source::Text(xml) => lv5150_kin::urdf::load_urdf_str(&xml, &options),
+        })
+        .map_err(|e| model_error(&e))?;
+    let info = UrdfInfo::of(&model);
+    if !args.collision {
+        return Ok((model.arm, info));
+    }
+    let checker = CollisionModel::from_urdf(&model, true).map_err(|e| model_error(&e))?;
+    Ok((model.arm.with_collision(checker), info))
+}
+
+/// Where a URDF comes from.
+pub(crate) enum Source {
+    File(PathBuf),
+    Text(String),
+}
