@@ -1,5 +1,9 @@
 //! `lv5150.Arm`: the core `Arm`, with numpy arrays in and out.
 
+// The doc comments of the #[pymethods] are the Python docstrings `help()` shows, written in
+// Python's conventions (names without backticks, doctest output such as ['a', 'b']).
+#![allow(clippy::doc_markdown, clippy::doc_link_with_quotes)]
+
 use std::path::PathBuf;
 
 use lv5150_kin::{

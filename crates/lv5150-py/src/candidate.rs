@@ -1,5 +1,9 @@
 //! `lv5150.Candidate`: one of the paper's eight IK candidates, read-only.
 
+// The doc comments of the #[pymethods] are the Python docstrings `help()` shows, written in
+// Python's conventions (names without backticks, doctest output such as ['a', 'b']).
+#![allow(clippy::doc_markdown, clippy::doc_link_with_quotes)]
+
 use lv5150_kin::{Candidate, CandidateStatus, Elbow, Shoulder, Sign};
 use numpy::PyArray1;
 use pyo3::prelude::*;
