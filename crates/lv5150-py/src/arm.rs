@@ -371,10 +371,11 @@ impl PyArm {
     }
 
     /// Names of the URDF's driven joints left out of the five-joint chain (the jaw, the fingers):
-    /// list of str, empty for an arm not loaded from URDF. Their values never change FK of the tool.
+    /// list of str, empty for an arm not loaded from URDF. Joints that mimic another are not listed.
+    /// Their values never change FK of the tool.
     ///
     /// >>> lv5150.Arm.from_urdf(LAB_VOLT_URDF).gripper_joints
-    /// ['finger_left_joint', 'finger_right_joint']
+    /// ['finger_left_joint']
     #[getter]
     fn gripper_joints(&self) -> Vec<String> {
         self.urdf
@@ -392,7 +393,9 @@ impl PyArm {
     /// (True, None)
     #[getter]
     fn fit_error(&self) -> Option<(f64, f64)> {
-        self.urdf.as_ref().map(|_| (0.0, 0.0))
+        self.arm
+            .urdf_fit()
+            .map(|fit| (fit.position_m, fit.rotation_rad))
     }
 
     /// Meshes the URDF names that could not be found, as a list of `(link, reference, reason)`:
@@ -793,7 +796,7 @@ impl PyArm {
     /// Returns:
     ///     (q, status): q float64 (..., 8, 5) rad, NaN where a branch has no joints; status int8
     ///     (..., 8): an index into `Arm.CANDIDATE_STATUSES` ("solution", "not_a_solution",
-    ///     "out_of_reach", "outside_limits", "collision"), -1 for a pose that is not valid.
+    ///     "out_of_reach", "outside_limits", "collision", "not_converged"), -1 for a pose that is not valid.
     ///
     /// Raises:
     ///     ValueError: as `ik_batch`.
@@ -848,6 +851,37 @@ impl PyArm {
         let target = Xyzpr::new(vector3(xyz, "xyz")?, pitch, roll);
         let current = current_or_home(&self.arm, current)?;
         Self::solution_to_py(py, self.arm.ik_xyzpr(&target, &current))
+    }
+
+    /// The tool pose `base_from_tool`, (4, 4), of a task-space pose: the flange point xyz (3,)
+    /// (m), the approach's pitch above the horizontal and the roll about it (rad), in the
+    /// vertical plane through the base axis and xyz (that of `current`'s waist, default home,
+    /// when xyz is on the axis). No IK: the pose need not be reachable.
+    ///
+    /// Raises:
+    ///     ValueError: bad shapes, values that are not finite.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> q = np.radians([30.0, 60.0, -80.0, 20.0, 10.0])
+    /// >>> xyz, pitch, roll = arm.fk_xyzpr(q)
+    /// >>> bool(np.allclose(arm.pose_from_xyzpr(xyz, pitch, roll), arm.fk(q)))
+    /// True
+    #[pyo3(signature = (xyz, pitch, roll, current = None))]
+    fn pose_from_xyzpr<'py>(
+        &self,
+        py: Python<'py>,
+        xyz: &Bound<'py, PyAny>,
+        pitch: f64,
+        roll: f64,
+        current: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let target = Xyzpr::new(vector3(xyz, "xyz")?, pitch, roll);
+        let current = current_or_home(&self.arm, current)?;
+        let pose = self
+            .arm
+            .pose_from_xyzpr(&target, &current)
+            .map_err(|e| ik_error(&e))?;
+        matrix_to_py(py, &pose.to_homogeneous())
     }
 
     /// The task-space pose of q (5,) rad: (xyz (3,) m, pitch rad, roll rad), as `ik_xyzpr` takes it.

@@ -14,12 +14,13 @@ use crate::error::value_error;
 use crate::parallel::{CHUNK, SLICE, pool};
 
 /// The names of the candidate status codes of `ik_candidates_batch`, by code.
-pub(crate) const STATUS_NAMES: [&str; 5] = [
+pub(crate) const STATUS_NAMES: [&str; 6] = [
     "solution",
     "not_a_solution",
     "out_of_reach",
     "outside_limits",
     "collision",
+    "not_converged",
 ];
 
 /// `ik_batch`'s `(q, ok)`.

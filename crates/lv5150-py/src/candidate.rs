@@ -82,8 +82,10 @@ impl PyCandidate {
         sign_name(self.candidate.branch.elbow_sign)
     }
 
-    /// `"solution"`, `"not_a_solution"`, `"out_of_reach"`, `"outside_limits"` or
-    /// `"collision"`.
+    /// `"solution"`, `"not_a_solution"`, `"out_of_reach"`, `"outside_limits"`,
+    /// `"collision"` or, for a URDF arm the family fits only within its tolerance,
+    /// `"not_converged"` (the refinement on the file's chain missed the target; the errors say
+    /// by how much).
     #[getter]
     fn status(&self) -> &'static str {
         self.candidate.status.name()

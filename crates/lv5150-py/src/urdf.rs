@@ -39,10 +39,18 @@ impl UrdfInfo {
                 .unwrap_or_default()
         };
         UrdfInfo {
-            base_link: link(0),
+            base_link: link(model.base_link),
             tool_link: link(model.tool_link),
-            gripper_joints: Vec::new(),
-            missing_meshes: Vec::new(),
+            gripper_joints: model
+                .gripper_joints
+                .iter()
+                .filter_map(|&j| model.joints.get(j).map(|j| j.name.clone()))
+                .collect(),
+            missing_meshes: model
+                .missing_meshes
+                .iter()
+                .map(|m| (m.link.clone(), m.reference.clone(), m.reason.clone()))
+                .collect(),
         }
     }
 
@@ -78,13 +86,9 @@ pub(crate) struct LoadArgs {
 
 impl LoadArgs {
     fn options(&self) -> PyResult<UrdfOptions> {
-        if let Some(base) = &self.base_link {
-            return Err(value_error(format!(
-                "base_link={base:?}: this build's loader starts every chain at the root link"
-            )));
-        }
         let mut options = UrdfOptions {
             tool_link: self.tool_link.clone(),
+            base_link: self.base_link.clone(),
             package_paths: self.package_paths.clone().unwrap_or_default(),
             base_dir: self.base_dir.clone(),
             ..UrdfOptions::default()
@@ -96,7 +100,7 @@ impl LoadArgs {
                      offsets), got {t}"
                 )));
             }
-            options.tolerance = t;
+            options = options.with_tolerance(t);
         }
         Ok(options)
     }

@@ -113,19 +113,23 @@ def test_teleoperation_loop_reaches_every_tick(kin: RobotKinematics) -> None:
     np.testing.assert_allclose(q[:5], b, atol=1e-6)
 
 
-def test_unreachable_orientation_keeps_the_position(kin: RobotKinematics) -> None:
-    q = configs_deg(kin, 1, seed=6)[0]
-    T = kin.forward_kinematics(q)
-    tilt = np.array([[1.0, 0, 0], [0, np.cos(0.3), -np.sin(0.3)], [0, np.sin(0.3), np.cos(0.3)]])
-    wanted = T.copy()
-    wanted[:3, :3] = tilt @ T[:3, :3]  # tilted out of the arm's plane: no exact solution
-    with pytest.raises(lv5150.IkError):
-        kin.arm.ik(wanted, current=np.radians(q))
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        got = kin.inverse_kinematics(q, wanted)
-    reached = kin.forward_kinematics(got)
-    np.testing.assert_allclose(reached[:3, 3], wanted[:3, 3], atol=1e-6)
+@pytest.mark.parametrize("angle", [0.01, 0.3])
+def test_unreachable_orientation_keeps_the_position(kin: RobotKinematics, angle: float) -> None:
+    c, s = np.cos(angle), np.sin(angle)
+    tilt = np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]])
+    for q in configs_deg(kin, 20, seed=6):
+        T = kin.forward_kinematics(q)
+        wanted = T.copy()
+        wanted[:3, :3] = tilt @ T[:3, :3]  # tilted about world x: out of the arm's plane
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            got = kin.inverse_kinematics(q, wanted)
+        reached = kin.forward_kinematics(got)
+        np.testing.assert_allclose(reached[:3, 3], wanted[:3, 3], atol=1e-8)
+        # The orientation reached is at least as near the target's as the current one.
+        def angle_to(R: np.ndarray) -> float:
+            return float(np.arccos(np.clip((np.trace(R.T @ wanted[:3, :3]) - 1) / 2, -1, 1)))
+        assert angle_to(reached[:3, :3]) <= angle_to(T[:3, :3]) + 1e-9
 
 
 def test_position_only(kin: RobotKinematics) -> None:

@@ -32,7 +32,7 @@ CASES = [
 
 @pytest.mark.parametrize(("path", "base", "tool", "grippers"), CASES, ids=["so101", "wx250", "youbot"])
 def test_properties_and_exact_fk(path: Path, base: str, tool: str, grippers) -> None:
-    arm = lv5150.Arm.from_urdf(path, tool_link=tool)
+    arm = lv5150.Arm.from_urdf(path, tool_link=tool, base_link=base)
     assert arm.base_link == base and arm.tool_link == tool
     if grippers is not None:
         assert arm.gripper_joints == grippers
@@ -52,8 +52,12 @@ def test_properties_and_exact_fk(path: Path, base: str, tool: str, grippers) -> 
         np.testing.assert_allclose(arm.fk(arm.ik(T, current=q)), T, atol=1e-10)
 
 
-def test_default_tool_link_is_the_loader_rule() -> None:
-    assert lv5150.Arm.from_urdf(SO101).tool_link == "gripper_frame_link"
+def test_defaults_are_the_loader_rule() -> None:
+    so101 = lv5150.Arm.from_urdf(SO101)
+    assert (so101.base_link, so101.tool_link) == ("base_link", "gripper_frame_link")
+    youbot = lv5150.Arm.from_urdf(YOUBOT)
+    assert youbot.base_link == "base_link"  # the root, above arm_link_0
+    assert youbot.joint_names == lv5150.Arm.from_urdf(YOUBOT, base_link="arm_link_0").joint_names
 
 
 def test_from_urdf_string_and_base_dir() -> None:
@@ -107,7 +111,7 @@ def test_builtin_and_dh_arms_have_no_urdf_properties() -> None:
         assert arm.gripper_joints == [] and arm.fit_error is None and arm.missing_meshes == []
     lab = lv5150.Arm.from_urdf(LAB_VOLT)
     assert lab.fit_error is not None and max(lab.fit_error) < 1e-12
-    assert lab.gripper_joints == ["finger_left_joint", "finger_right_joint"]
+    assert lab.gripper_joints == ["finger_left_joint"]  # the right finger mimics it
 
 
 @pytest.mark.parametrize("collision", [False, True])

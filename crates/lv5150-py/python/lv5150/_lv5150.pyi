@@ -22,7 +22,9 @@ __all__ = [
 __version__: str
 
 _Float64Array: TypeAlias = NDArray[np.float64]
-_Status: TypeAlias = Literal["solution", "not_a_solution", "out_of_reach", "outside_limits", "collision"]
+_Status: TypeAlias = Literal[
+    "solution", "not_a_solution", "out_of_reach", "outside_limits", "collision", "not_converged"
+]
 
 class IkError(ValueError):
     """No configuration reaches the target pose; the message says why, with figures."""
@@ -167,8 +169,11 @@ class Arm:
     def ik_candidates_batch(
         self, T: ArrayLike, current: Optional[ArrayLike] = None
     ) -> Tuple[_Float64Array, NDArray[np.int8]]: ...
-    CANDIDATE_STATUSES: ClassVar[Tuple[str, str, str, str, str]]
+    CANDIDATE_STATUSES: ClassVar[Tuple[str, ...]]
     def ik_xyzpr(
+        self, xyz: ArrayLike, pitch: float, roll: float, current: Optional[ArrayLike] = None
+    ) -> _Float64Array: ...
+    def pose_from_xyzpr(
         self, xyz: ArrayLike, pitch: float, roll: float, current: Optional[ArrayLike] = None
     ) -> _Float64Array: ...
     def fk_xyzpr(self, q: ArrayLike) -> Tuple[_Float64Array, float, float]: ...

@@ -44,7 +44,7 @@ from typing import Callable, Dict, List, Optional, Sequence, Union
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._lv5150 import Arm, IkError
+from ._lv5150 import Arm, IkError, UnreachableError
 
 __all__ = ["RobotKinematics"]
 
@@ -56,9 +56,14 @@ _POSITION_TOLERANCE = 1e-9
 # by the ratio of the offset to the reach, a few per cent).
 _REFINEMENTS = 12
 # The pitch search of position-only IK: grid step and extent (rad), then bisection steps.
-_PITCH_STEP = math.radians(2.0)
+_PITCH_STEP = math.radians(10.0)
 _PITCH_SPAN = math.pi
-_BISECTIONS = 30
+_ROLL_STEP = math.pi / 2
+_BISECTIONS = 24
+# Bisection steps along the line to an unreachable target (1/4096 of its length).
+_SEGMENT_BISECTIONS = 12
+# The coarser pitch grid of those steps (with the current roll and its half turn only).
+_COARSE_PITCH_STEP = math.radians(20.0)
 
 _Solver = Callable[[NDArray[np.float64], NDArray[np.float64]], Optional[NDArray[np.float64]]]
 
@@ -279,26 +284,70 @@ class RobotKinematics:
         except IkError:
             pass
         try:
-            return self.arm.ik_nearest(target, current=q0)[0]
-        except IkError:
+            q = self._reach_once(target[:3, :3], target[:3, 3], q0)
+        except IkError:  # turning the orientation can move the wrist out of reach or limits
+            q = None
+        if q is not None:
+            return q
+        # The core's nearest reachable orientation needs a branch outside the limits: the
+        # orientation nearest the target's that one within them takes, from the core's
+        # candidates (nearest the target first) as references of a position-only search.
+        # The current configuration's orientation is a reference too; the result reached
+        # nearest the target's orientation is chosen.
+        # When no orientation from the current one reaches the position, none does (the
+        # search covers every pitch): the position is out of reach.
+        from_current = self._position_only(target, q0)
+        if from_current is None:
             return None
+        found = [from_current]
+        for c in self.arm.ik_candidates(target, current=q0):
+            if c.q is not None:
+                q = self._position_only(target, q0, reference=c.q)
+                if q is not None:
+                    found.append(q)
+        return min(found, key=lambda q: _angle_between(self.arm.fk(q)[:3, :3], target[:3, :3]))
 
-    def _keep_orientation(
-        self, rotation_q: NDArray[np.float64], position: NDArray[np.float64], q0: NDArray[np.float64]
+    def _reach(
+        self, rotation: NDArray[np.float64], position: NDArray[np.float64], q0: NDArray[np.float64]
     ) -> Optional[NDArray[np.float64]]:
-        """A solution at ``position`` with the orientation of FK(rotation_q) turned into the
-        arm's plane, refined while the tool frame's offset from the roll axis moves the tool
-        point; None when the core finds none."""
-        rotation = self.arm.fk(rotation_q)[:3, :3]
+        """A solution at ``position`` with the reachable orientation nearest ``rotation``
+        (``Arm.ik_nearest``). When the core's nearest reachable pose is one only a branch
+        outside the limits takes, the orientations of the core's other candidates are tried,
+        nearest the target's first; None when none reaches the position."""
+        try:
+            return self._reach_once(rotation, position, q0)
+        except UnreachableError:
+            return None  # the position is out of reach: no orientation helps
+        except IkError:
+            pass
+        target = np.eye(4)
+        target[:3, :3] = rotation
+        target[:3, 3] = position
+        skip = ("outside_limits", "out_of_reach")
+        seeds = [c for c in self.arm.ik_candidates(target, current=q0) if c.status not in skip]
+        for c in sorted(seeds, key=lambda c: (c.rotation_error, c.displacement)):
+            if c.q is None:
+                continue
+            try:
+                q = self._reach_once(self.arm.fk(c.q)[:3, :3], position, q0)
+            except IkError:
+                continue
+            if q is not None:
+                return q
+        return None
+
+    def _reach_once(
+        self, rotation: NDArray[np.float64], position: NDArray[np.float64], q0: NDArray[np.float64]
+    ) -> Optional[NDArray[np.float64]]:
+        """``Arm.ik_nearest`` of (rotation, position), repeated from the orientation reached
+        while a tool frame off the roll axis moves the tool point; None when that does not
+        settle. Raises the core's ``IkError`` when it finds no solution."""
         current = q0
         for _ in range(_REFINEMENTS):
             target = np.eye(4)
             target[:3, :3] = rotation
             target[:3, 3] = position
-            try:
-                q = self.arm.ik_nearest(target, current=current)[0]
-            except IkError:
-                return None
+            q = self.arm.ik_nearest(target, current=current)[0]
             reached = self.arm.fk(q)
             if np.linalg.norm(reached[:3, 3] - position) <= _POSITION_TOLERANCE:
                 return q
@@ -306,37 +355,54 @@ class RobotKinematics:
         return None
 
     def _position_only(
-        self, target: NDArray[np.float64], q0: NDArray[np.float64]
+        self,
+        target: NDArray[np.float64],
+        q0: NDArray[np.float64],
+        reference: Optional[NDArray[np.float64]] = None,
+        coarse: bool = False,
     ) -> Optional[NDArray[np.float64]]:
-        """Position only: the current pitch and roll if they reach the position, else the
-        pitch nearest the current one that does (wrist pitch moved in the core's FK)."""
+        """Position only: the current orientation if the arm can keep it at the position (the
+        approach turned into the arm's plane there), else the current pitch and roll
+        (``Arm.fk_xyzpr``, measured in the arm's plane, so the same whichever way the base
+        turns) if they reach the position, else the
+        pitch nearest the current one that does (to the bisection's precision), with the roll
+        nearest the current one on a grid of _ROLL_STEP; orientations from
+        ``Arm.pose_from_xyzpr``, solutions from ``Arm.ik_nearest``. ``reference``: the
+        configuration whose orientation is kept as far as possible (default q0)."""
         position = np.asarray(target, dtype=np.float64)[:3, 3]
-        q = self._keep_orientation(q0, position, q0)
-        if q is not None:
-            return q
-        pitch = 3  # the wrist pitch joint: the tool's pitch, all else equal
+        ref = q0 if reference is None else reference
+        # First the current orientation itself (the exact answer for a position it reaches).
+        same = self._reach(self.arm.fk(ref)[:3, :3], position, q0)
+        if same is not None:
+            return same
+        _, pitch0, roll0 = self.arm.fk_xyzpr(ref)
+        rolls = [roll0, roll0 + math.pi] if coarse else [roll0, roll0 + _ROLL_STEP, roll0 - _ROLL_STEP, roll0 + math.pi]
+        pitch_step = _COARSE_PITCH_STEP if coarse else _PITCH_STEP
 
-        def tilted(delta: float) -> Optional[NDArray[np.float64]]:
-            qd = q0.copy()
-            qd[pitch] += delta
-            return self._keep_orientation(qd, position, q0)
+        def at(pitch: float, roll: float) -> Optional[NDArray[np.float64]]:
+            rotation = self.arm.pose_from_xyzpr(position, pitch, roll, current=q0)[:3, :3]
+            return self._reach(rotation, position, q0)
 
-        steps = int(_PITCH_SPAN / _PITCH_STEP)
-        for k in range(1, steps + 1):
-            for sign in (1.0, -1.0):
-                found = tilted(sign * k * _PITCH_STEP)
-                if found is None:
-                    continue
-                # Bisection between the last pitch that fails and the first that works.
-                bad, good = sign * (k - 1) * _PITCH_STEP, sign * k * _PITCH_STEP
-                for _ in range(_BISECTIONS):
-                    mid = 0.5 * (bad + good)
-                    q_mid = tilted(mid)
-                    if q_mid is None:
-                        bad = mid
-                    else:
-                        good, found = mid, q_mid
-                return found
+        steps = int(_PITCH_SPAN / pitch_step)
+        for k in range(steps + 1):
+            for sign in (1.0, -1.0) if k else (1.0,):
+                good = pitch0 + sign * k * pitch_step
+                for roll in rolls:
+                    found = at(good, roll)
+                    if found is None:
+                        continue
+                    if k == 0:
+                        return found
+                    # Bisection between the last pitch that fails and the first that works.
+                    bad = pitch0 + sign * (k - 1) * pitch_step
+                    for _ in range(_BISECTIONS):
+                        mid = 0.5 * (bad + good)
+                        q_mid = at(mid, roll)
+                        if q_mid is None:
+                            bad = mid
+                        else:
+                            good, found = mid, q_mid
+                    return found
         return None
 
     def _closest(self, target: NDArray[np.float64], q0: NDArray[np.float64], solve: _Solver) -> NDArray[np.float64]:
@@ -353,9 +419,9 @@ class RobotKinematics:
 
         best: Optional[NDArray[np.float64]] = None
         lo, hi = 0.0, 1.0
-        for _ in range(_BISECTIONS):
+        for _ in range(_SEGMENT_BISECTIONS):
             mid = 0.5 * (lo + hi)
-            q = self._position_only(at(mid), q0)
+            q = self._position_only(at(mid), q0, coarse=True)
             if q is None:
                 hi = mid
             else:
@@ -376,6 +442,12 @@ class RobotKinematics:
             self._warned = True
             warnings.warn(message + " (said once per RobotKinematics)", RuntimeWarning, stacklevel=3)
         return result
+
+
+def _angle_between(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
+    """The angle (rad) of the rotation between two rotation matrices: the criterion for
+    choosing among the core's solutions."""
+    return float(np.arccos(np.clip((np.trace(a.T @ b) - 1.0) / 2.0, -1.0, 1.0)))
 
 
 def _check_names(names: Sequence[str], chain: Sequence[str], others: Sequence[str]) -> None:
