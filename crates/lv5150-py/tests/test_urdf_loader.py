@@ -114,12 +114,12 @@ def test_builtin_and_dh_arms_have_no_urdf_properties() -> None:
     assert lab.gripper_joints == ["finger_left_joint"]  # the right finger mimics it
 
 
-@pytest.mark.parametrize("collision", [False, True])
-def test_pickle_keeps_the_urdf_properties(collision: bool) -> None:
-    arm = lv5150.Arm.from_urdf(SO101, collision=collision)
-    assert arm.has_collision == collision
+def test_pickle_keeps_the_urdf_properties() -> None:
+    arm = lv5150.Arm.from_urdf(SO101)
     bare = lv5150.Arm.from_urdf_string(SO101.read_text(), base_dir="/nonexistent")
-    for a in (arm, bare):
+    # With a collision model (the Lab-Volt's: the SO-101's meshes take the core long to hull).
+    lab = lv5150.Arm.from_urdf(LAB_VOLT, collision=True).with_sphere("ball", [0.3, 0.0, 0.1], 0.05)
+    for a in (arm, bare, lab):
         for back in (pickle.loads(pickle.dumps(a)), copy.deepcopy(a)):
             assert back == a
             for prop in ("base_link", "tool_link", "joint_names", "gripper_joints", "fit_error", "missing_meshes"):
@@ -127,5 +127,8 @@ def test_pickle_keeps_the_urdf_properties(collision: bool) -> None:
             q = random_configs(a, 20, seed=43)
             np.testing.assert_array_equal(back.fk(q), a.fk(q))
             T = a.fk(q[0])
-            np.testing.assert_array_equal(back.ik(T, current=q[0]), a.ik(T, current=q[0]))
+            np.testing.assert_array_equal(
+                back.ik(T, current=q[0], check_collisions=False), a.ik(T, current=q[0], check_collisions=False)
+            )
+            assert back.has_collision == a.has_collision
     assert arm != bare  # the missing meshes differ
