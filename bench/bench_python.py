@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
 """Speed of the lv5150 Python bindings on 10,000 poses, against a numpy closed-form FK
 measured in the same run, and roboticstoolbox-python / ikpy / Pinocchio when importable
-(they are optional and never installed by this script).
+(they are optional and never installed by this script); then the LeRobot drop-in
+(`lv5150.lerobot.RobotKinematics`) on the SO-101 of ../shared/robots against the core's own
+`Arm.ik` in the same run, and placo (what LeRobot's class wraps) looped to convergence when it
+is importable.
 
-    python bench/bench_python.py [--poses 10000] [--repeats 7]
+    python bench/bench_python.py [--poses 10000] [--repeats 7] [--ticks 2000]
 
-Prints one table: time per call or per pose (best of the repeats), the share of poses solved
+Prints tables: time per call or per pose (best of the repeats), the share of poses solved
 and the largest FK residual of the solutions (every lv5150 solve is exact to 1e-9 m/rad).
 """
 
@@ -24,6 +27,7 @@ import lv5150
 
 ROOT = Path(__file__).resolve().parents[1]
 URDF = ROOT / "assets" / "lv5150" / "lv5150.urdf"
+SO101 = ROOT.parent / "shared" / "robots" / "so101" / "so101.urdf"
 D1, A2, A3, D5 = 0.2554, 0.19025, 0.19025, 0.115  # Table 1 of the paper on its base (m)
 
 Row = Tuple[str, float, str, Optional[float], Optional[float]]  # name, seconds, unit, solved, residual
@@ -175,6 +179,106 @@ def bench_pinocchio(qs: np.ndarray, Ts: np.ndarray, count: int) -> List[Row]:
     return [("pinocchio CLIK (damped LS)", t / count, "call", solved / count, worst)]
 
 
+def so101_targets(arm: lv5150.Arm, ticks: int) -> Tuple[np.ndarray, np.ndarray]:
+    """A smooth joint path through the SO-101's limits (a teleoperation stream: every target
+    reachable, each near the last) and its poses."""
+    lim = arm.limits
+    s = np.linspace(0.0, 1.0, ticks)[:, None]
+    mid, half = lim.mean(axis=1), 0.4 * (lim[:, 1] - lim[:, 0])
+    q = mid + half * np.sin(2 * np.pi * s * np.array([1.0, 2.0, 3.0, 2.0, 1.0]) + np.arange(5))
+    return q, arm.fk(q)
+
+
+def bench_lerobot(ticks: int, repeats: int) -> List[Row]:
+    """The drop-in on a teleoperation stream, against the core's Arm.ik on the same stream."""
+    from lv5150.lerobot import RobotKinematics
+
+    kin = RobotKinematics(SO101, target_frame_name="gripper_frame_link")
+    arm = kin.arm
+    qs, Ts = so101_targets(arm, ticks)
+    rows: List[Row] = []
+    out: List[np.ndarray] = []
+
+    def core_loop() -> None:
+        out.clear()
+        q = qs[0]
+        for T in Ts:
+            q = arm.ik(T, current=q)
+            out.append(q)
+
+    t = best_of(core_loop, repeats)
+    rows.append(("SO-101 Arm.ik, teleop stream (core)", t / ticks, "call", 1.0, residual(arm, np.array(out), Ts)))
+    start = np.append(np.degrees(qs[0]), 20.0)  # + the gripper
+
+    def drop_in_loop() -> None:
+        out.clear()
+        q = start
+        for T in Ts:
+            q = kin.inverse_kinematics(q, T)
+            out.append(q)
+
+    t = best_of(drop_in_loop, repeats)
+    got = np.radians(np.array(out)[:, :5])
+    reached = float((np.abs(arm.fk(got) - Ts).max(axis=(1, 2)) < 1e-9).mean())
+    rows.append(("SO-101 RobotKinematics.inverse_kinematics", t / ticks, "call", reached, residual(arm, got, Ts)))
+    home = np.degrees(arm.home)
+    rng = np.random.default_rng(17)
+    picks = rng.choice(ticks, size=min(ticks, 500), replace=False)
+    t0 = time.perf_counter()
+    far = [kin.inverse_kinematics(home, Ts[i]) for i in picks]
+    t = time.perf_counter() - t0
+    got = np.radians(np.array(far))
+    ok = np.abs(arm.fk(got) - Ts[picks]).max(axis=(1, 2)) < 1e-9
+    rows.append(("SO-101 RobotKinematics, from home", t / len(picks), "call", float(ok.mean()), residual(arm, got[ok], Ts[picks][ok])))
+    return rows
+
+
+def bench_placo(ticks: int) -> List[Row]:
+    """placo's kinematics solver as LeRobot configures it (fixed base, one soft frame task,
+    position weight 1, orientation 0.01), one QP step per solve() call, looped until the tool
+    is within 1e-6 m of the target (at most 100 steps), on the same teleoperation stream."""
+    try:
+        import placo  # type: ignore[import-not-found]
+    except ImportError:
+        return []
+    arm = lv5150.Arm.from_urdf(SO101)
+    qs, Ts = so101_targets(arm, ticks)
+    robot = placo.RobotWrapper(str(SO101))
+    solver = placo.KinematicsSolver(robot)
+    solver.mask_fbase(True)
+    task = solver.add_frame_task("gripper_frame_link", np.eye(4))
+    task.configure("gripper_frame_link", "soft", 1.0, 0.01)
+    names = arm.joint_names
+    for name, value in zip(names, qs[0]):
+        robot.set_joint(name, value)
+    robot.update_kinematics()
+    reached, steps, worst = 0, 0, 0.0
+    t0 = time.perf_counter()
+    for T in Ts:
+        task.T_world_frame = T
+        for _ in range(100):
+            solver.solve(True)
+            robot.update_kinematics()
+            steps += 1
+            if np.linalg.norm(robot.get_T_world_frame("gripper_frame_link")[:3, 3] - T[:3, 3]) < 1e-6:
+                reached += 1
+                break
+    t = time.perf_counter() - t0
+    q = np.array([[robot.get_joint(n) for n in names]])
+    worst = float(np.abs(arm.fk(q)[0] - Ts[-1]).max())
+    return [(f"SO-101 placo, looped ({steps / ticks:.1f} steps/solve)", t / ticks, "call", reached / ticks, worst)]
+
+
+def print_table(rows: List[Row]) -> None:
+    print()
+    print(f"| {'method':<44} | {'time':>14} | {'solved':>7} | {'max residual':>12} |")
+    print(f"|{'-' * 46}|{'-' * 16}:|{'-' * 8}:|{'-' * 13}:|")
+    for name, seconds, unit, solved, worst in rows:
+        sv = "" if solved is None else f"{solved * 100:.1f} %"
+        r = "" if worst is None else f"{worst:.1e}"
+        print(f"| {name:<44} | {fmt_time(seconds) + ' / ' + unit:>14} | {sv:>7} | {r:>12} |")
+
+
 def fmt_time(seconds: float) -> str:
     if seconds < 1e-6:
         return f"{seconds * 1e9:.0f} ns"
@@ -188,6 +292,7 @@ def main() -> None:
     parser.add_argument("--poses", type=int, default=10_000)
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--others", type=int, default=1000, help="poses for the iterative solvers")
+    parser.add_argument("--ticks", type=int, default=2000, help="targets of the SO-101 teleoperation stream")
     args = parser.parse_args()
 
     arm = lv5150.Arm.lab_volt_5150()
@@ -215,16 +320,18 @@ def main() -> None:
     for other in (bench_roboticstoolbox, bench_ikpy, bench_pinocchio):
         rows += other(qs, Ts, min(args.others, len(qs)))
 
-    print()
-    print(f"| {'method':<36} | {'time':>14} | {'solved':>7} | {'max residual':>12} |")
-    print(f"|{'-' * 38}|{'-' * 16}:|{'-' * 8}:|{'-' * 13}:|")
-    for name, seconds, unit, solved, worst in rows:
-        s = "" if solved is None else f"{solved * 100:.1f} %"
-        r = "" if worst is None else f"{worst:.1e}"
-        print(f"| {name:<36} | {fmt_time(seconds) + ' / ' + unit:>14} | {s:>7} | {r:>12} |")
+    print_table(rows)
     fk_ns = [r[1] for r in rows if r[0] == "numpy closed-form fk (vectorised)"][0]
     lv_fk = [r[1] for r in rows if r[0] == "lv5150 fk (batch)"][0]
     print(f"\nlv5150 fk batch is {fk_ns / lv_fk:.1f}x the numpy closed form.")
+    if SO101.exists():
+        so = bench_lerobot(args.ticks, args.repeats) + bench_placo(args.ticks)
+        print_table(so)
+        core, drop_in = so[0][1], so[1][1]
+        print(f"\nThe drop-in costs {drop_in / core:.2f}x the core's Arm.ik on the same stream.")
+        placo_rows = [r for r in so if r[0].startswith("SO-101 placo")]
+        if placo_rows:
+            print(f"placo looped to convergence costs {placo_rows[0][1] / drop_in:.1f}x the drop-in.")
 
 
 if __name__ == "__main__":
