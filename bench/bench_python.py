@@ -266,7 +266,26 @@ def bench_placo(ticks: int) -> List[Row]:
     t = time.perf_counter() - t0
     q = np.array([[robot.get_joint(n) for n in names]])
     worst = float(np.abs(arm.fk(q)[0] - Ts[-1]).max())
-    return [(f"SO-101 placo, looped ({steps / ticks:.1f} steps/solve)", t / ticks, "call", reached / ticks, worst)]
+    rows: List[Row] = [(f"SO-101 placo, looped ({steps / ticks:.1f} steps/solve)", t / ticks, "call", reached / ticks, worst)]
+    # The same targets from home, each solve on its own (as the drop-in's "from home" row).
+    picks = np.random.default_rng(17).choice(ticks, size=min(ticks, 500), replace=False)
+    reached, steps = 0, 0
+    t0 = time.perf_counter()
+    for i in picks:
+        for name, value in zip(names, arm.home):
+            robot.set_joint(name, value)
+        robot.update_kinematics()
+        task.T_world_frame = Ts[i]
+        for _ in range(100):
+            solver.solve(True)
+            robot.update_kinematics()
+            steps += 1
+            if np.linalg.norm(robot.get_T_world_frame("gripper_frame_link")[:3, 3] - Ts[i][:3, 3]) < 1e-6:
+                reached += 1
+                break
+    t = time.perf_counter() - t0
+    rows.append((f"SO-101 placo, from home ({steps / len(picks):.1f} steps/solve)", t / len(picks), "call", reached / len(picks), None))
+    return rows
 
 
 def print_table(rows: List[Row]) -> None:
@@ -331,7 +350,12 @@ def main() -> None:
         print(f"\nThe drop-in costs {drop_in / core:.2f}x the core's Arm.ik on the same stream.")
         placo_rows = [r for r in so if r[0].startswith("SO-101 placo")]
         if placo_rows:
-            print(f"placo looped to convergence costs {placo_rows[0][1] / drop_in:.1f}x the drop-in.")
+            stream, home = placo_rows[0], placo_rows[1]
+            print(
+                f"placo looped to convergence: {stream[1] / drop_in:.2f}x the drop-in's time on the "
+                f"stream, {home[1] / so[2][1]:.1f}x from home, where it reaches {home[3] * 100:.0f} % "
+                "of the targets (the drop-in: all)."
+            )
 
 
 if __name__ == "__main__":
