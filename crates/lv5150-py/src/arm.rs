@@ -36,7 +36,9 @@ use crate::urdf::{self, LoadArgs, MissingMesh, Source, UrdfInfo, UrdfState};
 /// pickles and deep-copies.
 ///
 /// Make one with `Arm.lab_volt_5150()`, `Arm.from_dh(...)`, `Arm.from_urdf(path)` or
-/// `Arm.from_urdf_string(xml)`.
+/// `Arm.from_urdf_string(xml)`. The examples below run as the package's doctests, where
+/// `np` is numpy, `LAB_VOLT_URDF` the repository's assets/lv5150/lv5150.urdf and `SO101_URDF`
+/// the SO-101's URDF (LeRobot's arm).
 ///
 /// >>> arm = lv5150.Arm.lab_volt_5150()
 /// >>> q = np.radians([45.0, 19.12, -81.12, 62.01, 0.0])  # the paper's Table 2, case 3

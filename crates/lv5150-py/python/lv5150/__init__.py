@@ -3,6 +3,8 @@
 Forward kinematics, the paper's eight-candidate inverse kinematics with the choice of the
 feasible solution nearest the current configuration, and numpy batch versions that run on all
 cores. Metres and radians throughout; poses are 4x4 homogeneous ``base_from_tool`` matrices.
+``help(lv5150.Arm)`` is the reference; ``lv5150.lerobot.RobotKinematics`` is a drop-in for
+LeRobot's kinematics class (degrees, the gripper passed through, exact solutions).
 
 >>> import lv5150, numpy as np
 >>> arm = lv5150.Arm.lab_volt_5150()
