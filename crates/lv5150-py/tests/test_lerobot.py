@@ -9,6 +9,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import lv5150
 from lv5150.lerobot import RobotKinematics
@@ -235,3 +237,27 @@ def test_so101_gripper_column_and_default_names(so101: RobotKinematics) -> None:
     T = so101.forward_kinematics(q)
     np.testing.assert_allclose(with_gripper.forward_kinematics(q), T)
     assert with_gripper.inverse_kinematics(q, T)[5] == 25.0
+
+
+@settings(max_examples=60)
+@given(data=st.data())
+def test_property_any_reachable_target_is_reached_exactly(data) -> None:
+    kin = RobotKinematics(SO101 if SO101.exists() else LAB_VOLT, "gripper_frame_link" if SO101.exists() else "tool")
+    seeds = st.integers(0, 2**31 - 1)
+    target_q = configs_deg(kin, 1, seed=data.draw(seeds))[0]
+    current = configs_deg(kin, 1, seed=data.draw(seeds))[0]
+    T = kin.forward_kinematics(target_q)
+    got = kin.inverse_kinematics(np.append(current, 33.0), T)
+    np.testing.assert_allclose(kin.forward_kinematics(got), T, atol=1e-9)
+    assert got[5] == 33.0
+
+
+def test_inputs_float32_strided_and_lists(lab: RobotKinematics) -> None:
+    q = np.array([10.0, 70.0, -60.0, -30.0, 5.0, 12.0])
+    T = lab.forward_kinematics(q)
+    wide = np.zeros(12)
+    wide[::2] = q  # a strided view
+    np.testing.assert_array_equal(lab.forward_kinematics(wide[::2]), T)
+    np.testing.assert_allclose(lab.forward_kinematics(q.astype(np.float32)), T, atol=1e-6)
+    got = lab.inverse_kinematics(wide[::2].tolist(), T.astype(np.float32))
+    np.testing.assert_allclose(got, q, atol=1e-4)
