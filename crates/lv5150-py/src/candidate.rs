@@ -40,19 +40,34 @@ fn sign_name(sign: Sign) -> &'static str {
 
 #[pymethods]
 impl PyCandidate {
-    /// Position among the eight (0 to 7).
+    /// Position among the eight (int, 0 to 7): `4*shoulder + 2*wrist + elbow`.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> c.index
+    /// 1
     #[getter]
     fn index(&self) -> usize {
         self.candidate.index
     }
 
-    /// Joint values (rad), shape (5,); None when the branch is out of reach.
+    /// Joint values (rad), a float64 array of shape (5,); None when the branch is out of reach.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> c.q.shape
+    /// (5,)
     #[getter]
     fn q<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
         self.candidate.q.as_ref().map(|q| joints_to_py(py, q))
     }
 
-    /// `"front"` (θ1 points at the tool point) or `"back"` (θ1 + π).
+    /// `"front"` (the waist points at the tool point) or `"back"` (a half turn from it).
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> c.shoulder
+    /// 'front'
     #[getter]
     fn shoulder(&self) -> &'static str {
         match self.candidate.branch.shoulder {
@@ -61,13 +76,23 @@ impl PyCandidate {
         }
     }
 
-    /// Sign taken for S234 (eq. 35): `"negative"` or `"positive"`.
+    /// Sign taken for S234 (the paper's eq. 35): `"negative"` or `"positive"`.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> c.wrist
+    /// 'negative'
     #[getter]
     fn wrist(&self) -> &'static str {
         sign_name(self.candidate.branch.wrist)
     }
 
-    /// `"up"` or `"down"`: the elbow above or below the shoulder–wrist line.
+    /// `"up"` or `"down"`: the elbow above or below the shoulder-wrist line.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> c.elbow
+    /// 'down'
     #[getter]
     fn elbow(&self) -> &'static str {
         match self.candidate.branch.elbow() {
@@ -76,7 +101,12 @@ impl PyCandidate {
         }
     }
 
-    /// Sign taken for S3 (eq. 40): `"negative"` or `"positive"`.
+    /// Sign taken for S3 (the paper's eq. 40): `"negative"` or `"positive"`.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> c.elbow_sign
+    /// 'positive'
     #[getter]
     fn elbow_sign(&self) -> &'static str {
         sign_name(self.candidate.branch.elbow_sign)
@@ -86,37 +116,68 @@ impl PyCandidate {
     /// `"collision"` or, for a URDF arm the family fits only within its tolerance,
     /// `"not_converged"` (the refinement on the file's chain missed the target; the errors say
     /// by how much).
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> c.status, c.joints_outside_limits  # its wrist pitch is past the limit
+    /// ('outside_limits', [3])
     #[getter]
     fn status(&self) -> &'static str {
         self.candidate.status.name()
     }
 
-    /// Whether this candidate is a feasible solution.
+    /// Whether this candidate is a feasible solution (bool): exact and within the limits.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> c.is_solution
+    /// False
     #[getter]
     fn is_solution(&self) -> bool {
         self.candidate.is_solution()
     }
 
     /// Distance from FK's tool point to the target's (m); NaN when `q` is None.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> c.position_error < 1e-12
+    /// True
     #[getter]
     fn position_error(&self) -> f64 {
         self.candidate.position_error
     }
 
     /// Angle from FK's orientation to the target's (rad); NaN when `q` is None.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> c.rotation_error < 1e-12
+    /// True
     #[getter]
     fn rotation_error(&self) -> f64 {
         self.candidate.rotation_error
     }
 
     /// Weighted sum of absolute joint displacements from the current configuration (rad);
-    /// NaN when `q` is None.
+    /// NaN when `q` is None. The choice of `Arm.ik` is the solution with the least.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> round(c.displacement, 6)  # a full turn of the wrist pitch
+    /// 6.283185
     #[getter]
     fn displacement(&self) -> f64 {
         self.candidate.displacement
     }
 
-    /// For `"out_of_reach"`: how far the wrist point is from the reachable region (m).
+    /// For `"out_of_reach"`: how far the wrist point is from the reachable region (m); else
+    /// None.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> T = arm.fk(arm.home); T[0, 3] += 1.0  # a metre further
+    /// >>> round(arm.ik_candidates(T)[0].reach_gap, 3)
+    /// 0.825
     #[getter]
     fn reach_gap(&self) -> Option<f64> {
         match self.candidate.status {
@@ -125,7 +186,12 @@ impl PyCandidate {
         }
     }
 
-    /// For `"outside_limits"`: the joints (0 to 4) outside their limits.
+    /// For `"outside_limits"`: the joints (0 to 4) outside their limits (list of int); else [].
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> c.joints_outside_limits
+    /// [3]
     #[getter]
     fn joints_outside_limits(&self) -> Vec<usize> {
         match self.candidate.status {
@@ -134,7 +200,12 @@ impl PyCandidate {
         }
     }
 
-    /// The roll was turned by a half turn (a symmetric tool): the same grasp.
+    /// Whether the roll was turned by a half turn (a symmetric tool): the same grasp (bool).
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> c = arm.ik_candidates(arm.fk(arm.home))[1]  # the elbow-down branch at home
+    /// >>> c.roll_flipped
+    /// False
     #[getter]
     fn roll_flipped(&self) -> bool {
         self.candidate.roll_flipped

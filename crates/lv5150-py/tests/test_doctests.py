@@ -53,7 +53,7 @@ def test_docstring_examples(name: str, obj: object) -> None:
     assert runner.failures == 0, f"in {name}'s docstring:\n" + "".join(report)
 
 
-@pytest.mark.parametrize("cls", [lv5150.Arm, lv5150.lerobot.RobotKinematics])
+@pytest.mark.parametrize("cls", [lv5150.Arm, lv5150.Candidate, lv5150.lerobot.RobotKinematics])
 def test_every_public_member_has_a_docstring_with_an_example(cls: type) -> None:
     missing = []
     for name in public_members(cls):
