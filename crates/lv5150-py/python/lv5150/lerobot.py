@@ -39,12 +39,14 @@ import logging
 import math
 import os
 import warnings
-from typing import Callable, Dict, List, Optional, Sequence, Union
+from typing import Callable, Dict, Iterator, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ._lv5150 import Arm, IkError, UnreachableError
+
+_OUT_OF_REACH = Arm.CANDIDATE_STATUSES.index("out_of_reach")
 
 __all__ = ["RobotKinematics"]
 
@@ -58,6 +60,10 @@ _REFINEMENTS = 12
 # The pitch search of position-only IK: grid step and extent (rad), then bisection steps.
 _PITCH_STEP = math.radians(10.0)
 _PITCH_SPAN = math.pi
+# Out of reach by more than this (m, well above a URDF fit error): no search there.
+_REACH_MARGIN = 2e-3
+# Grid points a batch call of the core tests at once.
+_CHUNK = 16
 _ROLL_STEP = math.pi / 2
 _BISECTIONS = 24
 # Bisection steps along the line to an unreachable target (1/4096 of its length).
@@ -336,6 +342,42 @@ class RobotKinematics:
                 return q
         return None
 
+    def _hopeful(
+        self,
+        grid: List[Tuple[int, float, float]],
+        pitch0: float,
+        pitch_step: float,
+        position: NDArray[np.float64],
+        q0: NDArray[np.float64],
+    ) -> Iterator[Tuple[Tuple[int, float, float], NDArray[np.float64]]]:
+        """The grid's (pitch step, sign, roll) with their poses at ``position``, in order, less
+        those whose every candidate the core finds out of reach (``ik_candidates_batch`` on
+        chunks of _CHUNK, so that a search that stops early pays for little)."""
+        for start in range(0, len(grid), _CHUNK):
+            chunk = grid[start : start + _CHUNK]
+            poses = np.array(
+                [self.arm.pose_from_xyzpr(position, pitch0 + sign * k * pitch_step, roll, current=q0) for k, sign, roll in chunk]
+            )
+            poses[:, :3, 3] = position
+            _, status = self.arm.ik_candidates_batch(poses, current=q0)
+            for point, pose, hopeless in zip(chunk, poses, (status == _OUT_OF_REACH).all(axis=1)):
+                if not hopeless:
+                    yield point, pose
+
+    def _clearly_out_of_reach(
+        self, rotation: NDArray[np.float64], position: NDArray[np.float64], q0: NDArray[np.float64]
+    ) -> bool:
+        """Whether every one of the core's candidates for the pose is out of reach by more than
+        _REACH_MARGIN: a test costing a few microseconds where ``Arm.ik_nearest`` spends a
+        hundred on an arm refined on its file (the orientation is one in the arm's plane)."""
+        target = np.eye(4)
+        target[:3, :3] = rotation
+        target[:3, 3] = position
+        return all(
+            c.status == "out_of_reach" and (c.reach_gap or 0.0) > _REACH_MARGIN
+            for c in self.arm.ik_candidates(target, current=q0)
+        )
+
     def _reach_once(
         self, rotation: NDArray[np.float64], position: NDArray[np.float64], q0: NDArray[np.float64]
     ) -> Optional[NDArray[np.float64]]:
@@ -381,28 +423,31 @@ class RobotKinematics:
 
         def at(pitch: float, roll: float) -> Optional[NDArray[np.float64]]:
             rotation = self.arm.pose_from_xyzpr(position, pitch, roll, current=q0)[:3, :3]
+            if self._clearly_out_of_reach(rotation, position, q0):
+                return None
             return self._reach(rotation, position, q0)
 
+        # The grid, nearest the current pitch first, in chunks: one batch call of the core's
+        # candidates a chunk leaves out the orientations for which every branch is out of reach.
         steps = int(_PITCH_SPAN / pitch_step)
-        for k in range(steps + 1):
-            for sign in (1.0, -1.0) if k else (1.0,):
-                good = pitch0 + sign * k * pitch_step
-                for roll in rolls:
-                    found = at(good, roll)
-                    if found is None:
-                        continue
-                    if k == 0:
-                        return found
-                    # Bisection between the last pitch that fails and the first that works.
-                    bad = pitch0 + sign * (k - 1) * pitch_step
-                    for _ in range(_BISECTIONS):
-                        mid = 0.5 * (bad + good)
-                        q_mid = at(mid, roll)
-                        if q_mid is None:
-                            bad = mid
-                        else:
-                            good, found = mid, q_mid
-                    return found
+        grid = [(k, sign, roll) for k in range(steps + 1) for sign in ((1.0, -1.0) if k else (1.0,)) for roll in rolls]
+        for (k, sign, roll), pose in self._hopeful(grid, pitch0, pitch_step, position, q0):
+            good = pitch0 + sign * k * pitch_step
+            found = self._reach(pose[:3, :3], position, q0)
+            if found is None:
+                continue
+            if k == 0:
+                return found
+            # Bisection between the last pitch that fails and the first that works.
+            bad = pitch0 + sign * (k - 1) * pitch_step
+            for _ in range(_BISECTIONS):
+                mid = 0.5 * (bad + good)
+                q_mid = at(mid, roll)
+                if q_mid is None:
+                    bad = mid
+                else:
+                    good, found = mid, q_mid
+            return found
         return None
 
     def _closest(self, target: NDArray[np.float64], q0: NDArray[np.float64], solve: _Solver) -> NDArray[np.float64]:
