@@ -5,9 +5,9 @@
 //! | `IkError::OutOfReach`, `IkError::OrientationUnreachable` | `lv5150.UnreachableError` |
 //! | `IkError::OutsideLimits` | `lv5150.JointLimitError` |
 //! | `IkError::Collision` | `lv5150.CollisionError` |
-//! | `IkError::NoExactSolution`, any later variant | `lv5150.IkError` |
+//! | `IkError::NoExactSolution` (also a URDF arm whose refinement on the file did not converge), any later variant | `lv5150.IkError` |
 //! | `IkError::InvalidPose`, `IkError::InvalidCurrent` | `ValueError` |
-//! | `ModelError` | `lv5150.ModelError` |
+//! | `ModelError`, every variant (the URDF loader's included: `UrdfNotFamily`, `UrdfMimicCycle`, `UrdfUnknownLink`, `UrdfMeshNotFound` when a collision model needs the mesh, ...) | `lv5150.ModelError` |
 //! | `PlanError` | `lv5150.PlanError` |
 //!
 //! `UnreachableError`, `JointLimitError` and `CollisionError` subclass `IkError`, which

@@ -132,3 +132,22 @@ def test_pickle_keeps_the_urdf_properties() -> None:
             )
             assert back.has_collision == a.has_collision
     assert arm != bare  # the missing meshes differ
+
+
+def test_loader_errors_are_model_errors(tmp_path: Path) -> None:
+    xml = SO101.read_text()
+    # A mimic joint following itself through a circle.
+    cycle = xml.replace("</robot>", """
+  <link name="a"/><link name="b"/>
+  <joint name="ja" type="revolute"><parent link="base_link"/><child link="a"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="jb"/></joint>
+  <joint name="jb" type="revolute"><parent link="base_link"/><child link="b"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="ja"/></joint>
+</robot>""")
+    with pytest.raises(lv5150.ModelError, match="mimic"):
+        lv5150.Arm.from_urdf_string(cycle, base_dir=SO101.parent)
+    # A collision model needs its meshes: the message names the mesh.
+    with pytest.raises(lv5150.ModelError, match="mesh"):
+        lv5150.Arm.from_urdf_string(xml, base_dir=tmp_path, collision=True)
+    with pytest.raises(lv5150.ModelError, match="revolute joints"):
+        lv5150.Arm.from_urdf(SO101, tool_link="upper_arm_link")
