@@ -30,8 +30,9 @@ pub enum ModelError {
         /// The largest magnitude accepted.
         max: f64,
     },
-    /// A length or a motion limit that must be positive is zero or negative.
-    #[error("{field} must be positive, got {value}")]
+    /// A length or a motion limit that must be positive is zero, negative, or (for `a2`,
+    /// `a3`) shorter than [`crate::MIN_LINK`].
+    #[error("{field} must be positive (a2 and a3 at least a micron), got {value:e}")]
     NonPositiveLength {
         /// The parameter, e.g. `dh.a3`.
         field: String,
@@ -52,8 +53,8 @@ pub enum ModelError {
         /// Upper limit given (rad).
         upper: f64,
     },
-    /// A joint's displacement weight is negative or not finite.
-    #[error("joint {joint} ({name}): the displacement weight must be finite and >= 0, got {value}")]
+    /// A joint's displacement weight is negative, not finite, or above [`crate::MAX_WEIGHT`].
+    #[error("joint {joint} ({name}): the displacement weight must be from 0 to 1e6, got {value:e}")]
     InvalidWeight {
         /// Index of the joint, 0 to 4.
         joint: usize,
@@ -226,12 +227,17 @@ pub enum ModelError {
         link: String,
     },
     /// The URDF has no links, or more than one root link (links that are no joint's child).
-    #[error("{file}: a URDF needs exactly one root link, found {}: {roots:?}", roots.len())]
+    #[error(
+        "{file}: a URDF needs exactly one root link, found {count}{}: {roots:?}",
+        if *count > roots.len() { format!(", the first {}", roots.len()) } else { String::new() }
+    )]
     UrdfRoot {
         /// The file (or `the URDF text`).
         file: String,
-        /// The root links found.
+        /// The first root links found (at most ten).
         roots: Vec<String>,
+        /// How many root links there are.
+        count: usize,
     },
     /// A number in the URDF is NaN, infinite, absurdly large, or out of its range.
     #[error("{file}: {element}: {field} = {value} is refused: {condition}")]

@@ -14,7 +14,7 @@ pub mod urdf;
 
 pub use arm::{
     Arm, ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH,
-    MotionLimits, joints_from_deg, joints_to_deg,
+    MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
 };
 pub use chain::{ChainFit, SerialChain, UrdfFit};
 pub use collision::{
@@ -25,7 +25,8 @@ pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{
     Branch, Candidate, CandidateStatus, Candidates, Elbow, IkOptions, LIMIT_TOLERANCE,
-    POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, Shoulder, Sign, Solution,
+    PLANE_TOLERANCE, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, Shoulder, Sign,
+    Solution,
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use trajectory::{
