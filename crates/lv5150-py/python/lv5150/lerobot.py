@@ -16,21 +16,28 @@ Semantics of :meth:`RobotKinematics.inverse_kinematics`:
 
 * a pose the arm can take: the exact solution nearest ``current_joint_pos``;
 * an orientation a 5-DOF arm cannot take: replaced by the nearest one it can (the approach
-  turned into the arm's vertical plane, ``Arm.ik_nearest``); the position is kept;
-* ``orientation_weight=0``: position only; the tool keeps the pitch and roll of the current
-  configuration as far as the position allows, else takes the pitch nearest the current one
-  that reaches it;
+  turned into the arm's vertical plane, ``Arm.ik_nearest``); the position is kept. Where the
+  core's nearest reachable pose needs a branch outside the joint limits, the orientations
+  of the core's other candidates and of the current configuration are searched from, and the
+  result nearest the target's orientation is chosen;
+* ``orientation_weight=0``: position only; the tool keeps the current orientation where the
+  arm can, else the current pitch and roll (``Arm.fk_xyzpr``, in the arm's plane), else the
+  pitch nearest the current one that reaches the position (bisected to about 1e-6 rad) with
+  the roll nearest the current one on a 90-degree grid;
 * a position out of reach (or reachable only outside the joint limits) never raises: the tool
-  goes as far as it can along the straight line from where it is towards the target, and the
-  class says so once, through :mod:`warnings` (``RuntimeWarning``) and the ``lv5150.lerobot``
-  logger.
+  goes as far as it can along the straight line from where it is towards the target (to
+  1/4096 of its length, on a 20-degree pitch grid), and the class says so once, through
+  :mod:`warnings` (``RuntimeWarning``) and, on every such call, the ``lv5150.lerobot``
+  logger (INFO).
 
 ``position_weight`` is accepted for compatibility and has no effect (the solution is exact);
 ``orientation_weight`` only matters as zero (position only) or not.
 
 No dependency on lerobot or placo: only lv5150 and numpy. Every kinematic computation is the
-core's (``Arm.ik``, ``Arm.ik_nearest``, ``Arm.fk``, ``Arm.jacobian``); this module converts
-units and chooses among the core's results.
+core's (``Arm.ik``, ``Arm.ik_nearest``, ``Arm.ik_candidates(_batch)``, ``Arm.fk``,
+``Arm.fk_xyzpr``, ``Arm.pose_from_xyzpr``, ``Arm.jacobian``); this module converts units and
+chooses among the core's results. The searches of the fallbacks cost milliseconds where the
+exact solve costs microseconds.
 """
 
 from __future__ import annotations
