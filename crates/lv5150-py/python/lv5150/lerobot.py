@@ -131,7 +131,11 @@ class RobotKinematics:
         _check_names(names, chain, list(getattr(self.arm, "gripper_joints", [])))
         self.joint_names: List[str] = names
         # Where each of the arm's five joints sits in a joint vector.
-        self._columns = np.array([names.index(n) for n in chain], dtype=np.intp)
+        columns = [names.index(n) for n in chain]
+        # A slice where the arm's joints come first in order (the common case: a view, no copy).
+        self._columns: Union[slice, NDArray[np.intp]] = (
+            slice(0, 5) if columns == list(range(5)) else np.array(columns, dtype=np.intp)
+        )
         self._frames: Dict[str, Arm] = {target_frame_name: self.arm}
         self._warned = False
 
@@ -152,10 +156,7 @@ class RobotKinematics:
                 f"{what} must have shape ({n},) or longer (the values of {self.joint_names}, "
                 f"in degrees, then any others), got {values.shape}"
             )
-        q = np.radians(values[self._columns])
-        if not np.isfinite(q).all():
-            raise ValueError(f"{what} must be finite, got {values[: n].tolist()}")
-        return q
+        return np.radians(values[self._columns])  # the core refuses values that are not finite
 
     # -- the LeRobot interface ------------------------------------------------------------
 
