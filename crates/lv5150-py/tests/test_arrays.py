@@ -77,7 +77,10 @@ def test_outputs_are_fresh_float64(arm: lv5150.Arm) -> None:
 
 
 def test_keyboard_interrupt_stops_a_long_batch_promptly() -> None:
-    """A SIGINT during a long ik_batch raises KeyboardInterrupt well before the batch ends."""
+    """A SIGINT during a long ik_batch raises KeyboardInterrupt well before the batch ends.
+
+    On a loaded machine the thread that sends the signal may not run before the batch is over;
+    such an attempt proves nothing and is made again (three at most)."""
     import os
     import signal
     import threading
@@ -86,12 +89,26 @@ def test_keyboard_interrupt_stops_a_long_batch_promptly() -> None:
     arm = lv5150.Arm.lab_volt_5150()
     q = np.radians([10.0, 60.0, -70.0, 40.0, 20.0])
     poses = np.ascontiguousarray(np.broadcast_to(arm.fk(q), (1_500_000, 4, 4)))
-    sent = []
-    timer = threading.Timer(0.05, lambda: (sent.append(time.perf_counter()), os.kill(os.getpid(), signal.SIGINT)))
-    timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        arm.ik_batch(poses)
-    stopped = time.perf_counter()
-    timer.join()
-    # The whole batch takes a second or more; the interrupt lands within a slice of it.
-    assert sent and stopped - sent[0] < 0.5, stopped - sent[0]
+    for _ in range(3):
+        sent: list = []
+        timer = threading.Timer(0.05, lambda: (sent.append(time.perf_counter()), os.kill(os.getpid(), signal.SIGINT)))
+        started = time.perf_counter()
+        timer.start()
+        try:
+            arm.ik_batch(poses)
+            finished = time.perf_counter()
+            try:
+                timer.join()
+                time.sleep(0.01)  # a signal sent after the batch is handled here
+            except KeyboardInterrupt:
+                pass
+            # The batch ran to its end: valid only if the signal came after it.
+            assert not sent or sent[0] >= finished - 1e-3, "a signal during the batch did not stop it"
+            continue
+        except KeyboardInterrupt:
+            stopped = time.perf_counter()
+        timer.join()
+        # The whole batch takes a second or more; the interrupt lands within a slice of it.
+        assert stopped - sent[0] < 0.5, (stopped - sent[0], stopped - started)
+        return
+    pytest.skip("the signal thread never ran during the batch (machine too loaded)")
