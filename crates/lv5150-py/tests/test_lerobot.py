@@ -261,3 +261,14 @@ def test_inputs_float32_strided_and_lists(lab: RobotKinematics) -> None:
     np.testing.assert_allclose(lab.forward_kinematics(q.astype(np.float32)), T, atol=1e-6)
     got = lab.inverse_kinematics(wide[::2].tolist(), T.astype(np.float32))
     np.testing.assert_allclose(got, q, atol=1e-4)
+
+
+@needs_so101
+def test_jacobian_of_another_frame(so101: RobotKinematics) -> None:
+    q = np.array([5.0, 10.0, 20.0, 30.0, 40.0])
+    J = so101.compute_frame_jacobian(q, frame_name="gripper_link")
+    other = lv5150.Arm.from_urdf(SO101, tool_link="gripper_link")
+    np.testing.assert_allclose(J, other.jacobian(np.radians(q)), atol=1e-12)
+    assert not np.allclose(J, so101.compute_frame_jacobian(q))  # the tool frame is elsewhere
+    with pytest.raises(lv5150.ModelError):
+        so101.compute_frame_jacobian(q, frame_name="upper_arm_link")  # before the fifth joint
