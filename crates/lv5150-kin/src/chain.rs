@@ -129,9 +129,12 @@ impl SerialChain {
         seed: &Joints,
     ) -> (Joints, f64, f64) {
         let mut q = *seed;
-        for _ in 0..MAX_CONSTRAINED_STEPS {
+        for step in 0..MAX_CONSTRAINED_STEPS {
             let frames = self.joint_frames(&q);
             let (e, _) = pose_error(target, &frames[5]);
+            if step >= 8 && e.fixed_rows::<3>(0).norm() > 1e-6 {
+                break; // the position is not this seed's to reach
+            }
             let j = jacobian_of(&self.axes, &frames);
             let jp = j.fixed_rows::<3>(0).into_owned();
             let jr = j.fixed_rows::<3>(3).into_owned();

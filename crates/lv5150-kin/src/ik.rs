@@ -1176,18 +1176,32 @@ impl Arm {
         xyzpr.validate()?;
         check_current(current)?;
         let p_root = xyzpr.position;
-        let p = match &self.mount_m {
+        let tool_point = match &self.mount_m {
             Some(m) => m.inverse_transform_point(&p_root.into()).coords,
             None => p_root,
         };
-        let ph = len2(p.x, p.y);
-        let (c1, s1) = if ph > POSITION_TOLERANCE {
-            (p.x / ph, p.y / ph)
-        } else {
-            let (s, c) = self.thetas(current)[0].sin_cos();
-            (c, s)
+        // The position is the tool point's; the plane is the flange's. With a tool point off
+        // the roll axis the two differ, so the flange is found by a few fixed-point steps
+        // (the offset is small against the distance from the base axis).
+        let t = self
+            .tool_m
+            .map_or_else(Vector3::zeros, |t| t.translation.vector);
+        let facing = |f: &Vector3<f64>| {
+            let ph = len2(f.x, f.y);
+            if ph > POSITION_TOLERANCE {
+                (f.x / ph, f.y / ph)
+            } else {
+                let (s, c) = self.thetas(current)[0].sin_cos();
+                (c, s)
+            }
         };
-        let r = rotation_from_pitch_roll(c1, s1, xyzpr.pitch, xyzpr.roll);
+        let mut p = tool_point;
+        let mut r = Matrix3::identity();
+        for _ in 0..if t == Vector3::zeros() { 1 } else { 6 } {
+            let (c1, s1) = facing(&p);
+            r = rotation_from_pitch_roll(c1, s1, xyzpr.pitch, xyzpr.roll);
+            p = tool_point - r * t;
+        }
         let mut flange =
             IsometryMatrix3::from_parts(Translation3::from(p), Rotation3::from_matrix_unchecked(r));
         if let Some(m) = &self.mount_m {
@@ -1240,9 +1254,13 @@ impl Arm {
             (c, s)
         };
         let (pitch, roll) = pitch_roll_of_rotation(&r, c1, s1);
-        let position = match &self.mount_m {
-            Some(m) => m.transform_point(&p.into()).coords,
+        let tool_point = match &self.tool_m {
+            Some(t) => p + r * t.translation.vector,
             None => p,
+        };
+        let position = match &self.mount_m {
+            Some(m) => m.transform_point(&tool_point.into()).coords,
+            None => tool_point,
         };
         Xyzpr {
             position,

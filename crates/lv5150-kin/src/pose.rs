@@ -130,14 +130,16 @@ impl<T: Target + ?Sized> Target for &T {
 /// A pose in the 5-DOF task space: the tool point, the pitch of the approach vector and the
 /// roll about it. This is what a Lab-Volt user commands.
 ///
-/// - `position`: the tool point (DH frame 5's origin) in the root frame (m).
-/// - `pitch`: the angle of the approach vector (the tool's z axis) above the horizontal, in
+/// - `position`: the tool point (the tool frame's origin: DH frame 5's for the Lab-Volt,
+///   the tool link's for a URDF arm) in the root frame (m).
+/// - `pitch`: the angle of the approach vector (DH frame 5's z axis) above the horizontal, in
 ///   the arm's vertical plane, positive up: `−π/2` points straight down, `0` straight out
 ///   from the base axis, beyond `±π/2` back over the arm (rad).
 /// - `roll`: rotation about the approach vector (rad); for the Lab-Volt it equals θ5 when the
 ///   arm faces the target.
 ///
-/// The plane is the vertical plane through the base axis and the tool point; "horizontal" and
+/// The plane is the vertical plane through the base axis and the flange (on the roll axis;
+/// for a tool point off that axis, a little beside the tool point); "horizontal" and
 /// "vertical" are those of the arm's base frame (its mount), not of the root frame.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Xyzpr {

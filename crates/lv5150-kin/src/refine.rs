@@ -173,19 +173,28 @@ impl Arm {
         let (seed_target, _) = self.nearest_reachable_dh(target);
         let seeds = self.closed_form(&seed_target, current, Mode::Choose, true, None);
         let goal = to_isometry(target);
-        let mut best: Option<(f64, f64, Joints)> = None;
+        let fit = self.urdf_fit().map_or(0.0, |f| f.position_m);
+        // Within the limits first, then the least rotation, then the least displacement.
+        let mut best: Option<(bool, f64, f64, Joints)> = None;
         for cand in &seeds.candidates {
             let Some(seed) = cand.q else { continue };
+            match cand.status {
+                CandidateStatus::Solution | CandidateStatus::OutsideLimits { .. } => {}
+                CandidateStatus::OutOfReach { distance } if distance <= 2.0 * fit + 1e-9 => {}
+                _ => continue,
+            }
             let (q, dp, dr) = chain.refine_position_first(&goal, &seed);
             if dp > REFINED_TOLERANCE {
                 continue;
             }
-            let moved = self.reduce_to_limits(&q, current).2;
-            if best.is_none_or(|(r, d, _)| (dr, moved) < (r - 1e-12, d)) {
-                best = Some((dr, moved, q));
+            let (_, outside, moved, _) = self.reduce_to_limits(&q, current);
+            let key = (!outside.is_empty(), dr, moved);
+            let better = best.is_none_or(|(o, r, d, _)| (key.0, key.1 + 1e-12, key.2) < (o, r, d));
+            if better {
+                best = Some((key.0, key.1, key.2, q));
             }
         }
-        best.map(|(_, _, q)| self.fk_frame(&q))
+        best.map(|(_, _, _, q)| self.fk_frame(&q))
     }
 
     /// [`Arm::nearest_reachable`] for any arm: the family's projection, or for a file's chain

@@ -199,3 +199,57 @@ fn so101_loads_and_solves_exactly_to_the_file() {
 fn youbot_loads_and_solves_exactly() {
     check_robot("youbot_arm/youbot_arm.urdf", "gripper_palm_link", true);
 }
+
+/// Task space on the SO-101, whose tool point is 7.9 mm off the roll axis: the position of
+/// `fk_xyzpr` is the tool point, and `ik_xyzpr` of it reaches that point exactly.
+#[test]
+fn so101_task_space_is_the_tool_point() {
+    let Some(model) = load("so101/so101.urdf") else {
+        return;
+    };
+    let arm = &model.arm;
+    for q in configs(&model, 200) {
+        let x = arm.fk_xyzpr(&q);
+        let tool = arm.fk(&q).translation.vector;
+        assert!(
+            (x.position - tool).norm() < 1e-12,
+            "{:?} vs {tool:?}",
+            x.position
+        );
+        if let Ok(s) = arm.ik_xyzpr(&x, &q) {
+            let reached = arm.fk(&s.q).translation.vector;
+            assert!(
+                (reached - x.position).norm() < 1e-9,
+                "{:e}",
+                (reached - x.position).norm()
+            );
+        }
+    }
+}
+
+/// `ik_nearest` on the SO-101 for tilted targets: the position kept exactly, the joints
+/// within the limits whenever a solution within them reaches a nearby orientation.
+#[test]
+fn so101_nearest_reachable_keeps_the_position_within_the_limits() {
+    let Some(model) = load("so101/so101.urdf") else {
+        return;
+    };
+    let arm = &model.arm;
+    let (mut solved, mut total) = (0, 0);
+    for q in configs(&model, 100) {
+        for tilt in [0.02, 0.1, 0.3] {
+            let target = arm.fk(&q) * Isometry3::rotation(Vector3::x() * tilt);
+            total += 1;
+            // Turning the approach about the tool point can move the wrist out of reach, or
+            // onto branches outside the limits only: those are errors, not wrong answers.
+            if let Ok((s, reached, _)) = arm.ik_nearest(&target, &q) {
+                solved += 1;
+                let d = (arm.fk(&s.q).translation.vector - target.translation.vector).norm();
+                assert!(d < 1e-9, "position moved by {d:e}");
+                assert!(pose_diff(&arm.fk(&s.q), &reached) < 1e-9);
+                assert!(arm.limit_violations(&s.q).is_empty());
+            }
+        }
+    }
+    assert!(solved * 4 >= total * 3, "{solved} of {total}");
+}
