@@ -41,3 +41,8 @@ pub type Joints = nalgebra::Vector5<f64>;
 #[cfg(doctest)]
 #[doc = include_str!("../../../README.md")]
 pub struct WorkspaceReadme;
+
+/// The Rust examples of the URDF guide, compiled as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/urdf.md")]
+pub struct UrdfGuide;
