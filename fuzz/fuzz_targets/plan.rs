@@ -93,7 +93,7 @@ fuzz_target!(|input: Input| {
         Profile::Trapezoidal
     };
     // The rate is capped at 1 kHz only to keep one run short; the planner's own bound
-    // (100 kHz, 1e7 samples) is checked by the tests.
+    // (100 kHz, `MAX_SAMPLES`) is checked by the tests.
     let rate = input.rate.get();
     let rate = if rate.is_finite() && rate > 1e3 {
         1e3

@@ -31,7 +31,7 @@ pub use ik::{
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use trajectory::{
-    COLLISION_STEP_RAD, CartesianOptions, PlanError, Profile, Sample, Trajectory,
+    COLLISION_STEP_RAD, CartesianOptions, MAX_SAMPLES, PlanError, Profile, Sample, Trajectory,
 };
 
 /// Joint values of the five joints, base to wrist roll (rad).

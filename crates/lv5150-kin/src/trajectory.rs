@@ -188,6 +188,10 @@ pub enum Profile {
     Quintic,
 }
 
+/// The most samples a planned move may have: a million (about 130 MB of samples; 16 minutes
+/// at 1 kHz). Beyond, planning is refused before any work, so memory stays bounded.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
 /// One sample of a trajectory.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
@@ -733,12 +737,15 @@ impl Arm {
         // At least one interval, so that the first sample is the start and the last the goal
         // even when the move is shorter than a sample period by hundreds of orders.
         let n = (law.duration / dt).ceil().max(1.0);
-        if n > 1e7 {
+        if n > MAX_SAMPLES as f64 {
             return Err(PlanError::InvalidInput {
-                reason: format!("{n} samples: lower the rate or shorten the move"),
+                reason: format!(
+                    "{n:.3e} samples, more than the {MAX_SAMPLES} accepted: lower the rate or \
+                     shorten the move"
+                ),
             });
         }
-        // n is at most 1e7 here, so the cast is exact.
+        // n is at most MAX_SAMPLES here, so the cast is exact.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let n = n as usize;
         let samples: Vec<Sample> = (0..=n)
@@ -997,12 +1004,15 @@ impl Arm {
             });
         }
         let intervals = (length / options.step).ceil().max(1.0);
-        if intervals > 1e7 {
+        if intervals > MAX_SAMPLES as f64 {
             return Err(PlanError::InvalidInput {
-                reason: format!("{intervals} samples: use a larger step"),
+                reason: format!(
+                    "{intervals:.3e} samples, more than the {MAX_SAMPLES} accepted: use a \
+                     larger step"
+                ),
             });
         }
-        // intervals is at most 1e7 here, so the cast is exact.
+        // intervals is at most MAX_SAMPLES here, so the cast is exact.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let intervals = intervals as usize;
         let law = if length > 0.0 {

@@ -318,3 +318,22 @@ proptest! {
         let _ = Joints::zeros();
     }
 }
+
+/// A step that asks for more than `MAX_SAMPLES` samples is refused at once (it took 15 s and
+/// 3 GB within the old bound of 10^7).
+#[test]
+fn plans_are_bounded_in_samples() {
+    use lv5150_kin::{CartesianOptions, MAX_SAMPLES, PlanError};
+    let arm = Arm::lab_volt_5150();
+    let start = arm.home();
+    let goal = arm.fk(&start) * nalgebra::Isometry3::translation(0.0, 0.0, 0.033);
+    let options = CartesianOptions {
+        step: 3.3e-8,
+        ..CartesianOptions::default()
+    };
+    let e = arm.plan_line(&start, &goal, &options).unwrap_err();
+    assert!(
+        matches!(&e, PlanError::InvalidInput { reason } if reason.contains(&MAX_SAMPLES.to_string())),
+        "{e}"
+    );
+}
