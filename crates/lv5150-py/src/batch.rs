@@ -71,6 +71,21 @@ impl<'py> Batched<'py> {
     }
 }
 
+/// A buffer of `rows × width` copies of `fill`, or `MemoryError` when the batch is too large
+/// to hold (never an abort on a failed allocation).
+pub(crate) fn buffer<T: Clone>(rows: usize, width: usize, fill: T) -> PyResult<Vec<T>> {
+    let too_large = || {
+        pyo3::exceptions::PyMemoryError::new_err(format!(
+            "a batch of {rows} rows of {width} values does not fit in memory"
+        ))
+    };
+    let len = rows.checked_mul(width).ok_or_else(too_large)?;
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| too_large())?;
+    v.resize(len, fill);
+    Ok(v)
+}
+
 /// numpy's broadcast of two leading shapes, or an error naming both.
 fn broadcast(a: &[usize], b: &[usize], what_a: &str, what_b: &str) -> PyResult<Vec<usize>> {
     let n = a.len().max(b.len());
@@ -184,8 +199,8 @@ pub(crate) fn fk_batch<'py>(
     let flat = q.flat(&lead, &[5])?;
     let qs = rows(flat.as_array(), "q", 5)?;
     let n = qs.nrows();
-    let mut out = vec![0.0; n * 16];
-    let mut finite = vec![false; n];
+    let mut out = buffer(n, 16, 0.0)?;
+    let mut finite = buffer(n, 1, false)?;
     fill_rows(py, &mut out, &mut finite, 16, |i, row| {
         let q = joints_row(&qs, i);
         if q.iter().all(|v| v.is_finite()) {
@@ -259,8 +274,8 @@ pub(crate) fn ik_batch<'py>(
     let inputs = IkInputs::new(arm, t, current)?;
     let (targets, currents) = inputs.views()?;
     let n = targets.shape()[0];
-    let mut q = vec![f64::NAN; n * 5];
-    let mut ok = vec![false; n];
+    let mut q = buffer(n, 5, f64::NAN)?;
+    let mut ok = buffer(n, 1, false)?;
     fill_rows(py, &mut q, &mut ok, 5, |i, row| {
         match arm.ik(&pose_row(&targets, i), &currents.get(i)) {
             Ok(solution) => {
@@ -288,8 +303,8 @@ pub(crate) fn ik_candidates_batch<'py>(
     let inputs = IkInputs::new(arm, t, current)?;
     let (targets, currents) = inputs.views()?;
     let n = targets.shape()[0];
-    let mut out = vec![f64::NAN; n * WIDTH];
-    let mut ok = vec![false; n];
+    let mut out = buffer(n, WIDTH, f64::NAN)?;
+    let mut ok = buffer(n, 1, false)?;
     fill_rows(py, &mut out, &mut ok, WIDTH, |i, row| {
         let Ok(all) = arm.ik_candidates(&pose_row(&targets, i), &currents.get(i)) else {
             row[40..].fill(-1.0);
@@ -307,8 +322,10 @@ pub(crate) fn ik_candidates_batch<'py>(
         }
         true
     })?;
-    let mut q = Vec::with_capacity(n * 40);
-    let mut status = Vec::with_capacity(n * 8);
+    let mut q = buffer(n, 40, 0.0)?;
+    let mut status = buffer(n, 8, 0i8)?;
+    q.clear();
+    status.clear();
     for row in out.chunks_exact(WIDTH) {
         q.extend_from_slice(&row[..40]);
         #[allow(clippy::cast_possible_truncation)] // small integers written above

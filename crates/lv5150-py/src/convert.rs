@@ -71,12 +71,15 @@ pub(crate) fn float_array<'py>(
             Err(e) if e.is_instance_of::<PyValueError>(py) => {
                 return Err(value_error(format!("{what}: {e}")));
             }
-            Err(_) => {
+            Err(e) if e.is_instance_of::<pyo3::exceptions::PyTypeError>(py) => {
                 return Err(type_error(format!(
                     "{what} must be an array of real numbers, got {}",
                     type_name(obj)
                 )));
             }
+            // KeyboardInterrupt, MemoryError, an error of the object's own __array__: not a
+            // conversion problem of ours, so it goes through as it is.
+            Err(e) => return Err(e),
         }
     };
     let dtype = untyped.dtype();
