@@ -125,7 +125,7 @@ impl Shape {
 pub const HULL_POINT_BUDGET: usize = 1000;
 /// Directions (a Fibonacci sphere) whose support points stand for a large point set: the
 /// hull of those lies inside the true hull by at most 0.2 % of its size.
-pub const HULL_DIRECTIONS: usize = 768;
+pub const HULL_DIRECTIONS: usize = 384;
 
 /// The points a hull is computed from: all of them up to [`HULL_POINT_BUDGET`], else the
 /// extreme point in each of [`HULL_DIRECTIONS`] directions (each once), which are vertices of
