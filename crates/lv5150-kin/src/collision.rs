@@ -60,11 +60,13 @@ impl Shape {
             reason,
         };
         let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 && v <= crate::MAX_LENGTH {
+            // At least a nanometre: below, halving a size can round it to zero.
+            if v.is_finite() && (1e-9..=crate::MAX_LENGTH).contains(&v) {
                 Ok(v)
             } else {
                 Err(bad(format!(
-                    "{name} must be a positive finite length, got {v}"
+                    "{name} must be a finite length from 1e-9 to {:e} m, got {v:e}",
+                    crate::MAX_LENGTH
                 )))
             }
         };
@@ -678,10 +680,16 @@ impl CollisionModel {
     /// [`ModelError::InvalidCollisionShape`] for a bad shape or pose, or the reserved name
     /// `table`.
     pub fn add_obstacle(&mut self, obstacle: &Obstacle) -> Result<(), ModelError> {
-        if obstacle.name == "table" || obstacle.name.trim().is_empty() {
+        if obstacle.name.trim().is_empty() {
             return Err(ModelError::InvalidCollisionShape {
                 body: obstacle.name.clone(),
-                reason: "an obstacle needs a name other than `table`".into(),
+                reason: "an obstacle needs a name (this one is empty)".into(),
+            });
+        }
+        if obstacle.name == "table" {
+            return Err(ModelError::InvalidCollisionShape {
+                body: obstacle.name.clone(),
+                reason: "`table` is the name of the table plane; give the obstacle another".into(),
             });
         }
         crate::arm::check_rigid("obstacle", &obstacle.root_from_shape).map_err(|e| {

@@ -265,7 +265,7 @@ pub enum ModelError {
     },
     /// A revolute or prismatic joint has no `<limit>` (or an empty one, `lower = upper`).
     #[error(
-        "{file}: {kind} joint {joint:?} has no limits (lower = upper = {value}); use a continuous joint for an unlimited one"
+        "{file}: {kind} joint {joint:?} has no range of motion: lower = upper = {value} (a missing <limit> reads as 0, 0); give lower < upper, or make it continuous for an unlimited joint"
     )]
     UrdfMissingLimits {
         /// The file (or `the URDF text`).

@@ -416,7 +416,7 @@ fn check_positive(name: &str, v: f64) -> Result<(), PlanError> {
         Ok(())
     } else {
         Err(PlanError::InvalidInput {
-            reason: format!("{name} must be finite and > 0, got {v}"),
+            reason: format!("{name} must be finite and > 0, got {v:e}"),
         })
     }
 }

@@ -427,3 +427,32 @@ fn shape_counts_are_bounded_and_parts_pruned() {
     let model = CollisionModel::new(&arm, &two, false).unwrap();
     assert_eq!(model.link_names().len(), 2);
 }
+
+/// Messages say what is wrong: a tiny size in significant digits, an empty name as empty,
+/// `table` as taken.
+#[test]
+fn obstacle_messages_say_what_is_wrong() {
+    use lv5150_kin::Obstacle;
+    let arm = Arm::lab_volt_5150();
+    let mut model = CollisionModel::new(&arm, &[], true).unwrap();
+    let obstacle = |name: &str, r: f64| Obstacle {
+        name: name.into(),
+        root_from_shape: Isometry3::identity(),
+        shape: Shape::Sphere { radius: r },
+    };
+    let e = model
+        .add_obstacle(&obstacle("ball", 5e-324))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("5e-324"), "{e}");
+    let e = model
+        .add_obstacle(&obstacle("", 0.1))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("empty"), "{e}");
+    let e = model
+        .add_obstacle(&obstacle("table", 0.1))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("table plane"), "{e}");
+}
