@@ -21,7 +21,7 @@ use crate::JointSet;
 #[non_exhaustive]
 pub enum ModelError {
     /// A parameter is NaN or infinite, or larger than the model allows.
-    #[error("{field} must be a finite number of at most {max:e} in magnitude, got {value}")]
+    #[error("{field} must be a finite number of at most {max:e} in magnitude, got {}", Sig(*value))]
     NotFinite {
         /// The parameter, e.g. `dh.a2` or `joints[3].offset`.
         field: String,
@@ -240,7 +240,7 @@ pub enum ModelError {
         count: usize,
     },
     /// A number in the URDF is NaN, infinite, absurdly large, or out of its range.
-    #[error("{file}: {element}: {field} = {value} is refused: {condition}")]
+    #[error("{file}: {element}: {field} = {} is refused: {condition}", Sig(*value))]
     UrdfBadValue {
         /// The file (or `the URDF text`).
         file: String,
@@ -391,7 +391,7 @@ pub enum IkError {
     },
     /// The tool point cannot be reached with this orientation: the wrist point is outside the
     /// annulus the upper arm and forearm can span.
-    #[error("target out of reach by {:.3} mm", distance * 1e3)]
+    #[error("target out of reach by {} mm", Sig(distance * 1e3))]
     OutOfReach {
         /// Distance from the wrist point to the reachable region (m).
         distance: f64,
@@ -480,4 +480,50 @@ fn describe_violations(violations: &[LimitViolation]) -> String {
         })
         .collect::<Vec<_>>()
         .join("; ")
+}
+
+/// A number as a person reads it in a message: up to six significant digits, in scientific
+/// notation when very large or very small (1e308 is not printed as 309 digits, 1e-7 mm not
+/// as "0.000").
+pub(crate) struct Sig(pub f64);
+
+impl std::fmt::Display for Sig {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v == 0.0 || !v.is_finite() || (1e-3..1e6).contains(&v.abs()) {
+            // Plain notation, six significant digits, trailing zeros dropped.
+            let digits = if v == 0.0 || !v.is_finite() {
+                0
+            } else {
+                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                let d = (5 - v.abs().log10().floor() as i32).max(0) as usize;
+                d
+            };
+            let text = format!("{v:.digits$}");
+            let text = if text.contains('.') {
+                text.trim_end_matches('0').trim_end_matches('.').to_owned()
+            } else {
+                text
+            };
+            f.write_str(&text)
+        } else {
+            write!(f, "{v:.5e}")
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Sig;
+
+    #[test]
+    fn numbers_read_as_a_person_reads_them() {
+        assert_eq!(Sig(1e308).to_string(), "1.00000e308");
+        assert_eq!(Sig(0.5).to_string(), "0.5");
+        assert_eq!(Sig(12.345_678_9).to_string(), "12.3457");
+        assert_eq!(Sig(1.2e-7).to_string(), "1.20000e-7");
+        assert_eq!(Sig(0.0).to_string(), "0");
+        assert_eq!(Sig(f64::NAN).to_string(), "NaN");
+        assert_eq!(Sig(-250.0).to_string(), "-250");
+    }
 }

@@ -28,7 +28,7 @@ def test_exception_hierarchy() -> None:
 
 
 def test_out_of_reach(arm: lv5150.Arm) -> None:
-    with pytest.raises(lv5150.UnreachableError, match=r"out of reach by \d+\.\d{3} mm"):
+    with pytest.raises(lv5150.UnreachableError, match=r"out of reach by [0-9.e+-]+ mm"):
         arm.ik(pose_at(1.0, 0.0, 0.3))
     with pytest.raises(lv5150.UnreachableError, match="out of reach"):
         arm.ik_xyzpr([0.0, 1.0, 0.3], 0.0, 0.0)
