@@ -8,7 +8,7 @@ mod fk;
 mod ik;
 pub mod paper;
 mod pose;
-mod refine;
+
 mod trajectory;
 pub mod urdf;
 

@@ -8,8 +8,8 @@ use std::f64::consts::PI;
 
 use nalgebra::{Isometry3, IsometryMatrix3};
 
+use super::{Candidates, Mode, REFINED_TOLERANCE};
 use crate::fk::to_isometry;
-use crate::ik::{Candidates, Mode, REFINED_TOLERANCE};
 use crate::{Arm, CandidateStatus, IkError, IkOptions, Joints, SerialChain, Solution, Xyzpr};
 
 /// How much farther (weighted rad) than the best refined solution a seed may be and still be

@@ -1,0 +1,40 @@
+//! Closed-form inverse kinematics: the paper's eight candidates, their classification, and
+//! the choice of the feasible one with the least joint displacement (the paper's Fig. 3).
+//!
+//! - [`candidate`]: what a candidate is (branch, status, errors) and the choice among them;
+//! - `kernel`: the closed form of eqs. (28)–(40) over the eight branches;
+//! - `limits`: solutions put back on a joint limit they overshoot by rounding;
+//! - `solve`: the entry points (`ik`, `ik_candidates`) and the collision marks;
+//! - `task`: the nearest reachable pose and the 5-DOF task space (xyzpr);
+//! - `refine`: the same candidates made exact to a URDF's own chain.
+
+mod candidate;
+mod kernel;
+mod limits;
+mod refine;
+mod solve;
+mod task;
+
+pub use candidate::{
+    Branch, Candidate, CandidateStatus, Candidates, Elbow, IkOptions, Shoulder, Sign, Solution,
+};
+pub(crate) use kernel::{Mode, check_current};
+
+/// A candidate is a solution when FK of its joints reproduces the target position within this
+/// distance (m).
+pub const POSITION_TOLERANCE: f64 = 1e-9;
+/// ... and the target orientation within this angle (rad).
+pub const ROTATION_TOLERANCE: f64 = 1e-9;
+/// A joint value this close outside a limit (rad) counts as at the limit: rounding of a
+/// solution computed exactly at a limit must not lose it.
+pub const LIMIT_TOLERANCE: f64 = 1e-9;
+/// The largest position (m) and rotation (rad) error of a solution refined on a file's own
+/// chain (an arm the family fits only within a tolerance).
+pub const REFINED_TOLERANCE: f64 = 1e-10;
+/// The largest angle (rad) between a target's approach and the arm's plane that [`Arm::ik`](crate::Arm::ik)
+/// and [`Arm::ik_candidates`](crate::Arm::ik_candidates) solve, by turning the approach into the plane (reported in
+/// [`Candidates::plane_angle`]): ten times [`crate::ORTHONORMAL_TOLERANCE`], the rounding a
+/// rotation may carry at the door, so that poses rounded to float32 or to six decimals
+/// solve. Farther off, the pose is [`IkError::OrientationUnreachable`](crate::IkError::OrientationUnreachable); [`Arm::ik_nearest`](crate::Arm::ik_nearest)
+/// solves any orientation.
+pub const PLANE_TOLERANCE: f64 = 10.0 * crate::ORTHONORMAL_TOLERANCE;
