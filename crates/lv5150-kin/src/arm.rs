@@ -238,6 +238,8 @@ pub struct Arm {
     spec: ArmSpec,
     /// Attached collision model (not serialised: rebuild it from the URDF after loading).
     pub(crate) collision: Option<std::sync::Arc<crate::CollisionModel>>,
+    /// Attached dynamics model (not serialised, like the collision model).
+    pub(crate) dynamics: Option<std::sync::Arc<crate::Dynamics>>,
     pub(crate) signs: [f64; 5],
     pub(crate) offsets: [f64; 5],
     pub(crate) mount_m: Option<IsometryMatrix3<f64>>,
@@ -340,6 +342,7 @@ impl Arm {
     /// [`ModelError`] naming the first field that is not finite, a link length that is not
     /// positive, limits that are not an interval, a negative weight, a home configuration
     /// outside the limits, or a mount or tool transform that is not rigid.
+    #[allow(clippy::too_many_lines)] // the checks of every field, in the order of the spec
     pub fn new(spec: ArmSpec) -> Result<Arm, ModelError> {
         let dh = &spec.dh;
         for (name, v) in [
@@ -434,6 +437,7 @@ impl Arm {
         let scale = dh.a2 + dh.a3 + dh.a1.abs() + dh.a4.abs() + dh.d5.abs() + dh.d1.abs();
         Ok(Arm {
             collision: None,
+            dynamics: None,
             mount_m: non_identity(&spec.mount),
             tool_m: non_identity(&spec.tool),
             signs,
@@ -491,7 +495,7 @@ impl Arm {
         // The preset is a constant that the unit tests validate; a failure here is a bug in
         // this function, not bad input, and `new` cannot fail on it.
         match Arm::new(spec) {
-            Ok(arm) => arm,
+            Ok(arm) => arm.with_dynamics(crate::Dynamics::lab_volt_estimate(arm.chain())),
             Err(e) => unreachable!("the Lab-Volt preset is invalid: {e}"),
         }
     }
@@ -573,7 +577,10 @@ impl Arm {
         };
         j.lower = lower;
         j.upper = upper;
-        Arm::new(spec)
+        Arm::new(spec).map(|a| Arm {
+            dynamics: self.dynamics.clone(),
+            ..a
+        })
     }
 
     /// The same arm with the tool declared symmetric (or not) under a half turn of roll.
@@ -583,7 +590,10 @@ impl Arm {
     pub fn with_symmetric_tool(&self, symmetric: bool) -> Result<Arm, ModelError> {
         let mut spec = self.spec.clone();
         spec.symmetric_tool = symmetric;
-        Arm::new(spec)
+        Arm::new(spec).map(|a| Arm {
+            dynamics: self.dynamics.clone(),
+            ..a
+        })
     }
 
     /// The DH angles of `q` (rad).

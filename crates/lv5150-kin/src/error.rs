@@ -335,6 +335,29 @@ pub enum ModelError {
         /// The candidate paths tried.
         searched: Vec<String>,
     },
+    /// A link's `<inertial>` is not a rigid body's: a tensor that is not positive definite,
+    /// principal moments violating the triangle inequality, or a tensor without a mass.
+    #[error(
+        "{file}: link {link:?}: inertia {inertia:?} (ixx ixy ixz iyy iyz izz) is refused: {condition}"
+    )]
+    UrdfBadInertia {
+        /// The file (or `<string>`).
+        file: String,
+        /// The link.
+        link: String,
+        /// The six numbers as given: ixx, ixy, ixz, iyy, iyz, izz (kg·m²).
+        inertia: [f64; 6],
+        /// The condition it fails.
+        condition: String,
+    },
+    /// A rigid body given in code (a payload, a body of a dynamics model) is not physical.
+    #[error("{what} is refused: {condition}")]
+    BadInertia {
+        /// What it is, e.g. `payload`.
+        what: String,
+        /// The condition it fails.
+        condition: String,
+    },
 }
 
 /// Why a pose could not be solved, or why the input was refused.

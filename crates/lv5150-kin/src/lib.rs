@@ -3,6 +3,7 @@
 mod arm;
 mod chain;
 mod collision;
+pub mod dynamics;
 mod error;
 mod fk;
 mod ik;
@@ -21,6 +22,7 @@ pub use collision::{
     CollidingPair, CollisionModel, CollisionReport, CollisionSpec, LinkShape, MAX_MESH_BYTES,
     MAX_MESH_TRIANGLES, Obstacle, PairSet, Shape, stl_points,
 };
+pub use dynamics::{Dynamics, Payload, RigidBody};
 pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{

@@ -16,6 +16,7 @@
 //! gets a [`ModelError`] naming the joint and the condition, never an approximation.
 
 mod family;
+mod inertial;
 mod mesh;
 mod scan;
 mod select;
@@ -28,6 +29,7 @@ use serde::Serialize;
 
 use crate::{Arm, Joints, LinkFrames, MAX_JOINT_MAGNITUDE, MAX_LENGTH, ModelError};
 
+pub use inertial::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
 pub use scan::{MAX_BYTES, MAX_DEPTH, MAX_ELEMENTS};
 
 /// How to load a URDF.
@@ -193,6 +195,8 @@ pub struct UrdfJoint {
     pub velocity: f64,
     /// Acceleration limit from `<limit acceleration>` (URDF 1.2); `+inf` when not given.
     pub acceleration: f64,
+    /// Torque (N·m) or force (N) limit from `<limit effort>`; 0 when not given.
+    pub effort: f64,
     /// The joint it follows, if any (a gripper's second finger).
     pub mimic: Option<Mimic>,
     /// Which of the arm's five joints it is (0 to 4), if it is one.
@@ -310,6 +314,8 @@ pub struct UrdfLink {
     pub visuals: Vec<Visual>,
     /// Collision elements.
     pub collisions: Vec<Collision>,
+    /// Mass, centre of mass and inertia (massless for a link without `<inertial>`).
+    pub inertial: Inertial,
 }
 
 /// A mesh reference that could not be resolved: the geometry is left out, the rest loads.
@@ -594,7 +600,11 @@ fn load(
         search,
     };
     let tree = Tree::build(&robot, file, &roots)?;
-    family::derive(tree, &robot.name, file, options)
+    let mut model = family::derive(tree, &robot.name, file, options)?;
+    model.arm = model
+        .arm
+        .with_dynamics(crate::Dynamics::from_model(&model, &[]));
+    Ok(model)
 }
 
 /// The validated tree, links ordered parents first.
@@ -881,6 +891,7 @@ impl Tree {
             for (field, x) in [
                 ("limit velocity", j.limit.velocity),
                 ("limit acceleration", j.limit.acceleration),
+                ("limit effort", j.limit.effort),
             ] {
                 if x.is_nan() || x < 0.0 {
                     return Err(bad(file, element(), field, x, "must be a number >= 0"));
@@ -933,6 +944,7 @@ impl Tree {
                 upper,
                 velocity: j.limit.velocity,
                 acceleration: j.limit.acceleration,
+                effort: j.limit.effort,
                 mimic,
                 arm_joint: None,
             });
@@ -1041,6 +1053,7 @@ impl Tree {
                 moving_joints: Vec::new(),
                 visuals,
                 collisions,
+                inertial: inertial::parse(file, l)?,
             });
         }
         Ok(Tree {

@@ -13,6 +13,7 @@
 
 mod collision;
 mod common;
+mod dynamics;
 mod errors;
 mod fk;
 mod meshes;

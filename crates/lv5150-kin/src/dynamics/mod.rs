@@ -1,0 +1,310 @@
+//! Rigid-body dynamics of the arm's [`SerialChain`]: joint torques along a move, gravity
+//! compensation, the mass matrix, forward dynamics and the static torques of a tool wrench.
+//!
+//! The model has one rigid body per joint `k`, expressed in the frame after joint `k`'s
+//! rotation ([`SerialChain::joint_frames`]). Built from a URDF ([`Dynamics::from_model`]),
+//! body `k` lumps every link rigid on that joint (and the gripper's links, at given values);
+//! links fixed to the base carry no torque and are left out. A payload at the tool
+//! ([`Dynamics::with_payload`]) is lumped into the last body; gravity is a vector in the root
+//! frame ([`Dynamics::with_gravity`], default [`STANDARD_GRAVITY`] along −z).
+//!
+//! The algorithms ([`Dynamics::inverse_dynamics`] by recursive Newton–Euler,
+//! [`Dynamics::mass_matrix`] by composite rigid bodies, [`Dynamics::forward_dynamics`]) work
+//! on fixed-size arrays and never allocate.
+//!
+//! ```
+//! use lv5150_kin::Arm;
+//!
+//! let arm = Arm::lab_volt_5150();
+//! let dynamics = arm.dynamics().expect("the preset carries an estimate");
+//! let q = lv5150_kin::joints_from_deg([0.0, 30.0, -60.0, 0.0, 0.0]);
+//! let g = dynamics.gravity_torques(&q);
+//! // The shoulder holds the whole arm stretched forward: the largest torque.
+//! assert!(g[1].abs() > g[2].abs() && g[1].abs() > 1.0);
+//! // With no motion, inverse dynamics is the gravity torque.
+//! let z = lv5150_kin::Joints::zeros();
+//! assert!((dynamics.inverse_dynamics(&q, &z, &z) - g).amax() < 1e-12);
+//! ```
+
+mod body;
+mod crba;
+mod estimate;
+mod forward;
+mod motion;
+mod rnea;
+
+use std::sync::Arc;
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::urdf::UrdfModel;
+use crate::{Arm, Joints, ModelError, SerialChain};
+
+pub use body::RigidBody;
+pub use estimate::LAB_VOLT_MASS_SOURCES;
+pub use motion::EffortViolation;
+
+/// Standard gravity (m/s²), the default magnitude.
+pub const STANDARD_GRAVITY: f64 = 9.806_65;
+
+/// A mass carried at the tool: mass, centre of mass and inertia in the tool frame.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Payload {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass in the tool frame (m).
+    pub com: Vector3<f64>,
+    /// Inertia about the centre of mass in the tool frame's axes (kg·m²); zero for a point
+    /// mass.
+    pub inertia: Matrix3<f64>,
+}
+
+impl Payload {
+    /// A point mass (kg) at `com` in the tool frame (m).
+    #[must_use]
+    pub fn point(mass: f64, com: Vector3<f64>) -> Payload {
+        Payload {
+            mass,
+            com,
+            inertia: Matrix3::zeros(),
+        }
+    }
+}
+
+/// The dynamics model of an arm: its chain, one rigid body per joint, gravity, the joints'
+/// effort limits.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Dynamics {
+    chain: SerialChain,
+    /// The links' bodies, without the payload.
+    links: [RigidBody; 5],
+    payload: Option<Payload>,
+    /// `links` with the payload lumped into the last body: what the algorithms use.
+    bodies: [RigidBody; 5],
+    gravity: Vector3<f64>,
+    effort: [f64; 5],
+    massless_links: Vec<String>,
+    sources: Vec<String>,
+}
+
+impl Dynamics {
+    /// A model of `chain` with the given bodies (each in the frame after its joint's
+    /// rotation), effort limits (N·m, `+inf` for none) and default gravity.
+    ///
+    /// # Errors
+    /// [`ModelError::BadInertia`] for a body that is not physical (see [`RigidBody::check`]),
+    /// or an effort limit that is not `> 0`.
+    pub fn new(
+        chain: SerialChain,
+        bodies: [RigidBody; 5],
+        effort: [f64; 5],
+    ) -> Result<Dynamics, ModelError> {
+        for (k, b) in bodies.iter().enumerate() {
+            b.check(&format!("body {k}"))?;
+        }
+        if let Some(k) = effort.iter().position(|e| e.is_nan() || *e <= 0.0) {
+            return Err(ModelError::BadInertia {
+                what: format!("the effort limit of joint {k}"),
+                condition: format!("{} must be > 0 (+inf for none)", effort[k]),
+            });
+        }
+        Ok(Dynamics {
+            chain,
+            links: bodies.clone(),
+            payload: None,
+            bodies,
+            gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
+            effort,
+            massless_links: Vec::new(),
+            sources: Vec::new(),
+        })
+    }
+
+    /// The model of a loaded URDF on its arm's chain ([`Arm::chain`]): each link's
+    /// `<inertial>` lumped into the body of the joint it rides on, the gripper's links at
+    /// `gripper` values (by joint name; zero when not given), effort limits from
+    /// `<limit effort>` (none where it is 0 or missing).
+    #[must_use]
+    pub fn from_model(model: &UrdfModel, gripper: &[(&str, f64)]) -> Dynamics {
+        let chain = model.arm.chain();
+        let zero = Joints::zeros();
+        let values = model.joint_values(&zero, gripper);
+        let base_from_link = model.chain_fk(&values);
+        let base_from_joint = chain.joint_frames(&zero);
+        let mut bodies: [RigidBody; 5] = std::array::from_fn(|_| RigidBody::massless());
+        let mut massless_links = Vec::new();
+        for (i, link) in model.links.iter().enumerate() {
+            if link.dh_frame == 0 {
+                continue;
+            }
+            if link.inertial.is_massless() {
+                massless_links.push(link.name.clone());
+                continue;
+            }
+            let k = link.dh_frame.min(5) - 1;
+            let joint_from_link = base_from_joint[k].inverse() * base_from_link[i];
+            let part = RigidBody::from_inertial(&link.inertial).transformed(&joint_from_link);
+            bodies[k] = bodies[k].lumped(&part);
+        }
+        let effort = model.arm_joints.map(|j| {
+            let e = model.joints[j].effort;
+            if e > 0.0 { e } else { f64::INFINITY }
+        });
+        Dynamics {
+            chain,
+            links: bodies.clone(),
+            payload: None,
+            bodies,
+            gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
+            effort,
+            massless_links,
+            sources: vec![format!(
+                "masses and inertias from the <inertial> elements of the URDF of {:?}",
+                model.name
+            )],
+        }
+    }
+
+    /// The same model with a payload at the tool (replacing any previous one).
+    ///
+    /// # Errors
+    /// [`ModelError::BadInertia`] when the payload is not physical: a negative or non-finite
+    /// mass, a non-finite centre of mass, an inertia that is not positive semi-definite.
+    pub fn with_payload(&self, payload: Payload) -> Result<Dynamics, ModelError> {
+        let body = RigidBody::from_payload(&payload)?;
+        let mut out = self.clone();
+        let tool = body.transformed(&self.chain.frames[5]);
+        out.bodies[4] = self.links[4].lumped(&tool);
+        out.payload = Some(payload);
+        Ok(out)
+    }
+
+    /// The same model without a payload.
+    #[must_use]
+    pub fn without_payload(&self) -> Dynamics {
+        let mut out = self.clone();
+        out.bodies.clone_from(&self.links);
+        out.payload = None;
+        out
+    }
+
+    /// The same model with another gravity vector (m/s², root frame): `[0, 0, -9.8]` on a
+    /// table, `[0, 0, 9.8]` hanging from a ceiling, along ±x or ±y on a wall.
+    ///
+    /// # Errors
+    /// [`ModelError::NotFinite`] when a component is not finite or above 1000 m/s².
+    pub fn with_gravity(&self, gravity: Vector3<f64>) -> Result<Dynamics, ModelError> {
+        for (i, &v) in gravity.iter().enumerate() {
+            if !(v.is_finite() && v.abs() <= 1e3) {
+                return Err(ModelError::NotFinite {
+                    field: format!("gravity[{i}]"),
+                    value: v,
+                    max: 1e3,
+                });
+            }
+        }
+        let mut out = self.clone();
+        out.gravity = gravity;
+        Ok(out)
+    }
+
+    /// The chain the dynamics run on.
+    #[must_use]
+    pub fn chain(&self) -> &SerialChain {
+        &self.chain
+    }
+
+    /// The bodies the algorithms use (payload included), each in the frame after its
+    /// joint's rotation.
+    #[must_use]
+    pub fn bodies(&self) -> &[RigidBody; 5] {
+        &self.bodies
+    }
+
+    /// The payload, if any.
+    #[must_use]
+    pub fn payload(&self) -> Option<&Payload> {
+        self.payload.as_ref()
+    }
+
+    /// Gravity in the root frame (m/s²).
+    #[must_use]
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    /// The joints' effort limits (N·m; `+inf` where the model gives none).
+    #[must_use]
+    pub fn effort_limits(&self) -> [f64; 5] {
+        self.effort
+    }
+
+    /// Links on the moving joints that have no `<inertial>` (or a zero one): massless here.
+    #[must_use]
+    pub fn massless_links(&self) -> &[String] {
+        &self.massless_links
+    }
+
+    /// Where the numbers come from, sentences for a person.
+    #[must_use]
+    pub fn sources(&self) -> &[String] {
+        &self.sources
+    }
+
+    /// Total mass of the moving bodies, payload included (kg).
+    #[must_use]
+    pub fn moving_mass(&self) -> f64 {
+        self.bodies.iter().map(|b| b.mass).sum()
+    }
+}
+
+impl Arm {
+    /// The arm's dynamics model: from the URDF's `<inertial>` for an arm loaded from a file,
+    /// the documented estimate for the Lab-Volt preset, `None` for an arm given by its DH
+    /// table alone (build one with [`Dynamics::new`] and attach it with
+    /// [`Arm::with_dynamics`]).
+    #[must_use]
+    pub fn dynamics(&self) -> Option<&Dynamics> {
+        self.dynamics.as_deref()
+    }
+
+    /// The same arm with a dynamics model (on the arm's own chain, [`Arm::chain`]).
+    #[must_use]
+    pub fn with_dynamics(&self, dynamics: Dynamics) -> Arm {
+        let mut out = self.clone();
+        out.dynamics = Some(Arc::new(dynamics));
+        out
+    }
+
+    /// The same arm carrying a payload at the tool; an arm without a dynamics model gets a
+    /// massless one, so that the payload alone is modelled.
+    ///
+    /// # Errors
+    /// As [`Dynamics::with_payload`].
+    pub fn with_payload(&self, payload: Payload) -> Result<Arm, ModelError> {
+        let base = match self.dynamics() {
+            Some(d) => d.clone(),
+            None => Dynamics::massless(self.chain()),
+        };
+        Ok(self.with_dynamics(base.with_payload(payload)?))
+    }
+}
+
+impl Dynamics {
+    /// A model of `chain` with no mass anywhere and no effort limits.
+    #[must_use]
+    pub fn massless(chain: SerialChain) -> Dynamics {
+        let bodies: [RigidBody; 5] = std::array::from_fn(|_| RigidBody::massless());
+        Dynamics {
+            chain,
+            links: bodies.clone(),
+            payload: None,
+            bodies,
+            gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
+            effort: [f64::INFINITY; 5],
+            massless_links: Vec::new(),
+            sources: vec!["no masses given".into()],
+        }
+    }
+}
