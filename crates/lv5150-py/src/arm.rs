@@ -27,7 +27,7 @@ use crate::parallel::{CHUNK, SLICE, pool};
 #[pyclass(name = "Arm", module = "lv5150", frozen, eq)]
 #[derive(Clone, PartialEq)]
 pub(crate) struct PyArm {
-    arm: Arm,
+    pub(crate) arm: Arm,
 }
 
 /// `ik_batch`'s `(q, ok)`.
@@ -41,7 +41,7 @@ type Reduced<'py> = (Bound<'py, PyAny>, (String, Vec<(f64, f64)>, Option<String>
 /// (N, 3).
 fn trajectory_to_py<'py>(
     py: Python<'py>,
-    _arm: &Arm,
+    arm: &Arm,
     trajectory: &Trajectory,
 ) -> PyResult<Bound<'py, PyDict>> {
     let n = trajectory.samples().len();
@@ -70,6 +70,7 @@ fn trajectory_to_py<'py>(
             .collect();
         out.set_item("tool", PyArray1::from_vec(py, points).reshape([n, 3])?)?;
     }
+    crate::dynamics::add_tau(py, &out, arm, trajectory)?;
     Ok(out)
 }
 

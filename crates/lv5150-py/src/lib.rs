@@ -7,6 +7,7 @@
 mod arm;
 mod candidate;
 mod convert;
+mod dynamics;
 mod error;
 mod parallel;
 
@@ -18,6 +19,7 @@ use pyo3::prelude::*;
 fn lv5150_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<arm::PyArm>()?;
+    dynamics::register(m)?;
     m.add_class::<candidate::PyCandidate>()?;
     m.add("IkError", py.get_type::<error::IkError>())?;
     m.add("UnreachableError", py.get_type::<error::UnreachableError>())?;

@@ -1,0 +1,317 @@
+//! The arm's dynamics for Python: `Arm.inverse_dynamics`, `gravity_torques`, `mass_matrix`,
+//! `forward_dynamics`, `wrench_torques`, `effort_limits`, `with_payload`, batched over a
+//! leading axis, and the `tau` of planned moves.
+//!
+//! The compiled functions take the arm as their first argument (`_dyn_*`); [`register`]
+//! binds them as methods of `Arm` with a few lines of Python, so that this file is the only
+//! one that knows about them.
+
+use lv5150_kin::{Arm, Dynamics, Joints, Payload, Trajectory};
+use nalgebra::{Matrix3, Vector3, Vector6};
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::arm::PyArm;
+use crate::convert::{check_finite, float_array, shape_str, vector3};
+use crate::error::{model_error, value_error};
+
+/// The arm's dynamics model, or a `ValueError` saying how to get one.
+fn model(arm: &Arm) -> PyResult<&Dynamics> {
+    arm.dynamics().ok_or_else(|| {
+        value_error(format!(
+            "arm {:?} has no dynamics model (an arm given by its DH table alone): load it from a URDF with <inertial> elements, or give it a payload with with_payload",
+            arm.name()
+        ))
+    })
+}
+
+/// Joint vectors from `(5,)` (then `None`) or `(N, 5)` (then `Some(N)`), finite.
+fn joint_rows(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Option<usize>, Vec<Joints>)> {
+    let array = float_array(obj, what)?;
+    let view = array.as_array();
+    let values: Vec<f64> = view.iter().copied().collect();
+    check_finite(&values, what)?;
+    let n = match view.shape() {
+        [5] => None,
+        [n, 5] => Some(*n),
+        shape => {
+            return Err(value_error(format!(
+                "{what} must have shape (5,) or (N, 5), got {}",
+                shape_str(shape)
+            )));
+        }
+    };
+    Ok((
+        n,
+        values
+            .chunks_exact(5)
+            .map(Joints::from_column_slice)
+            .collect(),
+    ))
+}
+
+/// The arguments as rows of equal count; a `(5,)` argument is used for every row.
+fn batch(args: &[(&Bound<'_, PyAny>, &str)]) -> PyResult<(Option<usize>, Vec<Vec<Joints>>)> {
+    let mut n: Option<usize> = None;
+    let mut all = Vec::with_capacity(args.len());
+    for (obj, what) in args {
+        let (rows, values) = joint_rows(obj, what)?;
+        if let (Some(a), Some(b)) = (n, rows)
+            && a != b
+        {
+            return Err(value_error(format!(
+                "{what} has {b} rows, the arguments before it {a}"
+            )));
+        }
+        n = n.or(rows);
+        all.push(values);
+    }
+    Ok((n, all))
+}
+
+/// Evaluates `f` on every row (without the GIL) and returns `(5,)` or `(N, 5)`.
+fn per_row<'py>(
+    py: Python<'py>,
+    args: &[(&Bound<'py, PyAny>, &str)],
+    f: impl Fn(&[Joints]) -> PyResult<Joints> + Send + Sync,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (n, cols) = batch(args)?;
+    let count = n.unwrap_or(1);
+    let out = py.detach(|| -> PyResult<Vec<f64>> {
+        let mut out = Vec::with_capacity(count * 5);
+        let mut row = Vec::with_capacity(cols.len());
+        for i in 0..count {
+            row.clear();
+            row.extend(cols.iter().map(|c| if c.len() == 1 { c[0] } else { c[i] }));
+            out.extend_from_slice(f(&row)?.as_slice());
+        }
+        Ok(out)
+    })?;
+    let array = PyArray1::from_vec(py, out);
+    Ok(match n {
+        None => array.into_any(),
+        Some(n) => array.reshape([n, 5])?.into_any(),
+    })
+}
+
+#[pyfunction]
+fn _dyn_inverse_dynamics<'py>(
+    py: Python<'py>,
+    arm: &Bound<'py, PyArm>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    qdd: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let d = model(&arm.get().arm)?;
+    per_row(py, &[(q, "q"), (qd, "qd"), (qdd, "qdd")], |r| {
+        Ok(d.inverse_dynamics(&r[0], &r[1], &r[2]))
+    })
+}
+
+#[pyfunction]
+fn _dyn_gravity_torques<'py>(
+    py: Python<'py>,
+    arm: &Bound<'py, PyArm>,
+    q: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let d = model(&arm.get().arm)?;
+    per_row(py, &[(q, "q")], |r| Ok(d.gravity_torques(&r[0])))
+}
+
+#[pyfunction]
+fn _dyn_forward_dynamics<'py>(
+    py: Python<'py>,
+    arm: &Bound<'py, PyArm>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let d = model(&arm.get().arm)?;
+    per_row(py, &[(q, "q"), (qd, "qd"), (tau, "tau")], |r| {
+        d.forward_dynamics(&r[0], &r[1], &r[2]).ok_or_else(|| {
+            value_error(format!(
+                "the mass matrix at q = {:?} is singular (a joint moves no mass)",
+                r[0].as_slice()
+            ))
+        })
+    })
+}
+
+#[pyfunction]
+fn _dyn_mass_matrix<'py>(
+    py: Python<'py>,
+    arm: &Bound<'py, PyArm>,
+    q: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let d = model(&arm.get().arm)?;
+    let (n, cols) = batch(&[(q, "q")])?;
+    let out: Vec<f64> = py.detach(|| {
+        cols[0]
+            .iter()
+            // nalgebra is column-major and M symmetric: the column order is the row order.
+            .flat_map(|q| d.mass_matrix(q).as_slice().to_vec())
+            .collect()
+    });
+    let array = PyArray1::from_vec(py, out);
+    Ok(match n {
+        None => array.reshape([5, 5])?.into_any(),
+        Some(n) => array.reshape([n, 5, 5])?.into_any(),
+    })
+}
+
+#[pyfunction]
+fn _dyn_wrench_torques<'py>(
+    py: Python<'py>,
+    arm: &Bound<'py, PyArm>,
+    q: &Bound<'py, PyAny>,
+    wrench: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let w = float_array(wrench, "wrench")?;
+    let values: Vec<f64> = w.as_array().iter().copied().collect();
+    if values.len() != 6 || w.as_array().ndim() != 1 {
+        return Err(value_error(format!(
+            "wrench must have shape (6,), got {}",
+            shape_str(w.as_array().shape())
+        )));
+    }
+    check_finite(&values, "wrench")?;
+    let w = Vector6::from_column_slice(&values);
+    let chain = arm.get().arm.chain();
+    per_row(py, &[(q, "q")], |r| {
+        Ok(chain.jacobian(&r[0]).transpose() * w)
+    })
+}
+
+#[pyfunction]
+fn _dyn_effort_limits<'py>(
+    py: Python<'py>,
+    arm: &Bound<'py, PyArm>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    Ok(PyArray1::from_slice(
+        py,
+        &model(&arm.get().arm)?.effort_limits(),
+    ))
+}
+
+#[pyfunction]
+#[pyo3(signature = (arm, mass, com = None, inertia = None))]
+fn _dyn_with_payload(
+    arm: &Bound<'_, PyArm>,
+    mass: f64,
+    com: Option<&Bound<'_, PyAny>>,
+    inertia: Option<&Bound<'_, PyAny>>,
+) -> PyResult<PyArm> {
+    let com = match com {
+        Some(c) => vector3(c, "com")?,
+        None => Vector3::zeros(),
+    };
+    let inertia = match inertia {
+        None => Matrix3::zeros(),
+        Some(i) => {
+            let a = float_array(i, "inertia")?;
+            let view = a.as_array();
+            if view.shape() != [3, 3] {
+                return Err(value_error(format!(
+                    "inertia must have shape (3, 3), got {}",
+                    shape_str(view.shape())
+                )));
+            }
+            Matrix3::from_row_iterator(view.iter().copied())
+        }
+    };
+    let payload = Payload { mass, com, inertia };
+    let out = arm
+        .get()
+        .arm
+        .with_payload(payload)
+        .map_err(|e| model_error(&e))?;
+    Ok(PyArm { arm: out })
+}
+
+/// Adds `"tau"` (N, 5), the joint torques at every sample (N·m), to a planned move's dict
+/// when the arm has a dynamics model.
+pub(crate) fn add_tau(
+    py: Python<'_>,
+    out: &Bound<'_, PyDict>,
+    arm: &Arm,
+    trajectory: &Trajectory,
+) -> PyResult<()> {
+    let Some(d) = arm.dynamics() else {
+        return Ok(());
+    };
+    let tau: Vec<f64> = d
+        .trajectory_torques(trajectory)
+        .iter()
+        .flat_map(|t| t.iter().copied().collect::<Vec<_>>())
+        .collect();
+    let n = tau.len() / 5;
+    out.set_item("tau", PyArray1::from_vec(py, tau).reshape([n, 5])?)
+}
+
+/// The Python methods of `Arm`, each calling its compiled function.
+const METHODS: &std::ffi::CStr = cr#"
+def inverse_dynamics(self, q, qd, qdd):
+    """Joint torques (N m) for accelerations qdd at q, qd: M(q) qdd + C(q, qd) qd + g(q).
+    Each argument (5,) or (N, 5); the result has the batch shape."""
+    return _dyn_inverse_dynamics(self, q, qd, qdd)
+
+def gravity_torques(self, q):
+    """The torques (N m) that hold the arm still at q (5,) or (N, 5) against gravity."""
+    return _dyn_gravity_torques(self, q)
+
+def mass_matrix(self, q):
+    """The joint-space mass matrix (5, 5) at q (5,), or (N, 5, 5) for q (N, 5) (kg m^2)."""
+    return _dyn_mass_matrix(self, q)
+
+def forward_dynamics(self, q, qd, tau):
+    """Joint accelerations (rad/s^2) that torques tau give at q, qd: M^-1 (tau - C qd - g)."""
+    return _dyn_forward_dynamics(self, q, qd, tau)
+
+def wrench_torques(self, q, wrench):
+    """Static torques J^T w (N m) with which the tool exerts wrench (6,) (force N, moment
+    N m about the tool point, base frame) on its surroundings."""
+    return _dyn_wrench_torques(self, q, wrench)
+
+def effort_limits(self):
+    """The joints' effort limits (5,) (N m; inf where the model gives none)."""
+    return _dyn_effort_limits(self)
+
+def with_payload(self, mass, com=None, inertia=None):
+    """The same arm carrying a payload at the tool: mass (kg), centre of mass (3,) in the
+    tool frame (m, default the tool point), inertia (3, 3) about it (kg m^2, default 0)."""
+    return _dyn_with_payload(self, mass, com, inertia)
+
+for _f in (inverse_dynamics, gravity_torques, mass_matrix, forward_dynamics,
+           wrench_torques, effort_limits, with_payload):
+    _f.__qualname__ = "Arm." + _f.__name__
+    _f.__module__ = "lv5150"
+    setattr(Arm, _f.__name__, _f)
+"#;
+
+/// Adds the compiled functions to the module and binds them as methods of `Arm` (call after
+/// `Arm` is added).
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_function(wrap_pyfunction!(_dyn_inverse_dynamics, m)?)?;
+    m.add_function(wrap_pyfunction!(_dyn_gravity_torques, m)?)?;
+    m.add_function(wrap_pyfunction!(_dyn_mass_matrix, m)?)?;
+    m.add_function(wrap_pyfunction!(_dyn_forward_dynamics, m)?)?;
+    m.add_function(wrap_pyfunction!(_dyn_wrench_torques, m)?)?;
+    m.add_function(wrap_pyfunction!(_dyn_effort_limits, m)?)?;
+    m.add_function(wrap_pyfunction!(_dyn_with_payload, m)?)?;
+    let globals = PyDict::new(py);
+    for name in [
+        "Arm",
+        "_dyn_inverse_dynamics",
+        "_dyn_gravity_torques",
+        "_dyn_mass_matrix",
+        "_dyn_forward_dynamics",
+        "_dyn_wrench_torques",
+        "_dyn_effort_limits",
+        "_dyn_with_payload",
+    ] {
+        globals.set_item(name, m.getattr(name)?)?;
+    }
+    py.run(METHODS, Some(&globals), None)
+}
