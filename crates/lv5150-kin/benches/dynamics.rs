@@ -10,7 +10,7 @@ use lv5150_kin::{Arm, Joints};
 
 /// Deterministic states (splitmix64) in [-2, 2] per component.
 fn states(n: usize) -> Vec<(Joints, Joints, Joints)> {
-    let mut state: u64 = 0x5150_d1a;
+    let mut state: u64 = 0x5150_0d1a;
     let mut next = move || {
         state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = state;

@@ -11,10 +11,12 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use rayon::prelude::*;
 
 use crate::arm::PyArm;
 use crate::convert::{check_finite, float_array, shape_str, vector3};
 use crate::error::{model_error, value_error};
+use crate::parallel::pool;
 
 /// The arm's dynamics model, or a `ValueError` saying how to get one.
 fn model(arm: &Arm) -> PyResult<&Dynamics> {
@@ -70,23 +72,30 @@ fn batch(args: &[(&Bound<'_, PyAny>, &str)]) -> PyResult<(Option<usize>, Vec<Vec
     Ok((n, all))
 }
 
-/// Evaluates `f` on every row (without the GIL) and returns `(5,)` or `(N, 5)`.
+/// Evaluates `f` on every row (without the GIL, on all cores) and returns `(5,)` or
+/// `(N, 5)`.
 fn per_row<'py>(
     py: Python<'py>,
     args: &[(&Bound<'py, PyAny>, &str)],
     f: impl Fn(&[Joints]) -> PyResult<Joints> + Send + Sync,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (n, cols) = batch(args)?;
-    let count = n.unwrap_or(1);
-    let out = py.detach(|| -> PyResult<Vec<f64>> {
-        let mut out = Vec::with_capacity(count * 5);
-        let mut row = Vec::with_capacity(cols.len());
-        for i in 0..count {
-            row.clear();
-            row.extend(cols.iter().map(|c| if c.len() == 1 { c[0] } else { c[i] }));
-            out.extend_from_slice(f(&row)?.as_slice());
-        }
-        Ok(out)
+    let mut out = vec![0.0; n.unwrap_or(1) * 5];
+    let pool = pool()?;
+    py.detach(|| {
+        pool.install(|| {
+            out.par_chunks_mut(5)
+                .with_min_len(256)
+                .enumerate()
+                .try_for_each(|(i, o)| {
+                    let mut row = [Joints::zeros(); 3];
+                    for (r, c) in row.iter_mut().zip(&cols) {
+                        *r = if c.len() == 1 { c[0] } else { c[i] };
+                    }
+                    o.copy_from_slice(f(&row[..cols.len()])?.as_slice());
+                    Ok::<(), PyErr>(())
+                })
+        })
     })?;
     let array = PyArray1::from_vec(py, out);
     Ok(match n {

@@ -1,6 +1,6 @@
 //! The joint-space mass matrix by the composite-rigid-body algorithm.
 
-use nalgebra::{Matrix3, Matrix5, Point3, Vector3};
+use nalgebra::{Matrix3, Matrix5, Vector3};
 
 use super::Dynamics;
 use super::body::point_inertia;
@@ -11,32 +11,40 @@ impl Dynamics {
     /// some mass, `½ q̇ᵀ M q̇` the kinetic energy.
     #[must_use]
     pub fn mass_matrix(&self, q: &Joints) -> Matrix5<f64> {
-        let frames = self.chain.joint_frames(q);
+        let l = &self.local;
+        // Each body's frame in the root: rotation (its z the joint axis) and origin.
+        let mut world = [Matrix3::identity(); 5];
+        let mut origin = [Vector3::zeros(); 5];
+        let (mut r, mut o) = (Matrix3::identity(), Vector3::zeros());
+        for k in 0..5 {
+            o += r * l.offset[k];
+            r *= l.rotation(k, q[k]);
+            (world[k], origin[k]) = (r, o);
+        }
+        let axis = |k: usize| world[k].column(2).into_owned();
         let mut m = Matrix5::zeros();
         // The composite of bodies i..=4 in the root frame: mass, centre, inertia about it.
         let (mut mc, mut cc, mut ic) = (0.0, Vector3::zeros(), Matrix3::zeros());
         for i in (0..5).rev() {
-            let b = &self.bodies[i];
-            let r = frames[i].rotation.to_rotation_matrix();
-            let c = (frames[i] * Point3::from(b.com)).coords;
-            let total = mc + b.mass;
+            let mass = l.mass[i];
+            let c = origin[i] + world[i] * l.com[i];
+            let total = mc + mass;
             let centre = if total > 0.0 {
-                (cc * mc + c * b.mass) / total
+                (cc * mc + c * mass) / total
             } else {
                 cc
             };
             ic += point_inertia(mc, &(cc - centre))
-                + r.matrix() * b.inertia * r.matrix().transpose()
-                + point_inertia(b.mass, &(c - centre));
+                + world[i] * l.inertia[i] * world[i].transpose()
+                + point_inertia(mass, &(c - centre));
             (mc, cc) = (total, centre);
             // The force and moment (about the centre) of a unit acceleration of joint i.
-            let z = frames[i].rotation * self.chain.axes[i].into_inner();
-            let f = mc * z.cross(&(cc - frames[i].translation.vector));
+            let z = axis(i);
+            let f = z.cross(&(cc - origin[i])) * mc;
             let n = ic * z;
             for j in 0..=i {
-                let zj = frames[j].rotation * self.chain.axes[j].into_inner();
-                let nj = n + (cc - frames[j].translation.vector).cross(&f);
-                m[(i, j)] = zj.dot(&nj);
+                let nj = n + (cc - origin[j]).cross(&f);
+                m[(i, j)] = axis(j).dot(&nj);
                 m[(j, i)] = m[(i, j)];
             }
         }

@@ -106,11 +106,11 @@ impl Dynamics {
     pub fn lab_volt_estimate(chain: SerialChain) -> Dynamics {
         let mut d = Dynamics::massless(chain);
         d.links = lab_volt_bodies(&d.chain);
-        d.bodies = d.links.clone();
         d.sources = LAB_VOLT_MASS_SOURCES
             .iter()
             .map(|s| (*s).to_owned())
             .collect();
+        d.refresh();
         d
     }
 }

@@ -30,6 +30,7 @@ mod body;
 mod crba;
 mod estimate;
 mod forward;
+mod local;
 mod motion;
 mod rnea;
 
@@ -74,7 +75,7 @@ impl Payload {
 
 /// The dynamics model of an arm: its chain, one rigid body per joint, gravity, the joints'
 /// effort limits.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Dynamics {
     chain: SerialChain,
     /// The links' bodies, without the payload.
@@ -86,6 +87,9 @@ pub struct Dynamics {
     effort: [f64; 5],
     massless_links: Vec<String>,
     sources: Vec<String>,
+    /// `bodies` on the joint-aligned chain, what the algorithms run on.
+    #[serde(skip)]
+    local: local::Local,
 }
 
 impl Dynamics {
@@ -109,16 +113,12 @@ impl Dynamics {
                 condition: format!("{} must be > 0 (+inf for none)", effort[k]),
             });
         }
-        Ok(Dynamics {
-            chain,
-            links: bodies.clone(),
-            payload: None,
-            bodies,
-            gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
-            effort,
-            massless_links: Vec::new(),
-            sources: Vec::new(),
-        })
+        let mut d = Dynamics::massless(chain);
+        d.links = bodies;
+        d.effort = effort;
+        d.sources = Vec::new();
+        d.refresh();
+        Ok(d)
     }
 
     /// The model of a loaded URDF on its arm's chain ([`Arm::chain`]): each link's
@@ -151,19 +151,16 @@ impl Dynamics {
             let e = model.joints[j].effort;
             if e > 0.0 { e } else { f64::INFINITY }
         });
-        Dynamics {
-            chain,
-            links: bodies.clone(),
-            payload: None,
-            bodies,
-            gravity: Vector3::new(0.0, 0.0, -STANDARD_GRAVITY),
-            effort,
-            massless_links,
-            sources: vec![format!(
-                "masses and inertias from the <inertial> elements of the URDF of {:?}",
-                model.name
-            )],
-        }
+        let mut d = Dynamics::massless(chain);
+        d.links = bodies;
+        d.effort = effort;
+        d.massless_links = massless_links;
+        d.sources = vec![format!(
+            "masses and inertias from the <inertial> elements of the URDF of {:?}",
+            model.name
+        )];
+        d.refresh();
+        d
     }
 
     /// The same model with a payload at the tool (replacing any previous one).
@@ -172,11 +169,10 @@ impl Dynamics {
     /// [`ModelError::BadInertia`] when the payload is not physical: a negative or non-finite
     /// mass, a non-finite centre of mass, an inertia that is not positive semi-definite.
     pub fn with_payload(&self, payload: Payload) -> Result<Dynamics, ModelError> {
-        let body = RigidBody::from_payload(&payload)?;
+        RigidBody::from_payload(&payload)?;
         let mut out = self.clone();
-        let tool = body.transformed(&self.chain.frames[5]);
-        out.bodies[4] = self.links[4].lumped(&tool);
         out.payload = Some(payload);
+        out.refresh();
         Ok(out)
     }
 
@@ -184,8 +180,8 @@ impl Dynamics {
     #[must_use]
     pub fn without_payload(&self) -> Dynamics {
         let mut out = self.clone();
-        out.bodies.clone_from(&self.links);
         out.payload = None;
+        out.refresh();
         out
     }
 
@@ -296,6 +292,7 @@ impl Dynamics {
     #[must_use]
     pub fn massless(chain: SerialChain) -> Dynamics {
         let bodies: [RigidBody; 5] = std::array::from_fn(|_| RigidBody::massless());
+        let local = local::Local::new(&chain, &bodies);
         Dynamics {
             chain,
             links: bodies.clone(),
@@ -305,6 +302,21 @@ impl Dynamics {
             effort: [f64::INFINITY; 5],
             massless_links: Vec::new(),
             sources: vec!["no masses given".into()],
+            local,
         }
+    }
+
+    /// Recomputes the bodies (links and payload) and their joint-aligned form.
+    fn refresh(&mut self) {
+        self.bodies.clone_from(&self.links);
+        if let Some(p) = &self.payload {
+            let body = RigidBody {
+                mass: p.mass,
+                com: p.com,
+                inertia: p.inertia,
+            };
+            self.bodies[4] = self.links[4].lumped(&body.transformed(&self.chain.frames[5]));
+        }
+        self.local = local::Local::new(&self.chain, &self.bodies);
     }
 }

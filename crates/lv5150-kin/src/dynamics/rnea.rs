@@ -1,7 +1,7 @@
 //! Inverse dynamics by recursive Newton–Euler, and the torques it specialises to: gravity,
 //! Coriolis and centrifugal, a wrench at the tool.
 
-use nalgebra::{UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix3, Vector3, Vector6};
 
 use super::Dynamics;
 use crate::Joints;
@@ -35,7 +35,8 @@ impl Dynamics {
         self.chain.jacobian(q).transpose() * wrench
     }
 
-    /// Recursive Newton–Euler in the bodies' frames; `gravity` in the root frame.
+    /// Recursive Newton–Euler in the joint-aligned frames (every axis z); `gravity` in
+    /// the root frame.
     pub(crate) fn rnea(
         &self,
         q: &Joints,
@@ -43,40 +44,37 @@ impl Dynamics {
         qdd: &Joints,
         gravity: &Vector3<f64>,
     ) -> Joints {
-        let mut rot = [UnitQuaternion::identity(); 5];
-        let mut pos = [Vector3::zeros(); 5];
+        let l = &self.local;
+        let mut rot = [Matrix3::zeros(); 5];
         let mut force = [Vector3::zeros(); 5];
         let mut moment = [Vector3::zeros(); 5];
         // Outward: velocities and accelerations of each body's frame (the base accelerates
         // upward against gravity), then the force and moment each body needs.
         let (mut w, mut wd, mut a) = (Vector3::zeros(), Vector3::zeros(), -gravity);
         for k in 0..5 {
-            let s = self.chain.axes[k].into_inner();
-            let r = self.chain.frames[k].rotation
-                * UnitQuaternion::from_axis_angle(&self.chain.axes[k], q[k]);
-            let p = self.chain.frames[k].translation.vector;
-            let back = r.inverse();
-            a = back * (a + wd.cross(&p) + w.cross(&w.cross(&p)));
-            let w_parent = back * w;
-            w = w_parent + s * qd[k];
-            wd = back * wd + s * qdd[k] + w_parent.cross(&(s * qd[k]));
-            let b = &self.bodies[k];
-            let a_com = a + wd.cross(&b.com) + w.cross(&w.cross(&b.com));
-            force[k] = b.mass * a_com;
-            moment[k] = b.inertia * wd + w.cross(&(b.inertia * w)) + b.com.cross(&force[k]);
+            let r = l.rotation(k, q[k]);
+            let p = &l.offset[k];
+            a = r.tr_mul(&(a + wd.cross(p) + w.cross(&w.cross(p))));
+            let w_parent: Vector3<f64> = r.tr_mul(&w);
+            w = w_parent + Vector3::new(0.0, 0.0, qd[k]);
+            // ω̇ = Rᵀω̇ₚ + z q̈ + (Rᵀωₚ) × z q̇.
+            wd = r.tr_mul(&wd) + Vector3::new(w_parent.y * qd[k], -w_parent.x * qd[k], qdd[k]);
+            let (m, c, inertia) = (l.mass[k], &l.com[k], &l.inertia[k]);
+            let a_com = a + wd.cross(c) + w.cross(&w.cross(c));
+            force[k] = a_com * m;
+            moment[k] = inertia * wd + w.cross(&(inertia * w)) + c.cross(&force[k]);
             rot[k] = r;
-            pos[k] = p;
         }
         // Inward: each joint carries its body and everything beyond it.
         let mut tau = Joints::zeros();
         for k in (0..5).rev() {
             if k < 4 {
                 let f_child = rot[k + 1] * force[k + 1];
-                let n_child = rot[k + 1] * moment[k + 1] + pos[k + 1].cross(&f_child);
+                let n_child = rot[k + 1] * moment[k + 1] + l.offset[k + 1].cross(&f_child);
                 force[k] += f_child;
                 moment[k] += n_child;
             }
-            tau[k] = self.chain.axes[k].dot(&moment[k]);
+            tau[k] = moment[k].z;
         }
         tau
     }
