@@ -72,8 +72,34 @@ fn batch(args: &[(&Bound<'_, PyAny>, &str)]) -> PyResult<(Option<usize>, Vec<Vec
     Ok((n, all))
 }
 
-/// Evaluates `f` on every row (without the GIL, on all cores) and returns `(5,)` or
-/// `(N, 5)`.
+/// Below this many rows a batch runs on the calling thread: the pool costs microseconds.
+const PARALLEL_ROWS: usize = 1024;
+
+/// Fills `out` by rows of `width` with `f(row index, row)`, without the GIL, on all cores
+/// for large batches.
+fn fill<F>(py: Python<'_>, out: &mut [f64], width: usize, f: F) -> PyResult<()>
+where
+    F: Fn(usize, &mut [f64]) -> PyResult<()> + Send + Sync,
+{
+    if out.len() < PARALLEL_ROWS * width {
+        return py.detach(|| {
+            out.chunks_mut(width)
+                .enumerate()
+                .try_for_each(|(i, o)| f(i, o))
+        });
+    }
+    let pool = pool()?;
+    py.detach(|| {
+        pool.install(|| {
+            out.par_chunks_mut(width)
+                .with_min_len(256)
+                .enumerate()
+                .try_for_each(|(i, o)| f(i, o))
+        })
+    })
+}
+
+/// Evaluates `f` on every row and returns `(5,)` or `(N, 5)`.
 fn per_row<'py>(
     py: Python<'py>,
     args: &[(&Bound<'py, PyAny>, &str)],
@@ -81,21 +107,13 @@ fn per_row<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let (n, cols) = batch(args)?;
     let mut out = vec![0.0; n.unwrap_or(1) * 5];
-    let pool = pool()?;
-    py.detach(|| {
-        pool.install(|| {
-            out.par_chunks_mut(5)
-                .with_min_len(256)
-                .enumerate()
-                .try_for_each(|(i, o)| {
-                    let mut row = [Joints::zeros(); 3];
-                    for (r, c) in row.iter_mut().zip(&cols) {
-                        *r = if c.len() == 1 { c[0] } else { c[i] };
-                    }
-                    o.copy_from_slice(f(&row[..cols.len()])?.as_slice());
-                    Ok::<(), PyErr>(())
-                })
-        })
+    fill(py, &mut out, 5, |i, o| {
+        let mut row = [Joints::zeros(); 3];
+        for (r, c) in row.iter_mut().zip(&cols) {
+            *r = if c.len() == 1 { c[0] } else { c[i] };
+        }
+        o.copy_from_slice(f(&row[..cols.len()])?.as_slice());
+        Ok(())
     })?;
     let array = PyArray1::from_vec(py, out);
     Ok(match n {
@@ -155,13 +173,12 @@ fn _dyn_mass_matrix<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let d = model(&arm.get().arm)?;
     let (n, cols) = batch(&[(q, "q")])?;
-    let out: Vec<f64> = py.detach(|| {
-        cols[0]
-            .iter()
-            // nalgebra is column-major and M symmetric: the column order is the row order.
-            .flat_map(|q| d.mass_matrix(q).as_slice().to_vec())
-            .collect()
-    });
+    let mut out = vec![0.0; cols[0].len() * 25];
+    // nalgebra is column-major and M symmetric: the column order is the row order.
+    fill(py, &mut out, 25, |i, o| {
+        o.copy_from_slice(d.mass_matrix(&cols[0][i]).as_slice());
+        Ok(())
+    })?;
     let array = PyArray1::from_vec(py, out);
     Ok(match n {
         None => array.reshape([5, 5])?.into_any(),
