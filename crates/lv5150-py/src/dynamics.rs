@@ -2,9 +2,9 @@
 //! `forward_dynamics`, `wrench_torques`, `effort_limits`, `with_payload`, batched over a
 //! leading axis, and the `tau` of planned moves.
 //!
-//! The compiled functions take the arm as their first argument (`_dyn_*`); [`register`]
-//! binds them as methods of `Arm` with a few lines of Python, so that this file is the only
-//! one that knows about them.
+//! The compiled functions take the arm as their first argument (`_dyn_*`, not in the
+//! module's namespace); [`register`] binds them as methods of `Arm` with a few lines of
+//! Python, so that this file is the only one that knows about them.
 
 use lv5150_kin::{Arm, Dynamics, Joints, Payload, Trajectory};
 use nalgebra::{Matrix3, Vector3, Vector6};
@@ -319,25 +319,19 @@ for _f in (inverse_dynamics, gravity_torques, mass_matrix, forward_dynamics,
 /// `Arm` is added).
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
-    m.add_function(wrap_pyfunction!(_dyn_inverse_dynamics, m)?)?;
-    m.add_function(wrap_pyfunction!(_dyn_gravity_torques, m)?)?;
-    m.add_function(wrap_pyfunction!(_dyn_mass_matrix, m)?)?;
-    m.add_function(wrap_pyfunction!(_dyn_forward_dynamics, m)?)?;
-    m.add_function(wrap_pyfunction!(_dyn_wrench_torques, m)?)?;
-    m.add_function(wrap_pyfunction!(_dyn_effort_limits, m)?)?;
-    m.add_function(wrap_pyfunction!(_dyn_with_payload, m)?)?;
     let globals = PyDict::new(py);
-    for name in [
-        "Arm",
-        "_dyn_inverse_dynamics",
-        "_dyn_gravity_torques",
-        "_dyn_mass_matrix",
-        "_dyn_forward_dynamics",
-        "_dyn_wrench_torques",
-        "_dyn_effort_limits",
-        "_dyn_with_payload",
+    globals.set_item("Arm", m.getattr("Arm")?)?;
+    // Kept out of the module's namespace: only the methods are the API.
+    for f in [
+        wrap_pyfunction!(_dyn_inverse_dynamics, m)?,
+        wrap_pyfunction!(_dyn_gravity_torques, m)?,
+        wrap_pyfunction!(_dyn_mass_matrix, m)?,
+        wrap_pyfunction!(_dyn_forward_dynamics, m)?,
+        wrap_pyfunction!(_dyn_wrench_torques, m)?,
+        wrap_pyfunction!(_dyn_effort_limits, m)?,
+        wrap_pyfunction!(_dyn_with_payload, m)?,
     ] {
-        globals.set_item(name, m.getattr(name)?)?;
+        globals.set_item(f.getattr("__name__")?, f)?;
     }
     py.run(METHODS, Some(&globals), None)
 }
