@@ -30,8 +30,9 @@ pub enum ModelError {
         /// The largest magnitude accepted.
         max: f64,
     },
-    /// A length or a motion limit that must be positive is zero or negative.
-    #[error("{field} must be positive, got {value}")]
+    /// A length or a motion limit that must be positive is zero, negative, or (for `a2`,
+    /// `a3`) shorter than [`crate::MIN_LINK`].
+    #[error("{field} must be positive (a2 and a3 at least a micron), got {value:e}")]
     NonPositiveLength {
         /// The parameter, e.g. `dh.a3`.
         field: String,
@@ -52,8 +53,8 @@ pub enum ModelError {
         /// Upper limit given (rad).
         upper: f64,
     },
-    /// A joint's displacement weight is negative or not finite.
-    #[error("joint {joint} ({name}): the displacement weight must be finite and >= 0, got {value}")]
+    /// A joint's displacement weight is negative, not finite, or above [`crate::MAX_WEIGHT`].
+    #[error("joint {joint} ({name}): the displacement weight must be from 0 to 1e6, got {value:e}")]
     InvalidWeight {
         /// Index of the joint, 0 to 4.
         joint: usize,
@@ -103,7 +104,7 @@ pub enum ModelError {
     /// A URDF file could not be read.
     #[error("{file}: cannot read the URDF: {reason}")]
     UrdfIo {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The operating system's reason.
         reason: String,
@@ -111,7 +112,7 @@ pub enum ModelError {
     /// A URDF is larger than the loader accepts (bytes or XML elements).
     #[error("{file}: the URDF has {size} {what}, more than the {max} accepted")]
     UrdfTooLarge {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// `bytes` or `elements`.
         what: &'static str,
@@ -125,7 +126,7 @@ pub enum ModelError {
         "{file}: XML elements nest {depth} deep at byte {offset}, more than the {max} accepted"
     )]
     UrdfTooDeep {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The depth reached.
         depth: usize,
@@ -140,7 +141,7 @@ pub enum ModelError {
         "{file}: document type declarations and entities are not accepted in a URDF (byte {offset})"
     )]
     UrdfDoctype {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// Byte offset of the declaration.
         offset: usize,
@@ -148,7 +149,7 @@ pub enum ModelError {
     /// The text is not well-formed XML, or not a URDF `<robot>` as urdf-rs reads it.
     #[error("{file}: not a well-formed URDF: {reason}")]
     UrdfSyntax {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// What the scanner or the parser found.
         reason: String,
@@ -156,7 +157,7 @@ pub enum ModelError {
     /// A `<link>` or `<joint>` lacks a required attribute, or it is empty.
     #[error("{file}: a <{element}> has no {attribute:?} attribute (byte {offset})")]
     UrdfMissingAttribute {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// `link` or `joint`.
         element: String,
@@ -168,7 +169,7 @@ pub enum ModelError {
     /// A joint has a type URDF does not define.
     #[error("{file}: joint {joint:?} has the unknown type {value:?}")]
     UrdfUnknownJointType {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The joint.
         joint: String,
@@ -178,7 +179,7 @@ pub enum ModelError {
     /// Two links or two joints have the same name.
     #[error("{file}: two {kind}s are named {name:?}")]
     UrdfDuplicateName {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// `link` or `joint`.
         kind: &'static str,
@@ -188,7 +189,7 @@ pub enum ModelError {
     /// A joint refers to a link (or a mimic to a joint) that does not exist.
     #[error("{file}: joint {joint:?} refers to the {role} {link:?}, which does not exist")]
     UrdfDanglingJoint {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The joint.
         joint: String,
@@ -197,10 +198,18 @@ pub enum ModelError {
         /// The missing link (or joint).
         link: String,
     },
+    /// Mimic joints follow each other in a circle.
+    #[error("{file}: joint {joint:?} mimics itself through a circle of mimic joints")]
+    UrdfMimicCycle {
+        /// The file (or `the URDF text`).
+        file: String,
+        /// A joint on the circle.
+        joint: String,
+    },
     /// A link is the child of two joints.
     #[error("{file}: link {link:?} is the child of two joints, {first:?} and {second:?}")]
     UrdfTwoParents {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The link.
         link: String,
@@ -212,23 +221,28 @@ pub enum ModelError {
     /// The joints form a cycle.
     #[error("{file}: the joints form a cycle through link {link:?}")]
     UrdfCycle {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// A link on the cycle.
         link: String,
     },
     /// The URDF has no links, or more than one root link (links that are no joint's child).
-    #[error("{file}: a URDF needs exactly one root link, found {}: {roots:?}", roots.len())]
+    #[error(
+        "{file}: a URDF needs exactly one root link, found {count}{}: {roots:?}",
+        if *count > roots.len() { format!(", the first {}", roots.len()) } else { String::new() }
+    )]
     UrdfRoot {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
-        /// The root links found.
+        /// The first root links found (at most ten).
         roots: Vec<String>,
+        /// How many root links there are.
+        count: usize,
     },
     /// A number in the URDF is NaN, infinite, absurdly large, or out of its range.
     #[error("{file}: {element}: {field} = {value} is refused: {condition}")]
     UrdfBadValue {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The element, e.g. `joint "elbow"` or `link "base" visual 0`.
         element: String,
@@ -242,7 +256,7 @@ pub enum ModelError {
     /// A joint's axis is the zero vector.
     #[error("{file}: joint {joint:?} has a zero axis {axis:?}")]
     UrdfZeroAxis {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The joint.
         joint: String,
@@ -254,7 +268,7 @@ pub enum ModelError {
         "{file}: {kind} joint {joint:?} has no limits (lower = upper = {value}); use a continuous joint for an unlimited one"
     )]
     UrdfMissingLimits {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The joint.
         joint: String,
@@ -266,15 +280,17 @@ pub enum ModelError {
     /// The tool link named in the options does not exist.
     #[error("{file}: there is no link {link:?}")]
     UrdfUnknownLink {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The link asked for.
         link: String,
     },
     /// The arm's chain cannot be found without naming the tool link.
-    #[error("{file}: link {link:?}: {condition}; name the tool link in UrdfOptions")]
+    #[error(
+        "{file}: link {link:?}: {condition}; name the tool link (the `tool_link` option, `--tool-link` on the command line)"
+    )]
     UrdfAmbiguousChain {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The link where the chain branches.
         link: String,
@@ -283,10 +299,10 @@ pub enum ModelError {
     },
     /// The chain from the root to the tool link does not have five revolute joints.
     #[error(
-        "{file}: the chain from {root:?} to {tool:?} has {count} revolute joints {joints:?}, the family has 5"
+        "{file}: the chain from {root:?} to {tool:?} has {count} revolute joints {joints:?}; the family has 5 (yaw, three parallel pitches, roll): name the base or tool link if the arm starts or ends elsewhere"
     )]
     UrdfJointCount {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The root link.
         root: String,
@@ -301,7 +317,7 @@ pub enum ModelError {
     /// pitch joints and a roll, or a roll axis out of the arm's plane).
     #[error("{file}: joint {joint:?}: {condition} (value {value:e})")]
     UrdfNotFamily {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The joint whose condition failed.
         joint: String,
@@ -314,7 +330,7 @@ pub enum ModelError {
     /// `package://`, or resolves (through a symbolic link) outside its root.
     #[error("{file}: link {link:?}: mesh {mesh:?} is refused: {condition}")]
     UrdfMeshOutsideRoots {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The link.
         link: String,
@@ -324,9 +340,11 @@ pub enum ModelError {
         condition: String,
     },
     /// A mesh reference resolves to no file in the allowed roots.
-    #[error("{file}: link {link:?}: mesh {mesh:?} not found (searched {searched:?})")]
+    #[error(
+        "{file}: link {link:?}: mesh {mesh:?} not found in the URDF's folder or the package paths"
+    )]
     UrdfMeshNotFound {
-        /// The file (or `<string>`).
+        /// The file (or `the URDF text`).
         file: String,
         /// The link.
         link: String,

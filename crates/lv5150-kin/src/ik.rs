@@ -21,6 +21,13 @@ pub const LIMIT_TOLERANCE: f64 = 1e-9;
 /// The largest position (m) and rotation (rad) error of a solution refined on a file's own
 /// chain (an arm the family fits only within a tolerance).
 pub const REFINED_TOLERANCE: f64 = 1e-10;
+/// The largest angle (rad) between a target's approach and the arm's plane that [`Arm::ik`]
+/// and [`Arm::ik_candidates`] solve, by turning the approach into the plane (reported in
+/// [`Candidates::plane_angle`]): ten times [`crate::ORTHONORMAL_TOLERANCE`], the rounding a
+/// rotation may carry at the door, so that poses rounded to float32 or to six decimals
+/// solve. Farther off, the pose is [`IkError::OrientationUnreachable`]; [`Arm::ik_nearest`]
+/// solves any orientation.
+pub const PLANE_TOLERANCE: f64 = 10.0 * crate::ORTHONORMAL_TOLERANCE;
 /// Largest excess over a limit (rad) of a pitch joint of an exact solution that is put back
 /// on the limit and refitted (see `refit_at_limit`): well above the √ε ≈ 1.5e-8 to which a
 /// stretched or folded elbow determines the pitch joints.
@@ -208,7 +215,9 @@ pub struct Candidates {
     /// The candidates in the fixed order of [`Branch::of_index`].
     pub candidates: [Candidate; 8],
     /// Angle between the target's approach vector and the vertical plane through the base
-    /// axis and the tool point (rad): zero when a 5-DOF arm can take the orientation.
+    /// axis and the tool point (rad): zero when a 5-DOF arm can take the orientation. Up to
+    /// [`PLANE_TOLERANCE`] the candidates are those of the target turned into the plane by
+    /// this angle (their errors are measured against that pose).
     pub plane_angle: f64,
     /// For each candidate with status [`CandidateStatus::Collision`], the colliding pairs.
     collisions: [Vec<crate::CollidingPair>; 8],
@@ -298,7 +307,7 @@ impl Candidates {
         if !violations.is_empty() {
             return IkError::OutsideLimits { violations };
         }
-        if self.plane_angle > ROTATION_TOLERANCE {
+        if self.plane_angle > PLANE_TOLERANCE {
             return IkError::OrientationUnreachable {
                 angle: self.plane_angle,
             };
@@ -416,6 +425,14 @@ pub(crate) fn check_current(current: &Joints) -> Result<(), IkError> {
 
 impl Arm {
     /// The flange (DH frame 5) pose in the DH base frame for a tool pose in the root frame.
+    pub(crate) fn flange_in_base_frame(
+        &self,
+        target: &IsometryMatrix3<f64>,
+    ) -> IsometryMatrix3<f64> {
+        self.flange_in_base(target)
+    }
+
+    /// The flange (DH frame 5) pose in the DH base frame for a tool pose in the root frame.
     fn flange_in_base(&self, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
         let mut f = match &self.mount_m {
             Some(m) => m.inverse() * target,
@@ -431,12 +448,12 @@ impl Arm {
     ///
     /// From the tool point when it is clear of the base axis; otherwise from whichever of the
     /// wrist point and the approach vector is the better conditioned; when all lie on the
-    /// axis θ1 is free and the current θ1 is kept.
-    fn facing(&self, r: &Matrix3<f64>, p: &Vector3<f64>, current_theta1: f64) -> (f64, f64) {
+    /// axis θ1 is free and the current θ1 is kept (the flag says so).
+    fn facing(&self, r: &Matrix3<f64>, p: &Vector3<f64>, current_theta1: f64) -> (f64, f64, bool) {
         let scale = self.scale;
         let ph = len2(p.x, p.y);
         if ph >= 1e-6 * scale {
-            return (p.x / ph, p.y / ph);
+            return (p.x / ph, p.y / ph, false);
         }
         let a = r.column(2);
         let w = p - a * self.dh().d5;
@@ -453,10 +470,10 @@ impl Arm {
             (quality, x, y, h)
         };
         if quality > 1e-13 {
-            (x / h, y / h)
+            (x / h, y / h, false)
         } else {
             let (s, c) = current_theta1.sin_cos();
-            (c, s)
+            (c, s, true)
         }
     }
 
@@ -615,6 +632,31 @@ impl Arm {
         Some(th)
     }
 
+    /// With the tool point, the wrist and the approach all on the base axis, only θ1 − θ5
+    /// (approach down, C234 = 1) or θ1 + θ5 (up) is fixed by the target: returns the DH
+    /// angles with the roll on the bound of its limits nearest `q[4]` and θ1 turned to keep
+    /// the orientation. The caller keeps them only if FK still reproduces the target.
+    fn turn_roll_into_limits(&self, thetas: &[f64; 5], q: &Joints, c234: f64) -> Option<[f64; 5]> {
+        let j = &self.joints()[4];
+        let wrap = |d: f64| d - 2.0 * PI * (d / (2.0 * PI)).round();
+        let (to_lower, to_upper) = (wrap(j.lower - q[4]), wrap(j.upper - q[4]));
+        let to_inside = |d: f64| if d.is_finite() { d } else { f64::INFINITY };
+        let delta = if to_inside(to_lower).abs() <= to_inside(to_upper).abs() {
+            // Just inside the bound, so rounding keeps it within.
+            to_lower + 0.5 * LIMIT_TOLERANCE
+        } else {
+            to_upper - 0.5 * LIMIT_TOLERANCE
+        };
+        if !delta.is_finite() {
+            return None;
+        }
+        let d5 = j.direction.sign() * delta;
+        let mut th = *thetas;
+        th[4] += d5;
+        th[0] += c234.signum() * d5;
+        Some(th)
+    }
+
     /// [`Arm::ik_candidates`] on a validated target.
     pub(crate) fn candidates_checked(
         &self,
@@ -634,10 +676,19 @@ impl Arm {
         current: &Joints,
         mode: Mode,
     ) -> Candidates {
-        match self.refined() {
-            Some(chain) => self.candidates_refined(chain, target, current, mode),
-            None => self.closed_form(target, current, mode, false),
+        if let Some(chain) = self.refined() {
+            return self.candidates_refined(chain, target, current, mode);
         }
+        let all = self.closed_form(target, current, mode, false, None);
+        if all.plane_angle > ROTATION_TOLERANCE && all.plane_angle <= PLANE_TOLERANCE {
+            // Off the plane by no more than rounding at the door allows: solve the pose
+            // turned into it, and report by how much.
+            let (projected, angle) = self.nearest_reachable_dh(target);
+            let mut again = self.closed_form(&projected, current, mode, false, None);
+            again.plane_angle = angle;
+            return again;
+        }
+        all
     }
 
     /// The joint values of `q` reduced, joint by joint, to the representative within the
@@ -675,7 +726,8 @@ impl Arm {
     }
 
     /// The closed form: the eight candidates of the DH model. With `seeds`, candidates just
-    /// out of reach keep the joints of the nearest pose (a seed for refinement).
+    /// out of reach keep the joints of the nearest pose (a seed for refinement); `theta1`
+    /// replaces the facing direction found from the target (a seed's).
     #[allow(clippy::too_many_lines)] // one pass over the closed form reads best unbroken
     pub(crate) fn closed_form(
         &self,
@@ -683,6 +735,7 @@ impl Arm {
         current: &Joints,
         mode: Mode,
         seeds: bool,
+        theta1: Option<f64>,
     ) -> Candidates {
         let f = self.flange_in_base(target);
         let r = f.rotation.matrix();
@@ -693,7 +746,13 @@ impl Arm {
         let tool_t = self.tool_m.map(|t| t.translation.vector);
         let p_tool = tool_t.map(|t| p + r * t);
 
-        let (c1, s1) = self.facing(r, &p, cur_th[0]);
+        let (c1, s1, theta1_free) = match theta1 {
+            Some(t) => {
+                let (s, c) = libm::sincos(t);
+                (c, s, false)
+            }
+            None => self.facing(r, &p, cur_th[0]),
+        };
         let theta1 = atan2(s1, c1);
 
         // The plane through the base axis and the tool point, and the approach's angle to it.
@@ -907,6 +966,22 @@ impl Arm {
                             (position_error, rotation_error) = (pe, re);
                         }
                     }
+                    if exact
+                        && theta1_free
+                        && outside.contains(4)
+                        && let Some(th) = self.turn_roll_into_limits(&thetas, &q, c234)
+                    {
+                        let (q2, outside2, displacement2, flipped2) = to_joints(&th);
+                        let (pe, re) = errors(&Trig::from_thetas(&th));
+                        if outside2.is_empty()
+                            && pe <= POSITION_TOLERANCE
+                            && re <= ROTATION_TOLERANCE
+                        {
+                            (q, outside, displacement, flipped) =
+                                (q2, outside2, displacement2, flipped2);
+                            (position_error, rotation_error) = (pe, re);
+                        }
+                    }
                     cand.roll_flipped = flipped;
                     cand.q = Some(q);
                     cand.position_error = position_error;
@@ -1020,17 +1095,30 @@ impl Arm {
     ) -> (IsometryMatrix3<f64>, f64) {
         let f = self.flange_in_base(target);
         let p = f.translation.vector;
-        let a = f.rotation.matrix().column(2).into_owned();
         let ph = len2(p.x, p.y);
         if ph <= POSITION_TOLERANCE {
             return (*target, 0.0);
         }
-        let normal = Vector3::new(-p.y / ph, p.x / ph, 0.0);
+        self.approach_into_plane(target, p.y.atan2(p.x))
+    }
+
+    /// The target with its approach turned, about the tool point, into the vertical plane
+    /// through the base axis at azimuth `facing` (DH base frame), and the angle turned.
+    pub(crate) fn approach_into_plane(
+        &self,
+        target: &IsometryMatrix3<f64>,
+        facing: f64,
+    ) -> (IsometryMatrix3<f64>, f64) {
+        let f = self.flange_in_base(target);
+        let p = f.translation.vector;
+        let a = f.rotation.matrix().column(2).into_owned();
+        let (s, c) = libm::sincos(facing);
+        let normal = Vector3::new(-s, c, 0.0);
         let off = a.dot(&normal);
         let mut projected = a - normal * off;
         if projected.norm() < 1e-12 {
             // Approach perpendicular to the plane: turn it outward, away from the base axis.
-            projected = Vector3::new(p.x / ph, p.y / ph, 0.0);
+            projected = Vector3::new(c, s, 0.0);
         }
         // The rotation about a × projected, with an angle exact for tiny tilts (nalgebra's
         // `rotation_between` uses acos, which rounds tilts below ~1e-8 rad to zero).
@@ -1088,18 +1176,32 @@ impl Arm {
         xyzpr.validate()?;
         check_current(current)?;
         let p_root = xyzpr.position;
-        let p = match &self.mount_m {
+        let tool_point = match &self.mount_m {
             Some(m) => m.inverse_transform_point(&p_root.into()).coords,
             None => p_root,
         };
-        let ph = len2(p.x, p.y);
-        let (c1, s1) = if ph > POSITION_TOLERANCE {
-            (p.x / ph, p.y / ph)
-        } else {
-            let (s, c) = self.thetas(current)[0].sin_cos();
-            (c, s)
+        // The position is the tool point's; the plane is the flange's. With a tool point off
+        // the roll axis the two differ, so the flange is found by a few fixed-point steps
+        // (the offset is small against the distance from the base axis).
+        let t = self
+            .tool_m
+            .map_or_else(Vector3::zeros, |t| t.translation.vector);
+        let facing = |f: &Vector3<f64>| {
+            let ph = len2(f.x, f.y);
+            if ph > POSITION_TOLERANCE {
+                (f.x / ph, f.y / ph)
+            } else {
+                let (s, c) = self.thetas(current)[0].sin_cos();
+                (c, s)
+            }
         };
-        let r = rotation_from_pitch_roll(c1, s1, xyzpr.pitch, xyzpr.roll);
+        let mut p = tool_point;
+        let mut r = Matrix3::identity();
+        for _ in 0..if t == Vector3::zeros() { 1 } else { 6 } {
+            let (c1, s1) = facing(&p);
+            r = rotation_from_pitch_roll(c1, s1, xyzpr.pitch, xyzpr.roll);
+            p = tool_point - r * t;
+        }
         let mut flange =
             IsometryMatrix3::from_parts(Translation3::from(p), Rotation3::from_matrix_unchecked(r));
         if let Some(m) = &self.mount_m {
@@ -1152,9 +1254,13 @@ impl Arm {
             (c, s)
         };
         let (pitch, roll) = pitch_roll_of_rotation(&r, c1, s1);
-        let position = match &self.mount_m {
-            Some(m) => m.transform_point(&p.into()).coords,
+        let tool_point = match &self.tool_m {
+            Some(t) => p + r * t.translation.vector,
             None => p,
+        };
+        let position = match &self.mount_m {
+            Some(m) => m.transform_point(&tool_point.into()).coords,
+            None => tool_point,
         };
         Xyzpr {
             position,

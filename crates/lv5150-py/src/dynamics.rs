@@ -252,7 +252,10 @@ fn _dyn_with_payload(
         .arm
         .with_payload(payload)
         .map_err(|e| model_error(&e))?;
-    Ok(PyArm { arm: out })
+    // The URDF information stays; only the core arm changes.
+    let mut new = arm.get().clone();
+    new.arm = out;
+    Ok(new)
 }
 
 /// Adds `"tau"` (N, 5), the joint torques at every sample (N·m), to a planned move's dict

@@ -5,11 +5,13 @@
 //! Every kinematic computation is the core's.
 
 mod arm;
+mod batch;
 mod candidate;
 mod convert;
 mod dynamics;
 mod error;
 mod parallel;
+mod urdf;
 
 use pyo3::prelude::*;
 

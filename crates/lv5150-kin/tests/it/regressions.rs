@@ -287,13 +287,11 @@ fn free_shoulder_at_a_folded_elbow_respects_the_limits() {
     }
 }
 
-/// `from_dh`, NOT FIXED YET: with a1 = a4 = d5 = 0 and a folded elbow (a2 = a3) the tool
-/// point is on the base axis and θ1 is free; the solver keeps the current θ1, and θ5, which
-/// then compensates, lands 90° outside the narrow roll limits [1e-9, 1e-3] rad, though
-/// another θ1 satisfies them. The fix is the analogue of the free-θ2 one (try the θ1 that
-/// puts θ5 on a bound of its limits); kept ignored until it is made.
+/// `from_dh`: with a1 = a4 = d5 = 0 and a folded elbow (a2 = a3) the tool point is on the
+/// base axis and θ1 is free; the solver kept the current θ1, and θ5, which then compensates,
+/// landed 90° outside the narrow roll limits [1e-9, 1e-3] rad, though another θ1 satisfies
+/// them. Now θ5 goes on the nearest bound of its limits and θ1 turns to keep the pose.
 #[test]
-#[ignore = "known: free θ1 on the base axis does not consider the roll limits"]
 fn free_waist_on_the_base_axis_respects_the_roll_limits() {
     use lv5150_kin::{ArmSpec, DhParams, Direction, Joint, MotionLimits};
     use nalgebra::Isometry3;
@@ -343,4 +341,29 @@ fn free_waist_on_the_base_axis_respects_the_roll_limits() {
         .unwrap_or_else(|e| panic!("FK of {q:?} unreachable: {e}"));
     let (dp, dr) = residual(&arm, &s.q, &target);
     assert!(dp <= 1e-9 && dr <= 1e-9);
+    assert!(arm.limit_violations(&s.q).is_empty(), "{:?}", s.q);
+}
+
+/// Accepted nonsense now refused with a reason: weights that overflow the displacement
+/// (1e308 each: the nearest solution was not chosen) and links too short to solve with.
+#[test]
+fn absurd_weights_and_links_are_refused() {
+    use lv5150_kin::{ArmSpec, ModelError};
+    let base: ArmSpec = Arm::lab_volt_5150().spec().clone();
+    let mut heavy = base.clone();
+    for j in &mut heavy.joints {
+        j.weight = 1e308;
+    }
+    assert!(matches!(
+        Arm::new(heavy),
+        Err(ModelError::InvalidWeight { joint: 0, .. })
+    ));
+    let mut tiny = base;
+    tiny.dh.a2 = 1e-300;
+    let e = Arm::new(tiny).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::NonPositiveLength { field, .. } if field == "dh.a2"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("1e-300"), "{e}");
 }

@@ -1,7 +1,7 @@
 """Type stubs of the compiled module ``lv5150._lv5150`` (checked by ``mypy.stubtest``)."""
 
 import os
-from typing import Any, ClassVar, Dict, List, Literal, Optional, Tuple, Union, final
+from typing import Any, ClassVar, Dict, List, Literal, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -22,7 +22,9 @@ __all__ = [
 __version__: str
 
 _Float64Array: TypeAlias = NDArray[np.float64]
-_Status: TypeAlias = Literal["solution", "not_a_solution", "out_of_reach", "outside_limits", "collision"]
+_Status: TypeAlias = Literal[
+    "solution", "not_a_solution", "out_of_reach", "outside_limits", "collision", "not_converged"
+]
 
 class IkError(ValueError):
     """No configuration reaches the target pose; the message says why, with figures."""
@@ -83,7 +85,22 @@ class Arm:
     def lab_volt_5150() -> Arm: ...
     @staticmethod
     def from_urdf(
-        path: Union[str, "os.PathLike[str]"], tool_link: Optional[str] = None, collision: bool = False
+        path: Union[str, "os.PathLike[str]"],
+        tool_link: Optional[str] = None,
+        base_link: Optional[str] = None,
+        collision: bool = False,
+        tolerance: Optional[float] = None,
+        package_paths: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
+    ) -> Arm: ...
+    @staticmethod
+    def from_urdf_string(
+        xml: str,
+        tool_link: Optional[str] = None,
+        base_link: Optional[str] = None,
+        collision: bool = False,
+        tolerance: Optional[float] = None,
+        package_paths: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
+        base_dir: Union[str, "os.PathLike[str]", None] = None,
     ) -> Arm: ...
     @staticmethod
     def from_dh(
@@ -105,6 +122,16 @@ class Arm:
     def name(self) -> str: ...
     @property
     def joint_names(self) -> List[str]: ...
+    @property
+    def base_link(self) -> Optional[str]: ...
+    @property
+    def tool_link(self) -> Optional[str]: ...
+    @property
+    def gripper_joints(self) -> List[str]: ...
+    @property
+    def fit_error(self) -> Optional[Tuple[float, float]]: ...
+    @property
+    def missing_meshes(self) -> List[Tuple[str, str, str]]: ...
     @property
     def limits(self) -> _Float64Array: ...
     @property
@@ -139,7 +166,14 @@ class Arm:
     def ik_batch(
         self, T: ArrayLike, current: Optional[ArrayLike] = None
     ) -> Tuple[_Float64Array, NDArray[np.bool_]]: ...
+    def ik_candidates_batch(
+        self, T: ArrayLike, current: Optional[ArrayLike] = None
+    ) -> Tuple[_Float64Array, NDArray[np.int8]]: ...
+    CANDIDATE_STATUSES: ClassVar[Tuple[str, ...]]
     def ik_xyzpr(
+        self, xyz: ArrayLike, pitch: float, roll: float, current: Optional[ArrayLike] = None
+    ) -> _Float64Array: ...
+    def pose_from_xyzpr(
         self, xyz: ArrayLike, pitch: float, roll: float, current: Optional[ArrayLike] = None
     ) -> _Float64Array: ...
     def fk_xyzpr(self, q: ArrayLike) -> Tuple[_Float64Array, float, float]: ...
@@ -153,4 +187,6 @@ class Arm:
     __hash__: ClassVar[None]  # type: ignore[assignment]
     def __copy__(self) -> Arm: ...
     def __deepcopy__(self, memo: Any) -> Arm: ...
-    def __reduce__(self) -> Tuple[Any, Tuple[str, List[Tuple[float, float]], Optional[str]]]: ...
+    def __reduce__(
+        self,
+    ) -> Tuple[Any, Tuple[str, List[Tuple[float, float]], Optional[str], Optional[Tuple[str, str, List[str], List[Tuple[str, str, str]]]]]]: ...
