@@ -281,34 +281,78 @@ pub(crate) fn add_tau(
 /// The Python methods of `Arm`, each calling its compiled function.
 const METHODS: &std::ffi::CStr = cr#"
 def inverse_dynamics(self, q, qd, qdd):
-    """Joint torques (N m) for accelerations qdd at q, qd: M(q) qdd + C(q, qd) qd + g(q).
-    Each argument (5,) or (N, 5); the result has the batch shape."""
+    """Joint torques (N m) for accelerations qdd (rad/s^2) at q (rad), qd (rad/s):
+    M(q) qdd + C(q, qd) qd + g(q). Each argument (5,) or (N, 5) (a (5,) one is used for
+    every row); the result has the batch shape.
+
+    >>> arm = lv5150.Arm.lab_volt_5150()
+    >>> q = np.radians([0.0, 30.0, -60.0, 0.0, 0.0])
+    >>> tau = arm.inverse_dynamics(q, np.zeros(5), np.zeros(5))
+    >>> bool(np.allclose(tau, arm.gravity_torques(q)))
+    True
+    >>> arm.inverse_dynamics(np.zeros((3, 5)), np.zeros(5), np.ones(5)).shape
+    (3, 5)
+    """
     return _dyn_inverse_dynamics(self, q, qd, qdd)
 
 def gravity_torques(self, q):
-    """The torques (N m) that hold the arm still at q (5,) or (N, 5) against gravity."""
+    """The torques (N m) that hold the arm still at q (5,) or (N, 5) against gravity.
+
+    >>> arm = lv5150.Arm.lab_volt_5150()  # masses: a documented estimate
+    >>> np.round(arm.gravity_torques(np.radians([0.0, 30.0, -60.0, 0.0, 0.0])), 2).tolist()
+    [0.0, 3.79, 1.27, -0.09, 0.0]
+    """
     return _dyn_gravity_torques(self, q)
 
 def mass_matrix(self, q):
-    """The joint-space mass matrix (5, 5) at q (5,), or (N, 5, 5) for q (N, 5) (kg m^2)."""
+    """The joint-space mass matrix (5, 5) at q (5,), or (N, 5, 5) for q (N, 5) (kg m^2):
+    symmetric positive definite, 0.5 qd^T M qd the kinetic energy.
+
+    >>> m = lv5150.Arm.lab_volt_5150().mass_matrix(np.radians([0.0, 30.0, -60.0, 0.0, 0.0]))
+    >>> bool(np.array_equal(m, m.T)) and bool(np.linalg.eigvalsh(m).min() > 0)
+    True
+    """
     return _dyn_mass_matrix(self, q)
 
 def forward_dynamics(self, q, qd, tau):
-    """Joint accelerations (rad/s^2) that torques tau give at q, qd: M^-1 (tau - C qd - g)."""
+    """Joint accelerations (rad/s^2) that torques tau (N m) give at q, qd:
+    M^-1 (tau - C qd - g); batched as inverse_dynamics. ValueError where M is singular.
+
+    >>> arm = lv5150.Arm.lab_volt_5150()
+    >>> q, qd, qdd = np.radians([0.0, 30.0, -60.0, 0.0, 0.0]), np.ones(5), np.ones(5)
+    >>> bool(np.allclose(arm.forward_dynamics(q, qd, arm.inverse_dynamics(q, qd, qdd)), qdd))
+    True
+    """
     return _dyn_forward_dynamics(self, q, qd, tau)
 
 def wrench_torques(self, q, wrench):
-    """Static torques J^T w (N m) with which the tool exerts wrench (6,) (force N, moment
-    N m about the tool point, base frame) on its surroundings."""
+    """Static torques J^T w (N m) with which the tool exerts the wrench (6,) (force N, then
+    moment N m about the tool point, base frame) on its surroundings.
+
+    >>> arm = lv5150.Arm.lab_volt_5150()
+    >>> push = np.array([0.0, 0.0, -10.0, 0.0, 0.0, 0.0])  # 10 N down on a table
+    >>> np.round(arm.wrench_torques(np.radians([0.0, 30.0, -60.0, 0.0, 0.0]), push), 2).tolist()
+    [0.0, -2.72, -1.07, 0.57, 0.0]
+    """
     return _dyn_wrench_torques(self, q, wrench)
 
 def effort_limits(self):
-    """The joints' effort limits (5,) (N m; inf where the model gives none)."""
+    """The joints' effort limits (5,) (N m, from the URDF's <limit effort>; inf where the
+    model gives none, as for the Lab-Volt preset).
+
+    >>> lv5150.Arm.lab_volt_5150().effort_limits().tolist()
+    [inf, inf, inf, inf, inf]
+    """
     return _dyn_effort_limits(self)
 
 def with_payload(self, mass, com=None, inertia=None):
     """The same arm carrying a payload at the tool: mass (kg), centre of mass (3,) in the
-    tool frame (m, default the tool point), inertia (3, 3) about it (kg m^2, default 0)."""
+    tool frame (m, default the tool point), inertia (3, 3) about it (kg m^2, default 0).
+
+    >>> arm = lv5150.Arm.lab_volt_5150().with_payload(0.2)
+    >>> np.round(arm.gravity_torques(np.radians([0.0, 30.0, -60.0, 0.0, 0.0])), 2).tolist()
+    [0.0, 4.32, 1.48, -0.2, 0.0]
+    """
     return _dyn_with_payload(self, mass, com, inertia)
 
 for _f in (inverse_dynamics, gravity_torques, mass_matrix, forward_dynamics,
