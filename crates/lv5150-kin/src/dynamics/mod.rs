@@ -74,8 +74,10 @@ impl Payload {
 }
 
 /// The dynamics model of an arm: its chain, one rigid body per joint, gravity, the joints'
-/// effort limits.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// effort limits. Deserialising validates the bodies and the payload as
+/// [`Dynamics::new`] and [`Dynamics::with_payload`] do.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "Stored")]
 pub struct Dynamics {
     chain: SerialChain,
     /// The links' bodies, without the payload.
@@ -84,12 +86,53 @@ pub struct Dynamics {
     /// `links` with the payload lumped into the last body: what the algorithms use.
     bodies: [RigidBody; 5],
     gravity: Vector3<f64>,
+    /// `null` in JSON where there is no limit.
+    #[serde(with = "no_limit_as_null")]
     effort: [f64; 5],
     massless_links: Vec<String>,
     sources: Vec<String>,
     /// `bodies` on the joint-aligned chain, what the algorithms run on.
     #[serde(skip)]
     local: local::Local,
+}
+
+/// What a serialised [`Dynamics`] holds (the derived bodies are recomputed).
+#[derive(Deserialize)]
+struct Stored {
+    chain: SerialChain,
+    links: [RigidBody; 5],
+    payload: Option<Payload>,
+    gravity: Vector3<f64>,
+    #[serde(with = "no_limit_as_null")]
+    effort: [f64; 5],
+    massless_links: Vec<String>,
+    sources: Vec<String>,
+}
+
+/// Effort limits with `+inf` (no limit) as `null`, which JSON can carry.
+mod no_limit_as_null {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(effort: &[f64; 5], s: S) -> Result<S::Ok, S::Error> {
+        effort.map(|e| e.is_finite().then_some(e)).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 5], D::Error> {
+        Ok(<[Option<f64>; 5]>::deserialize(d)?.map(|e| e.unwrap_or(f64::INFINITY)))
+    }
+}
+
+impl TryFrom<Stored> for Dynamics {
+    type Error = ModelError;
+    fn try_from(s: Stored) -> Result<Dynamics, ModelError> {
+        let mut d = Dynamics::new(s.chain, s.links, s.effort)?.with_gravity(s.gravity)?;
+        if let Some(p) = s.payload {
+            d = d.with_payload(p)?;
+        }
+        d.massless_links = s.massless_links;
+        d.sources = s.sources;
+        Ok(d)
+    }
 }
 
 impl Dynamics {

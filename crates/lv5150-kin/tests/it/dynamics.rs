@@ -370,3 +370,19 @@ fn bodies_and_payloads_given_in_code_are_checked() {
     let z = Joints::zeros();
     assert!(d.forward_dynamics(&z, &z, &z).is_none());
 }
+
+#[test]
+fn a_model_survives_serialisation_and_refuses_bad_bodies() {
+    let d = Arm::lab_volt_5150()
+        .dynamics()
+        .unwrap()
+        .with_payload(Payload::point(0.3, Vector3::new(0.0, 0.0, 0.01)))
+        .unwrap()
+        .with_gravity(Vector3::new(0.0, -STANDARD_GRAVITY, 0.0))
+        .unwrap();
+    let json = serde_json::to_string(&d).unwrap();
+    let back: Dynamics = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, d);
+    let bad = json.replacen("\"mass\":", "\"mass\":-", 1);
+    assert!(serde_json::from_str::<Dynamics>(&bad).is_err());
+}
