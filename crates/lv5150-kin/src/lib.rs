@@ -33,7 +33,7 @@ pub use ik::{
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use trajectory::{
-    COLLISION_STEP_RAD, CartesianOptions, PlanError, Profile, Sample, Trajectory,
+    COLLISION_STEP_RAD, CartesianOptions, MAX_SAMPLES, PlanError, Profile, Sample, Trajectory,
 };
 
 /// Joint values of the five joints, base to wrist roll (rad).
@@ -43,3 +43,8 @@ pub type Joints = nalgebra::Vector5<f64>;
 #[cfg(doctest)]
 #[doc = include_str!("../../../README.md")]
 pub struct WorkspaceReadme;
+
+/// The Rust examples of the URDF guide, compiled as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/urdf.md")]
+pub struct UrdfGuide;
