@@ -1,6 +1,6 @@
 //! The arm's dynamics for Python: `Arm.inverse_dynamics`, `gravity_torques`, `mass_matrix`,
-//! `forward_dynamics`, `wrench_torques`, `effort_limits`, `with_payload`, batched over a
-//! leading axis, and the `tau` of planned moves.
+//! `forward_dynamics`, `wrench_torques`, `effort_limits`, `with_payload`, `with_gravity`,
+//! batched over a leading axis, and the `tau` of planned moves.
 //!
 //! The compiled functions take the arm as their first argument (`_dyn_*`, not in the
 //! module's namespace); [`register`] binds them as methods of `Arm` with a few lines of
@@ -258,6 +258,17 @@ fn _dyn_with_payload(
     Ok(new)
 }
 
+#[pyfunction]
+fn _dyn_with_gravity(arm: &Bound<'_, PyArm>, gravity: &Bound<'_, PyAny>) -> PyResult<PyArm> {
+    let g = vector3(gravity, "gravity")?;
+    let d = model(&arm.get().arm)?
+        .with_gravity(g)
+        .map_err(|e| model_error(&e))?;
+    let mut new = arm.get().clone();
+    new.arm = new.arm.with_dynamics(d);
+    Ok(new)
+}
+
 /// Adds `"tau"` (N, 5), the joint torques at every sample (N·m), to a planned move's dict
 /// when the arm has a dynamics model.
 pub(crate) fn add_tau(
@@ -355,8 +366,19 @@ def with_payload(self, mass, com=None, inertia=None):
     """
     return _dyn_with_payload(self, mass, com, inertia)
 
+def with_gravity(self, gravity):
+    """The same arm under another gravity (3,) (m/s^2, base frame): [0, 0, -9.81] on a
+    table (the default, 9.80665), [0, 0, 9.81] hanging from a ceiling, along x or y on a wall.
+
+    >>> arm = lv5150.Arm.lab_volt_5150()
+    >>> q = np.radians([20.0, 50.0, -40.0, 30.0, 0.0])
+    >>> (arm.with_gravity([0.0, 0.0, 9.80665]).gravity_torques(q).round(2) + 0.0).tolist()
+    [0.0, -3.53, -1.66, -0.12, 0.0]
+    """
+    return _dyn_with_gravity(self, gravity)
+
 for _f in (inverse_dynamics, gravity_torques, mass_matrix, forward_dynamics,
-           wrench_torques, effort_limits, with_payload):
+           wrench_torques, effort_limits, with_payload, with_gravity):
     _f.__qualname__ = "Arm." + _f.__name__
     _f.__module__ = "lv5150"
     setattr(Arm, _f.__name__, _f)
@@ -377,6 +399,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         wrap_pyfunction!(_dyn_wrench_torques, m)?,
         wrap_pyfunction!(_dyn_effort_limits, m)?,
         wrap_pyfunction!(_dyn_with_payload, m)?,
+        wrap_pyfunction!(_dyn_with_gravity, m)?,
     ] {
         globals.set_item(f.getattr("__name__")?, f)?;
     }

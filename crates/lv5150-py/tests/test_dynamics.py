@@ -183,3 +183,13 @@ def test_effort_limits_are_the_files(rel: str) -> None:
     arm = lv5150.Arm.from_urdf(shared(rel))
     limits = arm.effort_limits()
     assert limits.shape == (5,) and np.all(limits > 0) and np.all(np.isfinite(limits))
+
+
+def test_gravity_can_point_anywhere(arm: lv5150.Arm) -> None:
+    q = np.radians([20.0, 50.0, -40.0, 30.0, 0.0])
+    ceiling = arm.with_gravity([0.0, 0.0, G])
+    np.testing.assert_allclose(ceiling.gravity_torques(q), -arm.gravity_torques(q), atol=1e-12)
+    wall = arm.with_gravity([-G, 0.0, 0.0])
+    assert abs(wall.gravity_torques(q)[0]) > 0.1 and abs(arm.gravity_torques(q)[0]) < 1e-12
+    with pytest.raises(lv5150.ModelError, match="gravity"):
+        arm.with_gravity([np.inf, 0.0, 0.0])
