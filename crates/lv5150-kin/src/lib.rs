@@ -3,6 +3,7 @@
 mod arm;
 mod chain;
 mod collision;
+pub mod dynamics;
 mod error;
 mod fk;
 mod ik;
@@ -22,6 +23,7 @@ pub use collision::{
     HULL_POINT_BUDGET, LinkShape, MAX_MESH_BYTES, MAX_MESH_TRIANGLES, MAX_SHAPES, Obstacle,
     PairSet, Shape, hull_support_points, stl_points,
 };
+pub use dynamics::{Dynamics, Payload, RigidBody};
 pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{

@@ -49,7 +49,7 @@ use crate::urdf::{self, LoadArgs, MissingMesh, Source, UrdfInfo, UrdfState};
 #[pyclass(name = "Arm", module = "lv5150", frozen, eq)]
 #[derive(Clone, PartialEq)]
 pub(crate) struct PyArm {
-    arm: Arm,
+    pub(crate) arm: Arm,
     /// What a URDF arm knows beyond its kinematics; None for the preset and `from_dh` arms.
     urdf: Option<UrdfInfo>,
 }
@@ -66,7 +66,7 @@ type Reduced<'py> = (
 /// (N, 3).
 fn trajectory_to_py<'py>(
     py: Python<'py>,
-    _arm: &Arm,
+    arm: &Arm,
     trajectory: &Trajectory,
 ) -> PyResult<Bound<'py, PyDict>> {
     let n = trajectory.samples().len();
@@ -95,6 +95,7 @@ fn trajectory_to_py<'py>(
             .collect();
         out.set_item("tool", PyArray1::from_vec(py, points).reshape([n, 3])?)?;
     }
+    crate::dynamics::add_tau(py, &out, arm, trajectory)?;
     Ok(out)
 }
 
