@@ -246,6 +246,8 @@ pub struct Arm {
     pub(crate) collision: Option<std::sync::Arc<crate::CollisionModel>>,
     /// Attached dynamics model (not serialised, like the collision model).
     pub(crate) dynamics: Option<std::sync::Arc<crate::Dynamics>>,
+    /// Whether the planners refuse moves over the effort limits (not serialised; on).
+    pub(crate) effort_check: bool,
     pub(crate) signs: [f64; 5],
     pub(crate) offsets: [f64; 5],
     pub(crate) mount_m: Option<IsometryMatrix3<f64>>,
@@ -446,6 +448,7 @@ impl Arm {
         Ok(Arm {
             collision: None,
             dynamics: None,
+            effort_check: true,
             mount_m: non_identity(&spec.mount),
             tool_m: non_identity(&spec.tool),
             signs,
@@ -587,6 +590,7 @@ impl Arm {
         j.upper = upper;
         Arm::new(spec).map(|a| Arm {
             dynamics: self.dynamics.clone(),
+            effort_check: self.effort_check,
             ..a
         })
     }
@@ -600,6 +604,7 @@ impl Arm {
         spec.symmetric_tool = symmetric;
         Arm::new(spec).map(|a| Arm {
             dynamics: self.dynamics.clone(),
+            effort_check: self.effort_check,
             ..a
         })
     }

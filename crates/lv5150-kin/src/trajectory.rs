@@ -25,6 +25,25 @@ use crate::{Arm, Branch, IkError, Joints, Xyzpr};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum PlanError {
+    /// A joint's torque along the move exceeds its effort limit (`<limit effort>` of the URDF),
+    /// with the arm's dynamics model; see [`Arm::with_effort_check`] to only report it.
+    #[error(
+        "sample {index} (t = {time:.3} s): joint {joint} ({name}) needs {torque:.3} N·m, more than its effort limit of {limit:.3} N·m"
+    )]
+    EffortExceeded {
+        /// Sample index.
+        index: usize,
+        /// Time (s).
+        time: f64,
+        /// Index of the joint, 0 to 4.
+        joint: usize,
+        /// Its name.
+        name: String,
+        /// The torque needed (N·m, signed).
+        torque: f64,
+        /// Its effort limit (N·m).
+        limit: f64,
+    },
     /// An argument is not finite, not positive where it must be, or out of range.
     #[error("invalid plan input: {reason}")]
     InvalidInput {
@@ -783,7 +802,7 @@ impl Arm {
                 }
             }
         }
-        Ok(Trajectory {
+        self.checked_effort(Trajectory {
             samples,
             path_points: Vec::new(),
         })
@@ -1146,9 +1165,53 @@ impl Arm {
                 }
             }
         }
-        Ok(Trajectory {
+        self.checked_effort(Trajectory {
             samples,
             path_points: solved.iter().map(|s| s.position).collect(),
         })
+    }
+
+    /// The trajectory, or [`PlanError::EffortExceeded`] at the first sample whose torque
+    /// (by the arm's dynamics model, when it has one) exceeds a joint's effort limit, unless
+    /// the check is off ([`Arm::with_effort_check`]).
+    fn checked_effort(&self, trajectory: Trajectory) -> Result<Trajectory, PlanError> {
+        let Some(d) = self.dynamics().filter(|_| self.effort_check) else {
+            return Ok(trajectory);
+        };
+        if d.effort_limits().iter().all(|e| e.is_infinite()) {
+            return Ok(trajectory);
+        }
+        let torques = d.trajectory_torques(&trajectory);
+        match d.effort_violation(&trajectory, &torques) {
+            None => Ok(trajectory),
+            Some(v) => Err(PlanError::EffortExceeded {
+                index: trajectory
+                    .samples()
+                    .iter()
+                    .position(|s| s.t.to_bits() == v.t.to_bits())
+                    .unwrap_or(0),
+                time: v.t,
+                joint: v.joint,
+                name: self.joints()[v.joint].name.clone(),
+                torque: v.torque,
+                limit: v.limit,
+            }),
+        }
+    }
+
+    /// The same arm with the effort check of the planners on (the default) or off: off, a
+    /// move over a joint's effort limit is planned, and [`crate::Dynamics::effort_violation`]
+    /// of its torques says where (only a warning).
+    #[must_use]
+    pub fn with_effort_check(&self, check: bool) -> Arm {
+        let mut arm = self.clone();
+        arm.effort_check = check;
+        arm
+    }
+
+    /// Whether the planners refuse moves over the effort limits.
+    #[must_use]
+    pub fn effort_check(&self) -> bool {
+        self.effort_check
     }
 }

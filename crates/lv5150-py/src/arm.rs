@@ -676,19 +676,22 @@ impl PyArm {
     ///
     /// Args:
     ///     profile: "trapezoidal" (default) or "quintic"; rate_hz: sampling rate (Hz).
+    ///     check_effort: refuse a move whose torque exceeds a joint's effort limit (default);
+    ///         False plans it and says where in a RuntimeWarning.
     ///
     /// Returns:
     ///     dict of arrays: "t" (N,) s, "q" (N, 5) rad, "qd" (N, 5) rad/s, "qdd" (N, 5) rad/s^2.
     ///
     /// Raises:
-    ///     lv5150.PlanError: a goal outside the limits, a bad rate (the message says why).
+    ///     lv5150.PlanError: a goal outside the limits, a bad rate, a torque over an effort
+    ///         limit (joint, time and both values; the message says why).
     ///     ValueError: an unknown profile, bad shapes.
     ///
     /// >>> arm = lv5150.Arm.lab_volt_5150()
     /// >>> plan = arm.plan_joint(arm.home, arm.home + 0.2)
     /// >>> np.allclose(plan["q"][-1], arm.home + 0.2), plan["q"].shape[1]
     /// (True, 5)
-    #[pyo3(signature = (start, goal, profile = "trapezoidal", rate_hz = 100.0))]
+    #[pyo3(signature = (start, goal, profile = "trapezoidal", rate_hz = 100.0, check_effort = true))]
     fn plan_joint<'py>(
         &self,
         py: Python<'py>,
@@ -696,6 +699,7 @@ impl PyArm {
         goal: &Bound<'py, PyAny>,
         profile: &str,
         rate_hz: f64,
+        check_effort: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let start = finite_joints(start, "start")?;
         let goal = finite_joints(goal, "goal")?;
@@ -708,10 +712,11 @@ impl PyArm {
                 )));
             }
         };
-        let arm = &self.arm;
+        let arm = &self.arm.with_effort_check(check_effort);
         let trajectory = py
             .detach(|| arm.plan_joint(&start, &goal, profile, rate_hz))
             .map_err(|e| plan_error(&e))?;
+        crate::dynamics::warn_effort(py, arm, &trajectory, check_effort)?;
         trajectory_to_py(py, arm, &trajectory)
     }
 
@@ -719,7 +724,8 @@ impl PyArm {
     /// sample by sample with branch continuity.
     ///
     /// Args:
-    ///     speed (m/s), acceleration (m/s^2), step (m, path sampling), tolerance (m).
+    ///     speed (m/s), acceleration (m/s^2), step (m, path sampling), tolerance (m);
+    ///     check_effort as for `plan_joint`.
     ///
     /// Returns:
     ///     the dict of `plan_joint` plus "tool" (N, 3): the target tool point of each sample (m).
@@ -732,7 +738,7 @@ impl PyArm {
     /// >>> plan = arm.plan_line(arm.home, T)
     /// >>> bool(np.allclose(plan["tool"][-1], T[:3, 3]))
     /// True
-    #[pyo3(signature = (start, T, speed = 0.05, acceleration = 0.1, step = 0.001, tolerance = 0.0001))]
+    #[pyo3(signature = (start, T, speed = 0.05, acceleration = 0.1, step = 0.001, tolerance = 0.0001, check_effort = true))]
     #[allow(non_snake_case)] // `T` as everywhere in this API
     #[allow(clippy::too_many_arguments)] // the keyword arguments are the Python API
     fn plan_line<'py>(
@@ -744,6 +750,7 @@ impl PyArm {
         acceleration: f64,
         step: f64,
         tolerance: f64,
+        check_effort: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let start = finite_joints(start, "start")?;
         let goal = pose(T, "T")?;
@@ -754,10 +761,11 @@ impl PyArm {
             tolerance,
             ..CartesianOptions::default()
         };
-        let arm = &self.arm;
+        let arm = &self.arm.with_effort_check(check_effort);
         let trajectory = py
             .detach(|| arm.plan_line(&start, &goal, &options))
             .map_err(|e| plan_error(&e))?;
+        crate::dynamics::warn_effort(py, arm, &trajectory, check_effort)?;
         trajectory_to_py(py, arm, &trajectory)
     }
 

@@ -193,3 +193,27 @@ def test_gravity_can_point_anywhere(arm: lv5150.Arm) -> None:
     assert abs(wall.gravity_torques(q)[0]) > 0.1 and abs(arm.gravity_torques(q)[0]) < 1e-12
     with pytest.raises(lv5150.ModelError, match="gravity"):
         arm.with_gravity([np.inf, 0.0, 0.0])
+
+
+def test_a_move_over_an_effort_limit_is_refused_or_warned() -> None:
+    import warnings
+
+    arm = lv5150.Arm.lab_volt_5150().with_payload(1.0)
+    # The preset's estimate has no effort limits: a limit comes from a URDF. The wx250's
+    # servos cannot hold a heavy payload at arm's length.
+    import pathlib
+
+    path = pathlib.Path(__file__).resolve().parents[3] / "../shared/robots/wx250/wx250.urdf"
+    if not path.exists():
+        pytest.skip("no ../shared/robots beside the checkout")
+    wx = lv5150.Arm.from_urdf(str(path)).with_payload(20.0)
+    start = wx.home
+    goal = wx.home + np.array([0.0, 0.6, -0.6, 0.0, 0.0])
+    with pytest.raises(lv5150.PlanError, match="effort limit"):
+        wx.plan_joint(start, goal)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        plan = wx.plan_joint(start, goal, check_effort=False)
+    assert any("effort limit" in str(w.message) for w in caught)
+    assert plan["tau"].shape == plan["q"].shape
+    assert arm.plan_joint(arm.home, arm.home + 0.1)["tau"].shape[1] == 5

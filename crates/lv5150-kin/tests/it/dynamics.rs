@@ -276,6 +276,38 @@ fn a_move_carries_its_torques_and_its_first_effort_violation() {
         (1, traj.samples()[first].t, effort[1])
     );
     assert_eq!(v.torque.to_bits(), tau[first][1].to_bits());
+    // The planners refuse that move on an arm with those limits, naming the joint, the time
+    // and both values; with the check off they plan it.
+    let strict = arm.with_dynamics(tight);
+    let e = strict
+        .plan_joint(&arm.home(), &goal, Profile::Quintic, 100.0)
+        .unwrap_err();
+    match &e {
+        lv5150_kin::PlanError::EffortExceeded {
+            joint,
+            time,
+            torque,
+            limit,
+            name,
+            ..
+        } => {
+            assert_eq!((*joint, time.to_bits()), (1, v.t.to_bits()));
+            assert_eq!(
+                (torque.to_bits(), limit.to_bits()),
+                (v.torque.to_bits(), v.limit.to_bits())
+            );
+            assert_eq!(name, "shoulder");
+        }
+        other => panic!("{other}"),
+    }
+    assert!(e.to_string().contains("shoulder"), "{e}");
+    let lenient = strict.with_effort_check(false);
+    assert!(!lenient.effort_check());
+    assert!(
+        lenient
+            .plan_joint(&arm.home(), &goal, Profile::Quintic, 100.0)
+            .is_ok()
+    );
 }
 
 #[test]
