@@ -1,0 +1,659 @@
+//! The validated tree of a parsed URDF: every check urdf-rs does not make (names, links of
+//! joints, one parent, no cycle, one root, numbers and sizes, limits, mimic joints), the
+//! links ordered parents first, and their geometry with the meshes that did not resolve.
+
+use std::collections::HashMap;
+
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+
+use super::{
+    Collision, Geometry, JointKind, Material, Mimic, MissingMesh, UrdfJoint, UrdfLink, Visual,
+    inertial, mesh,
+};
+use crate::{MAX_JOINT_MAGNITUDE, MAX_LENGTH, ModelError};
+
+/// The validated tree, links ordered parents first.
+pub(crate) struct Tree {
+    pub links: Vec<UrdfLink>,
+    pub joints: Vec<UrdfJoint>,
+    pub missing: Vec<MissingMesh>,
+}
+
+fn bad(
+    file: &str,
+    element: String,
+    field: &'static str,
+    value: f64,
+    condition: &str,
+) -> ModelError {
+    ModelError::UrdfBadValue {
+        file: file.to_owned(),
+        element,
+        field,
+        value,
+        condition: condition.to_owned(),
+    }
+}
+
+fn check_values(
+    file: &str,
+    element: &dyn Fn() -> String,
+    field: &'static str,
+    values: &[f64],
+    max: f64,
+    positive: bool,
+) -> Result<(), ModelError> {
+    for &v in values {
+        if !v.is_finite() {
+            return Err(bad(file, element(), field, v, "must be a finite number"));
+        }
+        if v.abs() > max {
+            return Err(bad(
+                file,
+                element(),
+                field,
+                v,
+                &format!("must be at most {max:e} in magnitude"),
+            ));
+        }
+        if positive && v <= 0.0 {
+            return Err(bad(file, element(), field, v, "must be positive"));
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn pose(
+    file: &str,
+    element: &dyn Fn() -> String,
+    p: &urdf_rs::Pose,
+) -> Result<Isometry3<f64>, ModelError> {
+    check_values(file, element, "origin xyz", &p.xyz.0, MAX_LENGTH, false)?;
+    check_values(
+        file,
+        element,
+        "origin rpy",
+        &p.rpy.0,
+        MAX_JOINT_MAGNITUDE,
+        false,
+    )?;
+    let [x, y, z] = p.xyz.0;
+    let [r, pi, ya] = p.rpy.0;
+    Ok(Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(r, pi, ya),
+    ))
+}
+
+fn geometry(
+    file: &str,
+    element: &dyn Fn() -> String,
+    link: &str,
+    g: &urdf_rs::Geometry,
+    roots: &mesh::MeshRoots<'_>,
+) -> Result<Geometry, ModelError> {
+    Ok(match g {
+        urdf_rs::Geometry::Box { size } => {
+            check_values(file, element, "box size", &size.0, MAX_LENGTH, true)?;
+            Geometry::Box {
+                size: Vector3::from(size.0),
+            }
+        }
+        urdf_rs::Geometry::Cylinder { radius, length } => {
+            check_values(
+                file,
+                element,
+                "cylinder radius",
+                &[*radius],
+                MAX_LENGTH,
+                true,
+            )?;
+            check_values(
+                file,
+                element,
+                "cylinder length",
+                &[*length],
+                MAX_LENGTH,
+                true,
+            )?;
+            Geometry::Cylinder {
+                radius: *radius,
+                length: *length,
+            }
+        }
+        urdf_rs::Geometry::Capsule { radius, length } => {
+            check_values(
+                file,
+                element,
+                "capsule radius",
+                &[*radius],
+                MAX_LENGTH,
+                true,
+            )?;
+            check_values(
+                file,
+                element,
+                "capsule length",
+                &[*length],
+                MAX_LENGTH,
+                true,
+            )?;
+            Geometry::Capsule {
+                radius: *radius,
+                length: *length,
+            }
+        }
+        urdf_rs::Geometry::Sphere { radius } => {
+            check_values(file, element, "sphere radius", &[*radius], MAX_LENGTH, true)?;
+            Geometry::Sphere { radius: *radius }
+        }
+        urdf_rs::Geometry::Mesh { filename, scale } => {
+            let scale = scale.map_or([1.0; 3], |s| s.0);
+            check_values(file, element, "mesh scale", &scale, 1e6, true)?;
+            Geometry::Mesh {
+                path: roots.resolve(link, filename)?,
+                reference: filename.clone(),
+                scale: Vector3::from(scale),
+            }
+        }
+    })
+}
+
+fn material(
+    file: &str,
+    element: &dyn Fn() -> String,
+    m: &urdf_rs::Material,
+    named: &HashMap<&str, &urdf_rs::Material>,
+) -> Result<Material, ModelError> {
+    let color = m
+        .color
+        .as_ref()
+        .or_else(|| named.get(m.name.as_str()).and_then(|g| g.color.as_ref()));
+    let rgba = match color {
+        Some(c) => {
+            for &v in &c.rgba.0 {
+                if !(0.0..=1.0).contains(&v) {
+                    return Err(bad(file, element(), "material rgba", v, "must be in 0..=1"));
+                }
+            }
+            Some(c.rgba.0)
+        }
+        None => None,
+    };
+    let texture = m
+        .texture
+        .as_ref()
+        .or_else(|| named.get(m.name.as_str()).and_then(|g| g.texture.as_ref()))
+        .map(|t| t.filename.clone());
+    Ok(Material {
+        name: m.name.clone(),
+        rgba,
+        texture,
+    })
+}
+
+impl Tree {
+    /// Validates a parsed URDF: names, joints, the link order, geometry.
+    pub(super) fn build(
+        robot: &urdf_rs::Robot,
+        file: &str,
+        roots: &mesh::MeshRoots<'_>,
+    ) -> Result<Tree, ModelError> {
+        // Links and joints: unique, non-empty names.
+        let link_index = unique_names(robot.links.iter().map(|l| l.name.as_str()), "link", file)?;
+        if robot.links.is_empty() {
+            return Err(ModelError::UrdfRoot {
+                file: file.to_owned(),
+                roots: Vec::new(),
+                count: 0,
+            });
+        }
+        let joint_index =
+            unique_names(robot.joints.iter().map(|j| j.name.as_str()), "joint", file)?;
+        // Joints: links exist, one parent per link, values sane.
+        let mut parent_of: Vec<Option<usize>> = vec![None; robot.links.len()];
+        let mut joints = Vec::with_capacity(robot.joints.len());
+        for (ji, j) in robot.joints.iter().enumerate() {
+            let names = Names {
+                file,
+                robot,
+                links: &link_index,
+                joints: &joint_index,
+            };
+            joints.push(joint(&names, ji, j, &mut parent_of)?);
+        }
+        check_mimic_cycles(&joints, file)?;
+        let order = link_order(robot, &joints, &parent_of, file)?;
+        // Renumber links parents first.
+        let mut new_index = vec![0; robot.links.len()];
+        for (new, &old) in order.iter().enumerate() {
+            new_index[old] = new;
+        }
+        for j in &mut joints {
+            j.parent = new_index[j.parent];
+            j.child = new_index[j.child];
+        }
+        let (links, missing) = links(robot, &order, &parent_of, file, roots)?;
+        Ok(Tree {
+            links,
+            joints,
+            missing,
+        })
+    }
+}
+
+/// What a joint's checks look names up in.
+struct Names<'a> {
+    file: &'a str,
+    robot: &'a urdf_rs::Robot,
+    links: &'a HashMap<&'a str, usize>,
+    joints: &'a HashMap<&'a str, usize>,
+}
+
+/// One joint, checked: its links exist and it is the only parent of its child (recorded in
+/// `parent_of`), its origin, axis, limits and mimic are sane.
+#[allow(clippy::too_many_lines)] // the checks of one joint, in the order of its elements
+fn joint(
+    names: &Names<'_>,
+    ji: usize,
+    j: &urdf_rs::Joint,
+    parent_of: &mut [Option<usize>],
+) -> Result<UrdfJoint, ModelError> {
+    let (file, robot, link_index, joint_index) =
+        (names.file, names.robot, names.links, names.joints);
+    let f = || file.to_owned();
+    let element = || format!("joint {:?}", j.name);
+    let find = |role: &'static str, link: &str| {
+        link_index
+            .get(link)
+            .copied()
+            .ok_or_else(|| ModelError::UrdfDanglingJoint {
+                file: f(),
+                joint: j.name.clone(),
+                role,
+                link: link.to_owned(),
+            })
+    };
+    let parent = find("parent link", &j.parent.link)?;
+    let child = find("child link", &j.child.link)?;
+    if parent == child {
+        return Err(ModelError::UrdfCycle {
+            file: f(),
+            link: j.child.link.clone(),
+        });
+    }
+    if let Some(first) = parent_of[child] {
+        return Err(ModelError::UrdfTwoParents {
+            file: f(),
+            link: j.child.link.clone(),
+            first: robot.joints[first].name.clone(),
+            second: j.name.clone(),
+        });
+    }
+    parent_of[child] = Some(ji);
+    let kind = match j.joint_type {
+        urdf_rs::JointType::Revolute => JointKind::Revolute,
+        urdf_rs::JointType::Continuous => JointKind::Continuous,
+        urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+        urdf_rs::JointType::Fixed => JointKind::Fixed,
+        urdf_rs::JointType::Floating => JointKind::Floating,
+        urdf_rs::JointType::Planar => JointKind::Planar,
+        urdf_rs::JointType::Spherical => JointKind::Spherical,
+    };
+    let parent_from_joint = pose(file, &element, &j.origin)?;
+    let axis = joint_axis(file, j, kind)?;
+    let (lower, upper) = match kind {
+        JointKind::Revolute | JointKind::Prismatic => {
+            let (lo, hi) = (j.limit.lower, j.limit.upper);
+            for (field, x) in [("limit lower", lo), ("limit upper", hi)] {
+                if x.is_nan() || (x.is_finite() && x.abs() > MAX_JOINT_MAGNITUDE) {
+                    return Err(bad(
+                        file,
+                        element(),
+                        field,
+                        x,
+                        &format!(
+                            "must be a number of at most {MAX_JOINT_MAGNITUDE:e} in magnitude, or infinite"
+                        ),
+                    ));
+                }
+            }
+            #[allow(clippy::float_cmp)] // urdf-rs gives exactly 0, 0 for a missing <limit>
+            if lo == hi {
+                return Err(ModelError::UrdfMissingLimits {
+                    file: f(),
+                    joint: j.name.clone(),
+                    kind: kind.name(),
+                    value: lo,
+                });
+            }
+            if lo > hi {
+                return Err(bad(
+                    file,
+                    element(),
+                    "limit lower",
+                    lo,
+                    &format!("must be below the upper limit {hi}"),
+                ));
+            }
+            (lo, hi)
+        }
+        JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
+        _ => (0.0, 0.0),
+    };
+    for (field, x) in [
+        ("limit velocity", j.limit.velocity),
+        ("limit acceleration", j.limit.acceleration),
+        ("limit effort", j.limit.effort),
+    ] {
+        // +inf is how urdf-rs reports a missing acceleration; a finite value above
+        // 1e6 (rad/s, m/s, per second) is no real joint's.
+        if x.is_nan() || x < 0.0 || (x.is_finite() && x > 1e6) {
+            return Err(bad(
+                file,
+                element(),
+                field,
+                x,
+                "must be a number from 0 (not given) to 1e6",
+            ));
+        }
+    }
+    let mimic = match &j.mimic {
+        Some(m) => {
+            let joint = joint_index.get(m.joint.as_str()).copied().ok_or_else(|| {
+                ModelError::UrdfDanglingJoint {
+                    file: f(),
+                    joint: j.name.clone(),
+                    role: "mimicked joint",
+                    link: m.joint.clone(),
+                }
+            })?;
+            let multiplier = m.multiplier.unwrap_or(1.0);
+            let offset = m.offset.unwrap_or(0.0);
+            check_values(
+                file,
+                &element,
+                "mimic multiplier",
+                &[multiplier],
+                1e6,
+                false,
+            )?;
+            check_values(
+                file,
+                &element,
+                "mimic offset",
+                &[offset],
+                MAX_JOINT_MAGNITUDE,
+                false,
+            )?;
+            Some(Mimic {
+                joint,
+                multiplier,
+                offset,
+            })
+        }
+        None => None,
+    };
+    Ok(UrdfJoint {
+        name: j.name.clone(),
+        kind,
+        parent,
+        child,
+        parent_from_joint,
+        axis,
+        lower,
+        upper,
+        velocity: j.limit.velocity,
+        acceleration: j.limit.acceleration,
+        effort: j.limit.effort,
+        mimic,
+        arm_joint: None,
+    })
+}
+
+/// The links in depth-first order from the one root (parents first); a cycle, a link not
+/// reached, or several roots are refused.
+fn link_order(
+    robot: &urdf_rs::Robot,
+    joints: &[UrdfJoint],
+    parent_of: &[Option<usize>],
+    file: &str,
+) -> Result<Vec<usize>, ModelError> {
+    let f = || file.to_owned();
+    // One root, every link reachable from it (else a cycle).
+    let root_links: Vec<usize> = (0..robot.links.len())
+        .filter(|&i| parent_of[i].is_none())
+        .collect();
+    if root_links.is_empty() {
+        return Err(ModelError::UrdfCycle {
+            file: f(),
+            link: robot.links[0].name.clone(),
+        });
+    }
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
+    for (ji, j) in joints.iter().enumerate() {
+        children[j.parent].push(ji);
+    }
+    let mut order = Vec::with_capacity(robot.links.len());
+    let mut reached = vec![false; robot.links.len()];
+    for &r in &root_links {
+        let mut stack = vec![r];
+        while let Some(l) = stack.pop() {
+            if reached[l] {
+                continue;
+            }
+            reached[l] = true;
+            order.push(l);
+            for &ji in children[l].iter().rev() {
+                stack.push(joints[ji].child);
+            }
+        }
+    }
+    if let Some(l) = reached.iter().position(|r| !r) {
+        return Err(ModelError::UrdfCycle {
+            file: f(),
+            link: robot.links[l].name.clone(),
+        });
+    }
+    if root_links.len() > 1 {
+        return Err(ModelError::UrdfRoot {
+            file: f(),
+            roots: root_links
+                .iter()
+                .take(10)
+                .map(|&i| robot.links[i].name.clone())
+                .collect(),
+            count: root_links.len(),
+        });
+    }
+    Ok(order)
+}
+
+/// Every link's visuals, collisions and inertial, in `order`; the meshes that did not
+/// resolve, listed.
+fn links(
+    robot: &urdf_rs::Robot,
+    order: &[usize],
+    parent_of: &[Option<usize>],
+    file: &str,
+    roots: &mesh::MeshRoots<'_>,
+) -> Result<(Vec<UrdfLink>, Vec<MissingMesh>), ModelError> {
+    let named: HashMap<&str, &urdf_rs::Material> = robot
+        .materials
+        .iter()
+        .map(|m| (m.name.as_str(), m))
+        .collect();
+    let mut links = Vec::with_capacity(order.len());
+    let mut missing = Vec::new();
+    for &old in order {
+        let l = &robot.links[old];
+        let mut visuals = Vec::new();
+        for (k, v) in l.visual.iter().enumerate() {
+            let element = || format!("link {:?} visual {k}", l.name);
+            let found = geometry(file, &element, &l.name, &v.geometry, roots);
+            let Some(geometry) = keep_missing(found, &l.name, &v.geometry, false, &mut missing)?
+            else {
+                continue;
+            };
+            visuals.push(Visual {
+                name: v.name.clone(),
+                link_from_geometry: pose(file, &element, &v.origin)?,
+                geometry,
+                material: v
+                    .material
+                    .as_ref()
+                    .map(|m| material(file, &element, m, &named))
+                    .transpose()?,
+            });
+        }
+        let mut collisions = Vec::new();
+        for (k, c) in l.collision.iter().enumerate() {
+            let element = || format!("link {:?} collision {k}", l.name);
+            let found = geometry(file, &element, &l.name, &c.geometry, roots);
+            let Some(geometry) = keep_missing(found, &l.name, &c.geometry, true, &mut missing)?
+            else {
+                continue;
+            };
+            collisions.push(Collision {
+                name: c.name.clone(),
+                link_from_geometry: pose(file, &element, &c.origin)?,
+                geometry,
+            });
+        }
+        links.push(UrdfLink {
+            name: l.name.clone(),
+            parent_joint: parent_of[old],
+            dh_frame: 0,
+            dh_frame_from_link: Isometry3::identity(),
+            moving_joints: Vec::new(),
+            visuals,
+            collisions,
+            inertial: inertial::parse(file, l)?,
+        });
+    }
+    Ok((links, missing))
+}
+
+/// Refuses mimic joints that follow each other in a circle (no value would satisfy them).
+fn check_mimic_cycles(joints: &[UrdfJoint], file: &str) -> Result<(), ModelError> {
+    // 0: not visited, 1: on the current path, 2: done (leads to a joint that is not a mimic).
+    let mut state = vec![0u8; joints.len()];
+    for start in 0..joints.len() {
+        let mut path = Vec::new();
+        let mut i = start;
+        while state[i] == 0 {
+            state[i] = 1;
+            path.push(i);
+            match &joints[i].mimic {
+                Some(m) => i = m.joint,
+                None => break,
+            }
+        }
+        if state[i] == 1 && joints[i].mimic.is_some() && path.contains(&i) {
+            return Err(ModelError::UrdfMimicCycle {
+                file: file.to_owned(),
+                joint: joints[i].name.clone(),
+            });
+        }
+        for p in path {
+            state[p] = 2;
+        }
+    }
+    Ok(())
+}
+
+/// A resolved geometry, or `None` with the mesh listed in `missing` when its reference
+/// cannot be resolved (kinematics needs no mesh); other errors pass through.
+fn keep_missing(
+    found: Result<Geometry, ModelError>,
+    link: &str,
+    g: &urdf_rs::Geometry,
+    collision: bool,
+    missing: &mut Vec<MissingMesh>,
+) -> Result<Option<Geometry>, ModelError> {
+    let reason = match found {
+        Ok(g) => return Ok(Some(g)),
+        Err(ModelError::UrdfMeshNotFound { searched, .. }) => {
+            if searched.is_empty() {
+                "not found: a URDF given as text resolves meshes only with a base folder".into()
+            } else {
+                let mut list = searched
+                    .iter()
+                    .take(4)
+                    .cloned()
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                if searched.len() > 4 {
+                    list = format!("{list} and {} more", searched.len() - 4);
+                }
+                format!("not found (looked for {list})")
+            }
+        }
+        Err(ModelError::UrdfMeshOutsideRoots { condition, .. }) => format!("refused: {condition}"),
+        Err(e) => return Err(e),
+    };
+    let reference = match g {
+        urdf_rs::Geometry::Mesh { filename, .. } => filename.clone(),
+        _ => String::new(),
+    };
+    missing.push(MissingMesh {
+        link: link.to_owned(),
+        reference,
+        collision,
+        reason,
+    });
+    Ok(None)
+}
+
+/// The unit axis of a joint: as given for a movable joint (URDF's default is x), refused
+/// when zero; ignored (x) for a fixed joint, whose axis means nothing.
+fn joint_axis(
+    file: &str,
+    j: &urdf_rs::Joint,
+    kind: JointKind,
+) -> Result<Unit<Vector3<f64>>, ModelError> {
+    if !kind.is_single_dof() {
+        return Ok(Vector3::x_axis());
+    }
+    let a = j.axis.xyz.0;
+    let element = || format!("joint {:?}", j.name);
+    check_values(file, &element, "axis", &a, 1e6, false)?;
+    let v = Vector3::from(a);
+    let norm = v.norm();
+    if norm.is_nan() || norm <= 1e-9 {
+        return Err(ModelError::UrdfZeroAxis {
+            file: file.to_owned(),
+            joint: j.name.clone(),
+            axis: a,
+        });
+    }
+    Ok(Unit::new_normalize(v))
+}
+
+/// Index of each name, refusing an empty name or one given twice (`element`: `link` or
+/// `joint`).
+fn unique_names<'a>(
+    names: impl Iterator<Item = &'a str>,
+    element: &'static str,
+    file: &str,
+) -> Result<HashMap<&'a str, usize>, ModelError> {
+    let mut index = HashMap::new();
+    for (i, name) in names.enumerate() {
+        if name.trim().is_empty() {
+            return Err(ModelError::UrdfMissingAttribute {
+                file: file.to_owned(),
+                element: element.into(),
+                attribute: "name",
+                offset: 0,
+            });
+        }
+        if index.insert(name, i).is_some() {
+            return Err(ModelError::UrdfDuplicateName {
+                file: file.to_owned(),
+                kind: element,
+                name: name.to_owned(),
+            });
+        }
+    }
+    Ok(index)
+}
