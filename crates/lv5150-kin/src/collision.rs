@@ -763,80 +763,27 @@ impl CollisionModel {
     }
 }
 
-/// Largest mesh file read for a convex hull (bytes), and largest triangle count.
-pub const MAX_MESH_BYTES: u64 = 64 << 20;
-/// Largest triangle count of a collision mesh.
-pub const MAX_MESH_TRIANGLES: usize = 2_000_000;
+pub use crate::mesh_file::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES};
 
-/// The vertices of an STL mesh (binary or ASCII), scaled, with the file's size and triangle
-/// count bounded and every vertex checked.
+/// The vertices of a collision mesh (STL, Collada or OBJ, read by [`crate::mesh_file`]),
+/// scaled, each once, with the file's size and triangle count bounded and every vertex
+/// checked.
 ///
 /// # Errors
-/// [`ModelError::InvalidCollisionShape`] for a file that is missing, too large, not an
-/// STL, or has vertices that are not finite.
+/// [`ModelError::InvalidCollisionShape`] naming the body and the file for a file that is
+/// missing, too large, not a mesh, or has vertices that are not finite or too large.
 pub fn stl_points(
     body: &str,
     path: &std::path::Path,
     scale: &Vector3<f64>,
 ) -> Result<Vec<Point3<f64>>, ModelError> {
-    let bad = |reason: String| ModelError::InvalidCollisionShape {
+    crate::mesh_file::mesh_points(path, scale).map_err(|e| ModelError::InvalidCollisionShape {
         body: body.to_string(),
-        reason: format!("{}: {reason}", path.display()),
-    };
-    let is_stl = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
-    if !is_stl {
-        return Err(bad(
-            "only STL meshes are read for collision; give primitives or an STL".into(),
-        ));
-    }
-    let size = std::fs::metadata(path)
-        .map_err(|e| bad(e.to_string()))?
-        .len();
-    if size > MAX_MESH_BYTES {
-        return Err(bad(format!(
-            "{size} bytes, more than the {MAX_MESH_BYTES} accepted"
-        )));
-    }
-    let mut file = std::fs::File::open(path).map_err(|e| bad(e.to_string()))?;
-    let mesh = stl_io::read_stl(&mut file).map_err(|e| bad(format!("not a readable STL: {e}")))?;
-    if mesh.faces.len() > MAX_MESH_TRIANGLES {
-        return Err(bad(format!(
-            "{} triangles, more than the {MAX_MESH_TRIANGLES} accepted",
-            mesh.faces.len()
-        )));
-    }
-    let n = mesh.vertices.len();
-    if let Some(f) = mesh
-        .faces
-        .iter()
-        .find(|f| f.vertices.iter().any(|&v| v >= n))
-    {
-        return Err(bad(format!(
-            "a triangle refers to vertex {:?} of {n}",
-            f.vertices
-        )));
-    }
-    mesh.vertices
-        .iter()
-        .map(|v| {
-            let p = Point3::new(
-                f64::from(v[0]) * scale.x,
-                f64::from(v[1]) * scale.y,
-                f64::from(v[2]) * scale.z,
-            );
-            if p.coords
-                .iter()
-                .all(|c| c.is_finite() && c.abs() <= crate::MAX_LENGTH)
-            {
-                Ok(p)
-            } else {
-                Err(bad(format!("vertex {v:?} is not finite or too large")))
-            }
-        })
-        .collect()
+        reason: match e {
+            ModelError::MeshFile { file, reason } => format!("{file}: {reason}"),
+            other => other.to_string(),
+        },
+    })
 }
 
 impl CollisionModel {

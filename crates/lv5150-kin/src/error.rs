@@ -335,6 +335,15 @@ pub enum ModelError {
         /// The candidate paths tried.
         searched: Vec<String>,
     },
+    /// A mesh file (STL, Collada, OBJ) cannot be read or is outside the bounds of
+    /// [`crate::mesh_file`].
+    #[error("mesh {file}: {reason}")]
+    MeshFile {
+        /// The file (or the name it was given).
+        file: String,
+        /// What is wrong with it.
+        reason: String,
+    },
 }
 
 /// Why a pose could not be solved, or why the input was refused.

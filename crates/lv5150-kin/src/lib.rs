@@ -5,6 +5,7 @@ mod collision;
 mod error;
 mod fk;
 mod ik;
+pub mod mesh_file;
 pub mod paper;
 mod pose;
 mod trajectory;
