@@ -116,6 +116,25 @@ impl OrbitCamera {
         (self.yaw_rad, self.pitch_rad) = view.yaw_pitch_rad();
     }
 
+    /// Aims at the centre of the box `min`..`max` (world, metres) from far enough that the
+    /// sphere around it fills the view of width/height ratio `aspect` (with a small margin),
+    /// keeping the camera's direction. A box that is not finite changes nothing.
+    pub fn fit_box(&mut self, min: &Point3<f64>, max: &Point3<f64>, aspect: f64) {
+        let centre = nalgebra::center(min, max);
+        let radius = (max - min).norm() / 2.0;
+        if !(radius.is_finite() && centre.coords.iter().all(|c| c.is_finite())) {
+            return;
+        }
+        let aspect = if aspect.is_finite() && aspect > 0.0 { aspect } else { 1.0 };
+        let half_v = self.vertical_fov_rad / 2.0;
+        let half_h = (half_v.tan() * aspect).atan();
+        let half = half_v.min(half_h);
+        self.target_in_world_m = centre;
+        self.distance_m = (1.05 * radius.max(0.01) / half.sin()).max(Self::MIN_DISTANCE_M);
+        self.near_m = (self.distance_m * 0.01).clamp(0.001, 0.05);
+        self.far_m = (self.distance_m * 20.0).max(10.0);
+    }
+
     /// Orbits by the given yaw and pitch increments; pitch stays within ±π/2.
     pub fn orbit(&mut self, delta_yaw_rad: f64, delta_pitch_rad: f64) {
         self.yaw_rad = (self.yaw_rad + delta_yaw_rad).rem_euclid(std::f64::consts::TAU);

@@ -156,6 +156,27 @@ impl Scene {
         Self::default()
     }
 
+    /// The axis-aligned box (world frame, metres) holding every vertex of the opaque
+    /// instances, or `None` when there are none.
+    #[must_use]
+    pub fn bounds(&self) -> Option<(Point3<f64>, Point3<f64>)> {
+        let mut min = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        let mut max = Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for instance in self.instances.iter().filter(|i| !i.is_translucent()) {
+            let m = instance.world_from_mesh_scaled();
+            for p in instance.mesh.positions_in_mesh_m() {
+                let p = m.transform_point(&Point3::new(
+                    f64::from(p[0]),
+                    f64::from(p[1]),
+                    f64::from(p[2]),
+                ));
+                min = min.inf(&p);
+                max = max.sup(&p);
+            }
+        }
+        (min.x <= max.x).then_some((min, max))
+    }
+
     /// Removes every instance and line, keeping light and background.
     pub fn clear(&mut self) {
         self.instances.clear();

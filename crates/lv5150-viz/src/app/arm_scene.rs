@@ -86,13 +86,119 @@ pub struct VisualPart {
     /// The mesh looks the same after a half turn about any of its own axes (a centred box or
     /// cylinder), so a ghost part placed so is hidden behind the solid one.
     pub symmetric: bool,
+    /// Its own colour (the URDF material, or the mesh file's); `None`: its kind's colour.
+    pub color: Option<Rgba>,
+    /// Gripper joints between the frame and the mesh, outermost first: the part sits at
+    /// `frame · steps[0](v) · … · frame_from_mesh` (a finger of the file's gripper).
+    pub joint_steps: Vec<JointStep>,
+}
+
+impl VisualPart {
+    /// A rigid part on `frame` with its kind's colour.
+    #[must_use]
+    pub fn rigid(
+        frame: FrameRef,
+        frame_from_mesh: Isometry3<f64>,
+        mesh: Arc<Mesh>,
+        scale: Vector3<f64>,
+        kind: PartKind,
+    ) -> Self {
+        Self {
+            frame,
+            frame_from_mesh,
+            mesh,
+            scale,
+            kind,
+            finger_side: None,
+            symmetric: false,
+            color: None,
+            joint_steps: Vec::new(),
+        }
+    }
+
+    /// `frame_from_mesh` with the gripper joints at `values` (indexed as
+    /// [`ArmVisuals::gripper_joints`]) and a primitive finger moved by `opening_m`.
+    #[must_use]
+    pub fn pose_in_frame(&self, values: &[f64], opening_m: f64) -> Isometry3<f64> {
+        let mut pose = Isometry3::identity();
+        for step in &self.joint_steps {
+            pose *= step.transform(values);
+        }
+        let mut frame_from_mesh = self.frame_from_mesh;
+        if let Some(side) = self.finger_side {
+            frame_from_mesh.translation.vector.y += side * (opening_m / 2.0 + FINGER_HALF_THICKNESS_M);
+        }
+        pose * frame_from_mesh
+    }
+}
+
+/// One joint of a gripper chain: a fixed transform, then a motion about or along `axis`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointStep {
+    /// The transform before the motion (the joint's origin, with any fixed links before it).
+    pub before: Isometry3<f64>,
+    /// The unit axis, in the joint frame.
+    pub axis: nalgebra::Unit<Vector3<f64>>,
+    /// Translation along the axis (prismatic) instead of rotation about it.
+    pub prismatic: bool,
+    /// The value is `multiplier · values[driver] + offset` (a mimic joint; 1 and 0 otherwise).
+    pub driver: usize,
+    /// See `driver`.
+    pub multiplier: f64,
+    /// See `driver`.
+    pub offset: f64,
+}
+
+impl JointStep {
+    /// The step's transform with the gripper joints at `values`.
+    #[must_use]
+    pub fn transform(&self, values: &[f64]) -> Isometry3<f64> {
+        let v = self.multiplier * values.get(self.driver).copied().unwrap_or(0.0) + self.offset;
+        let v = if v.is_finite() { v } else { 0.0 };
+        let motion = if self.prismatic {
+            Isometry3::from_parts(
+                Translation3::from(self.axis.into_inner() * v),
+                UnitQuaternion::identity(),
+            )
+        } else {
+            Isometry3::from_parts(
+                Translation3::identity(),
+                UnitQuaternion::from_axis_angle(&self.axis, v),
+            )
+        };
+        self.before * motion
+    }
+}
+
+/// A gripper joint of a URDF arm, driven by the gripper control.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GripperJoint {
+    /// Its name in the file.
+    pub name: String,
+    /// Its value with the gripper closed (rad or m): the limit nearer zero.
+    pub closed: f64,
+    /// Its value with the gripper open (rad or m): the other limit.
+    pub open: f64,
+    /// Translation (m) rather than rotation (rad).
+    pub prismatic: bool,
+}
+
+impl GripperJoint {
+    /// The joint's value at an opening `fraction` (0 closed, 1 open).
+    #[must_use]
+    pub fn value_at(&self, fraction: f64) -> f64 {
+        let t = if fraction.is_finite() { fraction.clamp(0.0, 1.0) } else { 0.0 };
+        self.closed + t * (self.open - self.closed)
+    }
 }
 
 /// The visuals of an arm, each on a DH frame (or the tool frame).
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct ArmVisuals {
     /// The parts, base to tool.
     pub parts: Vec<VisualPart>,
+    /// The file's gripper joints the gripper control drives (empty for primitives).
+    pub gripper_joints: Vec<GripperJoint>,
 }
 
 /// Half the thickness of a gripper finger (m).
@@ -125,6 +231,8 @@ impl ArmVisuals {
             kind,
             finger_side: None,
             symmetric: true,
+            color: None,
+            joint_steps: Vec::new(),
         };
         let cylinder =
             |frame, pose: Isometry3<f64>, radius_m: f64, length_m: f64, kind| VisualPart {
@@ -135,6 +243,8 @@ impl ArmVisuals {
                 kind,
                 finger_side: None,
                 symmetric: true,
+                color: None,
+                joint_steps: Vec::new(),
             };
         let pedestal_height_m = (0.25 * dh.d1).clamp(0.0, 0.06);
         let column_m = (dh.d1 - pedestal_height_m).max(0.01);
@@ -215,20 +325,37 @@ impl ArmVisuals {
             finger.finger_side = Some(side);
             parts.push(finger);
         }
-        Ok(Self { parts })
+        Ok(Self {
+            parts,
+            gripper_joints: Vec::new(),
+        })
     }
 
-    /// Adds the arm posed at `frames` to the scene, with the gripper opened by
-    /// `gripper_opening_m` (between the fingers). `tint` colours every part alike (for a
-    /// ghost); `None` gives each part its [`PartKind::color`].
+    /// Whether the primitive gripper's fingers (moved by an opening in metres) are drawn.
+    #[must_use]
+    pub fn has_primitive_fingers(&self) -> bool {
+        self.parts.iter().any(|p| p.finger_side.is_some())
+    }
+
+    /// The gripper joints' values at an opening `fraction` (0 closed, 1 open).
+    #[must_use]
+    pub fn gripper_values(&self, fraction: f64) -> Vec<f64> {
+        self.gripper_joints
+            .iter()
+            .map(|j| j.value_at(fraction))
+            .collect()
+    }
+
+    /// Adds the arm posed at `frames` to the scene, with the gripper opened by `gripper`.
+    /// `tint` colours every part alike (for a ghost); `None` gives each part its colour.
     pub fn add_to_scene(
         &self,
         scene: &mut Scene,
         frames: &LinkFrames,
-        gripper_opening_m: f64,
+        gripper: Gripper,
         tint: Option<Rgba>,
     ) {
-        self.add_parts(scene, frames, gripper_opening_m, tint, None);
+        self.add_parts(scene, frames, gripper, tint, None);
     }
 
     /// As [`ArmVisuals::add_to_scene`], but leaves out the parts whose frame is where it is
@@ -238,7 +365,7 @@ impl ArmVisuals {
         &self,
         scene: &mut Scene,
         frames: &LinkFrames,
-        gripper_opening_m: f64,
+        gripper: Gripper,
         tint: Option<Rgba>,
         skip_where_same: Option<&LinkFrames>,
     ) {
@@ -247,16 +374,18 @@ impl ArmVisuals {
             FrameRef::Link(i) => frames.links[i.min(4)],
             FrameRef::Tool => frames.tool,
         };
-        let opening = if gripper_opening_m.is_finite() {
-            gripper_opening_m.clamp(0.0, 0.2)
+        let opening = if gripper.opening_m.is_finite() {
+            gripper.opening_m.clamp(0.0, 0.2)
         } else {
             0.0
         };
+        let values = self.gripper_values(gripper.fraction);
         for part in &self.parts {
             let world_from_frame = frame_of(frames, part.frame);
+            let frame_from_mesh = part.pose_in_frame(&values, opening);
             if let Some(other) = skip_where_same {
-                let solid = frame_of(other, part.frame) * part.frame_from_mesh;
-                let ghost = world_from_frame * part.frame_from_mesh;
+                let solid = frame_of(other, part.frame) * frame_from_mesh;
+                let ghost = world_from_frame * frame_from_mesh;
                 let same_place =
                     (solid.translation.vector - ghost.translation.vector).norm() < 1e-6;
                 let relative = (solid.rotation.inverse() * ghost.rotation).to_rotation_matrix();
@@ -273,21 +402,34 @@ impl ArmVisuals {
                     continue;
                 }
             }
-            let mut frame_from_mesh = part.frame_from_mesh;
-            if let Some(side) = part.finger_side {
-                frame_from_mesh.translation.vector.y +=
-                    side * (opening / 2.0 + FINGER_HALF_THICKNESS_M);
-            }
             scene.add_instance(
                 Instance::new(
                     Arc::clone(&part.mesh),
                     world_from_frame * frame_from_mesh,
-                    tint.unwrap_or_else(|| part.kind.color()),
+                    tint.unwrap_or_else(|| part.color.unwrap_or_else(|| part.kind.color())),
                 )
                 .with_scale(part.scale),
             );
         }
     }
+}
+
+/// How far the gripper is open: the primitive fingers by a distance, the file's gripper
+/// joints by a fraction of their range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gripper {
+    /// Distance between the primitive fingers (m).
+    pub opening_m: f64,
+    /// The file's gripper joints, 0 closed to 1 open.
+    pub fraction: f64,
+}
+
+impl Gripper {
+    /// Closed.
+    pub const CLOSED: Gripper = Gripper {
+        opening_m: 0.0,
+        fraction: 0.0,
+    };
 }
 
 /// The ghost colour of a candidate by its status: green for a solution, orange outside the
@@ -464,8 +606,8 @@ pub struct ArmSceneInput<'a> {
     pub visuals: &'a ArmVisuals,
     /// The configuration of the solid arm (rad).
     pub q: &'a Joints,
-    /// Gripper opening between the fingers (m).
-    pub gripper_opening_m: f64,
+    /// How far the gripper is open.
+    pub gripper: Gripper,
     /// The target pose, if any.
     pub target: Option<&'a Isometry3<f64>>,
     /// The IK candidates; each with joint values is drawn as a ghost, except `chosen`.
@@ -509,7 +651,7 @@ pub fn build_scene(input: &ArmSceneInput<'_>, options: &SceneOptions) -> Scene {
     }
     input
         .visuals
-        .add_to_scene(&mut scene, &frames, input.gripper_opening_m, None);
+        .add_to_scene(&mut scene, &frames, input.gripper, None);
     if options.tool_axes {
         scene.add_axes(&frames.tool, 0.06);
     }
@@ -523,7 +665,7 @@ pub fn build_scene(input: &ArmSceneInput<'_>, options: &SceneOptions) -> Scene {
                 input.visuals.add_parts(
                     &mut scene,
                     &ghost_frames,
-                    input.gripper_opening_m,
+                    input.gripper,
                     Some(status_color(&c.status)),
                     Some(&frames),
                 );
@@ -534,7 +676,7 @@ pub fn build_scene(input: &ArmSceneInput<'_>, options: &SceneOptions) -> Scene {
         input.visuals.add_parts(
             &mut scene,
             &arm.link_frames(q),
-            input.gripper_opening_m,
+            input.gripper,
             Some(Rgba::new(0.5, 0.5, 0.55, 0.2)),
             Some(&frames),
         );

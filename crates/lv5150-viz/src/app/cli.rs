@@ -33,12 +33,62 @@ pub enum Command {
     Ik(IkArgs),
 }
 
+/// The arm to use: the built-in Lab-Volt, or one from a URDF file.
+#[derive(Debug, Default, Clone, Args)]
+pub struct RobotArgs {
+    /// A robot description (URDF) to use instead of the built-in Lab-Volt 5150.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: Option<PathBuf>,
+    /// With --urdf: the link whose frame is the tool frame (default: the loader's rule).
+    #[arg(long, value_name = "LINK", requires = "urdf")]
+    pub tool_link: Option<String>,
+    /// With --urdf: draw the collision geometry instead of the visuals.
+    #[arg(long, requires = "urdf")]
+    pub collision: bool,
+}
+
+impl RobotArgs {
+    /// The URDF to load, if any.
+    #[must_use]
+    pub fn request(&self) -> Option<super::UrdfRequest> {
+        self.urdf.as_ref().map(|path| super::UrdfRequest {
+            path: path.clone(),
+            tool_link: self.tool_link.clone(),
+        })
+    }
+
+    /// The arm alone (kinematics, no visuals).
+    ///
+    /// # Errors
+    /// [`AppError::Urdf`] when the file cannot be used.
+    pub fn arm(&self) -> Result<Arm, AppError> {
+        match self.request() {
+            Some(request) => Ok(super::load_urdf_model(&request)?.arm),
+            None => Ok(Arm::lab_volt_5150()),
+        }
+    }
+
+    /// The viewer's state for this arm, with its visuals (mesh files read) and the camera
+    /// fitted to it.
+    ///
+    /// # Errors
+    /// [`AppError::Urdf`] when the file cannot be used.
+    pub fn state(&self) -> Result<AppState, AppError> {
+        let mut state = AppState::new(Arm::lab_volt_5150())?;
+        if let Some(request) = self.request() {
+            super::load_urdf_request(&mut state, &request)?;
+            state.show_collision = self.collision;
+        }
+        Ok(state)
+    }
+}
+
 /// `lv5150 view`.
 #[derive(Debug, Default, Args)]
 pub struct ViewArgs {
-    /// A robot description to show instead of the built-in Lab-Volt.
-    #[arg(long, value_name = "FILE")]
-    pub urdf: Option<PathBuf>,
+    /// The arm.
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// Closes the window after this many frames (for tests and benchmarks).
     #[arg(long, value_name = "N")]
     pub exit_after_frames: Option<u64>,
@@ -51,6 +101,9 @@ pub struct ViewArgs {
 /// `lv5150 render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
+    /// The arm.
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// Joint values in degrees, `q1,q2,q3,q4,q5`.
     #[arg(
         long,
@@ -70,9 +123,12 @@ pub struct RenderArgs {
     /// Camera: front, side, top or iso.
     #[arg(long, default_value = "iso")]
     pub view: String,
-    /// Gripper opening (mm).
+    /// Gripper opening (mm) of the built-in arm's primitive fingers.
     #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
     pub gripper_mm: f64,
+    /// Opening of a URDF arm's gripper joints, 0 (closed) to 1 (open).
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
+    pub gripper_open: f64,
     /// Draws the reachable-workspace outline for the tool's pitch.
     #[arg(long)]
     pub workspace: bool,
@@ -84,6 +140,9 @@ pub struct RenderArgs {
 /// `lv5150 fk`.
 #[derive(Debug, Args)]
 pub struct FkArgs {
+    /// The arm.
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// Joint values in degrees, `q1,q2,q3,q4,q5`.
     #[arg(long, value_name = "DEG,...", allow_hyphen_values = true)]
     pub joints_deg: String,
@@ -95,6 +154,9 @@ pub struct FkArgs {
 /// `lv5150 ik`.
 #[derive(Debug, Args)]
 pub struct IkArgs {
+    /// The arm.
+    #[command(flatten)]
+    pub robot: RobotArgs,
     /// Target tool point `x,y,z` (mm).
     #[arg(
         long,
@@ -147,7 +209,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
         }
         Some(Command::Fk(args)) => {
             let q = joints_from_deg(parse_list::<5>("--joints-deg", &args.joints_deg)?);
-            let report = FkReport::new(&Arm::lab_volt_5150(), &q);
+            let report = FkReport::new(&args.robot.arm()?, &q);
             if args.json {
                 writeln_out(out, &serde_json::to_string_pretty(&report)?)
             } else {
@@ -178,7 +240,7 @@ fn current_joints(arm: &Arm, text: Option<&String>) -> Result<Joints, AppError> 
 }
 
 fn run_ik(args: &IkArgs, out: &mut dyn Write) -> Result<(), AppError> {
-    let arm = Arm::lab_volt_5150();
+    let arm = args.robot.arm()?;
     let current = current_joints(&arm, args.current_deg.as_ref())?;
     if let (Some(input), Some(output)) = (&args.input, &args.output) {
         return run_batch(&arm, input, output, &current, out);
@@ -268,10 +330,17 @@ fn run_batch(
 /// # Errors
 /// [`AppError::InvalidArgument`] for values that cannot be parsed.
 pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
-    let mut state = AppState::new(Arm::lab_volt_5150())?;
+    let view = parse_view(&args.view)?;
+    let (width, height) = parse_size(&args.size)?;
+    let mut state = args.robot.state()?;
     state.gripper_mm = args.gripper_mm.clamp(0.0, 60.0);
+    state.gripper_fraction = if args.gripper_open.is_finite() {
+        args.gripper_open.clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
     state.options.workspace = args.workspace;
-    state.camera.set_view(parse_view(&args.view)?);
+    state.camera.set_view(view);
     if let Some(target) = &args.target {
         let t = parse_list::<5>("--target", target)?;
         state.mode = Mode::Ik;
@@ -287,6 +356,10 @@ pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
         }
     } else if let Some(joints) = &args.joints_deg {
         state.joints_deg = parse_list::<5>("--joints-deg", joints)?;
+    }
+    if args.robot.urdf.is_some() {
+        // A file's arm has no hand-tuned framing: fit it as posed, from the asked direction.
+        state.fit_camera(f64::from(width) / f64::from(height));
     }
     Ok(state)
 }

@@ -93,44 +93,59 @@ pub fn parse_view(text: &str) -> Result<crate::ViewPreset, AppError> {
     }
 }
 
+/// How to read a robot description: the file, and the links of its chain.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct UrdfRequest {
+    /// The URDF file.
+    pub path: std::path::PathBuf,
+    /// The tool link (`None`: the loader's rule).
+    pub tool_link: Option<String>,
+}
+
+/// Loads a URDF file with the core's loader.
+///
+/// # Errors
+/// [`AppError::Urdf`] with the loader's reason.
+pub fn load_urdf_model(request: &UrdfRequest) -> Result<lv5150_kin::urdf::UrdfModel, AppError> {
+    let mut options = lv5150_kin::urdf::UrdfOptions::default();
+    options.tool_link.clone_from(&request.tool_link);
+    // The loader bounds the file (size, depth, no entities) before parsing and resolves
+    // meshes next to the file only.
+    lv5150_kin::urdf::load_urdf(&request.path, &options).map_err(|e| AppError::Urdf {
+        path: request.path.clone(),
+        reason: e.to_string(),
+    })
+}
+
 /// Replaces the viewer's arm by the one a URDF file describes: its kinematics from the core's
-/// loader, its primitive visuals on their DH frames (mesh visuals are counted, not drawn).
-/// The view options and the camera's direction stay.
+/// loader, its visuals (primitives and mesh files) on their DH frames, the camera fitted to
+/// it. The view options and the camera's direction stay.
 ///
 /// # Errors
 /// [`AppError::Urdf`] with the loader's reason (not XML, not an arm of the family, a mesh
 /// outside the allowed folders, too large); the previous arm stays.
 pub fn load_urdf(state: &mut state::AppState, path: &std::path::Path) -> Result<(), AppError> {
-    let urdf_error = |reason: String| AppError::Urdf {
-        path: path.to_path_buf(),
-        reason,
-    };
-    // The loader bounds the file (size, depth, no entities) before parsing and resolves
-    // meshes next to the file only.
-    let model = lv5150_kin::urdf::load_urdf(path, &lv5150_kin::urdf::UrdfOptions::default())
-        .map_err(|e| urdf_error(e.to_string()))?;
-    let (visuals, skipped) = crate::web::urdf_visuals::visuals_from_model(&model)?;
-    let mut next = state::AppState::new(model.arm)?;
-    next.visuals = visuals;
+    load_urdf_request(
+        state,
+        &UrdfRequest {
+            path: path.to_path_buf(),
+            ..UrdfRequest::default()
+        },
+    )
+}
+
+/// As [`load_urdf`], with the chain's links named.
+///
+/// # Errors
+/// As [`load_urdf`].
+pub fn load_urdf_request(state: &mut state::AppState, request: &UrdfRequest) -> Result<(), AppError> {
+    let model = load_urdf_model(request)?;
+    let path = &request.path;
     let name = path.file_name().map_or_else(
         || path.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    next.model_source = if skipped > 0 {
-        format!("{name} ({skipped} mesh visuals not drawn)")
-    } else {
-        name
-    };
-    next.options = state.options;
-    next.mode = state.mode;
-    next.camera.yaw_rad = state.camera.yaw_rad;
-    next.camera.pitch_rad = state.camera.pitch_rad;
-    if next.mode == state::Mode::Ik {
-        next.solve();
-    }
-    // Only now, with everything loaded, replace the arm: on any error above the previous
-    // arm stays.
-    *state = next;
+    state.replace_with_model(&model, &name, &mut crate::web::urdf_visuals::FileMeshes)?;
     Ok(())
 }
 

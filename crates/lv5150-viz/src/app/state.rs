@@ -8,8 +8,8 @@ use lv5150_kin::{
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::arm_scene::{
-    self, ArmSceneInput, ArmVisuals, SceneOptions, WorkspaceSlice, default_camera_distance,
-    default_camera_target,
+    self, ArmSceneInput, ArmVisuals, Gripper, SceneOptions, WorkspaceSlice,
+    default_camera_distance, default_camera_target,
 };
 use crate::{OrbitCamera, Scene, ViewPreset, VizError};
 
@@ -173,6 +173,19 @@ impl Animation {
     }
 }
 
+/// Whether `arm` has the Lab-Volt 5150's kinematics: FK of every Table 2 case as the preset's
+/// within 1 µm (the built-in arm, or its URDF).
+#[must_use]
+pub fn is_lab_volt(arm: &Arm) -> bool {
+    let preset = Arm::lab_volt_5150();
+    paper::TABLE_2.iter().all(|c| {
+        let q = joints_from_deg(c.joints_deg);
+        let (a, b) = (arm.fk(&q), preset.fk(&q));
+        (a.translation.vector - b.translation.vector).norm() < 1e-6
+            && a.rotation.angle_to(&b.rotation) < 1e-6
+    })
+}
+
 /// Manipulability below this fraction of the home value is shown as "near a singularity".
 pub const SINGULARITY_FRACTION: f64 = 0.1;
 
@@ -187,8 +200,20 @@ pub struct AppState {
     pub arm: Arm,
     /// Its visuals.
     pub visuals: ArmVisuals,
+    /// The collision geometry's look, when the arm came from a file (shown instead of the
+    /// visuals when `show_collision` is on).
+    pub collision_visuals: Option<ArmVisuals>,
+    /// Show the collision geometry instead of the visuals.
+    pub show_collision: bool,
     /// Where the visuals came from (`built-in` or a file).
     pub model_source: String,
+    /// The robot's name (the window title and the panel show it).
+    pub robot_name: String,
+    /// The arm is the Lab-Volt 5150 (built in, or a file with its kinematics): the paper's
+    /// Table 2 presets apply.
+    pub is_lab_volt: bool,
+    /// Opening of the file's gripper joints, 0 closed to 1 open.
+    pub gripper_fraction: f64,
     /// FK or IK.
     pub mode: Mode,
     /// The arm's configuration (deg), what FK mode edits and what a move starts from.
@@ -238,9 +263,19 @@ impl AppState {
         );
         let manipulability_home = arm.manipulability(&home);
         let target = TargetInput::from_xyzpr(&arm.fk_xyzpr(&home));
+        let is_lab_volt = is_lab_volt(&arm);
         let mut state = Self {
             visuals,
+            collision_visuals: None,
+            show_collision: false,
             model_source: "built-in Lab-Volt 5150 (primitive visuals)".into(),
+            robot_name: if is_lab_volt {
+                "Lab-Volt 5150".into()
+            } else {
+                "5-DOF arm".into()
+            },
+            is_lab_volt,
+            gripper_fraction: 0.5,
             mode: Mode::Fk,
             joints_deg: joints_to_deg(&home),
             gripper_mm: 20.0,
@@ -376,6 +411,10 @@ impl AppState {
         let Some(c) = paper::TABLE_2.get(case.wrapping_sub(1)) else {
             return;
         };
+        if !self.is_lab_volt {
+            self.status = "Table 2 is the Lab-Volt 5150's; this arm has other kinematics".into();
+            return;
+        }
         let q = joints_from_deg(c.joints_deg);
         self.animation = None;
         self.picked = None;
@@ -495,9 +534,12 @@ impl AppState {
         };
         let input = ArmSceneInput {
             arm: &self.arm,
-            visuals: &self.visuals,
+            visuals: self.shown_visuals(),
             q: &q,
-            gripper_opening_m: self.gripper_mm * 1e-3,
+            gripper: Gripper {
+                opening_m: self.gripper_mm * 1e-3,
+                fraction: self.gripper_fraction,
+            },
             target: ik.map(|v| &v.pose),
             candidates: ik.map(|v| &v.candidates),
             chosen: if self.animation.is_some() {
@@ -535,6 +577,76 @@ impl AppState {
         self.target = target;
         self.picked = None;
         self.solve();
+    }
+
+    /// The visuals drawn now: the collision geometry's when asked for and known.
+    #[must_use]
+    pub fn shown_visuals(&self) -> &ArmVisuals {
+        match (&self.collision_visuals, self.show_collision) {
+            (Some(c), true) => c,
+            _ => &self.visuals,
+        }
+    }
+
+    /// Whether a gripper control applies (the primitive fingers or the file's gripper joints).
+    #[must_use]
+    pub fn has_gripper(&self) -> bool {
+        let v = self.shown_visuals();
+        v.has_primitive_fingers() || !v.gripper_joints.is_empty()
+    }
+
+    /// Frames the solid arm in the camera (for a view `aspect` = width / height), keeping
+    /// the camera's direction.
+    pub fn fit_camera(&mut self, aspect: f64) {
+        let mut options = SceneOptions::arm_only_flat();
+        options.flat_lighting = false;
+        let mut only_arm = self.clone();
+        only_arm.options = options;
+        only_arm.mode = Mode::Fk;
+        only_arm.animation = None;
+        if let Some((min, max)) = only_arm.scene().bounds() {
+            self.camera.fit_box(&min, &max, aspect);
+        }
+    }
+
+    /// Replaces the arm by a URDF model's, its visuals (and collision geometry) built from
+    /// `source`, keeping the view options, the mode and the camera's direction; the camera
+    /// is fitted to the new arm. `name` names the file in messages.
+    ///
+    /// # Errors
+    /// [`VizError`] only if a primitive is refused by the renderer (never for a model the
+    /// loader accepted); the state is then unchanged.
+    pub fn replace_with_model(
+        &mut self,
+        model: &lv5150_kin::urdf::UrdfModel,
+        name: &str,
+        source: &mut dyn crate::web::urdf_visuals::MeshSource,
+    ) -> Result<crate::web::urdf_visuals::LoadSummary, VizError> {
+        use crate::web::urdf_visuals::{GeometrySet, LoadSummary, visuals_from_model};
+        let (visuals, report) = visuals_from_model(model, GeometrySet::Visual, source)?;
+        let (collision, _) = visuals_from_model(model, GeometrySet::Collision, source)?;
+        let mut next = AppState::new(model.arm.clone())?;
+        next.visuals = visuals;
+        next.collision_visuals = Some(collision);
+        next.show_collision = self.show_collision;
+        if !model.name.trim().is_empty() {
+            next.robot_name.clone_from(&model.name);
+        }
+        let summary = LoadSummary {
+            robot: next.robot_name.clone(),
+            visuals: report,
+        };
+        next.model_source = format!("{name} ({})", summary.visuals);
+        next.options = self.options;
+        next.mode = self.mode;
+        next.camera.yaw_rad = self.camera.yaw_rad;
+        next.camera.pitch_rad = self.camera.pitch_rad;
+        next.fit_camera(16.0 / 9.0);
+        if next.mode == Mode::Ik {
+            next.solve();
+        }
+        *self = next;
+        Ok(summary)
     }
 
     /// The status of candidate `i` as a short text with details.

@@ -145,6 +145,9 @@ pub struct UiRequests {
     pub screenshot: bool,
     /// Open this robot description.
     pub open_urdf: Option<std::path::PathBuf>,
+    /// Frame the arm in the view (the fit button, a view preset, a double-click); done by
+    /// [`show`] itself, reported for the integration's information.
+    pub fit: bool,
 }
 
 /// UI-only state that is not part of the arm's state.
@@ -189,6 +192,10 @@ pub fn show(
     egui::CentralPanel::no_frame().show(ui, |ui| {
         view_3d(ui, state, ui_state, view, &mut requests);
     });
+    if requests.fit {
+        let [w, h] = requests.view_size_px;
+        state.fit_camera(f64::from(w.max(1)) / f64::from(h.max(1)));
+    }
     requests
 }
 
@@ -198,7 +205,7 @@ fn controls(
     ui_state: &mut UiState,
     requests: &mut UiRequests,
 ) {
-    ui.heading("lv5150");
+    ui.heading(format!("lv5150 — {}", state.robot_name));
     ui.horizontal(|ui| {
         let before = state.mode;
         ui.selectable_value(&mut state.mode, Mode::Fk, "FK: set joints");
@@ -211,10 +218,12 @@ fn controls(
         }
     });
     ui.horizontal_wrapped(|ui| {
-        ui.label("Table 2:");
-        for case in paper::TABLE_2 {
-            if ui.button(format!("case {}", case.case)).clicked() {
-                state.load_table2(usize::from(case.case));
+        if state.is_lab_volt {
+            ui.label("Table 2:");
+            for case in paper::TABLE_2 {
+                if ui.button(format!("case {}", case.case)).clicked() {
+                    state.load_table2(usize::from(case.case));
+                }
             }
         }
         if ui.button("home").clicked() {
@@ -259,14 +268,7 @@ fn fk_controls(ui: &mut egui::Ui, state: &mut AppState) {
                 .changed();
             ui.end_row();
         }
-        ui.label("gripper");
-        ui.add(egui::Slider::new(&mut state.gripper_mm, 0.0..=50.0).show_value(false));
-        ui.add(
-            egui::DragValue::new(&mut state.gripper_mm)
-                .range(0.0..=50.0)
-                .suffix(" mm"),
-        );
-        ui.end_row();
+        gripper_control(ui, state);
     });
     if changed {
         state.animation = None;
@@ -287,6 +289,35 @@ fn fk_controls(ui: &mut egui::Ui, state: &mut AppState) {
         );
     }
     ui.monospace(matrix.trim_end());
+}
+
+/// The gripper row: the primitive fingers' opening in mm, or the file's gripper joints by
+/// a fraction of their range (the first joint's value shown); nothing when there is none.
+fn gripper_control(ui: &mut egui::Ui, state: &mut AppState) {
+    let visuals = state.shown_visuals();
+    if visuals.has_primitive_fingers() {
+        ui.label("gripper");
+        ui.add(egui::Slider::new(&mut state.gripper_mm, 0.0..=50.0).show_value(false));
+        ui.add(
+            egui::DragValue::new(&mut state.gripper_mm)
+                .range(0.0..=50.0)
+                .suffix(" mm"),
+        );
+        ui.end_row();
+    } else if let Some(first) = visuals.gripper_joints.first().cloned() {
+        let names: Vec<&str> = visuals.gripper_joints.iter().map(|j| j.name.as_str()).collect();
+        let value = first.value_at(state.gripper_fraction);
+        let shown = if first.prismatic {
+            format!("{:.1} mm", value * 1e3)
+        } else {
+            format!("{:.1}°", value.to_degrees())
+        };
+        ui.label("gripper")
+            .on_hover_text(format!("drives {}", names.join(", ")));
+        ui.add(egui::Slider::new(&mut state.gripper_fraction, 0.0..=1.0).show_value(false));
+        ui.label(format!("{:.0} % ({shown})", state.gripper_fraction * 100.0));
+        ui.end_row();
+    }
 }
 
 fn ik_controls(ui: &mut egui::Ui, state: &mut AppState) {
@@ -470,7 +501,15 @@ fn view_controls(
         ] {
             if ui.button(name).clicked() {
                 state.camera.set_view(preset);
+                requests.fit = true;
             }
+        }
+        if ui
+            .button("fit")
+            .on_hover_text("Frame the arm (or double-click the view)")
+            .clicked()
+        {
+            requests.fit = true;
         }
     });
     ui.label("Drag: orbit · right/middle drag or two fingers: pan · wheel or pinch: zoom");
@@ -483,6 +522,9 @@ fn view_controls(
         ui.checkbox(&mut o.trail, "trail");
         ui.checkbox(&mut o.target_marker, "target");
         ui.checkbox(&mut o.workspace, "workspace (this pitch)");
+        if state.collision_visuals.is_some() {
+            ui.checkbox(&mut state.show_collision, "collision geometry");
+        }
     });
     ui.horizontal(|ui| {
         if ui.button("Screenshot").clicked() {
@@ -547,6 +589,9 @@ fn view_3d(
                     shift || (to_pixel(pointer) - marker).norm() < GRAB_RADIUS_PX;
             }
         }
+    }
+    if response.double_clicked() {
+        requests.fit = true;
     }
     let multi_touch = ui.input(egui::InputState::multi_touch);
     if let Some(touch) = multi_touch {

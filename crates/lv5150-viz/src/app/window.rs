@@ -5,7 +5,6 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
-use lv5150_kin::Arm;
 use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
@@ -32,10 +31,7 @@ pub fn run_viewer(args: &ViewArgs) -> Result<(), AppError> {
     let event_loop = EventLoop::new().map_err(|e| AppError::NoDisplay {
         reason: format!("the window system is not available ({e})"),
     })?;
-    let mut state = AppState::new(Arm::lab_volt_5150())?;
-    if let Some(path) = &args.urdf {
-        super::load_urdf(&mut state, path)?;
-    }
+    let state = args.robot.state()?;
     let mut app = ViewerApp {
         state,
         ui_state: UiState::default(),
@@ -88,7 +84,7 @@ impl ViewerApp {
 
     fn create_gpu(event_loop: &ActiveEventLoop) -> Result<Gpu, AppError> {
         let attributes = Window::default_attributes()
-            .with_title("lv5150 — Lab-Volt 5150 kinematics")
+            .with_title("lv5150")
             .with_inner_size(winit::dpi::LogicalSize::new(1280.0, 800.0));
         let window =
             Arc::new(
@@ -206,6 +202,10 @@ impl ViewerApp {
         gpu.egui_winit
             .handle_platform_output(&gpu.window, full_output.platform_output);
 
+        let title = format!("lv5150 — {}", self.state.robot_name);
+        if gpu.window.title() != title {
+            gpu.window.set_title(&title);
+        }
         if let Some(path) = requests.open_urdf.take() {
             match super::load_urdf(&mut self.state, &path) {
                 Ok(()) => self.state.status = format!("opened {}", path.display()),

@@ -1,119 +1,473 @@
-//! Another arm from a URDF text: the kinematics from the core's loader, the visuals from the
-//! links' primitives, each on the DH frame its link rides on.
+//! Another arm from a URDF: the kinematics from the core's loader, the visuals (or the
+//! collision geometry) from the links' primitives and mesh files, each on the DH frame its
+//! link rides on, the file's gripper joints moving the fingers.
 //!
-//! Mesh visuals are skipped (a browser has no file system to resolve them against); the
-//! summary says how many. A URDF whose visuals are all meshes keeps the primitive look-alike
-//! of [`ArmVisuals::primitives`] sized from its own DH lengths.
+//! Mesh files are read through a [`MeshSource`]: files next to the URDF on the desktop
+//! ([`FileMeshes`]), the files of a dropped folder or zip in the browser. A mesh that cannot
+//! be read is drawn as nothing and listed; the rest of the robot shows. A model with no
+//! drawable visual at all keeps the primitive look-alike of [`ArmVisuals::primitives`] sized
+//! from its own DH lengths.
 
+use std::collections::HashMap;
+use std::path::Path;
 use std::sync::Arc;
 
-use lv5150_kin::urdf::{Geometry, UrdfModel, UrdfOptions, load_urdf_str};
-use nalgebra::Vector3;
+use lv5150_kin::mesh_file::{MeshData, MeshPart};
+use lv5150_kin::urdf::{Geometry, JointKind, UrdfModel, UrdfOptions, load_urdf_str};
+use nalgebra::{Isometry3, Vector3};
 
 use crate::app::AppError;
-use crate::app::arm_scene::{ArmVisuals, FrameRef, PartKind, VisualPart};
+use crate::app::arm_scene::{
+    ArmVisuals, FrameRef, GripperJoint, JointStep, PartKind, VisualPart,
+};
 use crate::app::state::AppState;
-use crate::{Mesh, VizError};
+use crate::{Mesh, Rgba, VizError};
 
-/// What loading a URDF gave.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct LoadSummary {
-    /// The robot's name.
-    pub robot: String,
-    /// Primitive visuals drawn.
-    pub primitives: usize,
-    /// Mesh visuals left out.
-    pub meshes_skipped: usize,
+/// Most triangles drawn for one robot (all its meshes); meshes beyond are skipped and listed.
+pub const MAX_ROBOT_TRIANGLES: usize = 8_000_000;
+
+/// Where mesh files come from.
+pub trait MeshSource {
+    /// The triangles of the mesh a URDF geometry names (`path` resolved by the loader,
+    /// `reference` as written in the file), or why not.
+    ///
+    /// # Errors
+    /// A sentence saying why the mesh cannot be had.
+    fn mesh(&mut self, path: &Path, reference: &str) -> Result<MeshData, String>;
+
+    /// The bytes of a material's texture image (`path` resolved as the meshes of its
+    /// package are, `reference` as written), if it can be had; used for its mean colour.
+    fn texture(&mut self, path: &Path, reference: &str) -> Option<Vec<u8>> {
+        let _ = (path, reference);
+        None
+    }
 }
 
-impl std::fmt::Display for LoadSummary {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}: {} primitive visuals", self.robot, self.primitives)?;
-        if self.meshes_skipped > 0 {
-            write!(
-                f,
-                ", {} mesh visuals not drawn (meshes are not loaded in the browser)",
-                self.meshes_skipped
-            )?;
+/// Largest texture image read for a material's colour (bytes).
+pub const MAX_TEXTURE_BYTES: u64 = 16 << 20;
+
+/// Mesh files read from the file system, at the paths the loader resolved.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct FileMeshes;
+
+impl MeshSource for FileMeshes {
+    fn mesh(&mut self, path: &Path, _reference: &str) -> Result<MeshData, String> {
+        lv5150_kin::mesh_file::read_mesh_file(path).map_err(|e| e.to_string())
+    }
+
+    fn texture(&mut self, path: &Path, _reference: &str) -> Option<Vec<u8>> {
+        if std::fs::metadata(path).ok()?.len() > MAX_TEXTURE_BYTES {
+            return None;
         }
-        if self.primitives == 0 {
+        std::fs::read(path).ok()
+    }
+}
+
+/// The folder each `package://NAME` stands for, learnt from the meshes the loader resolved
+/// (a mesh `package://NAME/a/b.stl` found at `/x/NAME/a/b.stl` makes `/x/NAME` its root).
+fn package_roots(model: &UrdfModel) -> HashMap<String, std::path::PathBuf> {
+    let mut roots = HashMap::new();
+    let geometries = model.links.iter().flat_map(|l| {
+        l.visuals
+            .iter()
+            .map(|v| &v.geometry)
+            .chain(l.collisions.iter().map(|c| &c.geometry))
+    });
+    for g in geometries {
+        if let Geometry::Mesh {
+            path, reference, ..
+        } = g
+            && let Some((package, rel)) = reference
+                .strip_prefix("package://")
+                .and_then(|r| r.split_once('/'))
+            && let Some(root) = path.ancestors().nth(Path::new(rel).components().count())
+        {
+            roots
+                .entry(package.to_owned())
+                .or_insert_with(|| root.to_path_buf());
+        }
+    }
+    roots
+}
+
+/// The mean colour of a material's texture, when the texture is a `package://` image of a
+/// package whose folder is known, inside that folder, and decodes.
+fn texture_color(
+    reference: &str,
+    roots: &HashMap<String, std::path::PathBuf>,
+    source: &mut dyn MeshSource,
+) -> Option<Rgba> {
+    let (package, rel) = reference.strip_prefix("package://")?.split_once('/')?;
+    let rel_path = Path::new(rel);
+    if rel_path
+        .components()
+        .any(|c| !matches!(c, std::path::Component::Normal(_)))
+    {
+        return None;
+    }
+    let path = roots.get(package)?.join(rel_path);
+    let bytes = source.texture(&path, reference)?;
+    let image = image::load_from_memory(&bytes).ok()?.into_rgba8();
+    let n = f64::from(image.width()) * f64::from(image.height());
+    if n < 1.0 {
+        return None;
+    }
+    let mut sum = [0.0_f64; 3];
+    for p in image.pixels() {
+        for (s, c) in sum.iter_mut().zip(p.0) {
+            *s += f64::from(c);
+        }
+    }
+    #[allow(clippy::cast_possible_truncation, reason = "a colour channel in 0..=1")]
+    let channel = |s: f64| (s / n / 255.0) as f32;
+    Some(Rgba::new(channel(sum[0]), channel(sum[1]), channel(sum[2]), 1.0))
+}
+
+/// No mesh files at all (a URDF text without its folder).
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NoMeshes;
+
+impl MeshSource for NoMeshes {
+    fn mesh(&mut self, _path: &Path, reference: &str) -> Result<MeshData, String> {
+        Err(format!("{reference}: no mesh files were given with the URDF"))
+    }
+}
+
+/// Which geometry of the links to draw.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum GeometrySet {
+    /// The `<visual>` elements.
+    #[default]
+    Visual,
+    /// The `<collision>` elements.
+    Collision,
+}
+
+/// What building the visuals gave.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct VisualsReport {
+    /// Primitive elements drawn.
+    pub primitives: usize,
+    /// Mesh elements drawn.
+    pub meshes: usize,
+    /// Triangles of the meshes drawn.
+    pub mesh_triangles: usize,
+    /// Elements left out, each with its link, reference and reason.
+    pub skipped: Vec<String>,
+    /// The model had nothing drawable, so primitives sized from its DH lengths are shown.
+    pub look_alike: bool,
+}
+
+impl std::fmt::Display for VisualsReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} meshes ({} triangles), {} primitives",
+            self.meshes, self.mesh_triangles, self.primitives
+        )?;
+        if !self.skipped.is_empty() {
+            write!(f, "; {} not drawn: {}", self.skipped.len(), self.skipped.join("; "))?;
+        }
+        if self.look_alike {
             write!(f, "; showing primitives sized from its DH lengths")?;
         }
         Ok(())
     }
 }
 
-/// The visuals of `model`'s links that are primitives (box, cylinder, capsule, sphere), each
-/// on its DH frame, coloured by the part of the arm it belongs to; and how many mesh visuals
-/// were left out.
+/// What loading a URDF text gave.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LoadSummary {
+    /// The robot's name.
+    pub robot: String,
+    /// What was drawn and what not.
+    pub visuals: VisualsReport,
+}
+
+impl std::fmt::Display for LoadSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.robot, self.visuals)
+    }
+}
+
+/// The frame and part kind of DH frame `k`.
+fn frame_and_kind(k: usize) -> (FrameRef, PartKind) {
+    match k {
+        0 => (FrameRef::Base, PartKind::Pedestal),
+        1 => (FrameRef::Link(0), PartKind::Turntable),
+        2 => (FrameRef::Link(1), PartKind::UpperArm),
+        3 => (FrameRef::Link(2), PartKind::Forearm),
+        4 => (FrameRef::Link(3), PartKind::Wrist),
+        5 => (FrameRef::Link(4), PartKind::Gripper),
+        _ => (FrameRef::Tool, PartKind::Gripper),
+    }
+}
+
+/// The joints the gripper control drives: single-DOF joints that are not arm joints nor
+/// mimics and move some link relative to its DH frame (fingers, a jaw).
+#[must_use]
+pub fn gripper_joints(model: &UrdfModel) -> Vec<usize> {
+    let mut out: Vec<usize> = Vec::new();
+    for link in &model.links {
+        for &ji in &link.moving_joints {
+            let j = &model.joints[ji];
+            if j.kind.is_single_dof() && j.mimic.is_none() && j.arm_joint.is_none() && !out.contains(&ji)
+            {
+                out.push(ji);
+            }
+        }
+    }
+    out
+}
+
+fn gripper_joint(model: &UrdfModel, ji: usize) -> GripperJoint {
+    let j = &model.joints[ji];
+    let prismatic = j.kind == JointKind::Prismatic;
+    let (lower, upper) = if j.lower.is_finite() && j.upper.is_finite() {
+        (j.lower, j.upper)
+    } else {
+        (-std::f64::consts::PI, std::f64::consts::PI)
+    };
+    let (closed, open) = if lower.abs() <= upper.abs() {
+        (lower, upper)
+    } else {
+        (upper, lower)
+    };
+    GripperJoint {
+        name: j.name.clone(),
+        closed,
+        open,
+        prismatic,
+    }
+}
+
+/// The link's chain of joints (gripper joints and any fixed joints between them) from its
+/// rigid ancestor, top down, and that ancestor. Fixed joints are steps that never move.
+fn joint_steps(model: &UrdfModel, link: usize, drivers: &[usize]) -> (usize, Vec<JointStep>) {
+    let mut steps = Vec::new();
+    let mut l = link;
+    while !model.links[l].moving_joints.is_empty() && steps.len() <= model.joints.len() {
+        let Some(ji) = model.links[l].parent_joint else {
+            break;
+        };
+        let j = &model.joints[ji];
+        let (driver, multiplier, offset) = match (&j.mimic, j.kind.is_single_dof()) {
+            (_, false) => (usize::MAX, 0.0, 0.0),
+            (Some(m), true) => match drivers.iter().position(|&d| d == m.joint) {
+                Some(d) => (d, m.multiplier, m.offset),
+                None => (usize::MAX, 0.0, m.offset),
+            },
+            (None, true) => match drivers.iter().position(|&d| d == ji) {
+                Some(d) => (d, 1.0, 0.0),
+                None => (usize::MAX, 0.0, 0.0),
+            },
+        };
+        steps.push(JointStep {
+            before: j.parent_from_joint,
+            axis: j.axis,
+            prismatic: j.kind == JointKind::Prismatic,
+            driver,
+            multiplier,
+            offset,
+        });
+        l = j.parent;
+    }
+    steps.reverse();
+    if let Some(first) = steps.first_mut() {
+        first.before = model.links[l].dh_frame_from_link * first.before;
+    }
+    (l, steps)
+}
+
+#[allow(clippy::cast_possible_truncation, reason = "colour channels in 0..=1")]
+fn rgba(c: [f64; 4]) -> Rgba {
+    Rgba::new(c[0] as f32, c[1] as f32, c[2] as f32, 1.0)
+}
+
+/// GPU meshes of one mesh file's parts, with the parts' own colours.
+type Drawable = Vec<(Arc<Mesh>, Option<Rgba>)>;
+
+fn to_meshes(data: &MeshData) -> Result<Drawable, VizError> {
+    data.parts
+        .iter()
+        .map(|part| Ok((Arc::new(part_mesh(part)?), part.rgba.map(|c| Rgba::new(c[0], c[1], c[2], 1.0)))))
+        .collect()
+}
+
+/// The renderer's mesh of a file part: its own normals when they are all usable, else flat
+/// normals of each triangle.
+fn part_mesh(part: &MeshPart) -> Result<Mesh, VizError> {
+    let usable = part.normals.len() == part.positions.len()
+        && part
+            .normals
+            .iter()
+            .all(|n| (n[0] * n[0] + n[1] * n[1] + n[2] * n[2] - 1.0).abs() < 0.1);
+    if usable {
+        return Mesh::new(part.positions.clone(), part.normals.clone(), part.indices.clone());
+    }
+    let soup: Vec<[f32; 3]> = part
+        .indices
+        .iter()
+        .filter_map(|&i| part.positions.get(i as usize).copied())
+        .collect();
+    Mesh::from_triangle_soup(&soup)
+}
+
+/// Unit primitives shared by the parts.
+struct Primitives {
+    unit_box: Arc<Mesh>,
+    unit_cylinder: Arc<Mesh>,
+    unit_sphere: Arc<Mesh>,
+}
+
+/// The visuals (or collision geometry) of `model`'s links, each on its DH frame, coloured
+/// by its URDF material, else its mesh file's colour, else the part of the arm it belongs
+/// to; with what was drawn and what was left out.
 ///
 /// # Errors
 /// [`VizError::InvalidMesh`] for a primitive whose size the renderer refuses (the loader
 /// already rejects non-positive and huge sizes, so in practice never).
-pub fn visuals_from_model(model: &UrdfModel) -> Result<(ArmVisuals, usize), VizError> {
-    let unit_box = Arc::new(Mesh::cuboid(&Vector3::repeat(0.5))?);
-    let unit_cylinder = Arc::new(Mesh::cylinder(0.5, 1.0, 32)?);
-    let unit_sphere = Arc::new(Mesh::sphere(0.5, 24, 12)?);
+#[allow(clippy::too_many_lines, reason = "one pass over the links' elements")]
+pub fn visuals_from_model(
+    model: &UrdfModel,
+    set: GeometrySet,
+    source: &mut dyn MeshSource,
+) -> Result<(ArmVisuals, VisualsReport), VizError> {
+    let unit = Primitives {
+        unit_box: Arc::new(Mesh::cuboid(&Vector3::repeat(0.5))?),
+        unit_cylinder: Arc::new(Mesh::cylinder(0.5, 1.0, 32)?),
+        unit_sphere: Arc::new(Mesh::sphere(0.5, 24, 12)?),
+    };
+    let drivers = gripper_joints(model);
+    let roots = package_roots(model);
+    let mut textures: HashMap<String, Option<Rgba>> = HashMap::new();
+    let mut cache: HashMap<std::path::PathBuf, Result<Drawable, String>> = HashMap::new();
     let mut parts = Vec::new();
-    let mut skipped = 0;
-    for link in &model.links {
-        let (frame, kind) = match link.dh_frame {
-            0 => (FrameRef::Base, PartKind::Pedestal),
-            1 => (FrameRef::Link(0), PartKind::Turntable),
-            2 => (FrameRef::Link(1), PartKind::UpperArm),
-            3 => (FrameRef::Link(2), PartKind::Forearm),
-            4 => (FrameRef::Link(3), PartKind::Wrist),
-            5 => (FrameRef::Link(4), PartKind::Gripper),
-            _ => (FrameRef::Tool, PartKind::Gripper),
+    let mut report = VisualsReport::default();
+    for (li, link) in model.links.iter().enumerate() {
+        let (rigid, steps) = joint_steps(model, li, &drivers);
+        let (frame, kind) = frame_and_kind(model.links[rigid].dh_frame);
+        let frame_from_link = if steps.is_empty() {
+            link.dh_frame_from_link
+        } else {
+            Isometry3::identity()
         };
-        for visual in &link.visuals {
-            let frame_from_mesh = link.dh_frame_from_link * visual.link_from_geometry;
-            let (mesh, scale) = match &visual.geometry {
-                Geometry::Box { size } => (Arc::clone(&unit_box), *size),
-                Geometry::Cylinder { radius, length } => (
-                    Arc::clone(&unit_cylinder),
-                    Vector3::new(2.0 * radius, 2.0 * radius, *length),
-                ),
-                Geometry::Capsule { radius, length } => (
-                    Arc::new(Mesh::capsule(*radius, *length, 24, 8)?),
-                    Vector3::repeat(1.0),
-                ),
-                Geometry::Sphere { radius } => {
-                    (Arc::clone(&unit_sphere), Vector3::repeat(2.0 * radius))
-                }
-                Geometry::Mesh { .. } => {
-                    skipped += 1;
-                    continue;
+        let elements: Vec<(Isometry3<f64>, &Geometry, Option<Rgba>)> = match set {
+            GeometrySet::Visual => link
+                .visuals
+                .iter()
+                .map(|v| {
+                    let material = v.material.as_ref();
+                    let color = material.and_then(|m| m.rgba).map(rgba).or_else(|| {
+                        let texture = material?.texture.as_ref()?;
+                        *textures
+                            .entry(texture.clone())
+                            .or_insert_with(|| texture_color(texture, &roots, source))
+                    });
+                    (v.link_from_geometry, &v.geometry, color)
+                })
+                .collect(),
+            GeometrySet::Collision => link
+                .collisions
+                .iter()
+                .map(|c| (c.link_from_geometry, &c.geometry, None))
+                .collect(),
+        };
+        for (link_from_geometry, geometry, color) in elements {
+            let frame_from_mesh = frame_from_link * link_from_geometry;
+            let place = |mesh: Arc<Mesh>, scale: Vector3<f64>, color: Option<Rgba>, symmetric| {
+                VisualPart {
+                    frame,
+                    frame_from_mesh,
+                    mesh,
+                    scale,
+                    kind,
+                    finger_side: None,
+                    symmetric,
+                    color,
+                    joint_steps: steps.clone(),
                 }
             };
-            parts.push(VisualPart {
-                frame,
-                frame_from_mesh,
-                mesh,
-                scale,
-                kind,
-                finger_side: None,
-                symmetric: !matches!(visual.geometry, Geometry::Capsule { .. }),
-            });
+            match geometry {
+                Geometry::Box { size } => {
+                    parts.push(place(Arc::clone(&unit.unit_box), *size, color, true));
+                    report.primitives += 1;
+                }
+                Geometry::Cylinder { radius, length } => {
+                    let scale = Vector3::new(2.0 * radius, 2.0 * radius, *length);
+                    parts.push(place(Arc::clone(&unit.unit_cylinder), scale, color, true));
+                    report.primitives += 1;
+                }
+                Geometry::Capsule { radius, length } => {
+                    let mesh = Arc::new(Mesh::capsule(*radius, *length, 24, 8)?);
+                    parts.push(place(mesh, Vector3::repeat(1.0), color, false));
+                    report.primitives += 1;
+                }
+                Geometry::Sphere { radius } => {
+                    let scale = Vector3::repeat(2.0 * radius);
+                    parts.push(place(Arc::clone(&unit.unit_sphere), scale, color, true));
+                    report.primitives += 1;
+                }
+                Geometry::Mesh {
+                    path,
+                    reference,
+                    scale,
+                } => {
+                    let loaded = cache.entry(path.clone()).or_insert_with(|| {
+                        source
+                            .mesh(path, reference)
+                            .and_then(|data| to_meshes(&data).map_err(|e| e.to_string()))
+                    });
+                    let meshes = match loaded {
+                        Ok(meshes) => meshes.clone(),
+                        Err(why) => {
+                            report.skipped.push(format!("{}: {why}", link.name));
+                            continue;
+                        }
+                    };
+                    let triangles: usize = meshes.iter().map(|(m, _)| m.triangle_count()).sum();
+                    if report.mesh_triangles + triangles > MAX_ROBOT_TRIANGLES {
+                        report.skipped.push(format!(
+                            "{}: {reference}: more than the {MAX_ROBOT_TRIANGLES} triangles drawn for one robot",
+                            link.name
+                        ));
+                        continue;
+                    }
+                    report.mesh_triangles += triangles;
+                    report.meshes += 1;
+                    for (mesh, own) in meshes {
+                        parts.push(place(mesh, *scale, color.or(own), false));
+                    }
+                }
+            }
         }
     }
+    let gripper_joints = drivers.iter().map(|&ji| gripper_joint(model, ji)).collect();
     if parts.is_empty() {
-        return Ok((ArmVisuals::primitives(&model.arm)?, skipped));
+        report.look_alike = true;
+        return Ok((ArmVisuals::primitives(&model.arm)?, report));
     }
-    Ok((ArmVisuals { parts }, skipped))
+    Ok((
+        ArmVisuals {
+            parts,
+            gripper_joints,
+        },
+        report,
+    ))
 }
 
 /// Replaces the viewer's arm by the one `xml` describes (`name` is the file's name, for
-/// messages), keeping the view options and the camera's direction. On error the state is
-/// unchanged.
+/// messages), with meshes from `source`, keeping the view options and the camera's
+/// direction. On error the state is unchanged.
 ///
 /// # Errors
 /// [`AppError::Urdf`] with the loader's reason: malformed XML, not an arm of the family,
-/// meshes that cannot be resolved, too large.
+/// too large.
 pub fn load_urdf_text(
     state: &mut AppState,
     name: &str,
     xml: &str,
+    source: &mut dyn MeshSource,
 ) -> Result<LoadSummary, AppError> {
     let urdf_error = |reason: String| AppError::Urdf {
         path: name.into(),
@@ -124,37 +478,8 @@ pub fn load_urdf_text(
         ..UrdfOptions::default()
     };
     let model = load_urdf_str(xml, &options).map_err(|e| urdf_error(e.to_string()))?;
-    let (visuals, meshes_skipped) = visuals_from_model(&model)?;
-    let summary = LoadSummary {
-        robot: model.name.clone(),
-        primitives: if has_primitives(&model) {
-            visuals.parts.len()
-        } else {
-            0
-        },
-        meshes_skipped,
-    };
-    let mut next = AppState::new(model.arm)?;
-    next.visuals = visuals;
-    next.model_source = format!("{name} ({summary})");
-    next.options = state.options;
-    next.mode = state.mode;
-    next.gripper_mm = state.gripper_mm;
-    next.camera.yaw_rad = state.camera.yaw_rad;
-    next.camera.pitch_rad = state.camera.pitch_rad;
-    if next.mode == crate::app::state::Mode::Ik {
-        next.solve();
-    }
-    *state = next;
+    let summary = state.replace_with_model(&model, name, source)?;
     Ok(summary)
-}
-
-fn has_primitives(model: &UrdfModel) -> bool {
-    model
-        .links
-        .iter()
-        .flat_map(|l| &l.visuals)
-        .any(|v| !matches!(v.geometry, Geometry::Mesh { .. }))
 }
 
 #[cfg(test)]
@@ -167,8 +492,8 @@ mod tests {
     #[test]
     fn the_shipped_urdf_loads_with_its_primitives() {
         let mut state = AppState::new(Arm::lab_volt_5150()).unwrap();
-        let summary = load_urdf_text(&mut state, "lv5150.urdf", LV5150).unwrap();
-        assert!(summary.primitives > 5, "{summary}");
+        let summary = load_urdf_text(&mut state, "lv5150.urdf", LV5150, &mut NoMeshes).unwrap();
+        assert!(summary.visuals.primitives > 5, "{summary}");
         assert!(state.model_source.contains("lv5150.urdf"));
         let q = state.q();
         let preset = Arm::lab_volt_5150();
@@ -182,7 +507,7 @@ mod tests {
         let mut state = AppState::new(Arm::lab_volt_5150()).unwrap();
         let before = state.model_source.clone();
         for text in ["", "<robot", "<robot name='x'/>", "\u{0}\u{ffff}"] {
-            assert!(load_urdf_text(&mut state, "bad.urdf", text).is_err());
+            assert!(load_urdf_text(&mut state, "bad.urdf", text, &mut NoMeshes).is_err());
         }
         assert_eq!(state.model_source, before);
     }

@@ -55,7 +55,7 @@ pub fn arm_scene(arm: &Arm, visuals: &ArmVisuals, q: &lv5150_kin::Joints) -> Sce
             arm,
             visuals,
             q,
-            gripper_opening_m: 0.0,
+            gripper: lv5150_viz::app::arm_scene::Gripper::CLOSED,
             target: None,
             candidates: None,
             chosen: None,
