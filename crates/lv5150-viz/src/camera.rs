@@ -125,7 +125,11 @@ impl OrbitCamera {
         if !(radius.is_finite() && centre.coords.iter().all(|c| c.is_finite())) {
             return;
         }
-        let aspect = if aspect.is_finite() && aspect > 0.0 { aspect } else { 1.0 };
+        let aspect = if aspect.is_finite() && aspect > 0.0 {
+            aspect
+        } else {
+            1.0
+        };
         let half_v = self.vertical_fov_rad / 2.0;
         let half_h = (half_v.tan() * aspect).atan();
         let half = half_v.min(half_h);

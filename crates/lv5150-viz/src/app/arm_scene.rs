@@ -126,7 +126,8 @@ impl VisualPart {
         }
         let mut frame_from_mesh = self.frame_from_mesh;
         if let Some(side) = self.finger_side {
-            frame_from_mesh.translation.vector.y += side * (opening_m / 2.0 + FINGER_HALF_THICKNESS_M);
+            frame_from_mesh.translation.vector.y +=
+                side * (opening_m / 2.0 + FINGER_HALF_THICKNESS_M);
         }
         pose * frame_from_mesh
     }
@@ -187,7 +188,11 @@ impl GripperJoint {
     /// The joint's value at an opening `fraction` (0 closed, 1 open).
     #[must_use]
     pub fn value_at(&self, fraction: f64) -> f64 {
-        let t = if fraction.is_finite() { fraction.clamp(0.0, 1.0) } else { 0.0 };
+        let t = if fraction.is_finite() {
+            fraction.clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         self.closed + t * (self.open - self.closed)
     }
 }

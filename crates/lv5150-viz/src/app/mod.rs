@@ -138,7 +138,10 @@ pub fn load_urdf(state: &mut state::AppState, path: &std::path::Path) -> Result<
 ///
 /// # Errors
 /// As [`load_urdf`].
-pub fn load_urdf_request(state: &mut state::AppState, request: &UrdfRequest) -> Result<(), AppError> {
+pub fn load_urdf_request(
+    state: &mut state::AppState,
+    request: &UrdfRequest,
+) -> Result<(), AppError> {
     let model = load_urdf_model(request)?;
     let path = &request.path;
     let name = path.file_name().map_or_else(

@@ -305,7 +305,11 @@ fn gripper_control(ui: &mut egui::Ui, state: &mut AppState) {
         );
         ui.end_row();
     } else if let Some(first) = visuals.gripper_joints.first().cloned() {
-        let names: Vec<&str> = visuals.gripper_joints.iter().map(|j| j.name.as_str()).collect();
+        let names: Vec<&str> = visuals
+            .gripper_joints
+            .iter()
+            .map(|j| j.name.as_str())
+            .collect();
         let value = first.value_at(state.gripper_fraction);
         let shown = if first.prismatic {
             format!("{:.1} mm", value * 1e3)

@@ -616,7 +616,12 @@ impl WebViewer {
     /// # Errors
     /// The loader's reason (malformed, not an arm of the family, meshes); the arm stays.
     pub fn load_urdf(&mut self, name: &str, text: &str) -> Result<String, JsValue> {
-        match load_urdf_text(&mut self.state, name, text, &mut super::urdf_visuals::NoMeshes) {
+        match load_urdf_text(
+            &mut self.state,
+            name,
+            text,
+            &mut super::urdf_visuals::NoMeshes,
+        ) {
             Ok(summary) => {
                 self.state.status = format!("opened {name}: {summary}");
                 Ok(summary.to_string())

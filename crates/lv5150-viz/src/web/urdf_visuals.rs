@@ -17,9 +17,7 @@ use lv5150_kin::urdf::{Geometry, JointKind, UrdfModel, UrdfOptions, load_urdf_st
 use nalgebra::{Isometry3, Vector3};
 
 use crate::app::AppError;
-use crate::app::arm_scene::{
-    ArmVisuals, FrameRef, GripperJoint, JointStep, PartKind, VisualPart,
-};
+use crate::app::arm_scene::{ArmVisuals, FrameRef, GripperJoint, JointStep, PartKind, VisualPart};
 use crate::app::state::AppState;
 use crate::{Mesh, Rgba, VizError};
 
@@ -120,7 +118,12 @@ fn texture_color(
     }
     #[allow(clippy::cast_possible_truncation, reason = "a colour channel in 0..=1")]
     let channel = |s: f64| (s / n / 255.0) as f32;
-    Some(Rgba::new(channel(sum[0]), channel(sum[1]), channel(sum[2]), 1.0))
+    Some(Rgba::new(
+        channel(sum[0]),
+        channel(sum[1]),
+        channel(sum[2]),
+        1.0,
+    ))
 }
 
 /// No mesh files at all (a URDF text without its folder).
@@ -129,7 +132,9 @@ pub struct NoMeshes;
 
 impl MeshSource for NoMeshes {
     fn mesh(&mut self, _path: &Path, reference: &str) -> Result<MeshData, String> {
-        Err(format!("{reference}: no mesh files were given with the URDF"))
+        Err(format!(
+            "{reference}: no mesh files were given with the URDF"
+        ))
     }
 }
 
@@ -166,7 +171,12 @@ impl std::fmt::Display for VisualsReport {
             self.meshes, self.mesh_triangles, self.primitives
         )?;
         if !self.skipped.is_empty() {
-            write!(f, "; {} not drawn: {}", self.skipped.len(), self.skipped.join("; "))?;
+            write!(
+                f,
+                "; {} not drawn: {}",
+                self.skipped.len(),
+                self.skipped.join("; ")
+            )?;
         }
         if self.look_alike {
             write!(f, "; showing primitives sized from its DH lengths")?;
@@ -211,7 +221,10 @@ pub fn gripper_joints(model: &UrdfModel) -> Vec<usize> {
     for link in &model.links {
         for &ji in &link.moving_joints {
             let j = &model.joints[ji];
-            if j.kind.is_single_dof() && j.mimic.is_none() && j.arm_joint.is_none() && !out.contains(&ji)
+            if j.kind.is_single_dof()
+                && j.mimic.is_none()
+                && j.arm_joint.is_none()
+                && !out.contains(&ji)
             {
                 out.push(ji);
             }
@@ -290,7 +303,12 @@ type Drawable = Vec<(Arc<Mesh>, Option<Rgba>)>;
 fn to_meshes(data: &MeshData) -> Result<Drawable, VizError> {
     data.parts
         .iter()
-        .map(|part| Ok((Arc::new(part_mesh(part)?), part.rgba.map(|c| Rgba::new(c[0], c[1], c[2], 1.0)))))
+        .map(|part| {
+            Ok((
+                Arc::new(part_mesh(part)?),
+                part.rgba.map(|c| Rgba::new(c[0], c[1], c[2], 1.0)),
+            ))
+        })
         .collect()
 }
 
@@ -303,7 +321,11 @@ fn part_mesh(part: &MeshPart) -> Result<Mesh, VizError> {
             .iter()
             .all(|n| (n[0] * n[0] + n[1] * n[1] + n[2] * n[2] - 1.0).abs() < 0.1);
     if usable {
-        return Mesh::new(part.positions.clone(), part.normals.clone(), part.indices.clone());
+        return Mesh::new(
+            part.positions.clone(),
+            part.normals.clone(),
+            part.indices.clone(),
+        );
     }
     let soup: Vec<[f32; 3]> = part
         .indices
@@ -315,9 +337,9 @@ fn part_mesh(part: &MeshPart) -> Result<Mesh, VizError> {
 
 /// Unit primitives shared by the parts.
 struct Primitives {
-    unit_box: Arc<Mesh>,
-    unit_cylinder: Arc<Mesh>,
-    unit_sphere: Arc<Mesh>,
+    cuboid: Arc<Mesh>,
+    cylinder: Arc<Mesh>,
+    sphere: Arc<Mesh>,
 }
 
 /// The visuals (or collision geometry) of `model`'s links, each on its DH frame, coloured
@@ -334,9 +356,9 @@ pub fn visuals_from_model(
     source: &mut dyn MeshSource,
 ) -> Result<(ArmVisuals, VisualsReport), VizError> {
     let unit = Primitives {
-        unit_box: Arc::new(Mesh::cuboid(&Vector3::repeat(0.5))?),
-        unit_cylinder: Arc::new(Mesh::cylinder(0.5, 1.0, 32)?),
-        unit_sphere: Arc::new(Mesh::sphere(0.5, 24, 12)?),
+        cuboid: Arc::new(Mesh::cuboid(&Vector3::repeat(0.5))?),
+        cylinder: Arc::new(Mesh::cylinder(0.5, 1.0, 32)?),
+        sphere: Arc::new(Mesh::sphere(0.5, 24, 12)?),
     };
     let drivers = gripper_joints(model);
     let roots = package_roots(model);
@@ -375,8 +397,8 @@ pub fn visuals_from_model(
         };
         for (link_from_geometry, geometry, color) in elements {
             let frame_from_mesh = frame_from_link * link_from_geometry;
-            let place = |mesh: Arc<Mesh>, scale: Vector3<f64>, color: Option<Rgba>, symmetric| {
-                VisualPart {
+            let place =
+                |mesh: Arc<Mesh>, scale: Vector3<f64>, color: Option<Rgba>, symmetric| VisualPart {
                     frame,
                     frame_from_mesh,
                     mesh,
@@ -386,16 +408,15 @@ pub fn visuals_from_model(
                     symmetric,
                     color,
                     joint_steps: steps.clone(),
-                }
-            };
+                };
             match geometry {
                 Geometry::Box { size } => {
-                    parts.push(place(Arc::clone(&unit.unit_box), *size, color, true));
+                    parts.push(place(Arc::clone(&unit.cuboid), *size, color, true));
                     report.primitives += 1;
                 }
                 Geometry::Cylinder { radius, length } => {
                     let scale = Vector3::new(2.0 * radius, 2.0 * radius, *length);
-                    parts.push(place(Arc::clone(&unit.unit_cylinder), scale, color, true));
+                    parts.push(place(Arc::clone(&unit.cylinder), scale, color, true));
                     report.primitives += 1;
                 }
                 Geometry::Capsule { radius, length } => {
@@ -405,7 +426,7 @@ pub fn visuals_from_model(
                 }
                 Geometry::Sphere { radius } => {
                     let scale = Vector3::repeat(2.0 * radius);
-                    parts.push(place(Arc::clone(&unit.unit_sphere), scale, color, true));
+                    parts.push(place(Arc::clone(&unit.sphere), scale, color, true));
                     report.primitives += 1;
                 }
                 Geometry::Mesh {
