@@ -39,6 +39,9 @@ pub struct RobotArgs {
     /// A robot description (URDF) to use instead of the built-in Lab-Volt 5150.
     #[arg(long, value_name = "FILE")]
     pub urdf: Option<PathBuf>,
+    /// With --urdf: the link whose frame is the base frame (default: the root link).
+    #[arg(long, value_name = "LINK", requires = "urdf")]
+    pub base_link: Option<String>,
     /// With --urdf: the link whose frame is the tool frame (default: the loader's rule).
     #[arg(long, value_name = "LINK", requires = "urdf")]
     pub tool_link: Option<String>,
@@ -54,6 +57,7 @@ impl RobotArgs {
         self.urdf.as_ref().map(|path| super::UrdfRequest {
             path: path.clone(),
             tool_link: self.tool_link.clone(),
+            base_link: self.base_link.clone(),
         })
     }
 

@@ -100,6 +100,8 @@ pub struct UrdfRequest {
     pub path: std::path::PathBuf,
     /// The tool link (`None`: the loader's rule).
     pub tool_link: Option<String>,
+    /// The base link (`None`: the root link).
+    pub base_link: Option<String>,
 }
 
 /// Loads a URDF file with the core's loader.
@@ -109,6 +111,7 @@ pub struct UrdfRequest {
 pub fn load_urdf_model(request: &UrdfRequest) -> Result<lv5150_kin::urdf::UrdfModel, AppError> {
     let mut options = lv5150_kin::urdf::UrdfOptions::default();
     options.tool_link.clone_from(&request.tool_link);
+    options.base_link.clone_from(&request.base_link);
     // The loader bounds the file (size, depth, no entities) before parsing and resolves
     // meshes next to the file only.
     lv5150_kin::urdf::load_urdf(&request.path, &options).map_err(|e| AppError::Urdf {

@@ -213,24 +213,11 @@ fn frame_and_kind(k: usize) -> (FrameRef, PartKind) {
     }
 }
 
-/// The joints the gripper control drives: single-DOF joints that are not arm joints nor
-/// mimics and move some link relative to its DH frame (fingers, a jaw).
+/// The joints the gripper control drives: the loader's gripper joints (driven joints below
+/// the arm's fifth joint; mimic joints follow them).
 #[must_use]
 pub fn gripper_joints(model: &UrdfModel) -> Vec<usize> {
-    let mut out: Vec<usize> = Vec::new();
-    for link in &model.links {
-        for &ji in &link.moving_joints {
-            let j = &model.joints[ji];
-            if j.kind.is_single_dof()
-                && j.mimic.is_none()
-                && j.arm_joint.is_none()
-                && !out.contains(&ji)
-            {
-                out.push(ji);
-            }
-        }
-    }
-    out
+    model.gripper_joints.clone()
 }
 
 fn gripper_joint(model: &UrdfModel, ji: usize) -> GripperJoint {
@@ -461,6 +448,14 @@ pub fn visuals_from_model(
                     }
                 }
             }
+        }
+    }
+    for missing in &model.missing_meshes {
+        if missing.collision == (set == GeometrySet::Collision) {
+            report.skipped.push(format!(
+                "{}: {}: {}",
+                missing.link, missing.reference, missing.reason
+            ));
         }
     }
     let gripper_joints = drivers.iter().map(|&ji| gripper_joint(model, ji)).collect();
