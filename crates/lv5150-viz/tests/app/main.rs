@@ -13,4 +13,5 @@
 mod cli;
 mod common;
 mod pixels;
+mod robots;
 mod viewer;
