@@ -438,3 +438,54 @@ fn render_takes_a_urdf_and_a_bad_tool_link_is_explained() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("nope"));
 }
+
+#[test]
+fn collision_shows_the_collision_geometry_instead_of_the_visuals() {
+    let Some(path) = robot("youbot_arm/youbot_arm.urdf") else {
+        return;
+    };
+    let mut state = state_of(&path);
+    let visual_triangles: usize = state
+        .scene()
+        .instances
+        .iter()
+        .map(|i| i.mesh.triangle_count())
+        .sum();
+    state.show_collision = true;
+    let collision_triangles: usize = state
+        .scene()
+        .instances
+        .iter()
+        .map(|i| i.mesh.triangle_count())
+        .sum();
+    // The youBot's collision meshes are its convex hulls: far fewer triangles.
+    assert!(collision_triangles > 100, "{collision_triangles}");
+    assert!(
+        collision_triangles * 2 < visual_triangles,
+        "{collision_triangles} vs {visual_triangles}"
+    );
+    // And through the command line.
+    let dir = crate::common::scratch("robots");
+    let (visual, collision) = (dir.join("yb_visual.png"), dir.join("yb_collision.png"));
+    for (png, extra) in [(&visual, None), (&collision, Some("--collision"))] {
+        let mut args = vec![
+            "render",
+            "--urdf",
+            path.to_str().unwrap(),
+            "--joints-deg",
+            "169,80,-120,160,169",
+            "--size",
+            "320x200",
+            "--out",
+            png.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        run(&args);
+    }
+    let (a, b) = (
+        image::open(&visual).unwrap().to_rgba8(),
+        image::open(&collision).unwrap().to_rgba8(),
+    );
+    let differ = a.pixels().zip(b.pixels()).filter(|(x, y)| x != y).count();
+    assert!(differ > 500, "{differ} pixels differ");
+}
