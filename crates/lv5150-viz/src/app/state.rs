@@ -214,6 +214,9 @@ pub struct AppState {
     pub is_lab_volt: bool,
     /// Opening of the file's gripper joints, 0 closed to 1 open.
     pub gripper_fraction: f64,
+    /// The camera should be fitted to the arm at the next frame, when the view's size is
+    /// known (after a new arm).
+    pub fit_pending: bool,
     /// FK or IK.
     pub mode: Mode,
     /// The arm's configuration (deg), what FK mode edits and what a move starts from.
@@ -276,6 +279,7 @@ impl AppState {
             },
             is_lab_volt,
             gripper_fraction: 0.5,
+            fit_pending: false,
             mode: Mode::Fk,
             joints_deg: joints_to_deg(&home),
             gripper_mm: 20.0,
@@ -642,6 +646,7 @@ impl AppState {
         next.camera.yaw_rad = self.camera.yaw_rad;
         next.camera.pitch_rad = self.camera.pitch_rad;
         next.fit_camera(16.0 / 9.0);
+        next.fit_pending = true;
         if next.mode == Mode::Ik {
             next.solve();
         }

@@ -192,7 +192,8 @@ pub fn show(
     egui::CentralPanel::no_frame().show(ui, |ui| {
         view_3d(ui, state, ui_state, view, &mut requests);
     });
-    if requests.fit {
+    if requests.fit || state.fit_pending {
+        state.fit_pending = false;
         let [w, h] = requests.view_size_px;
         state.fit_camera(f64::from(w.max(1)) / f64::from(h.max(1)));
     }
