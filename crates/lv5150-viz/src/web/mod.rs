@@ -11,6 +11,7 @@
 //! The two modules above are target-independent, so the native tests cover them.
 
 pub mod config;
+pub mod robot_files;
 pub mod urdf_visuals;
 
 #[cfg(target_arch = "wasm32")]

@@ -489,3 +489,50 @@ fn collision_shows_the_collision_geometry_instead_of_the_visuals() {
     let differ = a.pixels().zip(b.pixels()).filter(|(x, y)| x != y).count();
     assert!(differ > 500, "{differ} pixels differ");
 }
+
+/// Every file under `dir`, keyed by its path relative to `dir`'s parent (as a dropped
+/// folder gives them).
+fn folder_as_files(dir: &std::path::Path) -> lv5150_viz::web::robot_files::RobotFiles {
+    let mut files = lv5150_viz::web::robot_files::RobotFiles::new();
+    let root = dir.parent().unwrap();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                let rel = path
+                    .strip_prefix(root)
+                    .unwrap()
+                    .to_string_lossy()
+                    .into_owned();
+                files.add(&rel, std::fs::read(&path).unwrap()).unwrap();
+            }
+        }
+    }
+    files
+}
+
+#[test]
+fn a_robot_folder_given_as_files_shows_as_from_the_disk() {
+    for file in ["so101/so101.urdf", "wx250/wx250.urdf"] {
+        let Some(path) = robot(file) else { return };
+        let from_disk = state_of(&path);
+        let files = folder_as_files(path.parent().unwrap());
+        let mut state = AppState::new(lv5150_kin::Arm::lab_volt_5150()).unwrap();
+        let summary = lv5150_viz::web::robot_files::load_robot_files(&mut state, &files).unwrap();
+        assert!(summary.visuals.skipped.is_empty(), "{summary}");
+        assert!(summary.visuals.meshes >= 9, "{summary}");
+        // The same parts at the same places as the robot read from the disk.
+        let (a, b) = (from_disk.scene(), state.scene());
+        assert_eq!(a.instances.len(), b.instances.len(), "{file}");
+        for (x, y) in a.instances.iter().zip(&b.instances) {
+            let d = (x.world_from_mesh.translation.vector - y.world_from_mesh.translation.vector)
+                .norm();
+            assert!(d < 1e-12, "{file}: a part is {d} m away");
+            assert_eq!(x.mesh.triangle_count(), y.mesh.triangle_count());
+            assert_eq!(x.color, y.color);
+        }
+    }
+}
