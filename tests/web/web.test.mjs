@@ -9,7 +9,8 @@
 // a corner of the 3D view is background; changing the joints moves the gripper.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { mkdtempSync, rmSync } from 'node:fs';
+import { existsSync, mkdtempSync, rmSync } from 'node:fs';
+import { execFileSync } from 'node:child_process';
 import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -260,7 +261,7 @@ test('webgl2: Table 2 presets, the move animation, a URDF from the file picker',
   await page.setInputFiles('#urdf-file', join(here, '../../assets/lv5150/lv5150.urdf'));
   await page.waitForFunction(() => window.lv5150.state().model.includes('lv5150.urdf'), null, { timeout: 30_000 });
   const loaded = await page.evaluate(() => window.lv5150.nextFrame());
-  assert.match(loaded.model, /primitive visuals/);
+  assert.match(loaded.model, /primitives/);
   // A file that is not a URDF: an explanation, the arm stays.
   await page.setInputFiles('#urdf-file', { name: 'bad.urdf', mimeType: 'text/xml', buffer: Buffer.from('<robot name="x"><link') });
   await page.waitForFunction(() => /cannot/i.test(window.lv5150.state().status), null, { timeout: 30_000 });
@@ -295,3 +296,79 @@ test('without WebGPU and WebGL2 the page says so (no blank page)', async () => {
     await bare.close();
   }
 });
+
+// Real robots with their meshes: the SO-101 folder of ../shared/robots (served under
+// robots/ by scripts/test-web, never copied into the project), through ?urdf= and as a .zip
+// from the file picker. Its printed parts are yellow (1.0, 0.82, 0.12), its servos near-black.
+const SO101 = join(here, '../../../shared/robots/so101');
+
+/** Pixels of the 3D view that show the SO-101's yellow print. */
+function yellowPixels(img, view) {
+  let n = 0;
+  for (let y = Math.round(view.y); y < Math.round(view.y + view.height); y += 2) {
+    for (let x = Math.round(view.x); x < Math.round(view.x + view.width); x += 2) {
+      const [r, g, b] = img.pixel(x, y);
+      if (r > 150 && g > 100 && b < 90 && r - b > 100) n++;
+    }
+  }
+  return n;
+}
+
+let so101Zip = null;
+function so101AsZip() {
+  if (!so101Zip) {
+    const dir = mkdtempSync(join(tmpdir(), 'lv5150-zip-'));
+    profiles.push(dir);
+    so101Zip = join(dir, 'so101.zip');
+    // Python's zipfile: deflated, the folder as its top entry.
+    execFileSync('python3', ['-c', `
+import os, sys, zipfile
+src, out = sys.argv[1], sys.argv[2]
+with zipfile.ZipFile(out, 'w', zipfile.ZIP_DEFLATED) as z:
+    for root, _, files in os.walk(src):
+        for f in files:
+            p = os.path.join(root, f)
+            z.write(p, os.path.relpath(p, os.path.dirname(src)))
+`, SO101, so101Zip]);
+  }
+  return so101Zip;
+}
+
+function checkSo101(state, img, how) {
+  assert.equal(state.robot, 'so101', `${how}: the robot's name (${state.model})`);
+  assert.equal(state.is_lab_volt, false);
+  assert.match(state.model, /13 meshes/, `${how}: ${state.model}`);
+  assert.doesNotMatch(state.model, /not drawn/, `${how}: ${state.model}`);
+  const yellow = yellowPixels(img, state.view_css);
+  assert.ok(yellow > 500, `${how}: ${yellow} yellow mesh pixels (sampled every 2nd)`);
+}
+
+for (const backend of BACKENDS) {
+  test(`${backend.name}: the SO-101 with its meshes, through ?urdf= and as a zip`, { skip: !existsSync(SO101) && 'no ../shared/robots/so101' }, async (t) => {
+    const sep = backend.query ? '&' : '?';
+    const { page, errors } = await open(context, `${backend.query}${sep}urdf=robots/so101/so101.urdf`);
+    const t0 = Date.now();
+    const summary = await page.evaluate(() => window.lv5150.robotReady);
+    t.diagnostic(`${backend.name}: ?urdf= loaded in ${Date.now() - t0} ms: ${JSON.stringify(summary)}`);
+    assert.equal(typeof summary, 'string', `loaded: ${JSON.stringify(summary)}`);
+    const s1 = await page.evaluate(() => window.lv5150.nextFrame());
+    assert.equal(s1.backend, backend.expect);
+    assert.match(await page.title(), /so101/);
+    checkSo101(s1, await shot(page), '?urdf=');
+
+    // The same robot as a zip from the file picker, after the Lab-Volt's URDF.
+    await page.setInputFiles('#urdf-file', join(here, '../../assets/lv5150/lv5150.urdf'));
+    await page.waitForFunction(() => window.lv5150.state().model.includes('lv5150.urdf'), null, { timeout: 30_000 });
+    await page.setInputFiles('#urdf-file', so101AsZip());
+    await page.waitForFunction(() => window.lv5150.state().robot === 'so101', null, { timeout: 120_000 });
+    const s2 = await page.evaluate(() => window.lv5150.nextFrame());
+    checkSo101(s2, await shot(page), 'zip');
+
+    // A zip that is not one: a sentence, the robot stays.
+    await page.setInputFiles('#urdf-file', { name: 'broken.zip', mimeType: 'application/zip', buffer: Buffer.from('PK not really') });
+    await page.waitForFunction(() => /cannot open broken\.zip/.test(window.lv5150.state().status), null, { timeout: 30_000 });
+    assert.equal((await page.evaluate(() => window.lv5150.state())).robot, 'so101');
+    assert.deepEqual(errors, [], 'no console errors');
+    await page.close();
+  });
+}

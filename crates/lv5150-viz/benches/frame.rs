@@ -129,5 +129,60 @@ fn cli_render(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, frame, cli_render);
+/// The WidowX-250 of `../shared/robots` with all its meshes against the primitive Lab-Volt,
+/// in the same run: the frame (1280×720, the arm in FK mode, floor and axes; meshes uploaded
+/// once and drawn instanced) and the loading of the robot's file and meshes. Skipped when the
+/// shared robots are absent.
+fn meshes(c: &mut Criterion) {
+    let urdf = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/robots/wx250/wx250.urdf");
+    if !urdf.is_file() {
+        eprintln!("skipping the mesh benchmarks: {} is absent", urdf.display());
+        return;
+    }
+    let request = lv5150_viz::app::UrdfRequest {
+        path: urdf,
+        ..lv5150_viz::app::UrdfRequest::default()
+    };
+    let lab_volt = AppState::new(Arm::lab_volt_5150()).unwrap();
+    let mut wx250 = lab_volt.clone();
+    lv5150_viz::app::load_urdf_request(&mut wx250, &request).unwrap();
+    wx250.joints_deg = [20.0, -20.0, 30.0, 30.0, 20.0];
+    let context = RenderContext::headless().expect("a GPU or lavapipe");
+    let mut renderer = Renderer::new(&context);
+    let mut group = c.benchmark_group("meshes_1280x720");
+    group.sample_size(20);
+    for (name, state) in [
+        ("frame_lab_volt_primitives", &lab_volt),
+        ("frame_wx250_meshes", &wx250),
+    ] {
+        let scene = state.scene();
+        eprintln!(
+            "{name}: {} instances, {} triangles",
+            scene.instances.len(),
+            scene
+                .instances
+                .iter()
+                .map(|i| i.mesh.triangle_count())
+                .sum::<usize>()
+        );
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                renderer
+                    .render_to_image(&state.scene(), &state.camera, WIDTH, HEIGHT)
+                    .unwrap()
+            });
+        });
+    }
+    group.bench_function("load_wx250_with_meshes", |b| {
+        b.iter(|| {
+            let mut state = lab_volt.clone();
+            lv5150_viz::app::load_urdf_request(&mut state, &request).unwrap();
+            state
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(benches, frame, cli_render, meshes);
 criterion_main!(benches);

@@ -1,11 +1,13 @@
 // The lv5150 web viewer's page: loads the wasm module, opens the viewer on the canvas
 // (WebGPU, else WebGL2), forwards DOM input, runs the frame loop, and publishes
 // `window.lv5150` for scripts and tests. All the logic is in Rust (src/web/entry.rs).
-import init, { WebViewer } from './lv5150_viz.js';
+import init, { WebViewer, urdf_file_references as urdfFileReferences } from './lv5150_viz.js';
 
 const messageBox = document.getElementById('message');
 const openButton = document.getElementById('open-urdf');
 const fileInput = document.getElementById('urdf-file');
+const folderInput = document.getElementById('robot-folder');
+const openFolderButton = document.getElementById('open-folder');
 
 let viewer = null;
 let readyResolve;
@@ -17,6 +19,7 @@ function fatal(text) {
   messageBox.classList.add('error');
   messageBox.hidden = false;
   openButton.hidden = true;
+  openFolderButton.hidden = true;
   api.error = text;
   readyResolve({ error: text });
   for (const w of frameWaiters.splice(0)) w.reject(new Error(text));
@@ -65,6 +68,27 @@ const api = {
     kick();
     return summary;
   },
+  /** A robot from a `.zip` (its URDF and meshes); returns a summary. */
+  loadZip(bytes, name = 'robot.zip') {
+    const summary = need().load_zip(String(name), new Uint8Array(bytes));
+    kick();
+    return summary;
+  },
+  /** A robot from files `[{ path, bytes }]` (a folder's contents); returns a summary. */
+  loadFiles(files) {
+    const v = need();
+    v.begin_files();
+    for (const f of files) v.add_file(String(f.path), new Uint8Array(f.bytes));
+    const summary = v.finish_files();
+    kick();
+    return summary;
+  },
+  /** A robot from a same-origin URDF URL and the meshes next to it; resolves to a summary. */
+  loadUrl: (url) => loadUrdfUrl(String(url)),
+  setCollision: (on) => act((v) => v.set_collision(Boolean(on))),
+  fit: () => act((v) => v.fit()),
+  /** Resolves when the robot of `?urdf=` is loaded (to its summary, or `{ error }`). */
+  robotReady: null,
   /** Resolves after the next frame that drew the 3D view. */
   nextFrame: () => new Promise((resolve, reject) => {
     if (api.error) { reject(new Error(api.error)); return; }
@@ -100,6 +124,8 @@ function tick(timeMs) {
     try { v.free(); } catch { /* already gone */ }
     return;
   }
+  const title = `lv5150 — ${viewer.robot_name()}`;
+  if (document.title !== title) document.title = title;
   const cursor = viewer.cursor();
   if (cursor !== lastCursor) { canvas.style.cursor = cursor; lastCursor = cursor; }
   const copied = viewer.take_copied_text();
@@ -112,6 +138,7 @@ function tick(timeMs) {
       api.firstFrameMs = first * 1000;
       messageBox.hidden = true;
       openButton.hidden = false;
+      openFolderButton.hidden = false;
       readyResolve(api.state());
     }
     for (const w of frameWaiters.splice(0)) w.resolve(api.state());
@@ -218,43 +245,147 @@ function wireInput() {
   new ResizeObserver(sizeCanvas).observe(canvas);
   window.addEventListener('resize', sizeCanvas);
 
-  // Another robot description: the file picker, or a file dropped on the page.
+  // Another robot: the file picker (a URDF, a zip, or a URDF and its meshes), the folder
+  // picker, or files and folders dropped on the page.
   fileInput.addEventListener('change', () => {
-    const file = fileInput.files && fileInput.files[0];
-    if (file) openFiles([file]);
+    const files = fileInput.files ? Array.from(fileInput.files) : [];
+    if (files.length) openFiles(files.map((f) => ({ path: f.name, file: f })));
     fileInput.value = '';
+  });
+  folderInput.addEventListener('change', () => {
+    const files = folderInput.files ? Array.from(folderInput.files) : [];
+    if (files.length) openFiles(files.map((f) => ({ path: f.webkitRelativePath || f.name, file: f })));
+    folderInput.value = '';
   });
   document.addEventListener('dragover', (e) => {
     e.preventDefault();
     document.body.classList.add('dragging');
   });
   document.addEventListener('dragleave', () => document.body.classList.remove('dragging'));
-  document.addEventListener('drop', (e) => {
+  document.addEventListener('drop', async (e) => {
     e.preventDefault();
     document.body.classList.remove('dragging');
-    const files = e.dataTransfer ? Array.from(e.dataTransfer.files) : [];
+    const entries = e.dataTransfer
+      ? Array.from(e.dataTransfer.items || []).map((i) => i.webkitGetAsEntry && i.webkitGetAsEntry()).filter(Boolean)
+      : [];
+    let files;
+    if (entries.length) {
+      files = [];
+      for (const entry of entries) await walkEntry(entry, files);
+    } else {
+      files = (e.dataTransfer ? Array.from(e.dataTransfer.files) : []).map((f) => ({ path: f.name, file: f }));
+    }
     if (files.length) openFiles(files);
   });
 }
 
-const MAX_URDF_BYTES = 8 * 1024 * 1024;
+/** Collects the files under a dropped entry as `{ path, file }`, paths from the drop's root. */
+async function walkEntry(entry, out) {
+  if (out.length > MAX_FILES) return;
+  if (entry.isFile) {
+    const file = await new Promise((resolve, reject) => entry.file(resolve, reject));
+    out.push({ path: entry.fullPath.replace(/^\//, ''), file });
+  } else if (entry.isDirectory) {
+    const reader = entry.createReader();
+    for (;;) {
+      const batch = await new Promise((resolve, reject) => reader.readEntries(resolve, reject));
+      if (!batch.length) break;
+      for (const child of batch) await walkEntry(child, out);
+    }
+  }
+}
 
-async function openFiles(files) {
+const MAX_URDF_BYTES = 8 * 1024 * 1024;
+const MAX_FILES = 4096;
+const MAX_FILE_BYTES = 64 * 1024 * 1024;
+
+function say(text) {
+  if (viewer) { viewer.set_status(text); kick(); }
+}
+
+/** Opens what was picked or dropped: a lone URDF, a zip, or a folder's files. */
+async function openFiles(items) {
   if (!viewer) return;
-  const urdf = files.find((f) => /\.(urdf|xml)$/i.test(f.name)) || files[0];
+  const urdfs = items.filter((i) => /\.urdf$/i.test(i.path));
+  const zips = items.filter((i) => /\.zip$/i.test(i.path));
+  const name = (urdfs[0] || zips[0] || items[0]).path;
   try {
-    if (urdf.size > MAX_URDF_BYTES) throw new Error(`${urdf.name} is larger than 8 MB`);
-    const summary = viewer.load_urdf(urdf.name, await urdf.text());
-    const others = files.length - 1;
-    if (others > 0) {
-      viewer.set_status(`opened ${urdf.name}: ${summary}; ${others} other file(s) not used (meshes are not loaded in the browser)`);
+    if (zips.length && !urdfs.length) {
+      const zip = zips[0].file;
+      if (zip.size > 8 * MAX_FILE_BYTES) throw new Error(`${zip.name} is larger than 512 MB`);
+      say(`unpacking ${zip.name}…`);
+      viewer.load_zip(zip.name, new Uint8Array(await zip.arrayBuffer()));
+    } else if (items.length === 1 && urdfs.length === 1) {
+      const urdf = urdfs[0].file;
+      if (urdf.size > MAX_URDF_BYTES) throw new Error(`${urdf.name} is larger than 8 MB`);
+      viewer.load_urdf(urdf.name, await urdf.text());
+    } else {
+      if (items.length > MAX_FILES) throw new Error(`more than ${MAX_FILES} files`);
+      viewer.begin_files();
+      let done = 0;
+      for (const item of items) {
+        done += 1;
+        if (item.file.size > MAX_FILE_BYTES) continue; // listed as unresolved if a mesh
+        say(`reading files ${done}/${items.length}…`);
+        viewer.add_file(item.path, new Uint8Array(await item.file.arrayBuffer()));
+      }
+      viewer.finish_files();
     }
   } catch (e) {
     // The viewer's status line already says why; keep the console informed too.
     console.warn(`lv5150: ${(e && e.message) || e}`);
-    if (viewer) viewer.set_status(`cannot open ${urdf.name}: ${(e && e.message) || e}`);
+    say(`cannot open ${name}: ${(e && e.message) || e}`);
   }
   kick();
+}
+
+/**
+ * A URDF by URL (same origin only) and its meshes: relative references next to it,
+ * `package://NAME/REST` as `NAME/REST` next to it, else as `/packages/NAME/REST`.
+ */
+async function loadUrdfUrl(url) {
+  const v = need();
+  const urdfUrl = new URL(url, location.href);
+  if (urdfUrl.origin !== location.origin) throw new Error(`${url}: only URDFs from this site are loaded`);
+  say(`loading ${urdfUrl.pathname}…`);
+  const response = await fetch(urdfUrl);
+  if (!response.ok) throw new Error(`${urdfUrl.pathname}: HTTP ${response.status}`);
+  const text = await response.text();
+  if (text.length > MAX_URDF_BYTES) throw new Error(`${urdfUrl.pathname} is larger than 8 MB`);
+  const base = urdfUrl.pathname.split('/').pop() || 'robot.urdf';
+  const refs = JSON.parse(urdfFileReferences(text));
+  const fetched = [];
+  let done = 0;
+  for (const ref of refs) {
+    done += 1;
+    say(`loading meshes ${done}/${refs.length}…`);
+    let candidates = [];
+    let key;
+    const pkg = /^package:\/\/([^/]+)\/(.+)$/.exec(ref);
+    if (pkg) {
+      key = `${pkg[1]}/${pkg[2]}`;
+      candidates = [new URL(key, urdfUrl), new URL(`/packages/${key}`, location.origin)];
+    } else if (!ref.includes('://')) {
+      key = ref;
+      candidates = [new URL(ref, urdfUrl)];
+    }
+    for (const c of candidates) {
+      if (c.origin !== location.origin) continue;
+      try {
+        const r = await fetch(c);
+        if (r.ok) { fetched.push({ path: `robot/${key}`, bytes: new Uint8Array(await r.arrayBuffer()) }); break; }
+      } catch { /* tried the next; unresolved ones are listed by the viewer */ }
+    }
+  }
+  if (!viewer) throw new Error(api.error || 'the viewer stopped');
+  v.begin_files();
+  v.add_file(`robot/${base}`, new TextEncoder().encode(text));
+  for (const f of fetched) {
+    try { v.add_file(f.path, f.bytes); } catch (e) { console.warn(`lv5150: ${(e && e.message) || e}`); }
+  }
+  const summary = v.finish_files();
+  kick();
+  return summary;
 }
 
 async function start() {
@@ -302,6 +433,15 @@ async function start() {
   sizeCanvas();
   canvas.focus();
   kick();
+  const urdfParam = params.get('urdf');
+  api.robotReady = urdfParam
+    ? loadUrdfUrl(urdfParam).catch((e) => {
+      const text = String((e && e.message) || e);
+      console.warn(`lv5150: ${text}`);
+      say(`cannot open ${urdfParam}: ${text}`);
+      return { error: text };
+    })
+    : Promise.resolve(null);
 }
 
 start();

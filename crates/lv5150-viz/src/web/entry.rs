@@ -14,6 +14,7 @@ use web_sys::HtmlCanvasElement;
 
 use super::config::{Backend, WebConfig};
 use super::input::InputQueue;
+use super::robot_files::{RobotFiles, load_robot_files};
 use super::urdf_visuals::load_urdf_text;
 use crate::app::parse_view;
 use crate::app::report::branch_labels;
@@ -32,6 +33,14 @@ extern "C" {
     fn console_warn(message: &str);
     #[wasm_bindgen(js_namespace = console, js_name = info)]
     fn console_info(message: &str);
+}
+
+/// The mesh and texture references of a URDF text, as a JSON array of strings (for the page
+/// to fetch them next to a URDF it loads by URL).
+#[wasm_bindgen]
+#[must_use]
+pub fn urdf_file_references(xml: &str) -> String {
+    serde_json::to_string(&super::robot_files::file_references(xml)).unwrap_or_else(|_| "[]".into())
 }
 
 /// Runs when the module is instantiated: panics go to the console with their message.
@@ -73,6 +82,7 @@ pub struct WebViewer {
     cursor: &'static str,
     copied: Option<String>,
     screenshot_requested: bool,
+    pending_files: Option<RobotFiles>,
 }
 
 /// Whether `bytes` start like a TrueType or OpenType font (egui cannot run without one).
@@ -253,7 +263,14 @@ impl WebViewer {
             cursor: "default",
             copied: None,
             screenshot_requested: false,
+            pending_files: None,
         })
+    }
+
+    /// The robot's name (the page's title shows it).
+    #[must_use]
+    pub fn robot_name(&self) -> String {
+        self.state.robot_name.clone()
     }
 
     /// `webgpu` or `webgl2`.
@@ -589,7 +606,18 @@ impl WebViewer {
     pub fn set_view(&mut self, view: &str) -> Result<(), JsValue> {
         let view = parse_view(view).map_err(|e| js_error(format!("setView: {e}")))?;
         self.state.camera.set_view(view);
+        self.state.fit_pending = true;
         Ok(())
+    }
+
+    /// Frames the arm in the view (as the fit button and a double-click).
+    pub fn fit(&mut self) {
+        self.state.fit_pending = true;
+    }
+
+    /// Shows the collision geometry instead of the visuals (for an arm from a file).
+    pub fn set_collision(&mut self, on: bool) {
+        self.state.show_collision = on;
     }
 
     /// Loads the paper's Table 2 case 1 to 4.
@@ -624,6 +652,64 @@ impl WebViewer {
         ) {
             Ok(summary) => {
                 self.state.status = format!("opened {name}: {summary}");
+                Ok(summary.to_string())
+            }
+            Err(e) => {
+                self.state.status = e.to_string();
+                Err(js_error(e.to_string()))
+            }
+        }
+    }
+
+    /// Starts a new set of robot files (a folder, or a URDF and the meshes fetched next to
+    /// it), dropping any set begun before.
+    pub fn begin_files(&mut self) {
+        self.pending_files = Some(RobotFiles::new());
+    }
+
+    /// Adds a file (`path` relative to the folder's root) to the set begun.
+    ///
+    /// # Errors
+    /// No set begun, or a bound of the set broken (too large, too many files).
+    pub fn add_file(&mut self, path: &str, bytes: Vec<u8>) -> Result<(), JsValue> {
+        let files = self
+            .pending_files
+            .as_mut()
+            .ok_or_else(|| js_error("add_file: call begin_files first"))?;
+        files.add(path, bytes).map_err(js_error)
+    }
+
+    /// Replaces the arm by the robot of the set begun (its `.urdf` and meshes). Returns a
+    /// summary: what was drawn, what could not be resolved.
+    ///
+    /// # Errors
+    /// No set begun, no URDF in it, or the loader's reason; the arm stays.
+    pub fn finish_files(&mut self) -> Result<String, JsValue> {
+        let files = self
+            .pending_files
+            .take()
+            .ok_or_else(|| js_error("finish_files: call begin_files first"))?;
+        self.open_files(&files)
+    }
+
+    /// Replaces the arm by the robot a `.zip` holds (its `.urdf` and meshes).
+    ///
+    /// # Errors
+    /// Not a readable zip, a bound broken, no URDF, or the loader's reason; the arm stays.
+    pub fn load_zip(&mut self, name: &str, bytes: &[u8]) -> Result<String, JsValue> {
+        match RobotFiles::from_zip(bytes) {
+            Ok(files) => self.open_files(&files),
+            Err(why) => {
+                self.state.status = format!("cannot open {name}: {why}");
+                Err(js_error(format!("{name}: {why}")))
+            }
+        }
+    }
+
+    fn open_files(&mut self, files: &RobotFiles) -> Result<String, JsValue> {
+        match load_robot_files(&mut self.state, files) {
+            Ok(summary) => {
+                self.state.status = format!("opened {summary}");
                 Ok(summary.to_string())
             }
             Err(e) => {
@@ -688,6 +774,10 @@ impl WebViewer {
             "adapter": self.gpu.context.adapter_description(),
             "mode": match state.mode { Mode::Fk => "fk", Mode::Ik => "ik" },
             "model": state.model_source,
+            "robot": state.robot_name,
+            "is_lab_volt": state.is_lab_volt,
+            "show_collision": state.show_collision,
+            "mesh_instances": self.state.scene().instances.len(),
             "joints_deg": state.joints_deg,
             "shown_joints_deg": joints_to_deg(&shown),
             "gripper_mm": state.gripper_mm,
