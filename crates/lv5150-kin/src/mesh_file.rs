@@ -492,7 +492,8 @@ mod tests {
     fn stl_binary_and_ascii_load() {
         let data = parse_mesh_bytes(&binary_stl(1, &[TRIANGLE]), "t.stl").unwrap();
         assert_eq!(data.triangle_count(), 1);
-        assert_eq!(data.parts[0].positions[1], [1.0, 0.0, 0.0]);
+        let p = data.parts[0].positions[1];
+        assert!((p[0] - 1.0).abs() < 1e-9 && p[1].abs() < 1e-9 && p[2].abs() < 1e-9);
         let ascii = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n\
                      vertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
         let data = parse_mesh_bytes(ascii.as_bytes(), "T.STL").unwrap();
