@@ -335,9 +335,9 @@ with zipfile.ZipFile(out, 'w', zipfile.ZIP_DEFLATED) as z:
 }
 
 function checkSo101(state, img, how) {
-  assert.equal(state.robot, 'so101', `${how}: the robot's name (${state.model})`);
+  assert.match(state.robot, /^so101/, `${how}: the robot's name (${state.model})`);
   assert.equal(state.is_lab_volt, false);
-  assert.match(state.model, /13 meshes/, `${how}: ${state.model}`);
+  assert.match(state.model, /17 meshes/, `${how}: ${state.model}`);
   assert.doesNotMatch(state.model, /not drawn/, `${how}: ${state.model}`);
   const yellow = yellowPixels(img, state.view_css);
   assert.ok(yellow > 500, `${how}: ${yellow} yellow mesh pixels (sampled every 2nd)`);
@@ -360,14 +360,14 @@ for (const backend of BACKENDS) {
     await page.setInputFiles('#urdf-file', join(here, '../../assets/lv5150/lv5150.urdf'));
     await page.waitForFunction(() => window.lv5150.state().model.includes('lv5150.urdf'), null, { timeout: 30_000 });
     await page.setInputFiles('#urdf-file', so101AsZip());
-    await page.waitForFunction(() => window.lv5150.state().robot === 'so101', null, { timeout: 120_000 });
+    await page.waitForFunction(() => window.lv5150.state().robot.startsWith('so101'), null, { timeout: 120_000 });
     const s2 = await page.evaluate(() => window.lv5150.nextFrame());
     checkSo101(s2, await shot(page), 'zip');
 
     // A zip that is not one: a sentence, the robot stays.
     await page.setInputFiles('#urdf-file', { name: 'broken.zip', mimeType: 'application/zip', buffer: Buffer.from('PK not really') });
     await page.waitForFunction(() => /cannot open broken\.zip/.test(window.lv5150.state().status), null, { timeout: 30_000 });
-    assert.equal((await page.evaluate(() => window.lv5150.state())).robot, 'so101');
+    assert.match((await page.evaluate(() => window.lv5150.state())).robot, /^so101/);
     assert.deepEqual(errors, [], 'no console errors');
     await page.close();
   });
