@@ -536,3 +536,65 @@ fn a_robot_folder_given_as_files_shows_as_from_the_disk() {
         }
     }
 }
+
+#[test]
+fn a_csv_of_targets_is_solved_for_a_urdf_arm() {
+    let Some(path) = robot("youbot_arm/youbot_arm.urdf") else {
+        return;
+    };
+    let model = lv5150_viz::app::load_urdf_model(&UrdfRequest {
+        path: path.clone(),
+        ..UrdfRequest::default()
+    })
+    .unwrap();
+    let arm = &model.arm;
+    let dir = crate::common::scratch("robots");
+    let (input, output) = (dir.join("yb_poses.csv"), dir.join("yb_joints.csv"));
+    let mut csv = String::from("x_mm,y_mm,z_mm,pitch_deg,roll_deg\n");
+    let configs = [
+        [169.0, 80.0, -120.0, 160.0, 169.0],
+        [150.0, 60.0, -100.0, 150.0, 100.0],
+    ];
+    for q in configs {
+        let x = arm.fk_xyzpr(&joints_from_deg(q));
+        csv.push_str(&format!(
+            "{},{},{},{},{}\n",
+            x.position.x * 1e3,
+            x.position.y * 1e3,
+            x.position.z * 1e3,
+            x.pitch.to_degrees(),
+            x.roll.to_degrees()
+        ));
+    }
+    csv.push_str("1e6,0,0,0,0\n");
+    std::fs::write(&input, csv).unwrap();
+    run(&[
+        "ik",
+        "--urdf",
+        path.to_str().unwrap(),
+        "--in",
+        input.to_str().unwrap(),
+        "--out",
+        output.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&output).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 3, "{text}");
+    for (row, q) in rows.iter().zip(configs) {
+        assert_eq!(row[11], "ok", "{text}");
+        let solved: [f64; 5] = std::array::from_fn(|k| row[5 + k].parse().unwrap());
+        let (a, b) = (
+            arm.fk(&joints_from_deg(solved)),
+            arm.fk(&joints_from_deg(q)),
+        );
+        assert!(
+            (a.translation.vector - b.translation.vector).norm() < 1e-6,
+            "{text}"
+        );
+    }
+    assert_eq!(rows[2][11], "unreachable", "{text}");
+}

@@ -81,3 +81,45 @@ fn viewer_starts_renders_screenshots_and_exits() {
         "only {orange} upper-arm pixels in the screenshot"
     );
 }
+
+#[test]
+fn the_viewer_shows_a_real_robot_from_its_urdf_fitted_in_the_view() {
+    let urdf = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/robots/wx250/wx250.urdf");
+    if !urdf.is_file() && std::env::var("LV5150_SKIP_ROBOTS").is_ok_and(|v| v == "1") {
+        return;
+    }
+    let Some((_xvfb, display)) = start_xvfb() else {
+        if std::env::var("LV5150_SKIP_XVFB").is_ok_and(|v| v == "1") {
+            return;
+        }
+        panic!("this test needs Xvfb: run scripts/install-system-deps, or set LV5150_SKIP_XVFB=1");
+    };
+    let shot = scratch("viewer").join("viewer_wx250.png");
+    let _ = std::fs::remove_file(&shot);
+    let out = Command::new(bin())
+        .args(["view", "--urdf"])
+        .arg(&urdf)
+        .args(["--exit-after-frames", "6", "--screenshot"])
+        .arg(&shot)
+        .env("DISPLAY", &display)
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "viewer failed: {stderr}");
+    let image = image::open(&shot).unwrap().to_rgba8();
+    // The WidowX is near-black (its texture's colour), fitted: it fills a good part of the
+    // view, and it is not cut at the borders (the outermost rows and columns are clear).
+    let dark = |p: &image::Rgba<u8>| p.0[..3].iter().all(|&c| c < 90);
+    let n = image.pixels().filter(|p| dark(p)).count();
+    let area = (image.width() * image.height()) as usize;
+    assert!(n * 50 > area, "only {n} of {area} pixels show the arm");
+    let (w, h) = (image.width(), image.height());
+    let border_dark = (0..w)
+        .flat_map(|x| [(x, 0), (x, h - 1)])
+        .chain((0..h).flat_map(|y| [(0, y), (w - 1, y)]))
+        .filter(|&(x, y)| dark(image.get_pixel(x, y)))
+        .count();
+    assert!(border_dark < 10, "{border_dark} arm pixels on the border");
+}
