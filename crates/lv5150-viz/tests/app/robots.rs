@@ -6,6 +6,7 @@
 //! The robots are read where the project keeps them for tests; without them these tests fail
 //! unless `LV5150_SKIP_ROBOTS=1`. Golden tolerance as in `pixels.rs`.
 
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use lv5150_kin::joints_from_deg;
@@ -557,14 +558,15 @@ fn a_csv_of_targets_is_solved_for_a_urdf_arm() {
     ];
     for q in configs {
         let x = arm.fk_xyzpr(&joints_from_deg(q));
-        csv.push_str(&format!(
-            "{},{},{},{},{}\n",
+        _ = writeln!(
+            csv,
+            "{},{},{},{},{}",
             x.position.x * 1e3,
             x.position.y * 1e3,
             x.position.z * 1e3,
             x.pitch.to_degrees(),
             x.roll.to_degrees()
-        ));
+        );
     }
     csv.push_str("1e6,0,0,0,0\n");
     std::fs::write(&input, csv).unwrap();
