@@ -15,18 +15,20 @@ pub mod urdf;
 
 pub use arm::{
     Arm, ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH,
-    MotionLimits, joints_from_deg, joints_to_deg,
+    MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
 };
 pub use chain::{ChainFit, SerialChain, UrdfFit};
 pub use collision::{
-    CollidingPair, CollisionModel, CollisionReport, CollisionSpec, LinkShape, MAX_MESH_BYTES,
-    MAX_MESH_TRIANGLES, Obstacle, PairSet, Shape, stl_points,
+    CollidingPair, CollisionModel, CollisionReport, CollisionSpec, HULL_DIRECTIONS,
+    HULL_POINT_BUDGET, LinkShape, MAX_MESH_BYTES, MAX_MESH_TRIANGLES, MAX_SHAPES, Obstacle,
+    PairSet, Shape, hull_support_points, stl_points,
 };
 pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{
     Branch, Candidate, CandidateStatus, Candidates, Elbow, IkOptions, LIMIT_TOLERANCE,
-    POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, Shoulder, Sign, Solution,
+    PLANE_TOLERANCE, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, Shoulder, Sign,
+    Solution,
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use trajectory::{

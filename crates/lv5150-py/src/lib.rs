@@ -5,10 +5,12 @@
 //! Every kinematic computation is the core's.
 
 mod arm;
+mod batch;
 mod candidate;
 mod convert;
 mod error;
 mod parallel;
+mod urdf;
 
 use pyo3::prelude::*;
 

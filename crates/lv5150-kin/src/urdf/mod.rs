@@ -572,7 +572,7 @@ fn load(
         Ok(Err(e)) => {
             return Err(ModelError::UrdfSyntax {
                 file: file.to_owned(),
-                reason: e.to_string(),
+                reason: bounded(&e.to_string(), 300),
             });
         }
         Err(_) => {
@@ -595,6 +595,19 @@ fn load(
     };
     let tree = Tree::build(&robot, file, &roots)?;
     family::derive(tree, &robot.name, file, options)
+}
+
+/// `text` cut to at most `max` characters (the parser echoes the offending input, which
+/// can be megabytes), with the length said when cut.
+fn bounded(text: &str, max: usize) -> String {
+    match text.char_indices().nth(max) {
+        Some((end, _)) => format!(
+            "{}… ({} characters in all)",
+            &text[..end],
+            text.chars().count()
+        ),
+        None => text.to_owned(),
+    }
 }
 
 /// The validated tree, links ordered parents first.
@@ -791,6 +804,7 @@ impl Tree {
             return Err(ModelError::UrdfRoot {
                 file: f(),
                 roots: Vec::new(),
+                count: 0,
             });
         }
         let joint_index =
@@ -882,8 +896,16 @@ impl Tree {
                 ("limit velocity", j.limit.velocity),
                 ("limit acceleration", j.limit.acceleration),
             ] {
-                if x.is_nan() || x < 0.0 {
-                    return Err(bad(file, element(), field, x, "must be a number >= 0"));
+                // +inf is how urdf-rs reports a missing acceleration; a finite value above
+                // 1e6 (rad/s, m/s, per second) is no real joint's.
+                if x.is_nan() || x < 0.0 || (x.is_finite() && x > 1e6) {
+                    return Err(bad(
+                        file,
+                        element(),
+                        field,
+                        x,
+                        "must be a number from 0 (not given) to 1e6",
+                    ));
                 }
             }
             let mimic = match &j.mimic {
@@ -937,6 +959,7 @@ impl Tree {
                 arm_joint: None,
             });
         }
+        check_mimic_cycles(&joints, file)?;
         // One root, every link reachable from it (else a cycle).
         let root_links: Vec<usize> = (0..robot.links.len())
             .filter(|&i| parent_of[i].is_none())
@@ -977,8 +1000,10 @@ impl Tree {
                 file: f(),
                 roots: root_links
                     .iter()
+                    .take(10)
                     .map(|&i| robot.links[i].name.clone())
                     .collect(),
+                count: root_links.len(),
             });
         }
         // Renumber links parents first.
@@ -1049,6 +1074,34 @@ impl Tree {
             missing,
         })
     }
+}
+
+/// Refuses mimic joints that follow each other in a circle (no value would satisfy them).
+fn check_mimic_cycles(joints: &[UrdfJoint], file: &str) -> Result<(), ModelError> {
+    // 0: not visited, 1: on the current path, 2: done (leads to a joint that is not a mimic).
+    let mut state = vec![0u8; joints.len()];
+    for start in 0..joints.len() {
+        let mut path = Vec::new();
+        let mut i = start;
+        while state[i] == 0 {
+            state[i] = 1;
+            path.push(i);
+            match &joints[i].mimic {
+                Some(m) => i = m.joint,
+                None => break,
+            }
+        }
+        if state[i] == 1 && joints[i].mimic.is_some() && path.contains(&i) {
+            return Err(ModelError::UrdfMimicCycle {
+                file: file.to_owned(),
+                joint: joints[i].name.clone(),
+            });
+        }
+        for p in path {
+            state[p] = 2;
+        }
+    }
+    Ok(())
 }
 
 /// A resolved geometry, or `None` with the mesh listed in `missing` when its reference

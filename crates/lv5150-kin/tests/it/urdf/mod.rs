@@ -1,7 +1,9 @@
 //! URDF loading: the assets, generated family members, the hostile corpus.
 
+mod allowed;
 mod assets;
 mod corpus;
+mod hostile;
 mod properties;
 mod real;
 mod writer;
