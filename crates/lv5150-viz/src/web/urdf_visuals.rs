@@ -22,7 +22,7 @@ use crate::app::state::AppState;
 use crate::{Mesh, Rgba, VizError};
 
 /// Most triangles drawn for one robot (all its meshes); meshes beyond are skipped and listed.
-pub const MAX_ROBOT_TRIANGLES: usize = 8_000_000;
+pub const MAX_ROBOT_TRIANGLES: usize = 4_000_000;
 
 /// Where mesh files come from.
 pub trait MeshSource {
