@@ -519,6 +519,69 @@ mod tests {
     }
 
     #[test]
+    fn a_missing_or_broken_mesh_is_listed_and_the_rest_shows() {
+        let dir = std::env::temp_dir().join(format!("lv5150-meshes-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // One good binary STL (a triangle in mm), one truncated, one that is not there.
+        let mut stl = vec![0_u8; 80];
+        stl.extend_from_slice(&1_u32.to_le_bytes());
+        stl.extend_from_slice(&[0_u8; 12]);
+        for c in [0.0_f32, 0.0, 0.0, 100.0, 0.0, 0.0, 0.0, 100.0, 0.0] {
+            stl.extend_from_slice(&c.to_le_bytes());
+        }
+        stl.extend_from_slice(&[0_u8; 2]);
+        std::fs::write(dir.join("good.stl"), &stl).unwrap();
+        std::fs::write(dir.join("broken.stl"), &stl[..90]).unwrap();
+        let mesh = |file: &str, rgba: &str| {
+            format!(
+                "<visual><origin xyz='0.1 0 0' rpy='0 0 0'/><geometry><mesh filename='{file}' \
+                 scale='0.001 0.002 0.001'/></geometry><material name='m_{rgba}'><color \
+                 rgba='{rgba}'/></material></visual>"
+            )
+        };
+        let extra = [
+            mesh("good.stl", "0.2 0.4 0.6 1"),
+            mesh("broken.stl", "1 0 0 1"),
+            mesh("missing.stl", "0 1 0 1"),
+        ]
+        .concat();
+        let xml = LV5150.replacen(
+            "<link name=\"base\">",
+            &format!("<link name=\"base\">{extra}"),
+            1,
+        );
+        let path = dir.join("arm.urdf");
+        std::fs::write(&path, xml).unwrap();
+        let model = lv5150_kin::urdf::load_urdf(&path, &UrdfOptions::default()).unwrap();
+        let (visuals, report) =
+            visuals_from_model(&model, GeometrySet::Visual, &mut FileMeshes).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(report.meshes, 1, "{report}");
+        assert_eq!(report.skipped.len(), 2, "{report}");
+        assert!(
+            report.skipped.iter().any(|s| s.contains("missing.stl")),
+            "{report}"
+        );
+        assert!(
+            report
+                .skipped
+                .iter()
+                .any(|s| s.contains("broken.stl") && s.contains("truncated")),
+            "{report}"
+        );
+        assert!(report.primitives > 5, "the primitives still show: {report}");
+        // The good mesh: the URDF's scale and colour.
+        let part = visuals
+            .parts
+            .iter()
+            .find(|p| p.mesh.triangle_count() == 1)
+            .unwrap();
+        assert_eq!(part.scale, Vector3::new(0.001, 0.002, 0.001));
+        let c = part.color.unwrap();
+        assert!((c.r - 0.2).abs() < 1e-6 && (c.b - 0.6).abs() < 1e-6);
+    }
+
+    #[test]
     fn a_bad_urdf_is_an_error_and_leaves_the_state() {
         let mut state = AppState::new(Arm::lab_volt_5150()).unwrap();
         let before = state.model_source.clone();
