@@ -3,13 +3,14 @@
 mod arm;
 mod chain;
 mod collision;
+pub mod dynamics;
 mod error;
 mod fk;
 mod ik;
 pub mod mesh_file;
 pub mod paper;
 mod pose;
-mod refine;
+
 mod trajectory;
 pub mod urdf;
 
@@ -23,6 +24,7 @@ pub use collision::{
     HULL_POINT_BUDGET, LinkShape, MAX_MESH_BYTES, MAX_MESH_TRIANGLES, MAX_SHAPES, Obstacle,
     PairSet, Shape, hull_support_points, stl_points,
 };
+pub use dynamics::{Dynamics, Payload, RigidBody};
 pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{
@@ -32,7 +34,7 @@ pub use ik::{
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use trajectory::{
-    COLLISION_STEP_RAD, CartesianOptions, PlanError, Profile, Sample, Trajectory,
+    COLLISION_STEP_RAD, CartesianOptions, MAX_SAMPLES, PlanError, Profile, Sample, Trajectory,
 };
 
 /// Joint values of the five joints, base to wrist roll (rad).
@@ -42,3 +44,8 @@ pub type Joints = nalgebra::Vector5<f64>;
 #[cfg(doctest)]
 #[doc = include_str!("../../../README.md")]
 pub struct WorkspaceReadme;
+
+/// The Rust examples of the URDF guide, compiled as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/urdf.md")]
+pub struct UrdfGuide;

@@ -25,6 +25,25 @@ use crate::{Arm, Branch, IkError, Joints, Xyzpr};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum PlanError {
+    /// A joint's torque along the move exceeds its effort limit (`<limit effort>` of the URDF),
+    /// with the arm's dynamics model; see [`Arm::with_effort_check`] to only report it.
+    #[error(
+        "sample {index} (t = {time:.3} s): joint {joint} ({name}) needs {torque:.3} N·m, more than its effort limit of {limit:.3} N·m"
+    )]
+    EffortExceeded {
+        /// Sample index.
+        index: usize,
+        /// Time (s).
+        time: f64,
+        /// Index of the joint, 0 to 4.
+        joint: usize,
+        /// Its name.
+        name: String,
+        /// The torque needed (N·m, signed).
+        torque: f64,
+        /// Its effort limit (N·m).
+        limit: f64,
+    },
     /// An argument is not finite, not positive where it must be, or out of range.
     #[error("invalid plan input: {reason}")]
     InvalidInput {
@@ -187,6 +206,10 @@ pub enum Profile {
     /// `s(τ) = 10τ³ − 15τ⁴ + 6τ⁵`: zero velocity and acceleration at both ends.
     Quintic,
 }
+
+/// The most samples a planned move may have: a million (about 130 MB of samples; 16 minutes
+/// at 1 kHz). Beyond, planning is refused before any work, so memory stays bounded.
+pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// One sample of a trajectory.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -412,7 +435,7 @@ fn check_positive(name: &str, v: f64) -> Result<(), PlanError> {
         Ok(())
     } else {
         Err(PlanError::InvalidInput {
-            reason: format!("{name} must be finite and > 0, got {v}"),
+            reason: format!("{name} must be finite and > 0, got {v:e}"),
         })
     }
 }
@@ -733,12 +756,15 @@ impl Arm {
         // At least one interval, so that the first sample is the start and the last the goal
         // even when the move is shorter than a sample period by hundreds of orders.
         let n = (law.duration / dt).ceil().max(1.0);
-        if n > 1e7 {
+        if n > MAX_SAMPLES as f64 {
             return Err(PlanError::InvalidInput {
-                reason: format!("{n} samples: lower the rate or shorten the move"),
+                reason: format!(
+                    "{n:.3e} samples, more than the {MAX_SAMPLES} accepted: lower the rate or \
+                     shorten the move"
+                ),
             });
         }
-        // n is at most 1e7 here, so the cast is exact.
+        // n is at most MAX_SAMPLES here, so the cast is exact.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let n = n as usize;
         let samples: Vec<Sample> = (0..=n)
@@ -776,7 +802,7 @@ impl Arm {
                 }
             }
         }
-        Ok(Trajectory {
+        self.checked_effort(Trajectory {
             samples,
             path_points: Vec::new(),
         })
@@ -997,12 +1023,15 @@ impl Arm {
             });
         }
         let intervals = (length / options.step).ceil().max(1.0);
-        if intervals > 1e7 {
+        if intervals > MAX_SAMPLES as f64 {
             return Err(PlanError::InvalidInput {
-                reason: format!("{intervals} samples: use a larger step"),
+                reason: format!(
+                    "{intervals:.3e} samples, more than the {MAX_SAMPLES} accepted: use a \
+                     larger step"
+                ),
             });
         }
-        // intervals is at most 1e7 here, so the cast is exact.
+        // intervals is at most MAX_SAMPLES here, so the cast is exact.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let intervals = intervals as usize;
         let law = if length > 0.0 {
@@ -1136,9 +1165,53 @@ impl Arm {
                 }
             }
         }
-        Ok(Trajectory {
+        self.checked_effort(Trajectory {
             samples,
             path_points: solved.iter().map(|s| s.position).collect(),
         })
+    }
+
+    /// The trajectory, or [`PlanError::EffortExceeded`] at the first sample whose torque
+    /// (by the arm's dynamics model, when it has one) exceeds a joint's effort limit, unless
+    /// the check is off ([`Arm::with_effort_check`]).
+    fn checked_effort(&self, trajectory: Trajectory) -> Result<Trajectory, PlanError> {
+        let Some(d) = self.dynamics().filter(|_| self.effort_check) else {
+            return Ok(trajectory);
+        };
+        if d.effort_limits().iter().all(|e| e.is_infinite()) {
+            return Ok(trajectory);
+        }
+        let torques = d.trajectory_torques(&trajectory);
+        match d.effort_violation(&trajectory, &torques) {
+            None => Ok(trajectory),
+            Some(v) => Err(PlanError::EffortExceeded {
+                index: trajectory
+                    .samples()
+                    .iter()
+                    .position(|s| s.t.to_bits() == v.t.to_bits())
+                    .unwrap_or(0),
+                time: v.t,
+                joint: v.joint,
+                name: self.joints()[v.joint].name.clone(),
+                torque: v.torque,
+                limit: v.limit,
+            }),
+        }
+    }
+
+    /// The same arm with the effort check of the planners on (the default) or off: off, a
+    /// move over a joint's effort limit is planned, and [`crate::Dynamics::effort_violation`]
+    /// of its torques says where (only a warning).
+    #[must_use]
+    pub fn with_effort_check(&self, check: bool) -> Arm {
+        let mut arm = self.clone();
+        arm.effort_check = check;
+        arm
+    }
+
+    /// Whether the planners refuse moves over the effort limits.
+    #[must_use]
+    pub fn effort_check(&self) -> bool {
+        self.effort_check
     }
 }
