@@ -376,6 +376,15 @@ pub enum ModelError {
         /// The condition it fails.
         condition: String,
     },
+    /// A mesh file (STL, Collada, OBJ) cannot be read or is outside the bounds of
+    /// [`crate::mesh_file`].
+    #[error("mesh {file}: {reason}")]
+    MeshFile {
+        /// The file (or the name it was given).
+        file: String,
+        /// What is wrong with it.
+        reason: String,
+    },
 }
 
 /// Why a pose could not be solved, or why the input was refused.

@@ -7,6 +7,7 @@ pub mod dynamics;
 mod error;
 mod fk;
 mod ik;
+pub mod mesh_file;
 pub mod paper;
 mod pose;
 
