@@ -113,15 +113,15 @@ fn check_golden(renderer: &mut Renderer, state: &AppState, name: &str) {
 const WX250_Q_DEG: [f64; 5] = [20.0, -20.0, 30.0, 30.0, 20.0];
 const YOUBOT_Q_DEG: [f64; 5] = [169.0, 80.0, -120.0, 160.0, 169.0];
 
+/// The wx250 against its golden image. The youBot has none committed: its meshes are
+/// GPLv3, and a render of them is not ours to ship; its pictures are checked by the
+/// geometric tests below (tool point on gripper pixels, joints moving only later links).
 #[test]
-fn the_wx250_and_the_youbot_match_their_golden_images() {
+fn the_wx250_matches_its_golden_image() {
     let Some(mut renderer) = renderer() else {
         return;
     };
-    for (file, name, q) in [
-        ("wx250/wx250.urdf", "app_wx250", WX250_Q_DEG),
-        ("youbot_arm/youbot_arm.urdf", "app_youbot", YOUBOT_Q_DEG),
-    ] {
+    for (file, name, q) in [("wx250/wx250.urdf", "app_wx250", WX250_Q_DEG)] {
         let Some(path) = robot(file) else { return };
         let mut state = state_of(&path);
         assert!(
