@@ -49,3 +49,8 @@ pub struct WorkspaceReadme;
 #[cfg(doctest)]
 #[doc = include_str!("../../../docs/urdf.md")]
 pub struct UrdfGuide;
+
+/// The Rust examples of the core crate's guide, run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/rust.md")]
+pub struct RustGuide;

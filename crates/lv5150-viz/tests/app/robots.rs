@@ -121,19 +121,15 @@ fn the_wx250_matches_its_golden_image() {
     let Some(mut renderer) = renderer() else {
         return;
     };
-    for (file, name, q) in [("wx250/wx250.urdf", "app_wx250", WX250_Q_DEG)] {
-        let Some(path) = robot(file) else { return };
-        let mut state = state_of(&path);
-        assert!(
-            state.visuals.parts.len() >= 8,
-            "{name}: {}",
-            state.model_source
-        );
-        state.joints_deg = q;
-        state.camera.set_view(ViewPreset::Iso);
-        state.fit_camera(640.0 / 360.0);
-        check_golden(&mut renderer, &state, name);
-    }
+    let Some(path) = robot("wx250/wx250.urdf") else {
+        return;
+    };
+    let mut state = state_of(&path);
+    assert!(state.visuals.parts.len() >= 8, "{}", state.model_source);
+    state.joints_deg = WX250_Q_DEG;
+    state.camera.set_view(ViewPreset::Iso);
+    state.fit_camera(640.0 / 360.0);
+    check_golden(&mut renderer, &state, "app_wx250");
 }
 
 #[test]
