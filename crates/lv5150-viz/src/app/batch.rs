@@ -1,10 +1,17 @@
 //! `lv5150 ik --in poses.csv --out joints.csv`: many targets, one answer per row.
 //!
 //! Input: a header naming the columns `x_mm, y_mm, z_mm, pitch_deg, roll_deg` (any order,
-//! other columns ignored). Output: the input's five columns, then `q1_deg … q5_deg`,
-//! `candidate`, `status` (`ok`, `unreachable`, `invalid`) and `reason`. Each row is solved
-//! from the previous row's solution (a path stays on its branch), the first from `current`.
-//! A bad row gets a reason and the file goes on.
+//! other columns ignored), `#` comment lines allowed. Output: the input's five columns, then
+//! `q1_deg … q5_deg`, `candidate`, `status` (`ok`, `unreachable`, `invalid`) and `reason`.
+//! Each row is solved from the previous row's solution (a path stays on its branch), the
+//! first from `current`. A bad row gets a reason (with its physical line) and the file goes
+//! on.
+//!
+//! The input is streamed row by row: memory stays bounded whatever its size. A record (with
+//! the comment lines before it) longer than [`MAX_RECORD_BYTES`] stops the batch, so
+//! `/dev/zero`, a FIFO or standard input (`-`) are read with the same bound. The header is
+//! checked before the output is opened, and the output appears only once complete
+//! ([`super::output`]).
 
 use std::io::{Read, Write};
 use std::path::Path;
@@ -12,6 +19,7 @@ use std::path::Path;
 use lv5150_kin::{Arm, Joints, Xyzpr, joints_to_deg};
 
 use super::AppError;
+use super::output::{Output, is_stdio, same_file};
 
 /// Input column names, in the order they are read.
 pub const INPUT_COLUMNS: [&str; 5] = ["x_mm", "y_mm", "z_mm", "pitch_deg", "roll_deg"];
@@ -33,6 +41,15 @@ pub const OUTPUT_COLUMNS: [&str; 13] = [
     "reason",
 ];
 
+/// The longest record read, in bytes (with the comment and blank lines before it).
+pub const MAX_RECORD_BYTES: u64 = 64 * 1024;
+
+/// The CSV reader's buffer: the most read ahead of the record being parsed.
+const READ_BUFFER_BYTES: usize = 8 * 1024;
+
+/// Input files from this size on (bytes) get a progress bar on a terminal.
+const PROGRESS_BAR_BYTES: u64 = 64 * 1024;
+
 /// Counts of a batch.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct BatchSummary {
@@ -46,100 +63,413 @@ pub struct BatchSummary {
     pub invalid: usize,
 }
 
-/// Solves every row of `input` and writes `output`; `progress(done, total)` is called as rows
-/// are solved.
+/// Why the reader stopped: a record beyond [`MAX_RECORD_BYTES`].
+#[derive(Debug)]
+struct RecordTooLong;
+
+impl std::fmt::Display for RecordTooLong {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "a record longer than {} KiB", MAX_RECORD_BYTES / 1024)
+    }
+}
+
+impl std::error::Error for RecordTooLong {}
+
+/// The input under the CSV reader: counts the bytes it delivers, refuses to deliver more than
+/// a record's bound past the start of the record being read, and keeps the last chunk so
+/// the byte ending a record can be looked at (for its line number).
+struct BoundedReader<R> {
+    inner: R,
+    delivered: u64,
+    record_start: u64,
+    chunk: Vec<u8>,
+    chunk_start: u64,
+    before_chunk: Option<u8>,
+}
+
+impl<R: Read> BoundedReader<R> {
+    fn new(inner: R) -> Self {
+        Self {
+            inner,
+            delivered: 0,
+            record_start: 0,
+            chunk: Vec::with_capacity(READ_BUFFER_BYTES),
+            chunk_start: 0,
+            before_chunk: None,
+        }
+    }
+
+    /// The byte at `offset`, if still held (the reader's last chunk and the byte before it).
+    fn byte_at(&self, offset: u64) -> Option<u8> {
+        if offset >= self.chunk_start {
+            let i = usize::try_from(offset - self.chunk_start).ok()?;
+            self.chunk.get(i).copied()
+        } else if offset + 1 == self.chunk_start {
+            self.before_chunk
+        } else {
+            None
+        }
+    }
+}
+
+impl<R: Read> Read for BoundedReader<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        if self.delivered - self.record_start > MAX_RECORD_BYTES {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                RecordTooLong,
+            ));
+        }
+        let n = self.inner.read(buf)?;
+        if n > 0 {
+            self.before_chunk = self.chunk.last().copied().or(self.before_chunk);
+            self.chunk.clear();
+            self.chunk.extend_from_slice(&buf[..n]);
+            self.chunk_start = self.delivered;
+            self.delivered += n as u64;
+        }
+        Ok(n)
+    }
+}
+
+/// A CSV of targets whose header has been read and checked.
+pub struct PosesCsv<'p, R: Read> {
+    reader: csv::Reader<BoundedReader<R>>,
+    index: [usize; 5],
+    source: &'p Path,
+}
+
+fn too_long(error: &csv::Error) -> bool {
+    match error.kind() {
+        csv::ErrorKind::Io(e) => e.get_ref().is_some_and(|i| i.is::<RecordTooLong>()),
+        _ => false,
+    }
+}
+
+impl<'p, R: Read> PosesCsv<'p, R> {
+    /// Reads the header of `input` (named `source` in messages).
+    ///
+    /// # Errors
+    /// [`AppError::Csv`] naming `source` for an empty file, a header without a column, a
+    /// header beyond [`MAX_RECORD_BYTES`]; [`AppError::Io`] when reading fails.
+    pub fn open(input: R, source: &'p Path) -> Result<Self, AppError> {
+        let mut reader = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .flexible(true)
+            .comment(Some(b'#'))
+            .buffer_capacity(READ_BUFFER_BYTES)
+            .from_reader(BoundedReader::new(input));
+        let csv_error = |reason: String| AppError::Csv {
+            path: source.to_path_buf(),
+            reason,
+        };
+        let headers = match reader.headers() {
+            Ok(h) => h.clone(),
+            Err(e) if too_long(&e) => {
+                return Err(csv_error(format!(
+                    "line 1: {RecordTooLong} (is it a CSV file?)"
+                )));
+            }
+            Err(e) => return Err(read_error(e, source)),
+        };
+        if headers.is_empty() {
+            return Err(csv_error(format!(
+                "the file is empty: expected a header naming {}",
+                INPUT_COLUMNS.join(", ")
+            )));
+        }
+        let mut index = [0_usize; 5];
+        for (slot, name) in index.iter_mut().zip(INPUT_COLUMNS) {
+            *slot = headers.iter().position(|h| h == name).ok_or_else(|| {
+                csv_error(format!(
+                    "no column `{name}` in the header (need {})",
+                    INPUT_COLUMNS.join(", ")
+                ))
+            })?;
+        }
+        Ok(Self {
+            reader,
+            index,
+            source,
+        })
+    }
+
+    /// Bytes of the input read so far.
+    #[must_use]
+    pub fn bytes_read(&self) -> u64 {
+        self.reader.position().byte()
+    }
+
+    /// The physical line (from 1) on which the record just read starts.
+    fn record_line(&self, record: &csv::StringRecord) -> u64 {
+        let end = self.reader.position();
+        // The reader has counted the newline ending the record, if the record ended with
+        // one (`\n`; with `\r\n` it stops at the `\r`, at the end of the file at the last
+        // byte).
+        let ended_by_newline = end
+            .byte()
+            .checked_sub(1)
+            .and_then(|b| self.reader.get_ref().byte_at(b))
+            == Some(b'\n');
+        let inside: usize = record
+            .iter()
+            .map(|f| f.bytes().filter(|&b| b == b'\n').count())
+            .sum();
+        end.line()
+            .saturating_sub(u64::from(ended_by_newline))
+            .saturating_sub(inside as u64)
+            .max(1)
+    }
+
+    /// Solves every row into `output` (named `output_name` in messages);
+    /// `progress(bytes_read, rows)` is called after each row.
+    ///
+    /// # Errors
+    /// [`AppError::Csv`] for a record beyond [`MAX_RECORD_BYTES`], [`AppError::Io`] naming
+    /// the input when reading fails and `output_name` when writing fails. Bad rows are no
+    /// error: they get a reason.
+    pub fn solve(
+        mut self,
+        arm: &Arm,
+        output: impl Write,
+        output_name: &Path,
+        current: &Joints,
+        mut progress: impl FnMut(u64, usize),
+    ) -> Result<BatchSummary, AppError> {
+        let mut writer = csv::Writer::from_writer(output);
+        let write_error = |e: csv::Error| match e.into_kind() {
+            csv::ErrorKind::Io(source) => AppError::Io {
+                action: "write",
+                path: output_name.to_path_buf(),
+                source,
+            },
+            other => AppError::Csv {
+                path: output_name.to_path_buf(),
+                reason: format!("cannot write the output: {other:?}"),
+            },
+        };
+        writer.write_record(OUTPUT_COLUMNS).map_err(write_error)?;
+        let mut summary = BatchSummary::default();
+        let mut q = *current;
+        let mut record = csv::StringRecord::new();
+        loop {
+            let start = self.reader.position().clone();
+            self.reader.get_mut().record_start = start.byte();
+            let parsed = match self.reader.read_record(&mut record) {
+                Ok(false) => break,
+                Ok(true) if self.reader.position().byte() - start.byte() > MAX_RECORD_BYTES => {
+                    return Err(self.too_long_error(start.line()));
+                }
+                Ok(true) => {
+                    let line = self.record_line(&record);
+                    parse_row(&record, &self.index, line)
+                }
+                Err(e) if too_long(&e) => return Err(self.too_long_error(start.line())),
+                Err(e) if e.is_io_error() => return Err(read_error(e, self.source)),
+                Err(e) => {
+                    let line = self.record_line(&record);
+                    let why = match e.kind() {
+                        csv::ErrorKind::Utf8 { err, .. } => {
+                            format!("field {} is not UTF-8 text", err.field() + 1)
+                        }
+                        _ => format!("not CSV: {e}"),
+                    };
+                    Err((Vec::new(), format!("line {line}: {why}")))
+                }
+            };
+            summary.rows += 1;
+            let out = solve_row(arm, parsed, &mut q, &mut summary);
+            writer.write_record(&out).map_err(write_error)?;
+            progress(self.bytes_read(), summary.rows);
+        }
+        writer.flush().map_err(|source| AppError::Io {
+            action: "write",
+            path: output_name.to_path_buf(),
+            source,
+        })?;
+        Ok(summary)
+    }
+
+    fn too_long_error(&self, line: u64) -> AppError {
+        AppError::Csv {
+            path: self.source.to_path_buf(),
+            reason: format!("line {line}: {RecordTooLong} (is it a CSV file?)"),
+        }
+    }
+}
+
+fn read_error(error: csv::Error, source: &Path) -> AppError {
+    let path = source.to_path_buf();
+    match error.into_kind() {
+        csv::ErrorKind::Io(source) => AppError::Io {
+            action: "read",
+            path,
+            source,
+        },
+        other => AppError::Csv {
+            path,
+            reason: format!("cannot read the header: {other:?}"),
+        },
+    }
+}
+
+/// The output cells of a row: its five numbers, the joints or why there are none.
+fn solve_row(
+    arm: &Arm,
+    parsed: Result<[f64; 5], (Vec<String>, String)>,
+    q: &mut Joints,
+    summary: &mut BatchSummary,
+) -> Vec<String> {
+    let mut out: Vec<String> = Vec::with_capacity(OUTPUT_COLUMNS.len());
+    match parsed {
+        Err((raw, reason)) => {
+            summary.invalid += 1;
+            out.extend(raw);
+            out.resize(10, String::new());
+            out.extend([String::new(), "invalid".into(), reason]);
+        }
+        Ok(values) => {
+            out.extend(values.iter().map(|v| format!("{v}")));
+            let target =
+                Xyzpr::from_mm_deg([values[0], values[1], values[2]], values[3], values[4]);
+            match arm.ik_xyzpr(&target, q) {
+                Ok(solution) => {
+                    summary.solved += 1;
+                    *q = solution.q;
+                    out.extend(joints_to_deg(&solution.q).iter().map(|d| format!("{d:.6}")));
+                    out.extend([solution.index.to_string(), "ok".into(), String::new()]);
+                }
+                Err(e) => {
+                    summary.unreachable += 1;
+                    out.resize(10, String::new());
+                    out.extend([String::new(), "unreachable".into(), e.to_string()]);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Solves every row of `input` and writes `output` (both in memory or streams);
+/// `progress(bytes_read, rows)` is called after each row.
 ///
 /// # Errors
-/// [`AppError::Csv`] when the header lacks a column or the file is not CSV at all;
-/// [`AppError::Io`] when writing fails. Bad rows are no error: they get a reason.
+/// See [`PosesCsv::open`] and [`PosesCsv::solve`].
 pub fn solve_csv(
     arm: &Arm,
     input: impl Read,
     output: impl Write,
     current: &Joints,
     source: &Path,
-    mut progress: impl FnMut(usize, usize),
+    progress: impl FnMut(u64, usize),
 ) -> Result<BatchSummary, AppError> {
-    let csv_error = |reason: String| AppError::Csv {
-        path: source.to_path_buf(),
-        reason,
-    };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .flexible(true)
-        .comment(Some(b'#'))
-        .from_reader(input);
-    let headers = reader
-        .headers()
-        .map_err(|e| csv_error(format!("cannot read the header: {e}")))?
-        .clone();
-    let mut index = [0_usize; 5];
-    for (slot, name) in index.iter_mut().zip(INPUT_COLUMNS) {
-        *slot = headers.iter().position(|h| h == name).ok_or_else(|| {
-            csv_error(format!(
-                "no column `{name}` in the header (need {})",
-                INPUT_COLUMNS.join(", ")
-            ))
-        })?;
+    PosesCsv::open(input, source)?.solve(arm, output, Path::new("<output>"), current, progress)
+}
+
+/// A rate as a person reads it: `62049 rows/s`.
+#[must_use]
+pub fn format_rate(rows: usize, seconds: f64) -> String {
+    if seconds > 0.0 {
+        #[allow(clippy::cast_precision_loss, reason = "a displayed rate")]
+        let rate = (rows as f64 / seconds).round();
+        format!("{rate:.0} rows/s")
+    } else {
+        "- rows/s".into()
     }
-    let records: Vec<Result<csv::StringRecord, csv::Error>> = reader.records().collect();
-    let total = records.len();
-    let mut writer = csv::Writer::from_writer(output);
-    let write_error = |e: csv::Error| AppError::Csv {
-        path: source.to_path_buf(),
-        reason: format!("cannot write the output: {e}"),
+}
+
+/// `lv5150 ik --in input --out output`: checks, streams, writes the joints whole or not at
+/// all, and reports the counts to `out` (to standard error when the joints go to `-`).
+///
+/// # Errors
+/// [`AppError::InvalidArgument`] for `--out` naming the input file; see
+/// [`PosesCsv::open`], [`PosesCsv::solve`] and [`Output::finish`].
+pub fn run(
+    arm: &Arm,
+    input: &Path,
+    output: &Path,
+    current: &Joints,
+    out: &mut dyn Write,
+) -> Result<(), AppError> {
+    if !is_stdio(output) && same_file(input, output) {
+        return Err(AppError::InvalidArgument {
+            what: "--out",
+            value: output.display().to_string(),
+            reason: format!(
+                "is the same file as --in `{}`: write the joints to another file",
+                input.display()
+            ),
+        });
+    }
+    let (reader, size): (Box<dyn Read>, Option<u64>) = if is_stdio(input) {
+        (Box::new(std::io::stdin().lock()), None)
+    } else {
+        let file = std::fs::File::open(input).map_err(|source| AppError::Io {
+            action: "read",
+            path: input.to_path_buf(),
+            source,
+        })?;
+        let size = file
+            .metadata()
+            .ok()
+            .filter(|m| m.is_file())
+            .map(|m| m.len());
+        (Box::new(file), size)
     };
-    writer.write_record(OUTPUT_COLUMNS).map_err(write_error)?;
-    let mut summary = BatchSummary::default();
-    let mut q = *current;
-    for (row, record) in records.into_iter().enumerate() {
-        summary.rows += 1;
-        let line = row + 2; // the header is line 1
-        let parsed = record
-            .map_err(|e| (Vec::new(), format!("line {line}: not CSV: {e}")))
-            .and_then(|r| parse_row(&r, &index, line));
-        let mut out: Vec<String> = Vec::with_capacity(OUTPUT_COLUMNS.len());
-        match parsed {
-            Err((raw, reason)) => {
-                summary.invalid += 1;
-                out.extend(raw);
-                out.resize(10, String::new());
-                out.extend([String::new(), "invalid".into(), reason]);
-            }
-            Ok(values) => {
-                out.extend(values.iter().map(|v| format!("{v}")));
-                let target =
-                    Xyzpr::from_mm_deg([values[0], values[1], values[2]], values[3], values[4]);
-                match arm.ik_xyzpr(&target, &q) {
-                    Ok(solution) => {
-                        summary.solved += 1;
-                        q = solution.q;
-                        out.extend(joints_to_deg(&solution.q).iter().map(|d| format!("{d:.6}")));
-                        out.extend([solution.index.to_string(), "ok".into(), String::new()]);
-                    }
-                    Err(e) => {
-                        summary.unreachable += 1;
-                        out.resize(10, String::new());
-                        out.extend([String::new(), "unreachable".into(), e.to_string()]);
-                    }
-                }
+    let poses = PosesCsv::open(reader, input)?;
+    let to_stdout = is_stdio(output);
+    let mut sink = Output::open(output, out)?;
+    let name = sink.name();
+    let bar = size.filter(|&s| s >= PROGRESS_BAR_BYTES).map(progress_bar);
+    let started = std::time::Instant::now();
+    let summary = poses.solve(arm, &mut sink, &name, current, |bytes, rows| {
+        if let Some(bar) = &bar {
+            bar.set_position(bytes);
+            if rows % 1024 == 0 {
+                bar.set_message(format_rate(rows, started.elapsed().as_secs_f64()));
             }
         }
-        writer.write_record(&out).map_err(write_error)?;
-        progress(row + 1, total);
-    }
-    writer.flush().map_err(|e| AppError::Csv {
-        path: source.to_path_buf(),
-        reason: format!("cannot write the output: {e}"),
     })?;
-    Ok(summary)
+    sink.finish()?;
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let text = format!(
+        "{} rows: {} solved, {} unreachable, {} invalid; wrote {}",
+        summary.rows,
+        summary.solved,
+        summary.unreachable,
+        summary.invalid,
+        name.display()
+    );
+    if to_stdout {
+        // The joints went to standard output; the counts are only a note.
+        let _ = writeln!(std::io::stderr(), "{text}");
+        Ok(())
+    } else {
+        writeln!(out, "{text}").map_err(|source| AppError::Io {
+            action: "write",
+            path: std::path::PathBuf::from("<stdout>"),
+            source,
+        })
+    }
+}
+
+fn progress_bar(total_bytes: u64) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(total_bytes);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:40} {bytes}/{total_bytes}, {msg}, eta {eta}")
+    {
+        bar.set_style(style);
+    }
+    bar
 }
 
 /// The five numbers of a row, or the raw cells and why they are no good.
 fn parse_row(
     record: &csv::StringRecord,
     index: &[usize; 5],
-    line: usize,
+    line: u64,
 ) -> Result<[f64; 5], (Vec<String>, String)> {
     let raw: Vec<String> = index
         .iter()
@@ -172,6 +502,13 @@ fn parse_row(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rates_are_whole_rows_per_second() {
+        assert_eq!(format_rate(62_049, 1.0), "62049 rows/s");
+        assert_eq!(format_rate(124_099, 2.0), "62050 rows/s");
+        assert_eq!(format_rate(5, 0.0), "- rows/s");
+    }
 
     #[test]
     fn a_bad_row_gets_a_reason_and_the_rest_is_solved() {

@@ -65,7 +65,7 @@ pub struct RenderArgs {
     #[arg(long, value_name = "X,Y,Z,P,R", allow_hyphen_values = true)]
     pub target: Option<String>,
     /// Image size.
-    #[arg(long, default_value = "1280x720")]
+    #[arg(long, default_value = "1280x720", allow_hyphen_values = true)]
     pub size: String,
     /// Camera: front, side, top or iso.
     #[arg(long, default_value = "iso")]
@@ -133,8 +133,12 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
         None => super::window::run_viewer(&ViewArgs::default()),
         Some(Command::View(args)) => super::window::run_viewer(&args),
         Some(Command::Render(args)) => {
+            super::output::check_png_name(&args.out)?;
             let image = render_image(&args)?;
-            save_png(&image, &args.out)?;
+            super::output::write_png(&image, &args.out, out)?;
+            if super::output::is_stdio(&args.out) {
+                return Ok(());
+            }
             writeln_out(
                 out,
                 &format!(
@@ -181,7 +185,7 @@ fn run_ik(args: &IkArgs, out: &mut dyn Write) -> Result<(), AppError> {
     let arm = Arm::lab_volt_5150();
     let current = current_joints(&arm, args.current_deg.as_ref())?;
     if let (Some(input), Some(output)) = (&args.input, &args.output) {
-        return run_batch(&arm, input, output, &current, out);
+        return batch::run(&arm, input, output, &current, out);
     }
     let Some(xyz_text) = &args.xyz_mm else {
         return Err(AppError::InvalidArgument {
@@ -204,72 +208,13 @@ fn run_ik(args: &IkArgs, out: &mut dyn Write) -> Result<(), AppError> {
     }
 }
 
-/// Rows above which a progress bar is shown (on a terminal).
-const PROGRESS_BAR_ROWS: usize = 2000;
-
-fn run_batch(
-    arm: &Arm,
-    input: &Path,
-    output: &Path,
-    current: &Joints,
-    out: &mut dyn Write,
-) -> Result<(), AppError> {
-    let reader = std::fs::File::open(input).map_err(|source| AppError::Io {
-        action: "read",
-        path: input.to_path_buf(),
-        source,
-    })?;
-    let writer = std::fs::File::create(output).map_err(|source| AppError::Io {
-        action: "create",
-        path: output.to_path_buf(),
-        source,
-    })?;
-    let mut bar: Option<indicatif::ProgressBar> = None;
-    let summary = batch::solve_csv(
-        arm,
-        std::io::BufReader::new(reader),
-        std::io::BufWriter::new(writer),
-        current,
-        input,
-        |done, total| {
-            if total < PROGRESS_BAR_ROWS {
-                return;
-            }
-            let bar = bar.get_or_insert_with(|| {
-                let bar = indicatif::ProgressBar::new(total as u64);
-                if let Ok(style) = indicatif::ProgressStyle::with_template(
-                    "{bar:40} {pos}/{len} rows, {per_sec}, eta {eta}",
-                ) {
-                    bar.set_style(style);
-                }
-                bar
-            });
-            bar.set_position(done as u64);
-        },
-    )?;
-    if let Some(bar) = bar {
-        bar.finish_and_clear();
-    }
-    writeln_out(
-        out,
-        &format!(
-            "{} rows: {} solved, {} unreachable, {} invalid; wrote {}",
-            summary.rows,
-            summary.solved,
-            summary.unreachable,
-            summary.invalid,
-            output.display()
-        ),
-    )
-}
-
 /// The state the render command draws.
 ///
 /// # Errors
 /// [`AppError::InvalidArgument`] for values that cannot be parsed.
 pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
     let mut state = AppState::new(Arm::lab_volt_5150())?;
-    state.gripper_mm = args.gripper_mm.clamp(0.0, 60.0);
+    state.gripper_mm = super::parse_gripper_mm(args.gripper_mm)?;
     state.options.workspace = args.workspace;
     state.camera.set_view(parse_view(&args.view)?);
     if let Some(target) = &args.target {
@@ -303,13 +248,10 @@ pub fn render_image(args: &RenderArgs) -> Result<image::RgbaImage, AppError> {
     Ok(renderer.render_to_image(&state.scene(), &state.camera, width, height)?)
 }
 
-/// Writes a PNG.
+/// Writes a PNG whole or not at all (`-`: standard output).
 ///
 /// # Errors
-/// [`AppError::Image`] when the file cannot be written.
+/// See [`super::output::write_png`].
 pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<(), AppError> {
-    image.save(path).map_err(|source| AppError::Image {
-        path: path.to_path_buf(),
-        source,
-    })
+    super::output::write_png(image, path, &mut std::io::stdout())
 }

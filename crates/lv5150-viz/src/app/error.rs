@@ -88,11 +88,38 @@ pub enum AppError {
     },
 
     /// A robot description could not be used.
-    #[error("cannot use the robot description `{}`: {reason}", path.display())]
+    #[error("cannot use the robot description `{}`: {}", path.display(), without_path(path, reason))]
     Urdf {
         /// The file.
         path: PathBuf,
         /// What is wrong.
         reason: String,
     },
+}
+
+/// `reason` without a leading `path: `, which the core's messages start with (the path is
+/// said once, by the variant).
+fn without_path<'r>(path: &std::path::Path, reason: &'r str) -> &'r str {
+    let shown = path.display().to_string();
+    reason
+        .strip_prefix(shown.as_str())
+        .and_then(|rest| rest.strip_prefix(": "))
+        .unwrap_or(reason)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_robot_description_error_says_its_path_once() {
+        let error = AppError::Urdf {
+            path: PathBuf::from("arm.urdf"),
+            reason: "arm.urdf: not a well-formed URDF: eof".into(),
+        };
+        assert_eq!(
+            error.to_string(),
+            "cannot use the robot description `arm.urdf`: not a well-formed URDF: eof"
+        );
+    }
 }

@@ -18,6 +18,8 @@ pub mod batch;
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod cli;
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
+pub mod output;
+#[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod window;
 
 pub use error::AppError;
@@ -52,25 +54,52 @@ pub fn parse_list<const N: usize>(what: &'static str, text: &str) -> Result<[f64
     Ok(out)
 }
 
+/// The largest image side the command line renders, in pixels: 8192 × 8192 RGBA is the
+/// 256 MiB a GPU buffer may hold everywhere (the read-back of a larger image fails on
+/// lavapipe even where textures of 16384 are allowed).
+pub const MAX_IMAGE_SIDE_PX: u32 = 8192;
+
+const SIZE_RULE: &str = "size must be WIDTHxHEIGHT with whole numbers from 1 to 8192";
+
+/// The largest gripper opening (mm) the command line draws.
+pub const MAX_GRIPPER_MM: f64 = 60.0;
+
+/// Checks a gripper opening in mm: finite, from 0 to [`MAX_GRIPPER_MM`].
+///
+/// # Errors
+/// [`AppError::InvalidArgument`] naming `--gripper-mm` and the range otherwise.
+pub fn parse_gripper_mm(value: f64) -> Result<f64, AppError> {
+    if value.is_finite() && (0.0..=MAX_GRIPPER_MM).contains(&value) {
+        Ok(value)
+    } else {
+        Err(AppError::InvalidArgument {
+            what: "--gripper-mm",
+            value: value.to_string(),
+            reason: format!("the opening must be from 0 to {MAX_GRIPPER_MM} mm"),
+        })
+    }
+}
+
 /// Parses an image size such as `1280x720`.
 ///
 /// # Errors
-/// [`AppError::InvalidArgument`] unless it is `WIDTHxHEIGHT` with both from 1 to 16384.
+/// [`AppError::InvalidArgument`] unless it is `WIDTHxHEIGHT` with both from 1 to
+/// [`MAX_IMAGE_SIDE_PX`].
 pub fn parse_size(text: &str) -> Result<(u32, u32), AppError> {
     let invalid = |reason: &str| AppError::InvalidArgument {
         what: "--size",
         value: text.to_string(),
         reason: reason.to_string(),
     };
-    let (w, h) = text
-        .split_once(['x', 'X'])
-        .ok_or_else(|| invalid("expected WIDTHxHEIGHT, e.g. 1280x720"))?;
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(|| {
+        invalid("expected WIDTHxHEIGHT, e.g. 1280x720 (whole numbers from 1 to 8192)")
+    })?;
     let parse = |s: &str| {
         s.trim()
             .parse::<u32>()
             .ok()
-            .filter(|v| (1..=16384).contains(v))
-            .ok_or_else(|| invalid("each side must be a whole number from 1 to 16384"))
+            .filter(|v| (1..=MAX_IMAGE_SIDE_PX).contains(v))
+            .ok_or_else(|| invalid(SIZE_RULE))
     };
     Ok((parse(w)?, parse(h)?))
 }

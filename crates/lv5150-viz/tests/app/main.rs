@@ -11,6 +11,7 @@
 )]
 
 mod cli;
+mod cli_reliability;
 mod common;
 mod pixels;
 mod viewer;
