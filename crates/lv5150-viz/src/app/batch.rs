@@ -141,7 +141,9 @@ pub struct PosesCsv<'p, R: Read> {
 
 fn too_long(error: &csv::Error) -> bool {
     match error.kind() {
-        csv::ErrorKind::Io(e) => e.get_ref().is_some_and(|i| i.is::<RecordTooLong>()),
+        csv::ErrorKind::Io(e) => e
+            .get_ref()
+            .is_some_and(<dyn std::error::Error + Send + Sync>::is::<RecordTooLong>),
         _ => false,
     }
 }
@@ -391,7 +393,7 @@ pub fn run(
     current: &Joints,
     out: &mut dyn Write,
 ) -> Result<(), AppError> {
-    if !is_stdio(output) && same_file(input, output) {
+    if !is_stdio(input) && !is_stdio(output) && same_file(input, output) {
         return Err(AppError::InvalidArgument {
             what: "--out",
             value: output.display().to_string(),
@@ -412,7 +414,7 @@ pub fn run(
         let size = file
             .metadata()
             .ok()
-            .filter(|m| m.is_file())
+            .filter(std::fs::Metadata::is_file)
             .map(|m| m.len());
         (Box::new(file), size)
     };
@@ -462,6 +464,7 @@ fn progress_bar(total_bytes: u64) -> indicatif::ProgressBar {
     {
         bar.set_style(style);
     }
+    bar.set_message("- rows/s");
     bar
 }
 

@@ -147,10 +147,10 @@ impl AtomicFile {
         std::fs::rename(temp, &self.target).map_err(|e| io_error("replace", e))?;
         self.temp = None;
         // Best effort: make the rename itself durable.
-        if let Some(folder) = self.target.parent().filter(|p| !p.as_os_str().is_empty()) {
-            if let Ok(dir) = File::open(folder) {
-                let _ = dir.sync_all();
-            }
+        if let Some(folder) = self.target.parent().filter(|p| !p.as_os_str().is_empty())
+            && let Ok(dir) = File::open(folder)
+        {
+            let _ = dir.sync_all();
         }
         Ok(())
     }

@@ -1,6 +1,7 @@
 //! The command line under misuse and failure: outputs appear whole or not at all, inputs are
 //! streamed with a bound, closed pipes and full disks are reported, values are checked.
 
+use std::io::Write as _;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -117,6 +118,21 @@ fn out_dash_writes_the_joints_to_stdout() {
     assert_eq!(text.lines().count(), 3);
     assert!(!dir.join("-").exists());
     assert!(stderr(&result).contains("2 rows: 2 solved"));
+    // `--in -` reads standard input.
+    let mut child = lv5150(&["ik", "--in", "-", "--out", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(POSES.as_bytes())
+        .unwrap();
+    let piped = child.wait_with_output().unwrap();
+    assert!(piped.status.success());
+    assert_eq!(piped.stdout, result.stdout);
 }
 
 fn reasons(input: &str) -> Vec<String> {
