@@ -3,12 +3,14 @@
 mod arm;
 mod chain;
 mod collision;
+pub mod dynamics;
 mod error;
 mod fk;
 mod ik;
+pub mod mesh_file;
 pub mod paper;
 mod pose;
-mod refine;
+
 mod trajectory;
 pub mod urdf;
 
@@ -22,6 +24,7 @@ pub use collision::{
     HULL_POINT_BUDGET, LinkShape, MAX_MESH_BYTES, MAX_MESH_TRIANGLES, MAX_SHAPES, Obstacle,
     PairSet, Shape, hull_support_points, stl_points,
 };
+pub use dynamics::{Dynamics, Payload, RigidBody};
 pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{

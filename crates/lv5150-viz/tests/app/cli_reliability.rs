@@ -122,6 +122,7 @@ fn out_dash_writes_the_joints_to_stdout() {
     let mut child = lv5150(&["ik", "--in", "-", "--out", "-"])
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
         .spawn()
         .unwrap();
     child

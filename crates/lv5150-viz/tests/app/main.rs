@@ -14,4 +14,5 @@ mod cli;
 mod cli_reliability;
 mod common;
 mod pixels;
+mod robots;
 mod viewer;
