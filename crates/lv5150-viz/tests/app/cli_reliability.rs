@@ -354,3 +354,28 @@ fn errors_say_each_thing_once() {
     assert_eq!(err.matches("missing.csv").count(), 1, "{err}");
     assert_eq!(err.matches("No such file").count(), 1, "{err}");
 }
+
+#[test]
+fn a_fifo_is_read_as_a_stream() {
+    let dir = scratch("rel-fifo");
+    let fifo = dir.join("poses.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    let made = Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("skipping: no mkfifo");
+        return;
+    }
+    let child = lv5150(&["ik", "--in", s(&fifo), "--out", "-"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let writer = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::write(fifo, POSES).unwrap())
+    };
+    let result = wait_at_most(child, Duration::from_secs(60));
+    writer.join().unwrap();
+    assert!(result.status.success(), "{}", stderr(&result));
+    assert_eq!(String::from_utf8_lossy(&result.stdout).lines().count(), 3);
+}
