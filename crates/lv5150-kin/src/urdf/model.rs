@@ -23,7 +23,7 @@ pub struct UrdfOptions {
     pub package_paths: Vec<PathBuf>,
     /// Also look in the folders of the `ROS_PACKAGE_PATH` environment variable.
     pub use_ros_package_path: bool,
-    /// The folder relative mesh paths resolve against, for [`load_urdf_str`]; a file's own
+    /// The folder relative mesh paths resolve against, for [`load_urdf_str`](super::load_urdf_str); a file's own
     /// folder otherwise.
     pub base_dir: Option<PathBuf>,
     /// Largest deviation accepted from the family's structure: the sine of the angle
