@@ -31,6 +31,8 @@ pub enum Command {
     Fk(FkArgs),
     /// Inverse kinematics: the eight candidates and the choice, or a CSV file of targets.
     Ik(IkArgs),
+    /// The joint torques that hold a pose against gravity, against the effort limits.
+    Torque(super::torque::TorqueArgs),
 }
 
 /// The arm to use: the built-in Lab-Volt, or one from a URDF file.
@@ -225,6 +227,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
             }
         }
         Some(Command::Ik(args)) => run_ik(&args, out),
+        Some(Command::Torque(args)) => super::torque::run(&args, out),
     }
 }
 

@@ -20,6 +20,8 @@ pub mod cli;
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod output;
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
+pub mod torque;
+#[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod window;
 
 pub use error::AppError;
