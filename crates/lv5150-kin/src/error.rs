@@ -353,6 +353,22 @@ pub enum ModelError {
         /// The candidate paths tried.
         searched: Vec<String>,
     },
+    /// A caller's buffer of a batch call has the wrong length.
+    #[error("{buffer} has {len} values, expected {expected}")]
+    BufferLength {
+        /// The buffer, e.g. `q_out`.
+        buffer: &'static str,
+        /// Its length.
+        len: usize,
+        /// The length the call needs.
+        expected: usize,
+    },
+    /// A voxel grid (of a reachability map) that cannot be computed.
+    #[error("invalid voxel grid: {reason}")]
+    InvalidGrid {
+        /// What is wrong, with the values.
+        reason: String,
+    },
 }
 
 /// Why a pose could not be solved, or why the input was refused.

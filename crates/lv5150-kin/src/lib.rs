@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 mod arm;
+mod batch;
 mod chain;
 mod collision;
 mod error;
@@ -8,6 +9,7 @@ mod fk;
 mod ik;
 pub mod paper;
 mod pose;
+mod reach;
 mod refine;
 mod trajectory;
 pub mod urdf;
@@ -16,6 +18,7 @@ pub use arm::{
     Arm, ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH,
     MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
 };
+pub use batch::{BATCH_CHUNK, JOINTS_LEN, POSE_LEN};
 pub use chain::{ChainFit, SerialChain, UrdfFit};
 pub use collision::{
     CollidingPair, CollisionModel, CollisionReport, CollisionSpec, HULL_DIRECTIONS,
@@ -30,6 +33,7 @@ pub use ik::{
     Solution,
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
+pub use reach::{MAX_PITCHES, MAX_VOXELS, ReachGrid, ReachabilityMap};
 pub use trajectory::{
     COLLISION_STEP_RAD, CartesianOptions, PlanError, Profile, Sample, Trajectory,
 };

@@ -18,6 +18,7 @@ mod fk;
 mod meshes;
 mod paper;
 mod properties;
+mod reach;
 mod regressions;
 mod rounded_targets;
 mod singular;

@@ -1,0 +1,83 @@
+//! Batch IK against a loop of `ik` (the in-run baseline), on 1 and 2 threads, and the
+//! Lab-Volt's reachability map at 10 mm × 36 pitches.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use lv5150_kin::{Arm, IkOptions, Joints, POSE_LEN};
+
+/// Deterministic configurations spread over the joint limits (splitmix64).
+fn configurations(arm: &Arm, n: usize) -> Vec<Joints> {
+    let mut state: u64 = 0x5150_5150;
+    let mut next = move || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        (z ^ (z >> 31)) as f64 / u64::MAX as f64
+    };
+    let (lo, hi) = (arm.lower_limits(), arm.upper_limits());
+    (0..n)
+        .map(|_| Joints::from_fn(|i, _| lo[i] + (hi[i] - lo[i]) * next()))
+        .collect()
+}
+
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+}
+
+fn batch(c: &mut Criterion) {
+    let arm = Arm::lab_volt_5150();
+    let n = 10_000;
+    let qs = configurations(&arm, n);
+    let q: Vec<f64> = qs.iter().flat_map(|q| q.iter().copied()).collect();
+    let mut targets = vec![0.0; n * POSE_LEN];
+    arm.fk_batch(&q, &mut targets).unwrap();
+    let matrices: Vec<_> = qs.iter().map(|q| arm.fk_matrix(q)).collect();
+    let home = arm.home();
+    let (mut out, mut ok) = (vec![0.0; n * 5], vec![false; n]);
+
+    let mut g = c.benchmark_group("batch_10k");
+    g.sample_size(20);
+    g.bench_function("ik_loop_baseline", |b| {
+        b.iter(|| {
+            matrices
+                .iter()
+                .filter(|t| arm.ik(black_box(*t), &home).is_ok())
+                .count()
+        });
+    });
+    for threads in [1, 2] {
+        let p = pool(threads);
+        g.bench_function(format!("ik_batch_{threads}_threads"), |b| {
+            b.iter(|| {
+                p.install(|| {
+                    arm.ik_batch(
+                        black_box(&targets),
+                        home.as_slice(),
+                        IkOptions::default(),
+                        &mut out,
+                        &mut ok,
+                    )
+                })
+            });
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("reach_lab_volt");
+    g.sample_size(10);
+    for threads in [1, 2] {
+        let p = pool(threads);
+        g.bench_function(format!("map_10mm_36_pitches_{threads}_threads"), |b| {
+            b.iter(|| p.install(|| arm.reachability_map(0.01, 36, false, None)));
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, batch);
+criterion_main!(benches);

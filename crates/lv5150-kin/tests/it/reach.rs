@@ -1,0 +1,113 @@
+//! Reachability maps: every voxel's fraction is exactly that of `ik_xyzpr(..).is_ok()` over
+//! the pitches (the kernel's shortcut changes no answer), for family members, the Lab-Volt
+//! with its limits and collision geometry, and a real URDF refined on its own chain.
+
+use lv5150_kin::urdf::{UrdfOptions, load_urdf};
+use lv5150_kin::{Arm, CollisionModel, ReachGrid, ReachabilityMap, Xyzpr};
+use nalgebra::Vector3;
+use proptest::prelude::*;
+
+use crate::common::family_member;
+
+/// The fractions by a loop of `ik_xyzpr` from home, voxel by voxel.
+fn by_ik_xyzpr(arm: &Arm, map: &ReachabilityMap, check_collisions: bool) -> Vec<f32> {
+    let arm = if check_collisions {
+        arm.clone()
+    } else {
+        arm.without_collision()
+    };
+    let (lo, hi) = (
+        map.origin,
+        map.origin + Vector3::from_fn(|a, _| map.shape[a] as f64 * map.resolution),
+    );
+    let grid = ReachGrid::new(lo, hi, map.resolution, map.pitches, check_collisions).unwrap();
+    assert_eq!(grid.shape, map.shape);
+    let [nx, ny, nz] = map.shape;
+    let mut out = Vec::with_capacity(nx * ny * nz);
+    for i in 0..nx {
+        for j in 0..ny {
+            for k in 0..nz {
+                let c = grid.centre([i, j, k]);
+                let ok = (0..grid.pitches)
+                    .filter(|&p| {
+                        let x = Xyzpr::new(c, grid.pitch(p), 0.0);
+                        arm.ik_xyzpr(&x, &arm.home()).is_ok()
+                    })
+                    .count();
+                out.push((ok as f64 / grid.pitches as f64) as f32);
+            }
+        }
+    }
+    out
+}
+
+fn assert_same(map: &ReachabilityMap, expected: &[f32]) {
+    let differ: Vec<usize> = (0..expected.len())
+        .filter(|&i| map.fractions[i] != expected[i])
+        .collect();
+    assert!(
+        differ.is_empty(),
+        "{} of {} voxels differ, first {:?}",
+        differ.len(),
+        expected.len(),
+        &differ[..differ.len().min(5)]
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+    #[test]
+    fn map_is_ik_xyzpr_on_family_members(arm in family_member(), cells in 3.0..6.0f64, pitches in 1usize..9) {
+        let (lo, hi) = arm.reach_bounds();
+        let res = (hi.x - lo.x) / cells;
+        let map = arm.reachability_map(res, pitches, false, None).unwrap();
+        assert_same(&map, &by_ik_xyzpr(&arm, &map, false));
+    }
+}
+
+#[test]
+fn lab_volt_map_is_ik_xyzpr_with_limits_and_collisions() {
+    let path = crate::urdf::workspace().join("assets/lv5150/lv5150.urdf");
+    let model = load_urdf(path, &UrdfOptions::default()).unwrap();
+    let collision = CollisionModel::from_urdf(&model, true).unwrap();
+    let arm = model.arm.with_collision(collision);
+    let preset = Arm::lab_volt_5150();
+    let map = preset.reachability_map(0.06, 12, false, None).unwrap();
+    assert_same(&map, &by_ik_xyzpr(&preset, &map, false));
+    let reached = map.fractions.iter().filter(|&&f| f > 0.0).count();
+    assert!(reached > map.fractions.len() / 10, "{reached}");
+    // With collisions: a coarser grid (each solve checks the meshes), a fraction never
+    // above the free one.
+    let bounds = Some((Vector3::new(-0.3, -0.3, 0.0), Vector3::new(0.3, 0.3, 0.6)));
+    let free = arm.reachability_map(0.1, 6, false, bounds).unwrap();
+    let walled = arm.reachability_map(0.1, 6, true, bounds).unwrap();
+    assert_same(&walled, &by_ik_xyzpr(&arm, &walled, true));
+    assert_same(&free, &by_ik_xyzpr(&arm, &free, false));
+    assert!(
+        free.fractions
+            .iter()
+            .zip(&walled.fractions)
+            .all(|(f, w)| w <= f)
+    );
+    assert!(
+        free.fractions != walled.fractions,
+        "no voxel lost to a collision"
+    );
+}
+
+#[test]
+fn refined_urdf_map_is_ik_xyzpr() {
+    let dir = crate::urdf::workspace().join("../shared/robots");
+    if !dir.is_dir() {
+        eprintln!("no ../shared/robots beside the checkout: skipped");
+        return;
+    }
+    let model = load_urdf(dir.join("so101/so101.urdf"), &UrdfOptions::default()).unwrap();
+    let arm = model.arm;
+    let (lo, hi) = arm.reach_bounds();
+    let map = arm
+        .reachability_map((hi.x - lo.x) / 5.0, 6, false, None)
+        .unwrap();
+    assert_same(&map, &by_ik_xyzpr(&arm, &map, false));
+    assert!(map.fractions.iter().any(|&f| f > 0.0));
+}
