@@ -14,6 +14,7 @@ use std::f64::consts::PI;
 
 use nalgebra::Vector3;
 
+use crate::ik::Mode;
 use crate::{Arm, IkOptions, Joints, ModelError, Xyzpr};
 
 /// The most voxels one map or block may have (16 GB of fractions): split larger maps into
@@ -263,7 +264,8 @@ impl Arm {
     }
 
     /// Whether `ik_xyzpr` of `xyzpr` from `current` succeeds (`check_collisions` off: as on
-    /// the arm without its collision model).
+    /// the arm without its collision model). Without the collision check, the candidates
+    /// `ik_xyzpr` chooses from are enough: no error is built.
     pub(crate) fn xyzpr_solves(&self, xyzpr: &Xyzpr, current: &Joints, check: bool) -> bool {
         let Ok(t) = self.frame_from_xyzpr(xyzpr, current) else {
             return false;
@@ -273,20 +275,33 @@ impl Arm {
         } else {
             t
         };
-        let options = IkOptions {
-            check_collisions: check,
-        };
-        self.choose(&t, current, options).is_ok()
+        if check {
+            let options = IkOptions {
+                check_collisions: true,
+            };
+            return self.choose(&t, current, options).is_ok();
+        }
+        self.candidates_mode(&t, current, Mode::Choose)
+            .solutions()
+            .next()
+            .is_some()
     }
 
     /// The fraction of `grid`'s pitches that solve at `centre`.
     fn voxel_fraction(&self, grid: &ReachGrid, centre: Vector3<f64>, home: &Joints) -> f32 {
-        if self.surely_out_of_reach(&centre) {
+        let Some(plane) = self.reach_plane(&centre) else {
             return 0.0;
-        }
+        };
+        // The per-pitch shortcut needs the approach exactly at the pitch asked: not so for a
+        // file's chain, whose IK turns the orientation to the nearest it reaches.
+        let exact = self.refined().is_none();
         let solved = (0..grid.pitches)
             .filter(|&k| {
-                let x = Xyzpr::new(centre, grid.pitch(k), 0.0);
+                let pitch = grid.pitch(k);
+                if exact && plane.surely_out_of_reach(self, pitch) {
+                    return false;
+                }
+                let x = Xyzpr::new(centre, pitch, 0.0);
                 self.xyzpr_solves(&x, home, grid.check_collisions)
             })
             .count();
@@ -309,25 +324,64 @@ impl Arm {
         1e-6 + fit
     }
 
-    /// Whether every IK candidate of a flange point (root frame) is out of reach by more
-    /// than [`Arm::reach_margin`], whatever the approach and the facing direction.
-    fn surely_out_of_reach(&self, centre: &Vector3<f64>) -> bool {
+    /// The flange point (root frame) in the arm's plane, or `None` when every IK candidate
+    /// is out of reach by more than [`Arm::reach_margin`], whatever the approach and the
+    /// facing direction.
+    fn reach_plane(&self, centre: &Vector3<f64>) -> Option<PlanePoint> {
         let dh = self.dh();
         let p = self.spec().mount.inverse_transform_point(&(*centre).into());
-        let ph = p.x.hypot(p.y);
-        let h = p.z - dh.d1;
-        // The radial coordinate of the closed form is in [−ph, ph], less a1.
-        let (lo, hi) = (-ph - dh.a1, ph - dh.a1);
+        let plane = PlanePoint {
+            ph: p.x.hypot(p.y),
+            h: p.z - dh.d1,
+            margin: self.reach_margin(),
+        };
+        let wrist = dh.a4.hypot(dh.d5);
+        let (nearest, farthest) = plane.radial_range(dh.a1);
+        let (l_sum, l_diff) = (dh.a2 + dh.a3, (dh.a2 - dh.a3).abs());
+        let out = nearest.hypot(plane.h) - wrist > l_sum + plane.margin
+            || farthest.hypot(plane.h) + wrist < l_diff - plane.margin;
+        (!out).then_some(plane)
+    }
+}
+
+/// A flange point in the arm's plane: its distance from the base axis and its height above
+/// the shoulder (m), and the slack of the shortcuts.
+#[derive(Debug, Clone, Copy)]
+struct PlanePoint {
+    ph: f64,
+    h: f64,
+    margin: f64,
+}
+
+impl PlanePoint {
+    /// The smallest and largest |x| of a point whose radial coordinate of the closed form,
+    /// in [−ph, ph] whichever way the arm faces, less `shift`, is x.
+    fn radial_range(&self, shift: f64) -> (f64, f64) {
+        let (lo, hi) = (-self.ph - shift, self.ph - shift);
         let nearest = if lo <= 0.0 && hi >= 0.0 {
             0.0
         } else {
             lo.abs().min(hi.abs())
         };
-        let farthest = lo.abs().max(hi.abs());
-        let wrist = dh.a4.hypot(dh.d5);
-        let margin = self.reach_margin();
+        (nearest, lo.abs().max(hi.abs()))
+    }
+
+    /// Whether every candidate of the approach at `pitch` (in the plane) has its wrist point
+    /// out of the reach of the upper arm and forearm by more than the margin (eqs. 37–39,
+    /// for both signs of S234 and any facing).
+    fn surely_out_of_reach(&self, arm: &Arm, pitch: f64) -> bool {
+        let dh = arm.dh();
+        let (sp, cp) = pitch.sin_cos();
+        let (c234, s234_abs) = (-sp, cp.abs());
         let (l_sum, l_diff) = (dh.a2 + dh.a3, (dh.a2 - dh.a3).abs());
-        nearest.hypot(h) - wrist > l_sum + margin || farthest.hypot(h) + wrist < l_diff - margin
+        [-1.0, 1.0].iter().all(|omega| {
+            let s234 = omega * s234_abs;
+            let ox = dh.d5 * s234 + dh.a4 * c234;
+            let oz = -dh.d5 * c234 + dh.a4 * s234;
+            let (nearest, farthest) = self.radial_range(dh.a1 + ox);
+            let z = self.h - oz;
+            nearest.hypot(z) > l_sum + self.margin || farthest.hypot(z) < l_diff - self.margin
+        })
     }
 }
 

@@ -23,6 +23,7 @@ use crate::convert::{
     pose, shape_error, vector3,
 };
 use crate::error::{ik_error, model_error, plan_error, state_error, value_error};
+use crate::reach;
 use crate::urdf::{self, LoadArgs, MissingMesh, Source, UrdfInfo, UrdfState};
 
 /// A 5-DOF arm of the Lab-Volt 5150 family: base yaw, three parallel pitch joints, wrist roll.
@@ -779,6 +780,93 @@ impl PyArm {
     /// >>> q, ok = arm.ik_batch(arm.fk(qs), current=qs)
     /// >>> q.shape, ok.tolist(), bool(np.allclose(q, qs))
     /// ((2, 5), [True, True], True)
+    /// Where the gripper gets to, and at how many approach angles: a voxel grid over `bounds`
+    /// (default: the box around the arm's reach sphere about the shoulder) with, for each
+    /// voxel, the fraction of `pitches` approach angles p_k = -pi + (k + 1/2)*2*pi/pitches
+    /// (roll 0) at which `ik_xyzpr` of the voxel centre (origin + (i + 1/2)*resolution)
+    /// succeeds from home, within the limits, and without collision when asked. Runs without
+    /// the GIL on all cores; see docs/reachability.md.
+    ///
+    /// Args:
+    ///     resolution: voxel edge (m); pitches: approach angles a voxel; check_collisions:
+    ///     count only collision-free solutions (needs a collision model); bounds: optional
+    ///     ((3,), (3,)) lower and upper corners (m, root frame).
+    ///
+    /// Returns:
+    ///     lv5150.reach.ReachabilityMap: fractions float32 (nx, ny, nz), origin (3,),
+    ///     resolution, pitches; `save_npz`, `save_ply`.
+    ///
+    /// Raises:
+    ///     ModelError: a resolution or bounds that make no grid, or too many voxels.
+    ///     ValueError: check_collisions without a collision model, bounds of the wrong shape.
+    ///
+    /// >>> m = lv5150.Arm.lab_volt_5150().reachability_map(resolution=0.1, pitches=4)
+    /// >>> m.fractions.shape, m.fractions.dtype.name, bool(m.fractions.max() > 0)
+    /// ((10, 10, 10), 'float32', True)
+    #[pyo3(signature = (resolution = 0.01, pitches = 36, check_collisions = false, bounds = None))]
+    fn reachability_map<'py>(
+        &self,
+        py: Python<'py>,
+        resolution: f64,
+        pitches: usize,
+        check_collisions: bool,
+        bounds: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        reach::map(py, &self.arm, resolution, pitches, check_collisions, bounds)
+    }
+
+    /// The grid `reachability_map` would compute: `(origin (3,), shape (nx, ny, nz))`.
+    ///
+    /// >>> origin, shape = lv5150.Arm.lab_volt_5150().reachability_grid(resolution=0.1)
+    /// >>> np.round(origin, 4).tolist(), shape
+    /// ([-0.4955, -0.4955, -0.2401], (10, 10, 10))
+    #[pyo3(signature = (resolution = 0.01, pitches = 36, check_collisions = false, bounds = None))]
+    fn reachability_grid<'py>(
+        &self,
+        py: Python<'py>,
+        resolution: f64,
+        pitches: usize,
+        check_collisions: bool,
+        bounds: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<(Bound<'py, PyArray1<f64>>, (usize, usize, usize))> {
+        let g = reach::grid(&self.arm, resolution, pitches, check_collisions, bounds)?;
+        let [nx, ny, nz] = g.shape;
+        Ok((PyArray1::from_slice(py, g.origin.as_slice()), (nx, ny, nz)))
+    }
+
+    /// The fractions of the voxel block `start` + `size` of the grid (origin, resolution,
+    /// shape) as float32 `size`: equal to the same voxels of the whole map (for splitting a
+    /// map over processes, see `lv5150.dask`).
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> m = arm.reachability_map(resolution=0.1, pitches=4)
+    /// >>> b = arm.reachability_block(m.origin, 0.1, m.shape, 4, False, (5, 0, 0), (5, 10, 10))
+    /// >>> bool(np.array_equal(b, m.fractions[5:]))
+    /// True
+    #[pyo3(signature = (origin, resolution, shape, pitches, check_collisions, start, size))]
+    #[allow(clippy::too_many_arguments)] // the grid's parts, as Python passes them
+    fn reachability_block<'py>(
+        &self,
+        py: Python<'py>,
+        origin: &Bound<'py, PyAny>,
+        resolution: f64,
+        shape: [usize; 3],
+        pitches: usize,
+        check_collisions: bool,
+        start: [usize; 3],
+        size: [usize; 3],
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let g = reach::grid_of(
+            &self.arm,
+            origin,
+            resolution,
+            shape,
+            pitches,
+            check_collisions,
+        )?;
+        reach::block(py, &self.arm, &g, start, size)
+    }
+
     #[pyo3(signature = (T, current = None))]
     #[allow(non_snake_case)] // the Python keyword is the contract's `T`
     fn ik_batch<'py>(

@@ -10,6 +10,7 @@ mod candidate;
 mod convert;
 mod error;
 mod parallel;
+mod reach;
 mod urdf;
 
 use pyo3::prelude::*;

@@ -7,6 +7,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from typing_extensions import TypeAlias
 
+from .reach import ReachabilityMap
+
 __all__ = [
     "Arm",
     "Candidate",
@@ -163,6 +165,30 @@ class Arm:
         step: float = 0.001,
         tolerance: float = 0.0001,
     ) -> Dict[str, _Float64Array]: ...
+    def reachability_map(
+        self,
+        resolution: float = 0.01,
+        pitches: int = 36,
+        check_collisions: bool = False,
+        bounds: Optional[Tuple[ArrayLike, ArrayLike]] = None,
+    ) -> ReachabilityMap: ...
+    def reachability_grid(
+        self,
+        resolution: float = 0.01,
+        pitches: int = 36,
+        check_collisions: bool = False,
+        bounds: Optional[Tuple[ArrayLike, ArrayLike]] = None,
+    ) -> Tuple[_Float64Array, Tuple[int, int, int]]: ...
+    def reachability_block(
+        self,
+        origin: ArrayLike,
+        resolution: float,
+        shape: Tuple[int, int, int],
+        pitches: int,
+        check_collisions: bool,
+        start: Tuple[int, int, int],
+        size: Tuple[int, int, int],
+    ) -> NDArray[np.float32]: ...
     def ik_batch(
         self, T: ArrayLike, current: Optional[ArrayLike] = None
     ) -> Tuple[_Float64Array, NDArray[np.bool_]]: ...

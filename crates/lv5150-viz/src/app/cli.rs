@@ -31,6 +31,8 @@ pub enum Command {
     Fk(FkArgs),
     /// Inverse kinematics: the eight candidates and the choice, or a CSV file of targets.
     Ik(IkArgs),
+    /// Reachability map: where the gripper gets to, and at how many approach angles.
+    Reach(super::reach::ReachArgs),
 }
 
 /// `lv5150 view`.
@@ -155,6 +157,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
             }
         }
         Some(Command::Ik(args)) => run_ik(&args, out),
+        Some(Command::Reach(args)) => super::reach::run_reach(&args, out),
     }
 }
 

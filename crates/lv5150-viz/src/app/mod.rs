@@ -18,6 +18,8 @@ pub mod batch;
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod cli;
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
+pub mod reach;
+#[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod window;
 
 pub use error::AppError;
