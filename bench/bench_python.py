@@ -6,7 +6,11 @@ measured in the same run, and roboticstoolbox-python / ikpy / Pinocchio when imp
 `Arm.ik` in the same run, and placo (what LeRobot's class wraps) looped to convergence when it
 is importable.
 
-    python bench/bench_python.py [--poses 10000] [--repeats 7] [--ticks 2000]
+    python bench/bench_python.py [--poses 10000] [--repeats 7] [--ticks 2000] [--map-mm 10]
+
+The reachability map of the Lab-Volt (36 pitches) is timed against a Python loop of
+``ik_xyzpr`` over a sample of its voxels, and through ``lv5150.dask`` on a LocalCluster of two
+single-thread workers when ``dask.distributed`` is importable (``--map-mm 0`` skips maps).
 
 Prints tables: time per call or per pose (best of the repeats), the share of poses solved
 and the largest FK residual of the solutions (every lv5150 solve is exact to 1e-9 m/rad).
@@ -298,6 +302,52 @@ def print_table(rows: List[Row]) -> None:
         print(f"| {name:<44} | {fmt_time(seconds) + ' / ' + unit:>14} | {sv:>7} | {r:>12} |")
 
 
+def bench_reach(map_mm: float) -> None:
+    """The map at map_mm × 36 pitches: wall and CPU time, against a loop of ik_xyzpr (on a
+    sample of voxels, scaled) and the Dask path, in the same run."""
+    arm = lv5150.Arm.lab_volt_5150()
+    res = map_mm * 1e-3
+    t0, c0 = time.perf_counter(), time.process_time()
+    m = arm.reachability_map(resolution=res, pitches=36)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    solves = m.fractions.size * 36
+    rng = np.random.default_rng(0)
+    centres = m.centres().reshape(-1, 3)
+    sample = centres[rng.choice(len(centres), size=min(2000, len(centres)), replace=False)]
+    pitches = -np.pi + (np.arange(36) + 0.5) * 2 * np.pi / 36
+    t0 = time.perf_counter()
+    for c in sample:
+        for p in pitches:
+            try:
+                arm.ik_xyzpr(c, float(p), 0.0)
+            except lv5150.IkError:
+                pass
+    loop = (time.perf_counter() - t0) / len(sample) * len(centres)
+    print(
+        f"\nreachability map, Lab-Volt, {map_mm:g} mm x 36 pitches ({m.shape}, {solves:.2e} "
+        f"voxel-pitches): {wall:.2f} s wall, {cpu:.2f} s CPU; a Python loop of ik_xyzpr: "
+        f"{loop:.1f} s (scaled from {len(sample)} voxels), {loop / wall:.0f}x the map's wall time"
+    )
+    try:
+        import distributed
+    except ImportError:
+        print("dask.distributed is not importable: the Dask path is skipped")
+        return
+    from lv5150 import dask as lv5150_dask
+
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as client:
+        lv5150_dask.reachability_map(client, arm, resolution=0.1, pitches=4)  # warm the workers
+        t0 = time.perf_counter()
+        d = lv5150_dask.reachability_map(client, arm, resolution=res, pitches=36)
+        dask_wall = time.perf_counter() - t0
+    print(
+        f"the same map on a LocalCluster (2 workers x 1 thread, blocks of 32^3): {dask_wall:.2f} s, "
+        f"{dask_wall / wall:.2f}x the in-process map; equal: {d == m}"
+    )
+
+
 def fmt_time(seconds: float) -> str:
     if seconds < 1e-6:
         return f"{seconds * 1e9:.0f} ns"
@@ -312,6 +362,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--others", type=int, default=1000, help="poses for the iterative solvers")
     parser.add_argument("--ticks", type=int, default=2000, help="targets of the SO-101 teleoperation stream")
+    parser.add_argument("--map-mm", type=float, default=10.0, help="reachability map resolution; 0 skips")
     args = parser.parse_args()
 
     arm = lv5150.Arm.lab_volt_5150()
@@ -356,6 +407,9 @@ def main() -> None:
                 f"stream, {home[1] / so[2][1]:.1f}x from home, where it reaches {home[3] * 100:.0f} % "
                 "of the targets (the drop-in: all)."
             )
+
+    if args.map_mm > 0:
+        bench_reach(args.map_mm)
 
 
 if __name__ == "__main__":
