@@ -1,6 +1,11 @@
 //! Batch IK against a loop of `ik` (the in-run baseline), on 1 and 2 threads, and the
 //! Lab-Volt's reachability map at 10 mm × 36 pitches.
 
+#![allow(
+    clippy::unwrap_used,
+    reason = "a benchmark set up wrongly should stop loudly"
+)]
+
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};

@@ -21,7 +21,7 @@ pub const BATCH_CHUNK: usize = 512;
 
 /// The number of rows of a buffer of `len` values, `width` a row, or the error naming it.
 fn rows_of(buffer: &'static str, len: usize, width: usize) -> Result<usize, ModelError> {
-    if len % width == 0 {
+    if len.is_multiple_of(width) {
         Ok(len / width)
     } else {
         Err(ModelError::BufferLength {
@@ -154,15 +154,12 @@ impl Arm {
         for_rows(q_out, ok, JOINTS_LEN, |i, o, flag| {
             let t = Matrix4::from_row_slice(&targets[i * POSE_LEN..(i + 1) * POSE_LEN]);
             let cur = joints_at(current, if shared { 0 } else { i });
-            match self.ik_with(&t, &cur, options) {
-                Ok(s) => {
-                    o.copy_from_slice(s.q.as_slice());
-                    *flag = true;
-                }
-                Err(_) => {
-                    o.fill(f64::NAN);
-                    *flag = false;
-                }
+            if let Ok(s) = self.ik_with(&t, &cur, options) {
+                o.copy_from_slice(s.q.as_slice());
+                *flag = true;
+            } else {
+                o.fill(f64::NAN);
+                *flag = false;
             }
         });
         Ok(ok.iter().filter(|&&b| b).count())

@@ -828,7 +828,7 @@ impl PyArm {
         pitches: usize,
         check_collisions: bool,
         bounds: Option<&Bound<'py, PyAny>>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, (usize, usize, usize))> {
+    ) -> PyResult<reach::GridParts<'py>> {
         let g = reach::grid(&self.arm, resolution, pitches, check_collisions, bounds)?;
         let [nx, ny, nz] = g.shape;
         Ok((PyArray1::from_slice(py, g.origin.as_slice()), (nx, ny, nz)))

@@ -12,6 +12,9 @@ use crate::convert::vector3;
 use crate::error::{model_error, value_error};
 use crate::parallel::pool;
 
+/// `reachability_grid`'s `(origin, shape)`.
+pub(crate) type GridParts<'py> = (Bound<'py, PyArray1<f64>>, (usize, usize, usize));
+
 /// Voxels computed between two checks for Python signals (whole x layers, at least one).
 const SLAB_VOXELS: usize = 1 << 14;
 

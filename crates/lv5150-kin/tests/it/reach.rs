@@ -43,7 +43,7 @@ fn by_ik_xyzpr(arm: &Arm, map: &ReachabilityMap, check_collisions: bool) -> Vec<
 
 fn assert_same(map: &ReachabilityMap, expected: &[f32]) {
     let differ: Vec<usize> = (0..expected.len())
-        .filter(|&i| map.fractions[i] != expected[i])
+        .filter(|&i| map.fractions[i].to_bits() != expected[i].to_bits())
         .collect();
     assert!(
         differ.is_empty(),

@@ -65,7 +65,7 @@ def reachability_map(
     origin, shape = arm.reachability_grid(resolution, pitches, check_collisions, bounds)
     grid = (origin, float(resolution), shape, int(pitches), bool(check_collisions))
     parts = blocks(shape, block)
-    [remote_arm] = client.scatter([arm], broadcast=True)
+    [remote_arm] = client.scatter([arm], broadcast=True, hash=False)
     futures = [
         client.submit(_block, remote_arm, grid, start, size, pure=False)
         for start, size in parts
