@@ -60,11 +60,13 @@ impl Shape {
             reason,
         };
         let positive = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 && v <= crate::MAX_LENGTH {
+            // At least a nanometre: below, halving a size can round it to zero.
+            if v.is_finite() && (1e-9..=crate::MAX_LENGTH).contains(&v) {
                 Ok(v)
             } else {
                 Err(bad(format!(
-                    "{name} must be a positive finite length, got {v}"
+                    "{name} must be a finite length from 1e-9 to {:e} m, got {v:e}",
+                    crate::MAX_LENGTH
                 )))
             }
         };
@@ -125,7 +127,7 @@ impl Shape {
 pub const HULL_POINT_BUDGET: usize = 1000;
 /// Directions (a Fibonacci sphere) whose support points stand for a large point set: the
 /// hull of those lies inside the true hull by at most 0.2 % of its size.
-pub const HULL_DIRECTIONS: usize = 768;
+pub const HULL_DIRECTIONS: usize = 384;
 
 /// The points a hull is computed from: all of them up to [`HULL_POINT_BUDGET`], else the
 /// extreme point in each of [`HULL_DIRECTIONS`] directions (each once), which are vertices of
@@ -678,10 +680,16 @@ impl CollisionModel {
     /// [`ModelError::InvalidCollisionShape`] for a bad shape or pose, or the reserved name
     /// `table`.
     pub fn add_obstacle(&mut self, obstacle: &Obstacle) -> Result<(), ModelError> {
-        if obstacle.name == "table" || obstacle.name.trim().is_empty() {
+        if obstacle.name.trim().is_empty() {
             return Err(ModelError::InvalidCollisionShape {
                 body: obstacle.name.clone(),
-                reason: "an obstacle needs a name other than `table`".into(),
+                reason: "an obstacle needs a name (this one is empty)".into(),
+            });
+        }
+        if obstacle.name == "table" {
+            return Err(ModelError::InvalidCollisionShape {
+                body: obstacle.name.clone(),
+                reason: "`table` is the name of the table plane; give the obstacle another".into(),
             });
         }
         crate::arm::check_rigid("obstacle", &obstacle.root_from_shape).map_err(|e| {
@@ -850,80 +858,27 @@ impl CollisionModel {
     }
 }
 
-/// Largest mesh file read for a convex hull (bytes), and largest triangle count.
-pub const MAX_MESH_BYTES: u64 = 64 << 20;
-/// Largest triangle count of a collision mesh.
-pub const MAX_MESH_TRIANGLES: usize = 2_000_000;
+pub use crate::mesh_file::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES};
 
-/// The vertices of an STL mesh (binary or ASCII), scaled, with the file's size and triangle
-/// count bounded and every vertex checked.
+/// The vertices of a collision mesh (STL, Collada or OBJ, read by [`crate::mesh_file`]),
+/// scaled, each once, with the file's size and triangle count bounded and every vertex
+/// checked.
 ///
 /// # Errors
-/// [`ModelError::InvalidCollisionShape`] for a file that is missing, too large, not an
-/// STL, or has vertices that are not finite.
+/// [`ModelError::InvalidCollisionShape`] naming the body and the file for a file that is
+/// missing, too large, not a mesh, or has vertices that are not finite or too large.
 pub fn stl_points(
     body: &str,
     path: &std::path::Path,
     scale: &Vector3<f64>,
 ) -> Result<Vec<Point3<f64>>, ModelError> {
-    let bad = |reason: String| ModelError::InvalidCollisionShape {
+    crate::mesh_file::mesh_points(path, scale).map_err(|e| ModelError::InvalidCollisionShape {
         body: body.to_string(),
-        reason: format!("{}: {reason}", path.display()),
-    };
-    let is_stl = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("stl"));
-    if !is_stl {
-        return Err(bad(
-            "only STL meshes are read for collision; give primitives or an STL".into(),
-        ));
-    }
-    let size = std::fs::metadata(path)
-        .map_err(|e| bad(e.to_string()))?
-        .len();
-    if size > MAX_MESH_BYTES {
-        return Err(bad(format!(
-            "{size} bytes, more than the {MAX_MESH_BYTES} accepted"
-        )));
-    }
-    let mut file = std::fs::File::open(path).map_err(|e| bad(e.to_string()))?;
-    let mesh = stl_io::read_stl(&mut file).map_err(|e| bad(format!("not a readable STL: {e}")))?;
-    if mesh.faces.len() > MAX_MESH_TRIANGLES {
-        return Err(bad(format!(
-            "{} triangles, more than the {MAX_MESH_TRIANGLES} accepted",
-            mesh.faces.len()
-        )));
-    }
-    let n = mesh.vertices.len();
-    if let Some(f) = mesh
-        .faces
-        .iter()
-        .find(|f| f.vertices.iter().any(|&v| v >= n))
-    {
-        return Err(bad(format!(
-            "a triangle refers to vertex {:?} of {n}",
-            f.vertices
-        )));
-    }
-    mesh.vertices
-        .iter()
-        .map(|v| {
-            let p = Point3::new(
-                f64::from(v[0]) * scale.x,
-                f64::from(v[1]) * scale.y,
-                f64::from(v[2]) * scale.z,
-            );
-            if p.coords
-                .iter()
-                .all(|c| c.is_finite() && c.abs() <= crate::MAX_LENGTH)
-            {
-                Ok(p)
-            } else {
-                Err(bad(format!("vertex {v:?} is not finite or too large")))
-            }
-        })
-        .collect()
+        reason: match e {
+            ModelError::MeshFile { file, reason } => format!("{file}: {reason}"),
+            other => other.to_string(),
+        },
+    })
 }
 
 impl CollisionModel {

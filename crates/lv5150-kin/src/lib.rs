@@ -4,13 +4,14 @@ mod arm;
 mod batch;
 mod chain;
 mod collision;
+pub mod dynamics;
 mod error;
 mod fk;
 mod ik;
+pub mod mesh_file;
 pub mod paper;
 mod pose;
 mod reach;
-mod refine;
 mod trajectory;
 pub mod urdf;
 
@@ -25,6 +26,7 @@ pub use collision::{
     HULL_POINT_BUDGET, LinkShape, MAX_MESH_BYTES, MAX_MESH_TRIANGLES, MAX_SHAPES, Obstacle,
     PairSet, Shape, hull_support_points, stl_points,
 };
+pub use dynamics::{Dynamics, Payload, RigidBody};
 pub use error::{IkError, LimitViolation, ModelError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{
@@ -35,7 +37,7 @@ pub use ik::{
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use reach::{MAX_PITCHES, MAX_VOXELS, ReachGrid, ReachabilityMap};
 pub use trajectory::{
-    COLLISION_STEP_RAD, CartesianOptions, PlanError, Profile, Sample, Trajectory,
+    COLLISION_STEP_RAD, CartesianOptions, MAX_SAMPLES, PlanError, Profile, Sample, Trajectory,
 };
 
 /// Joint values of the five joints, base to wrist roll (rad).
@@ -45,3 +47,8 @@ pub type Joints = nalgebra::Vector5<f64>;
 #[cfg(doctest)]
 #[doc = include_str!("../../../README.md")]
 pub struct WorkspaceReadme;
+
+/// The Rust examples of the URDF guide, compiled as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/urdf.md")]
+pub struct UrdfGuide;

@@ -6,9 +6,10 @@
 //! when asked, without collision. A voxel block ([`Arm::reachability_block`]) is computed on
 //! its own, so that a map can be split over processes or machines and gathered.
 //!
-//! The kernel is exactly `ik_xyzpr(..).is_ok()`; its one shortcut skips a voxel every
-//! candidate of which is out of reach by more than a micron for any approach (the wrist
-//! point is within `√(a4² + d5²)` of the flange point), where IK fails without a solve.
+//! The kernel is exactly `ik_xyzpr(..).is_ok()`; its shortcuts skip a voxel, or a pitch at a
+//! voxel, every candidate of which has its wrist point out of the reach of the upper arm and
+//! forearm by more than a micron (plus the tool's offset from the flange and a file's fit),
+//! where IK fails without a solve.
 
 use std::f64::consts::PI;
 
@@ -154,8 +155,8 @@ impl ReachabilityMap {
 
 impl Arm {
     /// The box (root frame, m) around the arm's reach sphere: centred on the shoulder (the
-    /// base axis at height d1, through the mount), radius `|a1| + a2 + a3 + √(a4² + d5²)`,
-    /// plus the fit of a file's chain.
+    /// base axis at height d1, through the mount), radius `|a1| + a2 + a3 + √(a4² + d5²)`
+    /// plus the tool point's offset from the flange, plus the fit of a file's chain.
     #[must_use]
     pub fn reach_bounds(&self) -> (Vector3<f64>, Vector3<f64>) {
         let dh = self.dh();
@@ -311,17 +312,16 @@ impl Arm {
         }
     }
 
-    /// Slack (m) of the out-of-reach shortcut: a micron, and for a file's chain its fit
-    /// (position, and rotation over the arm's size).
+    /// Slack (m) of the out-of-reach shortcuts, whose point is the tool point of `ik_xyzpr`:
+    /// a micron, the distance from the tool point to the flange (the flange is within it),
+    /// and for a file's chain its fit (position, and rotation over the arm's size).
     fn reach_margin(&self) -> f64 {
+        let tool = self.spec().tool.translation.vector.norm();
         let fit = match (self.refined(), self.urdf_fit()) {
-            (Some(_), Some(f)) => {
-                let tool = self.spec().tool.translation.vector.norm();
-                2.0 * (f.position_m + f.rotation_rad * (self.scale() + tool))
-            }
+            (Some(_), Some(f)) => 2.0 * (f.position_m + f.rotation_rad * (self.scale() + tool)),
             _ => 0.0,
         };
-        1e-6 + fit
+        1e-6 + tool + fit
     }
 
     /// The flange point (root frame) in the arm's plane, or `None` when every IK candidate
