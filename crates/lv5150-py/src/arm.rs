@@ -770,25 +770,6 @@ impl PyArm {
         trajectory_to_py(py, arm, &trajectory)
     }
 
-    /// IK of every pose of T, without the GIL on all cores.
-    ///
-    /// Args:
-    ///     T: (..., 4, 4) poses (m); float32, lists and strided views accepted.
-    ///     current: (5,) or (..., 5) rad, broadcast against T's leading dimensions; default home.
-    ///
-    /// Returns:
-    ///     (q, ok): q float64 (..., 5) rad, NaN rows where a pose is not solved (unreachable, or bad
-    ///     input such as NaN or a rotation that is not orthonormal); ok bool (...).
-    ///
-    /// Raises:
-    ///     ValueError: shapes that do not end in (4, 4) / (5,), or leading shapes that do not
-    ///     broadcast (the message names both).
-    ///
-    /// >>> arm = lv5150.Arm.lab_volt_5150()
-    /// >>> qs = np.radians([[10.0, 60.0, -70.0, 40.0, 20.0], [0.0, 80.0, -60.0, 10.0, 0.0]])
-    /// >>> q, ok = arm.ik_batch(arm.fk(qs), current=qs)
-    /// >>> q.shape, ok.tolist(), bool(np.allclose(q, qs))
-    /// ((2, 5), [True, True], True)
     /// Where the gripper gets to, and at how many approach angles: a voxel grid over `bounds`
     /// (default: the box around the arm's reach sphere about the shoulder) with, for each
     /// voxel, the fraction of `pitches` approach angles p_k = -pi + (k + 1/2)*2*pi/pitches
@@ -876,6 +857,25 @@ impl PyArm {
         reach::block(py, &self.arm, &g, start, size)
     }
 
+    /// IK of every pose of T, without the GIL on all cores.
+    ///
+    /// Args:
+    ///     T: (..., 4, 4) poses (m); float32, lists and strided views accepted.
+    ///     current: (5,) or (..., 5) rad, broadcast against T's leading dimensions; default home.
+    ///
+    /// Returns:
+    ///     (q, ok): q float64 (..., 5) rad, NaN rows where a pose is not solved (unreachable, or bad
+    ///     input such as NaN or a rotation that is not orthonormal); ok bool (...).
+    ///
+    /// Raises:
+    ///     ValueError: shapes that do not end in (4, 4) / (5,), or leading shapes that do not
+    ///     broadcast (the message names both).
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> qs = np.radians([[10.0, 60.0, -70.0, 40.0, 20.0], [0.0, 80.0, -60.0, 10.0, 0.0]])
+    /// >>> q, ok = arm.ik_batch(arm.fk(qs), current=qs)
+    /// >>> q.shape, ok.tolist(), bool(np.allclose(q, qs))
+    /// ((2, 5), [True, True], True)
     #[pyo3(signature = (T, current = None))]
     #[allow(non_snake_case)] // the Python keyword is the contract's `T`
     fn ik_batch<'py>(
