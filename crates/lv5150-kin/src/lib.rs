@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 mod arm;
+mod batch;
 mod chain;
 mod collision;
 pub mod dynamics;
@@ -10,7 +11,7 @@ mod ik;
 pub mod mesh_file;
 pub mod paper;
 mod pose;
-
+mod reach;
 mod trajectory;
 pub mod urdf;
 
@@ -18,6 +19,7 @@ pub use arm::{
     Arm, ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH,
     MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
 };
+pub use batch::{BATCH_CHUNK, JOINTS_LEN, POSE_LEN};
 pub use chain::{ChainFit, SerialChain, UrdfFit};
 pub use collision::{
     CollidingPair, CollisionModel, CollisionReport, CollisionSpec, HULL_DIRECTIONS,
@@ -33,6 +35,7 @@ pub use ik::{
     Solution,
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
+pub use reach::{MAX_PITCHES, MAX_VOXELS, ReachGrid, ReachabilityMap};
 pub use trajectory::{
     COLLISION_STEP_RAD, CartesianOptions, MAX_SAMPLES, PlanError, Profile, Sample, Trajectory,
 };

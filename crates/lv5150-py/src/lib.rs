@@ -11,6 +11,7 @@ mod convert;
 mod dynamics;
 mod error;
 mod parallel;
+mod reach;
 mod urdf;
 
 use pyo3::prelude::*;

@@ -7,6 +7,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from typing_extensions import TypeAlias
 
+from .reach import ReachabilityMap
+
 __all__ = [
     "Arm",
     "Candidate",
@@ -165,6 +167,30 @@ class Arm:
         tolerance: float = 0.0001,
         check_effort: bool = True,
     ) -> Dict[str, _Float64Array]: ...
+    def reachability_map(
+        self,
+        resolution: float = 0.01,
+        pitches: int = 36,
+        check_collisions: bool = False,
+        bounds: Optional[Tuple[ArrayLike, ArrayLike]] = None,
+    ) -> ReachabilityMap: ...
+    def reachability_grid(
+        self,
+        resolution: float = 0.01,
+        pitches: int = 36,
+        check_collisions: bool = False,
+        bounds: Optional[Tuple[ArrayLike, ArrayLike]] = None,
+    ) -> Tuple[_Float64Array, Tuple[int, int, int]]: ...
+    def reachability_block(
+        self,
+        origin: ArrayLike,
+        resolution: float,
+        shape: Tuple[int, int, int],
+        pitches: int,
+        check_collisions: bool,
+        start: Tuple[int, int, int],
+        size: Tuple[int, int, int],
+    ) -> NDArray[np.float32]: ...
     def ik_batch(
         self, T: ArrayLike, current: Optional[ArrayLike] = None
     ) -> Tuple[_Float64Array, NDArray[np.bool_]]: ...

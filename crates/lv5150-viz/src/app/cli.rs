@@ -33,6 +33,8 @@ pub enum Command {
     Ik(IkArgs),
     /// The joint torques that hold a pose against gravity, against the effort limits.
     Torque(super::torque::TorqueArgs),
+    /// Reachability map: where the gripper gets to, and at how many approach angles.
+    Reach(super::reach::ReachArgs),
 }
 
 /// The arm to use: the built-in Lab-Volt, or one from a URDF file.
@@ -228,6 +230,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
         }
         Some(Command::Ik(args)) => run_ik(&args, out),
         Some(Command::Torque(args)) => super::torque::run(&args, out),
+        Some(Command::Reach(args)) => super::reach::run_reach(&args, out),
     }
 }
 
