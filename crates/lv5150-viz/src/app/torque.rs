@@ -114,7 +114,12 @@ impl TorqueReport {
         use std::fmt::Write as _;
         let mut s = String::new();
         let deg: Vec<String> = self.joints_deg.iter().map(|d| format!("{d:.3}")).collect();
-        let _ = writeln!(s, "{}: gravity torques at ({}) deg", self.robot, deg.join(", "));
+        let _ = writeln!(
+            s,
+            "{}: gravity torques at ({}) deg",
+            self.robot,
+            deg.join(", ")
+        );
         if self.payload_kg > 0.0 {
             let _ = writeln!(s, "payload: {} kg at the tool point", self.payload_kg);
         }

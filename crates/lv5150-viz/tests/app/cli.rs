@@ -192,3 +192,62 @@ fn csv_round_trip_keeps_every_row_and_explains_the_bad_one() {
         assert_abs_diff_eq!(p.z, z, epsilon = 1e-3);
     }
 }
+
+/// `lv5150 torque` prints the core's gravity torques and the file's effort limits.
+#[test]
+fn torque_reports_the_gravity_torques_against_the_limits() {
+    let wx = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/robots/wx250/wx250.urdf");
+    if wx.is_file() {
+        let wx = wx.to_str().unwrap();
+        let v = json(&[
+            "torque",
+            "--urdf",
+            wx,
+            "--joints-deg",
+            "0,30,-30,0,0",
+            "--json",
+        ]);
+        let model =
+            lv5150_kin::urdf::load_urdf(wx, &lv5150_kin::urdf::UrdfOptions::default()).unwrap();
+        let d = model.arm.dynamics().unwrap();
+        let g = d.gravity_torques(&joints_from_deg([0.0, 30.0, -30.0, 0.0, 0.0]));
+        for k in 0..5 {
+            let j = &v["joints"][k];
+            assert_abs_diff_eq!(j["gravity_nm"].as_f64().unwrap(), g[k], epsilon = 1e-12);
+            let limit = j["effort_limit_nm"].as_f64().unwrap();
+            assert_abs_diff_eq!(limit, d.effort_limits()[k], epsilon = 1e-12);
+        }
+        assert!(v["joints"][1]["fraction"].as_f64().unwrap() > 0.05);
+        // A payload adds to the shoulder's torque.
+        let heavy = json(&[
+            "torque",
+            "--urdf",
+            wx,
+            "--joints-deg",
+            "0,30,-30,0,0",
+            "--payload-kg",
+            "0.25",
+            "--json",
+        ]);
+        let (a, b) = (
+            v["joints"][1]["gravity_nm"].as_f64().unwrap(),
+            heavy["joints"][1]["gravity_nm"].as_f64().unwrap(),
+        );
+        assert!(b.abs() > a.abs(), "{a} {b}");
+    }
+    // The preset: its masses are an estimate, and the report says so.
+    let (ok, text, _) = run(&["torque", "--joints-deg", "0,90,-90,0,0"]);
+    assert!(
+        ok && text.contains("shoulder") && text.contains("ESTIMATE"),
+        "{text}"
+    );
+    let (ok, _, err) = run(&[
+        "torque",
+        "--joints-deg",
+        "0,90,-90,0,0",
+        "--payload-kg",
+        "nan",
+    ]);
+    assert!(!ok && err.contains("payload"), "{err}");
+}
