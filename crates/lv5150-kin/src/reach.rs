@@ -18,9 +18,9 @@ use nalgebra::Vector3;
 use crate::ik::Mode;
 use crate::{Arm, IkOptions, Joints, ModelError, Xyzpr};
 
-/// The most voxels one map or block may have (16 GB of fractions): split larger maps into
-/// blocks.
-pub const MAX_VOXELS: usize = 1 << 32;
+/// The most voxels one map or block may have (about 10⁹, 4 GB of fractions; it fits a 32-bit
+/// `usize` too): split larger maps into blocks.
+pub const MAX_VOXELS: usize = 1 << 30;
 /// The most approach angles per voxel.
 pub const MAX_PITCHES: usize = 1 << 16;
 

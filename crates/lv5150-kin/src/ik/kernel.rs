@@ -407,20 +407,23 @@ impl Arm {
                         continue;
                     }
                     let (mut q, mut outside, mut displacement, mut flipped) = to_joints(&thetas);
+                    // Other DH angles for the same target: kept when they are exact and
+                    // within the limits.
+                    let within = |th: &[f64; 5]| {
+                        let (q2, outside2, displacement2, flipped2) = to_joints(th);
+                        let (pe, re) = errors(&Trig::from_thetas(th));
+                        (outside2.is_empty()
+                            && pe <= POSITION_TOLERANCE
+                            && re <= ROTATION_TOLERANCE)
+                            .then_some(((q2, outside2, displacement2, flipped2), (pe, re)))
+                    };
                     if exact
                         && !outside.is_empty()
                         && let Some(th) = self.refit_at_limit(&thetas, &q, outside, x, z, phi)
+                        && let Some((joints_of, errors_of)) = within(&th)
                     {
-                        let (q2, outside2, displacement2, flipped2) = to_joints(&th);
-                        let (pe, re) = errors(&Trig::from_thetas(&th));
-                        if outside2.is_empty()
-                            && pe <= POSITION_TOLERANCE
-                            && re <= ROTATION_TOLERANCE
-                        {
-                            (q, outside, displacement, flipped) =
-                                (q2, outside2, displacement2, flipped2);
-                            (position_error, rotation_error) = (pe, re);
-                        }
+                        (q, outside, displacement, flipped) = joints_of;
+                        (position_error, rotation_error) = errors_of;
                     }
                     if exact && !outside.is_empty() && rw < free_r {
                         // The wrist on the shoulder axis: θ2 is free and was taken from
@@ -460,17 +463,10 @@ impl Arm {
                         && theta1_free
                         && outside.contains(4)
                         && let Some(th) = self.turn_roll_into_limits(&thetas, &q, c234)
+                        && let Some((joints_of, errors_of)) = within(&th)
                     {
-                        let (q2, outside2, displacement2, flipped2) = to_joints(&th);
-                        let (pe, re) = errors(&Trig::from_thetas(&th));
-                        if outside2.is_empty()
-                            && pe <= POSITION_TOLERANCE
-                            && re <= ROTATION_TOLERANCE
-                        {
-                            (q, outside, displacement, flipped) =
-                                (q2, outside2, displacement2, flipped2);
-                            (position_error, rotation_error) = (pe, re);
-                        }
+                        (q, outside, displacement, flipped) = joints_of;
+                        (position_error, rotation_error) = errors_of;
                     }
                     cand.roll_flipped = flipped;
                     cand.q = Some(q);
