@@ -96,7 +96,7 @@ fn trajectory_to_py<'py>(
             .collect();
         out.set_item("tool", PyArray1::from_vec(py, points).reshape([n, 3])?)?;
     }
-    crate::dynamics::add_tau(py, &out, arm, trajectory)?;
+    crate::motion::add_tau(py, &out, arm, trajectory)?;
     Ok(out)
 }
 
@@ -717,7 +717,7 @@ impl PyArm {
         let trajectory = py
             .detach(|| arm.plan_joint(&start, &goal, profile, rate_hz))
             .map_err(|e| plan_error(&e))?;
-        crate::dynamics::warn_effort(py, arm, &trajectory, check_effort)?;
+        crate::motion::warn_effort(py, arm, &trajectory, check_effort)?;
         trajectory_to_py(py, arm, &trajectory)
     }
 
@@ -766,7 +766,7 @@ impl PyArm {
         let trajectory = py
             .detach(|| arm.plan_line(&start, &goal, &options))
             .map_err(|e| plan_error(&e))?;
-        crate::dynamics::warn_effort(py, arm, &trajectory, check_effort)?;
+        crate::motion::warn_effort(py, arm, &trajectory, check_effort)?;
         trajectory_to_py(py, arm, &trajectory)
     }
 

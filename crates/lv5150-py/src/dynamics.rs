@@ -6,7 +6,7 @@
 //! module's namespace); [`register`] binds them as methods of `Arm` with a few lines of
 //! Python, so that this file is the only one that knows about them.
 
-use lv5150_kin::{Arm, Dynamics, Joints, Payload, Trajectory};
+use lv5150_kin::{Arm, Dynamics, Joints, Payload};
 use nalgebra::{Matrix3, Vector3, Vector6};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
@@ -267,58 +267,6 @@ fn _dyn_with_gravity(arm: &Bound<'_, PyArm>, gravity: &Bound<'_, PyAny>) -> PyRe
     let mut new = arm.get().clone();
     new.arm = new.arm.with_dynamics(d);
     Ok(new)
-}
-
-/// Adds `"tau"` (N, 5), the joint torques at every sample (N·m), to a planned move's dict
-/// when the arm has a dynamics model.
-/// With the effort check off, a `RuntimeWarning` naming the first sample over a joint's
-/// effort limit (the move was planned all the same).
-pub(crate) fn warn_effort(
-    py: Python<'_>,
-    arm: &Arm,
-    trajectory: &Trajectory,
-    checked: bool,
-) -> PyResult<()> {
-    let Some(d) = arm.dynamics().filter(|_| !checked) else {
-        return Ok(());
-    };
-    let torques = d.trajectory_torques(trajectory);
-    if let Some(v) = d.effort_violation(trajectory, &torques) {
-        let message = format!(
-            "at t = {:.3} s joint {} ({}) needs {:.3} N·m, more than its effort limit of {:.3} N·m",
-            v.t,
-            v.joint,
-            arm.joints()[v.joint].name,
-            v.torque,
-            v.limit
-        );
-        let category = py.get_type::<pyo3::exceptions::PyRuntimeWarning>();
-        PyErr::warn(
-            py,
-            &category,
-            &std::ffi::CString::new(message).unwrap_or_default(),
-            1,
-        )?;
-    }
-    Ok(())
-}
-
-pub(crate) fn add_tau(
-    py: Python<'_>,
-    out: &Bound<'_, PyDict>,
-    arm: &Arm,
-    trajectory: &Trajectory,
-) -> PyResult<()> {
-    let Some(d) = arm.dynamics() else {
-        return Ok(());
-    };
-    let tau: Vec<f64> = d
-        .trajectory_torques(trajectory)
-        .iter()
-        .flat_map(|t| t.iter().copied().collect::<Vec<_>>())
-        .collect();
-    let n = tau.len() / 5;
-    out.set_item("tau", PyArray1::from_vec(py, tau).reshape([n, 5])?)
 }
 
 /// The Python methods of `Arm`, each calling its compiled function.

@@ -7,7 +7,7 @@ use lv5150_kin::{Arm, Joints, Payload, joints_from_deg};
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::cli::RobotArgs;
+use super::robot_args::RobotArgs;
 use super::{AppError, parse_list};
 
 /// `lv5150 torque`.

@@ -1,0 +1,63 @@
+//! The arm a command works on: the built-in Lab-Volt, or one from a URDF with its links.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use lv5150_kin::Arm;
+
+use super::AppError;
+use super::state::AppState;
+
+/// The arm to use: the built-in Lab-Volt, or one from a URDF file.
+#[derive(Debug, Default, Clone, Args)]
+pub struct RobotArgs {
+    /// A robot description (URDF) to use instead of the built-in Lab-Volt 5150.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: Option<PathBuf>,
+    /// With --urdf: the link whose frame is the base frame (default: the root link).
+    #[arg(long, value_name = "LINK", requires = "urdf")]
+    pub base_link: Option<String>,
+    /// With --urdf: the link whose frame is the tool frame (default: the loader's rule).
+    #[arg(long, value_name = "LINK", requires = "urdf")]
+    pub tool_link: Option<String>,
+    /// With --urdf: draw the collision geometry instead of the visuals.
+    #[arg(long, requires = "urdf")]
+    pub collision: bool,
+}
+
+impl RobotArgs {
+    /// The URDF to load, if any.
+    #[must_use]
+    pub fn request(&self) -> Option<super::UrdfRequest> {
+        self.urdf.as_ref().map(|path| super::UrdfRequest {
+            path: path.clone(),
+            tool_link: self.tool_link.clone(),
+            base_link: self.base_link.clone(),
+        })
+    }
+
+    /// The arm alone (kinematics, no visuals).
+    ///
+    /// # Errors
+    /// [`AppError::Urdf`] when the file cannot be used.
+    pub fn arm(&self) -> Result<Arm, AppError> {
+        match self.request() {
+            Some(request) => Ok(super::load_urdf_model(&request)?.arm),
+            None => Ok(Arm::lab_volt_5150()),
+        }
+    }
+
+    /// The viewer's state for this arm, with its visuals (mesh files read) and the camera
+    /// fitted to it.
+    ///
+    /// # Errors
+    /// [`AppError::Urdf`] when the file cannot be used.
+    pub fn state(&self) -> Result<AppState, AppError> {
+        let mut state = AppState::new(Arm::lab_volt_5150())?;
+        if let Some(request) = self.request() {
+            super::load_urdf_request(&mut state, &request)?;
+            state.show_collision = self.collision;
+        }
+        Ok(state)
+    }
+}
