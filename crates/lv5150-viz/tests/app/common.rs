@@ -88,3 +88,45 @@ pub fn project(camera: &OrbitCamera, p: &Point3<f64>, w: u32, h: u32) -> (u32, u
     )]
     (px.x.floor() as u32, px.y.floor() as u32)
 }
+
+/// A pixel differs from the golden when a channel differs by more than this (of 255)…
+pub const CHANNEL_TOLERANCE: u8 = 8;
+/// … and at most this fraction of the pixels may differ.
+pub const MAX_DIFFERING_FRACTION: f64 = 0.005;
+
+/// Compares `image` with `tests/golden/{name}.png` (or rewrites the golden with
+/// `LV5150_BLESS=1`); on a mismatch saves the render beside the test's temporary files and
+/// fails saying where.
+pub fn check_golden_image(image: &image::RgbaImage, name: &str) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/golden")
+        .join(format!("{name}.png"));
+    if std::env::var("LV5150_BLESS").is_ok_and(|v| v == "1") {
+        image.save(&path).unwrap();
+        return;
+    }
+    let expected = image::open(&path)
+        .unwrap_or_else(|e| panic!("{}: {e}; bless with LV5150_BLESS=1", path.display()))
+        .to_rgba8();
+    assert_eq!(image.dimensions(), expected.dimensions());
+    let differing = image
+        .pixels()
+        .zip(expected.pixels())
+        .filter(|(a, b)| {
+            a.0.iter()
+                .zip(b.0)
+                .any(|(x, y)| x.abs_diff(y) > CHANNEL_TOLERANCE)
+        })
+        .count();
+    let fraction = differing as f64 / f64::from(image.width() * image.height());
+    if fraction > MAX_DIFFERING_FRACTION {
+        let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}.actual.png"));
+        image.save(&out).unwrap();
+        panic!(
+            "{name}: {:.2} % of the pixels differ (at most {:.2} %); the render is at {}",
+            fraction * 100.0,
+            MAX_DIFFERING_FRACTION * 100.0,
+            out.display()
+        );
+    }
+}

@@ -4,17 +4,12 @@
 //! of the pixels may differ (rasteriser and MSAA rounding between Mesa versions, not a moved
 //! link).
 
-use std::path::PathBuf;
-
 use lv5150_kin::Arm;
 use lv5150_viz::app::arm_scene::{ArmVisuals, PartKind};
 use lv5150_viz::app::state::{AppState, Mode};
 use nalgebra::Point3;
 
-use crate::common::{arm_scene, camera, project, renderer, shows, table2};
-
-const CHANNEL_TOLERANCE: u8 = 8;
-const MAX_DIFFERING_FRACTION: f64 = 0.005;
+use crate::common::{arm_scene, camera, check_golden_image, project, renderer, shows, table2};
 
 #[test]
 fn table2_case1_matches_the_golden_image() {
@@ -27,36 +22,7 @@ fn table2_case1_matches_the_golden_image() {
     let image = renderer
         .render_to_image(&state.scene(), &state.camera, 640, 360)
         .unwrap();
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/golden/app_table2_case1.png");
-    if std::env::var("LV5150_BLESS").is_ok_and(|v| v == "1") {
-        image.save(&path).unwrap();
-        return;
-    }
-    let expected = image::open(&path)
-        .unwrap_or_else(|e| panic!("{}: {e}; bless with LV5150_BLESS=1", path.display()))
-        .to_rgba8();
-    assert_eq!(image.dimensions(), expected.dimensions());
-    let differing = image
-        .pixels()
-        .zip(expected.pixels())
-        .filter(|(a, b)| {
-            a.0.iter()
-                .zip(b.0)
-                .any(|(x, y)| x.abs_diff(y) > CHANNEL_TOLERANCE)
-        })
-        .count();
-    let fraction = differing as f64 / f64::from(image.width() * image.height());
-    if fraction > MAX_DIFFERING_FRACTION {
-        let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("app_table2_case1.actual.png");
-        image.save(&out).unwrap();
-        panic!(
-            "{:.2} % of the pixels differ (at most {:.2} %); the render is at {}",
-            fraction * 100.0,
-            MAX_DIFFERING_FRACTION * 100.0,
-            out.display()
-        );
-    }
+    check_golden_image(&image, "app_table2_case1");
 }
 
 #[test]

@@ -16,10 +16,7 @@ use lv5150_viz::app::state::{AppState, Mode};
 use lv5150_viz::{Renderer, ViewPreset};
 use nalgebra::Point3;
 
-use crate::common::{bin, project, renderer, shows};
-
-const CHANNEL_TOLERANCE: u8 = 8;
-const MAX_DIFFERING_FRACTION: f64 = 0.005;
+use crate::common::{bin, check_golden_image, project, renderer, shows};
 
 /// The URDF of a shared robot, or `None` (skipped) when the folder is absent and
 /// `LV5150_SKIP_ROBOTS=1`.
@@ -76,37 +73,7 @@ fn render(renderer: &mut Renderer, state: &AppState, w: u32, h: u32) -> image::R
 
 fn check_golden(renderer: &mut Renderer, state: &AppState, name: &str) {
     let image = render(renderer, state, 640, 360);
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tests/golden")
-        .join(format!("{name}.png"));
-    if std::env::var("LV5150_BLESS").is_ok_and(|v| v == "1") {
-        image.save(&path).unwrap();
-        return;
-    }
-    let expected = image::open(&path)
-        .unwrap_or_else(|e| panic!("{}: {e}; bless with LV5150_BLESS=1", path.display()))
-        .to_rgba8();
-    assert_eq!(image.dimensions(), expected.dimensions());
-    let differing = image
-        .pixels()
-        .zip(expected.pixels())
-        .filter(|(a, b)| {
-            a.0.iter()
-                .zip(b.0)
-                .any(|(x, y)| x.abs_diff(y) > CHANNEL_TOLERANCE)
-        })
-        .count();
-    let fraction = differing as f64 / f64::from(image.width() * image.height());
-    if fraction > MAX_DIFFERING_FRACTION {
-        let out = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}.actual.png"));
-        image.save(&out).unwrap();
-        panic!(
-            "{name}: {:.2} % of the pixels differ (at most {:.2} %); the render is at {}",
-            fraction * 100.0,
-            MAX_DIFFERING_FRACTION * 100.0,
-            out.display()
-        );
-    }
+    check_golden_image(&image, name);
 }
 
 /// A pose of each robot that shows every link from the iso view.
