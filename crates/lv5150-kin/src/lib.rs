@@ -8,6 +8,7 @@ pub mod dynamics;
 mod error;
 mod fk;
 mod ik;
+pub mod interrupt;
 pub mod mesh_file;
 pub mod paper;
 mod pose;
@@ -27,7 +28,7 @@ pub use collision::{
     PairSet, Shape, hull_support_points, stl_points,
 };
 pub use dynamics::{Dynamics, Payload, RigidBody};
-pub use error::{IkError, LimitViolation, ModelError};
+pub use error::{IkError, LimitViolation, ModelError, PlanError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{
     Branch, Candidate, CandidateStatus, Candidates, Elbow, IkOptions, LIMIT_TOLERANCE,
@@ -37,7 +38,7 @@ pub use ik::{
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use reach::{MAX_PITCHES, MAX_VOXELS, ReachGrid, ReachabilityMap};
 pub use trajectory::{
-    COLLISION_STEP_RAD, CartesianOptions, MAX_SAMPLES, PlanError, Profile, Sample, Trajectory,
+    COLLISION_STEP_RAD, CartesianOptions, MAX_SAMPLES, Profile, Sample, Trajectory,
 };
 
 /// Joint values of the five joints, base to wrist roll (rad).

@@ -154,9 +154,10 @@ fn a_line_is_followed_within_tolerance_with_no_branch_flip() {
         "{} vs {expected}",
         traj.duration()
     );
-    assert!(traj.to_csv(&arm).starts_with("t_s,q1_deg,q2_deg"));
-    let json: serde_json::Value = serde_json::from_str(&traj.to_json(&arm)).unwrap();
-    assert_eq!(json["samples"].as_array().unwrap().len(), samples.len());
+    // Plain data with serde, in SI units: the same samples come back.
+    let json = serde_json::to_string(&traj).unwrap();
+    let back: lv5150_kin::Trajectory = serde_json::from_str(&json).unwrap();
+    assert_eq!(back, traj);
 }
 
 #[test]

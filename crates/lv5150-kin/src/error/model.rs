@@ -1,9 +1,6 @@
-//! The crate's error types.
-//!
-//! [`ModelError`] says why an arm description was refused; [`IkError`] says why a pose could
-//! not be solved. Both are `#[non_exhaustive]` and carry the offending joint, value and limit.
+//! [`ModelError`]: why an arm description was refused.
 
-use crate::JointSet;
+use super::{Q, Sig};
 
 /// Why an arm model (its DH lengths, joints, transforms, or a file describing it) was refused.
 ///
@@ -41,7 +38,7 @@ pub enum ModelError {
     },
     /// A joint's limits are not an interval `lower < upper`.
     #[error(
-        "joint {joint} ({name}): limits must satisfy lower < upper, got [{lower}, {upper}] rad"
+        "{q} ({name}): limits must satisfy lower < upper, got [{lower}, {upper}] rad", q = Q(*.joint)
     )]
     InvalidLimits {
         /// Index of the joint, 0 to 4.
@@ -54,7 +51,9 @@ pub enum ModelError {
         upper: f64,
     },
     /// A joint's displacement weight is negative, not finite, or above [`crate::MAX_WEIGHT`].
-    #[error("joint {joint} ({name}): the displacement weight must be from 0 to 1e6, got {value:e}")]
+    #[error(
+        "{q} ({name}): the displacement weight must be from 0 to 1e6, got {value:e}", q = Q(*.joint)
+    )]
     InvalidWeight {
         /// Index of the joint, 0 to 4.
         joint: usize,
@@ -65,7 +64,7 @@ pub enum ModelError {
     },
     /// The home configuration lies outside the joint limits.
     #[error(
-        "joint {joint} ({name}): home value {value} rad is outside the limits [{lower}, {upper}] rad"
+        "{q} ({name}): home value {value} rad is outside the limits [{lower}, {upper}] rad", q = Q(*.joint)
     )]
     HomeOutsideLimits {
         /// Index of the joint, 0 to 4.
@@ -88,7 +87,9 @@ pub enum ModelError {
         reason: String,
     },
     /// A joint name is empty.
-    #[error("joint {joint} has an empty name")]
+    #[error(
+        "{q} has an empty name", q = Q(*.joint)
+    )]
     EmptyJointName {
         /// Index of the joint, 0 to 4.
         joint: usize,
@@ -401,177 +402,8 @@ pub enum ModelError {
         /// What is wrong with it.
         reason: String,
     },
-}
-
-/// Why a pose could not be solved, or why the input was refused.
-///
-/// ```
-/// use lv5150_kin::{Arm, IkError, Xyzpr};
-/// use nalgebra::Vector3;
-///
-/// let arm = Arm::lab_volt_5150();
-/// // One metre away: the Lab-Volt reaches about half a metre.
-/// let far = Xyzpr::new(Vector3::new(1.0, 0.0, 0.3), 0.0, 0.0);
-/// let err = arm.ik_xyzpr(&far, &arm.home()).unwrap_err();
-/// let IkError::OutOfReach { distance } = err else { panic!("{err}") };
-/// assert!(distance > 0.4 && distance < 0.6);
-/// ```
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum IkError {
-    /// The target pose is not a finite proper rigid transform.
-    #[error("invalid target pose: {reason}")]
-    InvalidPose {
-        /// What is wrong with it (which element, which value, which tolerance).
-        reason: String,
-    },
-    /// The current configuration has a value that is NaN, infinite or absurdly large.
-    #[error(
-        "invalid current configuration: joint {joint} is {value} rad (must be finite, |q| <= {max})"
-    )]
-    InvalidCurrent {
-        /// Index of the joint, 0 to 4.
-        joint: usize,
-        /// The value given (rad).
-        value: f64,
-        /// The largest magnitude accepted (rad).
-        max: f64,
-    },
-    /// The tool point cannot be reached with this orientation: the wrist point is outside the
-    /// annulus the upper arm and forearm can span.
-    #[error("target out of reach by {} mm", Sig(distance * 1e3))]
-    OutOfReach {
-        /// Distance from the wrist point to the reachable region (m).
-        distance: f64,
-    },
-    /// The orientation cannot be taken by a 5-DOF arm at this position: the approach vector
-    /// must lie in the vertical plane through the base axis and the tool point.
-    #[error(
-        "orientation not reachable by a 5-DOF arm: the approach vector is {:.4} deg out of the arm's plane (use nearest_reachable or ik_nearest)",
-        angle.to_degrees()
-    )]
-    OrientationUnreachable {
-        /// Angle between the approach vector and the arm's plane (rad).
-        angle: f64,
-    },
-    /// No candidate reproduces the target within the tolerances, although the position is
-    /// within reach and the orientation in the arm's plane (numerically hopeless input).
-    #[error(
-        "no candidate reproduces the target: best residuals {position_error:e} m and {rotation_error:e} rad"
-    )]
-    NoExactSolution {
-        /// Smallest position residual among the candidates (m).
-        position_error: f64,
-        /// Smallest rotation residual among the candidates (rad).
-        rotation_error: f64,
-    },
-    /// Exact solutions within the limits exist, but each collides.
-    #[error("{} solution(s) within the limits, all blocked by collisions: {}", blocked.len(), describe_blocked(blocked))]
-    Collision {
-        /// For each blocked solution, its candidate index and the pairs that collide.
-        blocked: Vec<(usize, Vec<crate::CollidingPair>)>,
-    },
-    /// Exact solutions exist, but each has a joint outside its limits.
-    #[error("{} exact solution(s), all outside the joint limits: {}", violations.len(), describe_violations(violations))]
-    OutsideLimits {
-        /// For each exact solution, which joints are out of range.
-        violations: Vec<LimitViolation>,
-    },
-}
-
-/// One exact solution that violates joint limits, as reported by [`IkError::OutsideLimits`].
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct LimitViolation {
-    /// Index of the candidate (0 to 7) in [`crate::Candidates`] order.
-    pub candidate: usize,
-    /// The joints outside their limits.
-    pub joints: JointSet,
-    /// The joint values of the solution (rad).
-    pub q: [f64; 5],
-    /// The arm's lower joint limits (rad).
-    pub lower: [f64; 5],
-    /// The arm's upper joint limits (rad).
-    pub upper: [f64; 5],
-}
-
-fn describe_blocked(blocked: &[(usize, Vec<crate::CollidingPair>)]) -> String {
-    blocked
-        .iter()
-        .map(|(c, pairs)| {
-            let pairs: Vec<String> = pairs
-                .iter()
-                .map(|p| format!("{} with {} ({:.1} mm)", p.a, p.b, p.distance * 1e3))
-                .collect();
-            format!("candidate {c}: {}", pairs.join(", "))
-        })
-        .collect::<Vec<_>>()
-        .join("; ")
-}
-
-fn describe_violations(violations: &[LimitViolation]) -> String {
-    violations
-        .iter()
-        .map(|v| {
-            let joints: Vec<String> = v
-                .joints
-                .iter()
-                .map(|j| {
-                    format!(
-                        "joint {j} = {:.2} deg not in [{:.2}, {:.2}] deg",
-                        v.q[j].to_degrees(),
-                        v.lower[j].to_degrees(),
-                        v.upper[j].to_degrees()
-                    )
-                })
-                .collect();
-            format!("candidate {}: {}", v.candidate, joints.join(", "))
-        })
-        .collect::<Vec<_>>()
-        .join("; ")
-}
-
-/// A number as a person reads it in a message: up to six significant digits, in scientific
-/// notation when very large or very small (1e308 is not printed as 309 digits, 1e-7 mm not
-/// as "0.000").
-pub(crate) struct Sig(pub f64);
-
-impl std::fmt::Display for Sig {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let v = self.0;
-        if v == 0.0 || !v.is_finite() || (1e-3..1e6).contains(&v.abs()) {
-            // Plain notation, six significant digits, trailing zeros dropped.
-            let digits = if v == 0.0 || !v.is_finite() {
-                0
-            } else {
-                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-                let d = (5 - v.abs().log10().floor() as i32).max(0) as usize;
-                d
-            };
-            let text = format!("{v:.digits$}");
-            let text = if text.contains('.') {
-                text.trim_end_matches('0').trim_end_matches('.').to_owned()
-            } else {
-                text
-            };
-            f.write_str(&text)
-        } else {
-            write!(f, "{v:.5e}")
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::Sig;
-
-    #[test]
-    fn numbers_read_as_a_person_reads_them() {
-        assert_eq!(Sig(1e308).to_string(), "1.00000e308");
-        assert_eq!(Sig(0.5).to_string(), "0.5");
-        assert_eq!(Sig(12.345_678_9).to_string(), "12.3457");
-        assert_eq!(Sig(1.2e-7).to_string(), "1.20000e-7");
-        assert_eq!(Sig(0.0).to_string(), "0");
-        assert_eq!(Sig(f64::NAN).to_string(), "NaN");
-        assert_eq!(Sig(-250.0).to_string(), "-250");
-    }
+    /// The hook of [`crate::interrupt::with_interrupt`] asked to stop (Ctrl-C from Python)
+    /// while the model was being built.
+    #[error("building the model was interrupted")]
+    Interrupted,
 }
