@@ -239,12 +239,12 @@ pub struct ArmSpec {
 /// assert!((p_mm.x - 90.12).abs() < 0.3 && (p_mm.z - 33.19).abs() < 0.3);
 /// ```
 #[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(try_from = "ArmSpec", into = "ArmSpec")]
+#[serde(try_from = "StoredArm", into = "StoredArm")]
 pub struct Arm {
     spec: ArmSpec,
     /// Attached collision model (not serialised: rebuild it from the URDF after loading).
     pub(crate) collision: Option<std::sync::Arc<crate::CollisionModel>>,
-    /// Attached dynamics model (not serialised, like the collision model).
+    /// Attached dynamics model (serialised beside the spec).
     pub(crate) dynamics: Option<std::sync::Arc<crate::Dynamics>>,
     /// Whether the planners refuse moves over the effort limits (not serialised; on).
     pub(crate) effort_check: bool,
@@ -256,9 +256,12 @@ pub struct Arm {
 }
 
 impl PartialEq for Arm {
-    /// Same description, and collision models built from the same data (or none).
+    /// Same description, the same dynamics model (or none), the same effort check, and
+    /// collision models built from the same data (or none).
     fn eq(&self, other: &Arm) -> bool {
         self.spec == other.spec
+            && self.dynamics() == other.dynamics()
+            && self.effort_check == other.effort_check
             && match (&self.collision, &other.collision) {
                 (None, None) => true,
                 (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b) || a.spec() == b.spec(),
@@ -277,6 +280,38 @@ impl TryFrom<ArmSpec> for Arm {
 impl From<Arm> for ArmSpec {
     fn from(arm: Arm) -> Self {
         arm.spec
+    }
+}
+
+/// The serialised form of an [`Arm`]: its [`ArmSpec`] and, when one is attached, its
+/// dynamics model (with any payload) under `"dynamics"`. A plain `ArmSpec` reads as an arm
+/// without dynamics. The collision model is not part of it (see
+/// [`crate::CollisionModel::spec`]).
+#[derive(Serialize, Deserialize)]
+struct StoredArm {
+    #[serde(flatten)]
+    spec: ArmSpec,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    dynamics: Option<crate::Dynamics>,
+}
+
+impl TryFrom<StoredArm> for Arm {
+    type Error = ModelError;
+    fn try_from(stored: StoredArm) -> Result<Self, ModelError> {
+        let arm = Arm::new(stored.spec)?;
+        Ok(match stored.dynamics {
+            Some(d) => arm.with_dynamics(d),
+            None => arm,
+        })
+    }
+}
+
+impl From<Arm> for StoredArm {
+    fn from(arm: Arm) -> Self {
+        StoredArm {
+            dynamics: arm.dynamics().cloned(),
+            spec: arm.spec,
+        }
     }
 }
 
@@ -710,6 +745,26 @@ mod tests {
         assert_eq!(arm, back);
         let bad = json.replace("0.19025", "-0.19025");
         assert!(serde_json::from_str::<Arm>(&bad).is_err());
+    }
+
+    #[test]
+    fn serde_and_equality_keep_the_dynamics_and_the_payload() {
+        let arm = Arm::lab_volt_5150();
+        let payload = crate::Payload::point(0.25, Vector3::new(0.0, 0.0, 0.02));
+        let loaded = arm.with_payload(payload).unwrap();
+        assert_ne!(arm, loaded, "a payload changes the arm");
+        assert_ne!(arm, arm.without_dynamics());
+        assert_ne!(arm, arm.with_effort_check(false));
+        let back: Arm = serde_json::from_str(&serde_json::to_string(&loaded).unwrap()).unwrap();
+        assert_eq!(back, loaded);
+        assert_eq!(
+            back.dynamics().unwrap().payload(),
+            loaded.dynamics().unwrap().payload()
+        );
+        // A plain spec (an older file) reads as an arm without dynamics.
+        let spec = serde_json::to_string(arm.spec()).unwrap();
+        let plain: Arm = serde_json::from_str(&spec).unwrap();
+        assert!(plain.dynamics().is_none());
     }
 
     #[test]

@@ -316,6 +316,14 @@ impl Arm {
         out
     }
 
+    /// The same arm without a dynamics model (the planners then check no effort).
+    #[must_use]
+    pub fn without_dynamics(&self) -> Arm {
+        let mut out = self.clone();
+        out.dynamics = None;
+        out
+    }
+
     /// The same arm carrying a payload at the tool; an arm without a dynamics model gets a
     /// massless one, so that the payload alone is modelled.
     ///
