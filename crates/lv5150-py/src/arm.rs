@@ -23,6 +23,7 @@ use crate::convert::{
     pose, shape_error, vector3,
 };
 use crate::error::{ik_error, model_error, plan_error, state_error, value_error};
+use crate::interrupt::detach_interruptible;
 use crate::reach;
 use crate::urdf::{self, LoadArgs, MissingMesh, Source, UrdfInfo, UrdfState};
 
@@ -57,10 +58,16 @@ pub(crate) struct PyArm {
 
 /// `ik_nearest`'s `(q, reached, angle)`.
 type NearestResult<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>, f64);
-/// `__reduce__`'s `(restore, (spec_json, limits, collision_json, urdf))`.
+/// `__reduce__`'s `(restore, (spec_json, limits, collision_json, urdf, dynamics_json))`.
 type Reduced<'py> = (
     Bound<'py, PyAny>,
-    (String, Vec<(f64, f64)>, Option<String>, Option<UrdfState>),
+    (
+        String,
+        Vec<(f64, f64)>,
+        Option<String>,
+        Option<UrdfState>,
+        Option<String>,
+    ),
 );
 
 /// A trajectory as a dict of arrays: t (N,), q, qd, qdd (N, 5), and for Cartesian moves tool
@@ -593,7 +600,13 @@ impl PyArm {
         T: &Bound<'_, PyAny>,
         size: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
-        let frame = Target::to_frame(&pose(T, "T")?).map_err(|e| ik_error(&e))?;
+        // Not a target of IK: the pose's fault is said as the obstacle's, as a ValueError.
+        let frame = Target::to_frame(&pose(T, "T")?).map_err(|e| match e {
+            lv5150_kin::IkError::InvalidPose { reason } => value_error(format!(
+                "obstacle {name:?}: T is not a usable pose: {reason}"
+            )),
+            other => ik_error(&other),
+        })?;
         let size = vector3(size, "size")?;
         self.with_obstacle(&Obstacle {
             name,
@@ -714,9 +727,11 @@ impl PyArm {
             }
         };
         let arm = &self.arm.with_effort_check(check_effort);
-        let trajectory = py
-            .detach(|| arm.plan_joint(&start, &goal, profile, rate_hz))
-            .map_err(|e| plan_error(&e))?;
+        let trajectory = detach_interruptible(
+            py,
+            || arm.plan_joint(&start, &goal, profile, rate_hz),
+            plan_error,
+        )?;
         crate::motion::warn_effort(py, arm, &trajectory, check_effort)?;
         trajectory_to_py(py, arm, &trajectory)
     }
@@ -763,9 +778,8 @@ impl PyArm {
             ..CartesianOptions::default()
         };
         let arm = &self.arm.with_effort_check(check_effort);
-        let trajectory = py
-            .detach(|| arm.plan_line(&start, &goal, &options))
-            .map_err(|e| plan_error(&e))?;
+        let trajectory =
+            detach_interruptible(py, || arm.plan_line(&start, &goal, &options), plan_error)?;
         crate::motion::warn_effort(py, arm, &trajectory, check_effort)?;
         trajectory_to_py(py, arm, &trajectory)
     }
@@ -1118,7 +1132,8 @@ impl PyArm {
     }
 
     /// Pickle support: the core's `ArmSpec` as JSON, with the joint limits beside it
-    /// (JSON has no infinities, and unlimited joints have infinite limits).
+    /// (JSON has no infinities, and unlimited joints have infinite limits), the collision
+    /// model's and the dynamics model's data (with any payload) as JSON.
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
         let py = slf.py();
         let mut spec = slf.get().arm.spec().clone();
@@ -1134,18 +1149,23 @@ impl PyArm {
         };
         let restore = slf.get_type().getattr(intern!(py, "_from_state"))?;
         let urdf = slf.get().urdf.as_ref().map(UrdfInfo::state);
-        Ok((restore, (json, limits, collision, urdf)))
+        let dynamics = match slf.get().arm.dynamics() {
+            Some(d) => Some(serde_json::to_string(d).map_err(|e| state_error(&e))?),
+            None => None,
+        };
+        Ok((restore, (json, limits, collision, urdf, dynamics)))
     }
 
     /// The inverse of `__reduce__`.
     #[classmethod]
-    #[pyo3(signature = (json, limits, collision = None, urdf = None))]
+    #[pyo3(signature = (json, limits, collision = None, urdf = None, dynamics = None))]
     fn _from_state(
         _cls: &Bound<'_, PyType>,
         json: &str,
         limits: Vec<(f64, f64)>,
         collision: Option<&str>,
         urdf: Option<UrdfState>,
+        dynamics: Option<&str>,
     ) -> PyResult<Self> {
         let urdf = urdf.map(UrdfInfo::from_state);
         let mut spec: ArmSpec = serde_json::from_str(json).map_err(|e| state_error(&e))?;
@@ -1159,7 +1179,12 @@ impl PyArm {
             j.lower = lower;
             j.upper = upper;
         }
-        let arm = Arm::new(spec).map_err(|e| model_error(&e))?;
+        let mut arm = Arm::new(spec).map_err(|e| model_error(&e))?;
+        // The stored model replaces the one a preset gets on construction; none, none.
+        arm = match dynamics {
+            Some(d) => arm.with_dynamics(serde_json::from_str(d).map_err(|e| state_error(&e))?),
+            None => arm.without_dynamics(),
+        };
         let Some(collision) = collision else {
             return Ok(PyArm { arm, urdf });
         };

@@ -10,6 +10,7 @@ mod candidate;
 mod convert;
 mod dynamics;
 mod error;
+mod interrupt;
 mod motion;
 mod parallel;
 mod reach;

@@ -20,9 +20,9 @@ pub(crate) fn warn_effort(
     let torques = d.trajectory_torques(trajectory);
     if let Some(v) = d.effort_violation(trajectory, &torques) {
         let message = format!(
-            "at t = {:.3} s joint {} ({}) needs {:.3} N·m, more than its effort limit of {:.3} N·m",
+            "at t = {:.3} s q{} ({}) needs {:.3} N·m, more than its effort limit of {:.3} N·m",
             v.t,
-            v.joint,
+            v.joint + 1,
             arm.joints()[v.joint].name,
             v.torque,
             v.limit

@@ -9,6 +9,7 @@ use lv5150_kin::urdf::{UrdfModel, UrdfOptions};
 use pyo3::prelude::*;
 
 use crate::error::{model_error, value_error};
+use crate::interrupt::detach_interruptible;
 
 /// A mesh a URDF names that could not be resolved: (link, reference, reason).
 pub(crate) type MissingMesh = (String, String, String);
@@ -123,7 +124,8 @@ pub(crate) fn load(
     if !args.collision {
         return Ok((model.arm, info));
     }
-    let checker = CollisionModel::from_urdf(&model, true).map_err(|e| model_error(&e))?;
+    let checker =
+        detach_interruptible(py, || CollisionModel::from_urdf(&model, true), model_error)?;
     Ok((model.arm.with_collision(checker), info))
 }
 

@@ -89,3 +89,13 @@ def test_line_arrays_follow_the_line() -> None:
     far[0, 3] = 0.6
     with pytest.raises(lv5150.PlanError, match="sample"):
         arm.plan_line(start, far)
+
+
+def test_an_obstacle_pose_error_names_the_obstacle_not_a_target(guarded: lv5150.Arm) -> None:
+    arm = guarded
+    T = np.eye(4)
+    T[:3, :3] *= 2.0  # not a rotation
+    with pytest.raises(ValueError, match=r'obstacle "crate": T is not a usable pose') as info:
+        arm.with_box("crate", T, [0.1, 0.1, 0.1])
+    assert not isinstance(info.value, lv5150.IkError)
+    assert "target" not in str(info.value)

@@ -46,7 +46,7 @@ def test_outside_limits(arm: lv5150.Arm) -> None:
         0.2554, 0.19025, 0.19025, 0.115, limits=[(-0.1, 0.1)] + [(-4.0, 4.0)] * 4
     )
     T = narrow.fk([1.0, 1.2, -1.0, 0.5, 0.0])  # waist at 1 rad, outside +-0.1 (and its flip)
-    with pytest.raises(lv5150.JointLimitError, match=r"joint 0 = 57\.30 deg not in \[-5\.73, 5\.73\] deg"):
+    with pytest.raises(lv5150.JointLimitError, match=r"q1 = 57\.30 deg not in \[-5\.73, 5\.73\] deg"):
         narrow.ik(T)
     statuses = {c.status for c in narrow.ik_candidates(T)}
     assert "outside_limits" in statuses and "solution" not in statuses
@@ -89,9 +89,9 @@ def test_invalid_poses(arm: lv5150.Arm) -> None:
 
 def test_invalid_current(arm: lv5150.Arm) -> None:
     T = arm.fk(arm.home)
-    with pytest.raises(ValueError, match="joint 3 is NaN"):
+    with pytest.raises(ValueError, match="q4 is NaN"):
         arm.ik(T, current=[0, 1, -1, np.nan, 0])
-    with pytest.raises(ValueError, match="joint 0 is inf"):
+    with pytest.raises(ValueError, match="q1 is inf"):
         arm.ik_candidates(T, current=[np.inf, 1, -1, 0, 0])
     with pytest.raises(ValueError, match=r"current must have shape \(5,\), got \(4,\)"):
         arm.ik(T, current=[0, 0, 0, 0])
@@ -173,8 +173,8 @@ def test_batch_bad_rows_fail_alone(arm: lv5150.Arm) -> None:
         ({"a2": 0.0}, r"dh\.a2 must be (a )?positive"),
         ({"a3": -0.1}, r"dh\.a3 must be (a )?positive"),
         ({"d1": float("nan")}, r"dh\.d1 must be a finite number"),
-        ({"limits": [(1.0, -1.0)] + [(-3.0, 3.0)] * 4}, r"joint 0 \(waist\): limits must satisfy lower < upper"),
-        ({"weights": [1, 1, -1, 1, 1]}, r"joint 2 \(elbow\): the displacement weight"),
+        ({"limits": [(1.0, -1.0)] + [(-3.0, 3.0)] * 4}, r"q1 \(waist\): limits must satisfy lower < upper"),
+        ({"weights": [1, 1, -1, 1, 1]}, r"q3 \(elbow\): the displacement weight"),
         ({"offsets": [0, 0, 0, 0, 10.0]}, r"joints\[4\]\.offset must be a finite number"),
         ({"home": [0, 0, 0, 0, 5.0], "limits": [(-3.0, 3.0)] * 5}, r"home value 5 rad is outside"),
     ],
@@ -203,8 +203,10 @@ def test_bad_pickle_state() -> None:
     with pytest.raises(ValueError, match="not a pickled lv5150.Arm"):
         lv5150.Arm._from_state("{", [(0.0, 1.0)] * 5)  # type: ignore[attr-defined]
     arm = lv5150.Arm.lab_volt_5150()
-    restore, (state, limits, collision, urdf) = arm.__reduce__()
-    assert collision is None and urdf is None
+    restore, (state, limits, collision, urdf, dynamics) = arm.__reduce__()
+    assert collision is None and urdf is None and dynamics is not None
+    with pytest.raises(ValueError, match="not a pickled lv5150.Arm"):
+        restore(state, limits, None, None, '{"chain": 1}')
     with pytest.raises(ValueError, match="5 limit pairs|expected 5"):
         restore(state, limits[:3])
     with pytest.raises(ValueError, match="not a pickled lv5150.Arm"):

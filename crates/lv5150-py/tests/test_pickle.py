@@ -36,6 +36,22 @@ def test_pickle_round_trip(make) -> None:
     np.testing.assert_array_equal(pickle.loads(pickle.dumps(arm)).fk(q), arm.fk(q))
 
 
+def test_pickle_keeps_the_dynamics_and_the_payload() -> None:
+    arm = lv5150.Arm.lab_volt_5150()
+    loaded = arm.with_payload(0.3, com=[0.0, 0.0, 0.02])
+    assert loaded != arm, "a payload changes the arm"
+    q = np.array([0.3, 0.4, -0.5, 0.6, 0.7])
+    for a in (arm, loaded, arm.with_gravity([0.0, -9.81, 0.0])):
+        back = pickle.loads(pickle.dumps(a))
+        assert back == a
+        np.testing.assert_array_equal(back.gravity_torques(q), a.gravity_torques(q))
+    assert not np.allclose(loaded.gravity_torques(q), arm.gravity_torques(q))
+    # An arm given by its DH table alone has no dynamics, before and after.
+    bare = pickle.loads(pickle.dumps(custom_arm()))
+    with pytest.raises(ValueError, match="no dynamics model"):
+        bare.gravity_torques(q)
+
+
 def test_copy_and_deepcopy() -> None:
     arm = custom_arm()
     for dup in (copy.copy(arm), copy.deepcopy(arm), copy.deepcopy([arm, arm])[0]):

@@ -227,4 +227,13 @@ class Arm:
     def __deepcopy__(self, memo: Any) -> Arm: ...
     def __reduce__(
         self,
-    ) -> Tuple[Any, Tuple[str, List[Tuple[float, float]], Optional[str], Optional[Tuple[str, str, List[str], List[Tuple[str, str, str]]]]]]: ...
+    ) -> Tuple[
+        Any,
+        Tuple[
+            str,
+            List[Tuple[float, float]],
+            Optional[str],
+            Optional[Tuple[str, str, List[str], List[Tuple[str, str, str]]]],
+            Optional[str],
+        ],
+    ]: ...
