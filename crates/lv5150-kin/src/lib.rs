@@ -28,7 +28,7 @@ pub use collision::{
     PairSet, Shape, hull_support_points, stl_points,
 };
 pub use dynamics::{Dynamics, Payload, RigidBody};
-pub use error::{IkError, LimitViolation, ModelError, PlanError};
+pub use error::{IkError, LimitViolation, ModelError, PlanError, UrdfError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{
     Branch, Candidate, CandidateStatus, Candidates, Elbow, IkOptions, LIMIT_TOLERANCE,

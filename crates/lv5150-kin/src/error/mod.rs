@@ -8,10 +8,12 @@
 mod ik;
 mod model;
 mod plan;
+mod urdf;
 
 pub use ik::{IkError, LimitViolation};
 pub use model::ModelError;
 pub use plan::PlanError;
+pub use urdf::UrdfError;
 
 /// A joint index (0 to 4) as a person reads it: `q1` to `q5`.
 pub(crate) struct Q(pub usize);

@@ -12,7 +12,7 @@ use crate::ik::Branch;
 #[non_exhaustive]
 pub enum PlanError {
     /// A joint's torque along the move exceeds its effort limit (`<limit effort>` of the URDF),
-    /// with the arm's dynamics model; see [`Arm::with_effort_check`] to only report it.
+    /// with the arm's dynamics model; see [`crate::Arm::with_effort_check`] to only report it.
     #[error(
         "sample {index} (t = {time:.3} s): {q} ({name}) needs {torque:.3} N·m, more than its effort limit of {limit:.3} N·m", q = Q(*.joint)
     )]

@@ -17,18 +17,18 @@
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use super::{JointKind, Tree, UrdfModel, UrdfOptions, dh_frame, select};
+use crate::error::UrdfError;
 use crate::{
     Arm, ArmSpec, ChainFit, DhParams, Direction, Joint, Joints, ModelError, MotionLimits,
     SerialChain, UrdfFit,
 };
 
-fn not_family(file: &str, joint: &str, condition: impl Into<String>, value: f64) -> ModelError {
-    ModelError::UrdfNotFamily {
-        file: file.to_owned(),
+fn not_family(joint: &str, condition: impl Into<String>, value: f64) -> ModelError {
+    ModelError::from(UrdfError::NotFamily {
         joint: joint.to_owned(),
         condition: condition.into(),
         value,
-    }
+    })
 }
 
 /// The signed angle from `a` to `b` about `n` (all unit, `a`, `b` perpendicular to `n`).
@@ -60,7 +60,6 @@ fn clean(t: Isometry3<f64>) -> Isometry3<f64> {
 pub(super) fn derive(
     mut tree: Tree,
     robot_name: &str,
-    file: &str,
     options: &UrdfOptions,
 ) -> Result<UrdfModel, ModelError> {
     let tol = if options.tolerance.is_finite() && options.tolerance > 0.0 {
@@ -70,7 +69,6 @@ pub(super) fn derive(
     };
     let found = select::find(
         &tree,
-        file,
         options.base_link.as_deref(),
         options.tool_link.as_deref(),
     )?;
@@ -90,7 +88,6 @@ pub(super) fn derive(
         &base_from_link,
         found.tool,
         robot_name,
-        file,
         tol,
     )?;
     let file_chain = serial_chain(&tree, &arm_joints, &base_from_link, found.tool);
@@ -98,7 +95,6 @@ pub(super) fn derive(
     let scale = 1.0 + Arm::new(spec.clone())?.scale();
     if fit.position_m / scale > 20.0 * tol || fit.rotation_rad > 20.0 * tol {
         return Err(not_family(
-            file,
             &tree.joints[arm_joints[4]].name,
             "the nearest family model disagrees with the URDF chain by more than the tolerance              allows (a structure the checks missed)",
             fit.position_m.max(fit.rotation_rad),
@@ -109,7 +105,7 @@ pub(super) fn derive(
         fit,
     });
     let arm = Arm::new(spec)?;
-    assign_links(&mut tree, &arm, &base_from_link, file)?;
+    assign_links(&mut tree, &arm, &base_from_link)?;
     Ok(UrdfModel {
         arm,
         name: robot_name.to_owned(),
@@ -135,7 +131,6 @@ fn fit_family(
     base_from_link: &[Isometry3<f64>],
     tool_link: usize,
     robot_name: &str,
-    file: &str,
     tol: f64,
 ) -> Result<ArmSpec, ModelError> {
     let name = |k: usize| tree.joints[arm_joints[k]].name.as_str();
@@ -161,7 +156,6 @@ fn fit_family(
     let dev = w[1].dot(&z0);
     if dev.abs() > tol {
         return Err(not_family(
-            file,
             name(1),
             format!(
                 "the shoulder axis must be perpendicular to the yaw axis of {:?}",
@@ -185,7 +179,6 @@ fn fit_family(
         let dev = wk.cross(&z1).norm();
         if dev > tol {
             return Err(not_family(
-                file,
                 name(k),
                 format!(
                     "the axis must be parallel to the shoulder axis of {:?}",
@@ -201,7 +194,6 @@ fn fit_family(
     let a2 = (o2 - o1).norm();
     if a2 <= tol {
         return Err(not_family(
-            file,
             name(2),
             format!(
                 "the axis must be apart from the shoulder axis of {:?} (a2 > 0)",
@@ -213,7 +205,6 @@ fn fit_family(
     let a3 = (o3 - o2).norm();
     if a3 <= tol {
         return Err(not_family(
-            file,
             name(3),
             format!(
                 "the axis must be apart from the elbow axis of {:?} (a3 > 0)",
@@ -228,7 +219,6 @@ fn fit_family(
     let dev = w[4].dot(&z1);
     if dev.abs() > tol {
         return Err(not_family(
-            file,
             name(4),
             "the roll axis must be perpendicular to the pitch axes",
             dev,
@@ -237,7 +227,6 @@ fn fit_family(
     let lateral = (c[4] - o1).dot(&z1);
     if lateral.abs() > tol {
         return Err(not_family(
-            file,
             name(4),
             "the roll axis must lie in the arm's plane (through the yaw axis, perpendicular to \
              the pitch axes), it is offset across it",
@@ -409,7 +398,6 @@ fn assign_links(
     tree: &mut Tree,
     arm: &Arm,
     base_from_link: &[Isometry3<f64>],
-    file: &str,
 ) -> Result<(), ModelError> {
     /// Joints that may move a link past the arm's frame it rides on (fingers of a gripper):
     /// more is no gripper, and would make this pass quadratic.
@@ -428,7 +416,6 @@ fn assign_links(
                 }
                 if moving.len() > MAX_MOVING {
                     return Err(not_family(
-                        file,
                         &j.name,
                         format!("more than {MAX_MOVING} movable joints past the arm's last joint"),
                         0.0,

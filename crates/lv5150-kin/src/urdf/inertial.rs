@@ -10,6 +10,7 @@ use nalgebra::{Isometry3, Matrix3, Vector3};
 use serde::Serialize;
 
 use crate::ModelError;
+use crate::error::UrdfError;
 
 /// Relative slack of the triangle inequality (`I1 + I2 ≥ I3 − tol·(I1 + I2 + I3)`): a thin
 /// rod or a flat plate sits on the equality, and files round their tensors.
@@ -88,22 +89,21 @@ pub fn physical_problem(mass: f64, inertia: &Matrix3<f64>) -> Option<String> {
 /// The validated `<inertial>` of link `l` of `file`.
 ///
 /// # Errors
-/// [`ModelError::UrdfBadValue`] for a mass or an origin that is not a finite number (or a
-/// negative mass), [`ModelError::UrdfBadInertia`] for a tensor that is not of a rigid body.
-pub(crate) fn parse(file: &str, l: &urdf_rs::Link) -> Result<Inertial, ModelError> {
+/// [`UrdfError::BadValue`](crate::UrdfError::BadValue) for a mass or an origin that is not a finite number (or a
+/// negative mass), [`UrdfError::BadInertia`](crate::UrdfError::BadInertia) for a tensor that is not of a rigid body.
+pub(crate) fn parse(l: &urdf_rs::Link) -> Result<Inertial, ModelError> {
     let i = &l.inertial;
     let element = || format!("link {:?} inertial", l.name);
     let mass = i.mass.value;
     if !(mass.is_finite() && (0.0..=MAX_MASS).contains(&mass)) {
-        return Err(ModelError::UrdfBadValue {
-            file: file.to_owned(),
+        return Err(ModelError::from(UrdfError::BadValue {
             element: element(),
             field: "mass",
             value: mass,
             condition: format!("must be a finite number in [0, {MAX_MASS:e}] kg"),
-        });
+        }));
     }
-    let link_from_inertial = super::pose(file, &element, &i.origin)?;
+    let link_from_inertial = super::pose(&element, &i.origin)?;
     let t = &i.inertia;
     let inertia = tensor(t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz);
     let out = Inertial {
@@ -117,11 +117,10 @@ pub(crate) fn parse(file: &str, l: &urdf_rs::Link) -> Result<Inertial, ModelErro
     }
     match physical_problem(mass, &inertia) {
         None => Ok(out),
-        Some(condition) => Err(ModelError::UrdfBadInertia {
-            file: file.to_owned(),
+        Some(condition) => Err(ModelError::from(UrdfError::BadInertia {
             link: l.name.clone(),
             inertia: [t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz],
             condition,
-        }),
+        })),
     }
 }

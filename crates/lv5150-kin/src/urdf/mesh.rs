@@ -5,10 +5,10 @@
 use std::path::{Component, Path, PathBuf};
 
 use crate::ModelError;
+use crate::error::UrdfError;
 
 /// Where mesh references may resolve to.
-pub(crate) struct MeshRoots<'a> {
-    pub file: &'a str,
+pub(crate) struct MeshRoots {
     /// The URDF's folder: relative paths resolve here, `package://` looks below it (and in
     /// ancestors that are ROS packages of the name).
     pub base_dir: Option<PathBuf>,
@@ -17,33 +17,37 @@ pub(crate) struct MeshRoots<'a> {
     pub search: Vec<PathBuf>,
 }
 
-impl MeshRoots<'_> {
-    fn refuse(&self, link: &str, mesh: &str, condition: impl Into<String>) -> ModelError {
-        ModelError::UrdfMeshOutsideRoots {
-            file: self.file.to_owned(),
-            link: link.to_owned(),
-            mesh: mesh.to_owned(),
-            condition: condition.into(),
-        }
-    }
+/// A mesh reference refused, with why.
+fn refuse(link: &str, mesh: &str, condition: impl Into<String>) -> ModelError {
+    ModelError::from(UrdfError::MeshOutsideRoots {
+        link: link.to_owned(),
+        mesh: mesh.to_owned(),
+        condition: condition.into(),
+    })
+}
 
+impl MeshRoots {
     /// Checks that `rel` is a plain relative path that stays where it is joined.
-    fn check_relative(&self, link: &str, mesh: &str, rel: &str) -> Result<(), ModelError> {
+    fn check_relative(link: &str, mesh: &str, rel: &str) -> Result<(), ModelError> {
         let p = Path::new(rel);
         if rel.is_empty() || p.components().next().is_none() {
-            return Err(self.refuse(link, mesh, "the path is empty"));
+            return Err(refuse(link, mesh, "the path is empty"));
         }
         if rel.contains('\\') {
-            return Err(self.refuse(link, mesh, "backslashes are not accepted in mesh paths"));
+            return Err(refuse(
+                link,
+                mesh,
+                "backslashes are not accepted in mesh paths",
+            ));
         }
         for c in p.components() {
             match c {
                 Component::Normal(_) | Component::CurDir => {}
                 Component::ParentDir => {
-                    return Err(self.refuse(link, mesh, "the path climbs out with '..'"));
+                    return Err(refuse(link, mesh, "the path climbs out with '..'"));
                 }
                 Component::RootDir | Component::Prefix(_) => {
-                    return Err(self.refuse(link, mesh, "absolute paths are not accepted"));
+                    return Err(refuse(link, mesh, "absolute paths are not accepted"));
                 }
             }
         }
@@ -52,7 +56,6 @@ impl MeshRoots<'_> {
 
     /// `root/rel` when it is a file whose real path (symbolic links followed) is in `root`.
     fn inside(
-        &self,
         link: &str,
         mesh: &str,
         root: &Path,
@@ -64,7 +67,7 @@ impl MeshRoots<'_> {
         match std::fs::metadata(&candidate) {
             Err(_) => return Ok(None),
             Ok(m) if !m.is_file() => {
-                return Err(self.refuse(
+                return Err(refuse(
                     link,
                     mesh,
                     "it is not a regular file (a folder, a FIFO or a device)",
@@ -78,7 +81,7 @@ impl MeshRoots<'_> {
         if file_real.starts_with(&root_real) {
             Ok(Some(file_real))
         } else {
-            Err(self.refuse(
+            Err(refuse(
                 link,
                 mesh,
                 format!(
@@ -128,38 +131,45 @@ impl MeshRoots<'_> {
         if let Some(rest) = mesh.strip_prefix("package://") {
             let (package, r) = rest.split_once('/').unwrap_or((rest, ""));
             if package.is_empty() || package == "." || package == ".." || package.contains('\\') {
-                return Err(self.refuse(link, mesh, "the package name is empty or not a name"));
+                return Err(refuse(
+                    link,
+                    mesh,
+                    "the package name is empty or not a name",
+                ));
             }
-            self.check_relative(link, mesh, r)?;
+            Self::check_relative(link, mesh, r)?;
             rel = r;
             searched = self.package_roots(package);
         } else if mesh.starts_with("file://") {
-            return Err(self.refuse(link, mesh, "absolute file:// references are not accepted"));
+            return Err(refuse(
+                link,
+                mesh,
+                "absolute file:// references are not accepted",
+            ));
         } else if mesh.contains("://") {
-            return Err(self.refuse(
+            return Err(refuse(
                 link,
                 mesh,
                 "only package:// references and relative paths are accepted",
             ));
         } else {
-            self.check_relative(link, mesh, mesh)?;
+            Self::check_relative(link, mesh, mesh)?;
             rel = mesh;
             searched = self.base_dir.iter().cloned().collect();
         }
         for root in &searched {
-            if let Some(found) = self.inside(link, mesh, root, rel)? {
+            if let Some(found) = Self::inside(link, mesh, root, rel)? {
                 return Ok(found);
             }
         }
-        Err(ModelError::UrdfMeshNotFound {
-            file: self.file.to_owned(),
+        Err(ModelError::from(UrdfError::MeshNotFound {
             link: link.to_owned(),
             mesh: mesh.to_owned(),
             searched: searched
                 .iter()
                 .map(|r| r.join(rel).display().to_string())
                 .collect(),
-        })
+        }))
     }
 }
 

@@ -25,6 +25,7 @@ mod tree;
 
 use std::path::{Path, PathBuf};
 
+use crate::error::UrdfError;
 use crate::{Arm, ModelError};
 
 pub use inertial::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
@@ -34,35 +35,37 @@ pub use model::{
 };
 pub use scan::{MAX_BYTES, MAX_DEPTH, MAX_ELEMENTS};
 pub(crate) use tree::{Tree, pose};
-/// How a URDF given as text is named in messages.
-const STRING_SOURCE: &str = "the URDF text";
-
 /// Loads a URDF file: the arm and every link's geometry.
 ///
 /// # Errors
 /// [`ModelError`]: the file cannot be read, is too large or malformed, is not a valid URDF,
 /// is not an arm of the family, or names meshes that are missing or outside their roots.
 pub fn load_urdf(path: impl AsRef<Path>, options: &UrdfOptions) -> Result<UrdfModel, ModelError> {
-    use std::io::Read;
     let path = path.as_ref();
-    let file = path.display().to_string();
-    let io = |e: std::io::Error| ModelError::UrdfIo {
-        file: file.clone(),
-        reason: e.to_string(),
+    read_and_load(path, options).map_err(|e| e.in_file(&path.display().to_string()))
+}
+
+/// [`load_urdf`], with URDF errors not yet naming the file.
+fn read_and_load(path: &Path, options: &UrdfOptions) -> Result<UrdfModel, ModelError> {
+    use std::io::Read;
+    let io = |e: std::io::Error| {
+        ModelError::from(UrdfError::Io {
+            reason: e.to_string(),
+        })
     };
-    let too_large = |size: u64| ModelError::UrdfTooLarge {
-        file: file.clone(),
-        what: "bytes",
-        size,
-        max: MAX_BYTES,
+    let too_large = |size: u64| {
+        ModelError::from(UrdfError::TooLarge {
+            what: "bytes",
+            size,
+            max: MAX_BYTES,
+        })
     };
     // Regular files only: opening a FIFO blocks until a writer comes, a device never ends.
     let meta = std::fs::metadata(path).map_err(io)?;
     if !meta.is_file() {
-        return Err(ModelError::UrdfIo {
-            file: file.clone(),
+        return Err(ModelError::from(UrdfError::Io {
             reason: "not a regular file".into(),
-        });
+        }));
     }
     let f = std::fs::File::open(path).map_err(io)?;
     let meta = f.metadata().map_err(io)?;
@@ -74,15 +77,16 @@ pub fn load_urdf(path: impl AsRef<Path>, options: &UrdfOptions) -> Result<UrdfMo
     if bytes.len() as u64 > MAX_BYTES {
         return Err(too_large(bytes.len() as u64));
     }
-    let text = String::from_utf8(bytes).map_err(|e| ModelError::UrdfSyntax {
-        file: file.clone(),
-        reason: format!("not UTF-8: {e}"),
+    let text = String::from_utf8(bytes).map_err(|e| {
+        ModelError::from(UrdfError::Syntax {
+            reason: format!("not UTF-8: {e}"),
+        })
     })?;
     let base_dir = options
         .base_dir
         .clone()
         .or_else(|| path.parent().map(Path::to_path_buf));
-    let mut model = load(&text, &file, base_dir, options)?;
+    let mut model = load(&text, base_dir, options)?;
     model.source = Some(path.to_path_buf());
     Ok(model)
 }
@@ -93,7 +97,7 @@ pub fn load_urdf(path: impl AsRef<Path>, options: &UrdfOptions) -> Result<UrdfMo
 /// # Errors
 /// As [`load_urdf`].
 pub fn load_urdf_str(xml: &str, options: &UrdfOptions) -> Result<UrdfModel, ModelError> {
-    load(xml, STRING_SOURCE, options.base_dir.clone(), options)
+    load(xml, options.base_dir.clone(), options).map_err(|e| e.in_file(UrdfError::TEXT))
 }
 
 impl Arm {
@@ -132,26 +136,23 @@ impl Arm {
 
 fn load(
     text: &str,
-    file: &str,
     base_dir: Option<PathBuf>,
     options: &UrdfOptions,
 ) -> Result<UrdfModel, ModelError> {
-    scan::prescan(text, file)?;
+    scan::prescan(text)?;
     // urdf-rs is a third-party parser of untrusted text: contain a panic of it as an error.
     let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(text));
     let robot = match parsed {
         Ok(Ok(robot)) => robot,
         Ok(Err(e)) => {
-            return Err(ModelError::UrdfSyntax {
-                file: file.to_owned(),
+            return Err(ModelError::from(UrdfError::Syntax {
                 reason: bounded(&e.to_string(), 300),
-            });
+            }));
         }
         Err(_) => {
-            return Err(ModelError::UrdfSyntax {
-                file: file.to_owned(),
+            return Err(ModelError::from(UrdfError::Syntax {
                 reason: "the URDF parser failed on this input".into(),
-            });
+            }));
         }
     };
     let mut search = options.package_paths.clone();
@@ -160,13 +161,9 @@ fn load(
     {
         search.extend(std::env::split_paths(&p).filter(|p| !p.as_os_str().is_empty()));
     }
-    let roots = mesh::MeshRoots {
-        file,
-        base_dir,
-        search,
-    };
-    let tree = Tree::build(&robot, file, &roots)?;
-    let mut model = family::derive(tree, &robot.name, file, options)?;
+    let roots = mesh::MeshRoots { base_dir, search };
+    let tree = Tree::build(&robot, &roots)?;
+    let mut model = family::derive(tree, &robot.name, options)?;
     model.arm = model
         .arm
         .with_dynamics(crate::Dynamics::from_model(&model, &[]));

@@ -9,6 +9,7 @@
 //! `<link>` or `<joint>` without a name, a joint of an unknown type.
 
 use crate::ModelError;
+use crate::error::UrdfError;
 
 /// Largest URDF accepted (bytes).
 pub const MAX_BYTES: u64 = 16 * 1024 * 1024;
@@ -28,11 +29,8 @@ pub(crate) const JOINT_TYPES: [&str; 7] = [
     "spherical",
 ];
 
-fn syntax(file: &str, reason: String) -> ModelError {
-    ModelError::UrdfSyntax {
-        file: file.to_owned(),
-        reason,
-    }
+fn syntax(reason: String) -> ModelError {
+    ModelError::from(UrdfError::Syntax { reason })
 }
 
 fn find(bytes: &[u8], from: usize, pat: &[u8]) -> Option<usize> {
@@ -49,14 +47,13 @@ fn is_space(b: u8) -> bool {
 
 /// Scans `text`; `Ok` when urdf-rs may parse it.
 #[allow(clippy::too_many_lines)] // one state machine reads best in one piece
-pub(crate) fn prescan(text: &str, file: &str) -> Result<(), ModelError> {
+pub(crate) fn prescan(text: &str) -> Result<(), ModelError> {
     if text.len() as u64 > MAX_BYTES {
-        return Err(ModelError::UrdfTooLarge {
-            file: file.to_owned(),
+        return Err(ModelError::from(UrdfError::TooLarge {
             what: "bytes",
             size: text.len() as u64,
             max: MAX_BYTES,
-        });
+        }));
     }
     let b = text.as_bytes();
     let mut stack: Vec<&str> = Vec::new();
@@ -69,10 +66,10 @@ pub(crate) fn prescan(text: &str, file: &str) -> Result<(), ModelError> {
             // After </robot>: comments and white space only.
             let end = lt.unwrap_or(b.len());
             if let Some(k) = b[i..end].iter().position(|&c| !is_space(c)) {
-                return Err(syntax(
-                    file,
-                    format!("text after the closing </robot> at byte {}", i + k),
-                ));
+                return Err(syntax(format!(
+                    "text after the closing </robot> at byte {}",
+                    i + k
+                )));
             }
         }
         let Some(lt) = lt else {
@@ -81,45 +78,40 @@ pub(crate) fn prescan(text: &str, file: &str) -> Result<(), ModelError> {
         let rest = &b[lt..];
         if rest.starts_with(b"<?") {
             i = find(b, lt, b"?>")
-                .ok_or_else(|| syntax(file, format!("unterminated <? at byte {lt}")))?
+                .ok_or_else(|| syntax(format!("unterminated <? at byte {lt}")))?
                 + 2;
             continue;
         }
         if rest.starts_with(b"<!--") {
             i = find(b, lt + 4, b"-->")
-                .ok_or_else(|| syntax(file, format!("unterminated comment at byte {lt}")))?
+                .ok_or_else(|| syntax(format!("unterminated comment at byte {lt}")))?
                 + 3;
             continue;
         }
         if rest.starts_with(b"<![CDATA[") {
             i = find(b, lt, b"]]>")
-                .ok_or_else(|| syntax(file, format!("unterminated CDATA at byte {lt}")))?
+                .ok_or_else(|| syntax(format!("unterminated CDATA at byte {lt}")))?
                 + 3;
             continue;
         }
         if rest.starts_with(b"<!") {
-            return Err(ModelError::UrdfDoctype {
-                file: file.to_owned(),
-                offset: lt,
-            });
+            return Err(ModelError::from(UrdfError::Doctype { offset: lt }));
         }
         if rest.starts_with(b"</") {
             let gt = find(b, lt, b">")
-                .ok_or_else(|| syntax(file, format!("unterminated closing tag at byte {lt}")))?;
+                .ok_or_else(|| syntax(format!("unterminated closing tag at byte {lt}")))?;
             let name = text[lt + 2..gt].trim();
             match stack.pop() {
                 Some(open) if open == name => {}
                 Some(open) => {
-                    return Err(syntax(
-                        file,
-                        format!("closing tag </{name}> at byte {lt} does not match <{open}>"),
-                    ));
+                    return Err(syntax(format!(
+                        "closing tag </{name}> at byte {lt} does not match <{open}>"
+                    )));
                 }
                 None => {
-                    return Err(syntax(
-                        file,
-                        format!("closing tag </{name}> at byte {lt} without an open element"),
-                    ));
+                    return Err(syntax(format!(
+                        "closing tag </{name}> at byte {lt} without an open element"
+                    )));
                 }
             }
             i = gt + 1;
@@ -132,40 +124,35 @@ pub(crate) fn prescan(text: &str, file: &str) -> Result<(), ModelError> {
         }
         let name = &text[lt + 1..j];
         if name.is_empty() {
-            return Err(syntax(
-                file,
-                format!("a '<' without an element name at byte {lt}"),
-            ));
+            return Err(syntax(format!(
+                "a '<' without an element name at byte {lt}"
+            )));
         }
         elements += 1;
         if elements > MAX_ELEMENTS {
-            return Err(ModelError::UrdfTooLarge {
-                file: file.to_owned(),
+            return Err(ModelError::from(UrdfError::TooLarge {
                 what: "elements",
                 size: elements,
                 max: MAX_ELEMENTS,
-            });
+            }));
         }
         if stack.len() + 1 > MAX_DEPTH {
-            return Err(ModelError::UrdfTooDeep {
-                file: file.to_owned(),
+            return Err(ModelError::from(UrdfError::TooDeep {
                 depth: stack.len() + 1,
                 max: MAX_DEPTH,
                 offset: lt,
-            });
+            }));
         }
         if stack.is_empty() {
             if seen_root {
-                return Err(syntax(
-                    file,
-                    format!("a second top-level element <{name}> at byte {lt}"),
-                ));
+                return Err(syntax(format!(
+                    "a second top-level element <{name}> at byte {lt}"
+                )));
             }
             if name != "robot" {
-                return Err(syntax(
-                    file,
-                    format!("the top-level element is <{name}>, not <robot>"),
-                ));
+                return Err(syntax(format!(
+                    "the top-level element is <{name}>, not <robot>"
+                )));
             }
             seen_root = true;
         }
@@ -178,10 +165,7 @@ pub(crate) fn prescan(text: &str, file: &str) -> Result<(), ModelError> {
             }
             match b.get(j) {
                 None => {
-                    return Err(syntax(
-                        file,
-                        format!("unterminated tag <{name}> at byte {lt}"),
-                    ));
+                    return Err(syntax(format!("unterminated tag <{name}> at byte {lt}")));
                 }
                 Some(b'>') => {
                     self_closing = false;
@@ -190,7 +174,7 @@ pub(crate) fn prescan(text: &str, file: &str) -> Result<(), ModelError> {
                 }
                 Some(b'/') => {
                     if b.get(j + 1) != Some(&b'>') {
-                        return Err(syntax(file, format!("stray '/' in <{name}> at byte {j}")));
+                        return Err(syntax(format!("stray '/' in <{name}> at byte {j}")));
                     }
                     self_closing = true;
                     j += 2;
@@ -207,20 +191,18 @@ pub(crate) fn prescan(text: &str, file: &str) -> Result<(), ModelError> {
                 j += 1;
             }
             if key.is_empty() || b.get(j) != Some(&b'=') {
-                return Err(syntax(
-                    file,
-                    format!("malformed attribute {key:?} in <{name}> at byte {start}"),
-                ));
+                return Err(syntax(format!(
+                    "malformed attribute {key:?} in <{name}> at byte {start}"
+                )));
             }
             j += 1;
             while j < b.len() && is_space(b[j]) {
                 j += 1;
             }
             let Some(&quote @ (b'"' | b'\'')) = b.get(j) else {
-                return Err(syntax(
-                    file,
-                    format!("attribute {key:?} in <{name}> at byte {start} is not quoted"),
-                ));
+                return Err(syntax(format!(
+                    "attribute {key:?} in <{name}> at byte {start} is not quoted"
+                )));
             };
             let vstart = j + 1;
             let vend = b[vstart..]
@@ -228,17 +210,15 @@ pub(crate) fn prescan(text: &str, file: &str) -> Result<(), ModelError> {
                 .position(|&c| c == quote)
                 .map(|p| p + vstart)
                 .ok_or_else(|| {
-                    syntax(
-                        file,
-                        format!("unterminated value of {key:?} in <{name}> at byte {start}"),
-                    )
+                    syntax(format!(
+                        "unterminated value of {key:?} in <{name}> at byte {start}"
+                    ))
                 })?;
             let value = &text[vstart..vend];
             if value.contains('<') {
-                return Err(syntax(
-                    file,
-                    format!("'<' in the value of {key:?} in <{name}> at byte {start}"),
-                ));
+                return Err(syntax(format!(
+                    "'<' in the value of {key:?} in <{name}> at byte {start}"
+                )));
             }
             match key {
                 "name" => attr_name = Some(value),
@@ -250,28 +230,25 @@ pub(crate) fn prescan(text: &str, file: &str) -> Result<(), ModelError> {
         // Direct children of <robot>: links and joints need names, joints a known type.
         if stack.len() == 1 && (name == "link" || name == "joint") {
             let Some(n) = attr_name.filter(|n| !n.trim().is_empty()) else {
-                return Err(ModelError::UrdfMissingAttribute {
-                    file: file.to_owned(),
+                return Err(ModelError::from(UrdfError::MissingAttribute {
                     element: name.to_owned(),
                     attribute: "name",
                     offset: lt,
-                });
+                }));
             };
             if name == "joint" {
                 let Some(t) = attr_type else {
-                    return Err(ModelError::UrdfMissingAttribute {
-                        file: file.to_owned(),
+                    return Err(ModelError::from(UrdfError::MissingAttribute {
                         element: name.to_owned(),
                         attribute: "type",
                         offset: lt,
-                    });
+                    }));
                 };
                 if !JOINT_TYPES.contains(&t) {
-                    return Err(ModelError::UrdfUnknownJointType {
-                        file: file.to_owned(),
+                    return Err(ModelError::from(UrdfError::UnknownJointType {
                         joint: n.to_owned(),
                         value: t.to_owned(),
-                    });
+                    }));
                 }
             }
         }
@@ -281,10 +258,10 @@ pub(crate) fn prescan(text: &str, file: &str) -> Result<(), ModelError> {
         i = j;
     }
     if let Some(open) = stack.last() {
-        return Err(syntax(file, format!("element <{open}> is never closed")));
+        return Err(syntax(format!("element <{open}> is never closed")));
     }
     if !seen_root {
-        return Err(syntax(file, "no <robot> element: not XML, or empty".into()));
+        return Err(syntax("no <robot> element: not XML, or empty".into()));
     }
     Ok(())
 }
@@ -296,37 +273,60 @@ mod tests {
     #[test]
     fn accepts_a_small_urdf_and_refuses_what_it_should() {
         let ok = r#"<?xml version="1.0"?><!-- c --><robot name="r"><link name="a"><visual><geometry><box size="1 1 1"/></geometry></visual></link></robot>"#;
-        prescan(ok, "t").unwrap();
-        let e = prescan("<robot name='r'><link name='a'></robot>", "t").unwrap_err();
-        assert!(matches!(e, ModelError::UrdfSyntax { .. }), "{e}");
-        let e = prescan("<!DOCTYPE r [<!ENTITY a 'b'>]><robot/>", "t").unwrap_err();
+        prescan(ok).unwrap();
+        let e = prescan("<robot name='r'><link name='a'></robot>").unwrap_err();
         assert!(
-            matches!(e, ModelError::UrdfDoctype { offset: 0, .. }),
+            matches!(
+                e,
+                ModelError::Urdf {
+                    error: UrdfError::Syntax { .. },
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = prescan("<!DOCTYPE r [<!ENTITY a 'b'>]><robot/>").unwrap_err();
+        assert!(
+            matches!(
+                e,
+                ModelError::Urdf {
+                    error: UrdfError::Doctype { offset: 0, .. },
+                    ..
+                }
+            ),
             "{e}"
         );
         let deep = format!("<robot>{}{}</robot>", "<a>".repeat(40), "</a>".repeat(40));
         assert!(matches!(
-            prescan(&deep, "t"),
-            Err(ModelError::UrdfTooDeep { .. })
+            prescan(&deep),
+            Err(ModelError::Urdf {
+                error: UrdfError::TooDeep { .. },
+                ..
+            })
         ));
-        let e = prescan("<robot name='r'><joint type='revolute'/></robot>", "t").unwrap_err();
+        let e = prescan("<robot name='r'><joint type='revolute'/></robot>").unwrap_err();
         assert!(matches!(
             e,
-            ModelError::UrdfMissingAttribute {
-                attribute: "name",
+            ModelError::Urdf {
+                error: UrdfError::MissingAttribute {
+                    attribute: "name",
+                    ..
+                },
                 ..
             }
         ));
-        let e = prescan(
-            "<robot name='r'><joint name='j' type='hinge'/></robot>",
-            "t",
-        )
-        .unwrap_err();
-        assert!(matches!(e, ModelError::UrdfUnknownJointType { .. }));
-        assert!(prescan("hello", "t").is_err());
-        assert!(prescan("", "t").is_err());
-        assert!(prescan("<robot a=>", "t").is_err());
-        assert!(prescan("<", "t").is_err());
-        assert!(prescan("<robot x='1", "t").is_err());
+        let e = prescan("<robot name='r'><joint name='j' type='hinge'/></robot>").unwrap_err();
+        assert!(matches!(
+            e,
+            ModelError::Urdf {
+                error: UrdfError::UnknownJointType { .. },
+                ..
+            }
+        ));
+        assert!(prescan("hello").is_err());
+        assert!(prescan("").is_err());
+        assert!(prescan("<robot a=>").is_err());
+        assert!(prescan("<").is_err());
+        assert!(prescan("<robot x='1").is_err());
     }
 }

@@ -16,6 +16,7 @@
 
 use super::{JointKind, Tree};
 use crate::ModelError;
+use crate::error::UrdfError;
 
 /// The arm found in the tree.
 pub(super) struct Found {
@@ -32,20 +33,20 @@ fn is_driven_revolute(tree: &Tree, ji: usize) -> bool {
     matches!(j.kind, JointKind::Revolute | JointKind::Continuous) && j.mimic.is_none()
 }
 
-fn link_named(tree: &Tree, file: &str, name: &str) -> Result<usize, ModelError> {
+fn link_named(tree: &Tree, name: &str) -> Result<usize, ModelError> {
     tree.links
         .iter()
         .position(|l| l.name == name)
-        .ok_or_else(|| ModelError::UrdfUnknownLink {
-            file: file.to_owned(),
-            link: name.to_owned(),
+        .ok_or_else(|| {
+            ModelError::from(UrdfError::UnknownLink {
+                link: name.to_owned(),
+            })
         })
 }
 
 /// Finds the base link, the chain and the tool link (see the module documentation).
 pub(super) fn find(
     tree: &Tree,
-    file: &str,
     base_link: Option<&str>,
     tool_link: Option<&str>,
 ) -> Result<Found, ModelError> {
@@ -55,7 +56,7 @@ pub(super) fn find(
         children[j.parent].push(ji);
     }
     let base = match base_link {
-        Some(name) => link_named(tree, file, name)?,
+        Some(name) => link_named(tree, name)?,
         None => 0,
     };
     // The base hangs from the root by fixed joints only.
@@ -64,7 +65,6 @@ pub(super) fn find(
         let j = &tree.joints[ji];
         if j.kind != JointKind::Fixed {
             return Err(not_family(
-                file,
                 &j.name,
                 format!(
                     "a {} joint above the base link {:?} (the base must be fixed to the root)",
@@ -76,10 +76,10 @@ pub(super) fn find(
         l = j.parent;
     }
     let (arm_joints, tool, alternatives) = if let Some(name) = tool_link {
-        let tool = link_named(tree, file, name)?;
-        (named_chain(tree, file, base, tool)?, tool, Vec::new())
+        let tool = link_named(tree, name)?;
+        (named_chain(tree, base, tool)?, tool, Vec::new())
     } else {
-        let (arm_joints, flange) = default_chain(tree, &children, file, base)?;
+        let (arm_joints, flange) = default_chain(tree, &children, base)?;
         let (tool, alternatives) = default_tool(tree, &children, flange);
         (arm_joints, tool, alternatives)
     };
@@ -93,27 +93,24 @@ pub(super) fn find(
     })
 }
 
-fn not_family(file: &str, joint: &str, condition: String) -> ModelError {
-    ModelError::UrdfNotFamily {
-        file: file.to_owned(),
+fn not_family(joint: &str, condition: String) -> ModelError {
+    ModelError::from(UrdfError::NotFamily {
         joint: joint.to_owned(),
         condition,
         value: 0.0,
-    }
+    })
 }
 
 /// A joint on the arm's path that is neither fixed nor a driven revolute joint.
-fn refuse_on_path(tree: &Tree, file: &str, ji: usize) -> ModelError {
+fn refuse_on_path(tree: &Tree, ji: usize) -> ModelError {
     let j = &tree.joints[ji];
     if j.mimic.is_some() {
         not_family(
-            file,
             &j.name,
             "a mimic joint in the arm's chain (the family's joints are independent)".into(),
         )
     } else {
         not_family(
-            file,
             &j.name,
             format!(
                 "a {} joint in the arm's chain (the family has only revolute joints)",
@@ -123,9 +120,8 @@ fn refuse_on_path(tree: &Tree, file: &str, ji: usize) -> ModelError {
     }
 }
 
-fn joint_count(tree: &Tree, file: &str, base: usize, end: usize, found: &[usize]) -> ModelError {
-    ModelError::UrdfJointCount {
-        file: file.to_owned(),
+fn joint_count(tree: &Tree, base: usize, end: usize, found: &[usize]) -> ModelError {
+    ModelError::from(UrdfError::JointCount {
         root: tree.links[base].name.clone(),
         tool: tree.links[end].name.clone(),
         count: found.len(),
@@ -133,28 +129,22 @@ fn joint_count(tree: &Tree, file: &str, base: usize, end: usize, found: &[usize]
             .iter()
             .map(|&ji| tree.joints[ji].name.clone())
             .collect(),
-    }
+    })
 }
 
 /// The chain from `base` to a named tool link: exactly five driven revolute joints.
-fn named_chain(
-    tree: &Tree,
-    file: &str,
-    base: usize,
-    tool: usize,
-) -> Result<[usize; 5], ModelError> {
+fn named_chain(tree: &Tree, base: usize, tool: usize) -> Result<[usize; 5], ModelError> {
     let mut path = Vec::new();
     let mut l = tool;
     while l != base {
         let Some(ji) = tree.links[l].parent_joint else {
-            return Err(ModelError::UrdfAmbiguousChain {
-                file: file.to_owned(),
+            return Err(ModelError::from(UrdfError::AmbiguousChain {
                 link: tree.links[tool].name.clone(),
                 condition: format!(
                     "the tool link is not below the base link {:?}",
                     tree.links[base].name
                 ),
-            });
+            }));
         };
         path.push(ji);
         l = tree.joints[ji].parent;
@@ -165,10 +155,10 @@ fn named_chain(
         if is_driven_revolute(tree, ji) {
             arm.push(ji);
         } else if tree.joints[ji].kind != JointKind::Fixed {
-            return Err(refuse_on_path(tree, file, ji));
+            return Err(refuse_on_path(tree, ji));
         }
     }
-    <[usize; 5]>::try_from(arm.as_slice()).map_err(|_| joint_count(tree, file, base, tool, &arm))
+    <[usize; 5]>::try_from(arm.as_slice()).map_err(|_| joint_count(tree, base, tool, &arm))
 }
 
 /// The first five driven revolute joints down the only branch that has them; returns them
@@ -176,7 +166,6 @@ fn named_chain(
 fn default_chain(
     tree: &Tree,
     children: &[Vec<usize>],
-    file: &str,
     base: usize,
 ) -> Result<([usize; 5], usize), ModelError> {
     let n = tree.links.len();
@@ -196,33 +185,32 @@ fn default_chain(
             .filter(|&ji| is_driven_revolute(tree, ji) || below[tree.joints[ji].child])
             .collect();
         let ji = match next.as_slice() {
-            [] => return Err(joint_count(tree, file, base, link, &arm)),
+            [] => return Err(joint_count(tree, base, link, &arm)),
             [one] => *one,
             many => {
                 let names: Vec<String> = many
                     .iter()
                     .map(|&ji| format!("{:?}", tree.joints[ji].name))
                     .collect();
-                return Err(ModelError::UrdfAmbiguousChain {
-                    file: file.to_owned(),
+                return Err(ModelError::from(UrdfError::AmbiguousChain {
                     link: tree.links[link].name.clone(),
                     condition: format!(
                         "the tree branches into {} chains with revolute joints ({})",
                         many.len(),
                         names.join(", ")
                     ),
-                });
+                }));
             }
         };
         if is_driven_revolute(tree, ji) {
             arm.push(ji);
         } else if tree.joints[ji].kind != JointKind::Fixed {
-            return Err(refuse_on_path(tree, file, ji));
+            return Err(refuse_on_path(tree, ji));
         }
         link = tree.joints[ji].child;
     }
-    let arm = <[usize; 5]>::try_from(arm.as_slice())
-        .map_err(|_| joint_count(tree, file, base, link, &arm))?;
+    let arm =
+        <[usize; 5]>::try_from(arm.as_slice()).map_err(|_| joint_count(tree, base, link, &arm))?;
     Ok((arm, link))
 }
 

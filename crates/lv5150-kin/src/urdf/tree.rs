@@ -10,6 +10,7 @@ use super::{
     Collision, Geometry, JointKind, Material, Mimic, MissingMesh, UrdfJoint, UrdfLink, Visual,
     inertial, mesh,
 };
+use crate::error::UrdfError;
 use crate::{MAX_JOINT_MAGNITUDE, MAX_LENGTH, ModelError};
 
 /// The validated tree, links ordered parents first.
@@ -19,24 +20,16 @@ pub(crate) struct Tree {
     pub missing: Vec<MissingMesh>,
 }
 
-fn bad(
-    file: &str,
-    element: String,
-    field: &'static str,
-    value: f64,
-    condition: &str,
-) -> ModelError {
-    ModelError::UrdfBadValue {
-        file: file.to_owned(),
+fn bad(element: String, field: &'static str, value: f64, condition: &str) -> ModelError {
+    ModelError::from(UrdfError::BadValue {
         element,
         field,
         value,
         condition: condition.to_owned(),
-    }
+    })
 }
 
 fn check_values(
-    file: &str,
     element: &dyn Fn() -> String,
     field: &'static str,
     values: &[f64],
@@ -45,11 +38,10 @@ fn check_values(
 ) -> Result<(), ModelError> {
     for &v in values {
         if !v.is_finite() {
-            return Err(bad(file, element(), field, v, "must be a finite number"));
+            return Err(bad(element(), field, v, "must be a finite number"));
         }
         if v.abs() > max {
             return Err(bad(
-                file,
                 element(),
                 field,
                 v,
@@ -57,26 +49,18 @@ fn check_values(
             ));
         }
         if positive && v <= 0.0 {
-            return Err(bad(file, element(), field, v, "must be positive"));
+            return Err(bad(element(), field, v, "must be positive"));
         }
     }
     Ok(())
 }
 
 pub(crate) fn pose(
-    file: &str,
     element: &dyn Fn() -> String,
     p: &urdf_rs::Pose,
 ) -> Result<Isometry3<f64>, ModelError> {
-    check_values(file, element, "origin xyz", &p.xyz.0, MAX_LENGTH, false)?;
-    check_values(
-        file,
-        element,
-        "origin rpy",
-        &p.rpy.0,
-        MAX_JOINT_MAGNITUDE,
-        false,
-    )?;
+    check_values(element, "origin xyz", &p.xyz.0, MAX_LENGTH, false)?;
+    check_values(element, "origin rpy", &p.rpy.0, MAX_JOINT_MAGNITUDE, false)?;
     let [x, y, z] = p.xyz.0;
     let [r, pi, ya] = p.rpy.0;
     Ok(Isometry3::from_parts(
@@ -86,70 +70,41 @@ pub(crate) fn pose(
 }
 
 fn geometry(
-    file: &str,
     element: &dyn Fn() -> String,
     link: &str,
     g: &urdf_rs::Geometry,
-    roots: &mesh::MeshRoots<'_>,
+    roots: &mesh::MeshRoots,
 ) -> Result<Geometry, ModelError> {
     Ok(match g {
         urdf_rs::Geometry::Box { size } => {
-            check_values(file, element, "box size", &size.0, MAX_LENGTH, true)?;
+            check_values(element, "box size", &size.0, MAX_LENGTH, true)?;
             Geometry::Box {
                 size: Vector3::from(size.0),
             }
         }
         urdf_rs::Geometry::Cylinder { radius, length } => {
-            check_values(
-                file,
-                element,
-                "cylinder radius",
-                &[*radius],
-                MAX_LENGTH,
-                true,
-            )?;
-            check_values(
-                file,
-                element,
-                "cylinder length",
-                &[*length],
-                MAX_LENGTH,
-                true,
-            )?;
+            check_values(element, "cylinder radius", &[*radius], MAX_LENGTH, true)?;
+            check_values(element, "cylinder length", &[*length], MAX_LENGTH, true)?;
             Geometry::Cylinder {
                 radius: *radius,
                 length: *length,
             }
         }
         urdf_rs::Geometry::Capsule { radius, length } => {
-            check_values(
-                file,
-                element,
-                "capsule radius",
-                &[*radius],
-                MAX_LENGTH,
-                true,
-            )?;
-            check_values(
-                file,
-                element,
-                "capsule length",
-                &[*length],
-                MAX_LENGTH,
-                true,
-            )?;
+            check_values(element, "capsule radius", &[*radius], MAX_LENGTH, true)?;
+            check_values(element, "capsule length", &[*length], MAX_LENGTH, true)?;
             Geometry::Capsule {
                 radius: *radius,
                 length: *length,
             }
         }
         urdf_rs::Geometry::Sphere { radius } => {
-            check_values(file, element, "sphere radius", &[*radius], MAX_LENGTH, true)?;
+            check_values(element, "sphere radius", &[*radius], MAX_LENGTH, true)?;
             Geometry::Sphere { radius: *radius }
         }
         urdf_rs::Geometry::Mesh { filename, scale } => {
             let scale = scale.map_or([1.0; 3], |s| s.0);
-            check_values(file, element, "mesh scale", &scale, 1e6, true)?;
+            check_values(element, "mesh scale", &scale, 1e6, true)?;
             Geometry::Mesh {
                 path: roots.resolve(link, filename)?,
                 reference: filename.clone(),
@@ -160,7 +115,6 @@ fn geometry(
 }
 
 fn material(
-    file: &str,
     element: &dyn Fn() -> String,
     m: &urdf_rs::Material,
     named: &HashMap<&str, &urdf_rs::Material>,
@@ -173,7 +127,7 @@ fn material(
         Some(c) => {
             for &v in &c.rgba.0 {
                 if !(0.0..=1.0).contains(&v) {
-                    return Err(bad(file, element(), "material rgba", v, "must be in 0..=1"));
+                    return Err(bad(element(), "material rgba", v, "must be in 0..=1"));
                 }
             }
             Some(c.rgba.0)
@@ -196,34 +150,30 @@ impl Tree {
     /// Validates a parsed URDF: names, joints, the link order, geometry.
     pub(super) fn build(
         robot: &urdf_rs::Robot,
-        file: &str,
-        roots: &mesh::MeshRoots<'_>,
+        roots: &mesh::MeshRoots,
     ) -> Result<Tree, ModelError> {
         // Links and joints: unique, non-empty names.
-        let link_index = unique_names(robot.links.iter().map(|l| l.name.as_str()), "link", file)?;
+        let link_index = unique_names(robot.links.iter().map(|l| l.name.as_str()), "link")?;
         if robot.links.is_empty() {
-            return Err(ModelError::UrdfRoot {
-                file: file.to_owned(),
+            return Err(ModelError::from(UrdfError::Root {
                 roots: Vec::new(),
                 count: 0,
-            });
+            }));
         }
-        let joint_index =
-            unique_names(robot.joints.iter().map(|j| j.name.as_str()), "joint", file)?;
+        let joint_index = unique_names(robot.joints.iter().map(|j| j.name.as_str()), "joint")?;
         // Joints: links exist, one parent per link, values sane.
         let mut parent_of: Vec<Option<usize>> = vec![None; robot.links.len()];
         let mut joints = Vec::with_capacity(robot.joints.len());
         for (ji, j) in robot.joints.iter().enumerate() {
             let names = Names {
-                file,
                 robot,
                 links: &link_index,
                 joints: &joint_index,
             };
             joints.push(joint(&names, ji, j, &mut parent_of)?);
         }
-        check_mimic_cycles(&joints, file)?;
-        let order = link_order(robot, &joints, &parent_of, file)?;
+        check_mimic_cycles(&joints)?;
+        let order = link_order(robot, &joints, &parent_of)?;
         // Renumber links parents first.
         let mut new_index = vec![0; robot.links.len()];
         for (new, &old) in order.iter().enumerate() {
@@ -233,7 +183,7 @@ impl Tree {
             j.parent = new_index[j.parent];
             j.child = new_index[j.child];
         }
-        let (links, missing) = links(robot, &order, &parent_of, file, roots)?;
+        let (links, missing) = links(robot, &order, &parent_of, roots)?;
         Ok(Tree {
             links,
             joints,
@@ -244,7 +194,6 @@ impl Tree {
 
 /// What a joint's checks look names up in.
 struct Names<'a> {
-    file: &'a str,
     robot: &'a urdf_rs::Robot,
     links: &'a HashMap<&'a str, usize>,
     joints: &'a HashMap<&'a str, usize>,
@@ -259,36 +208,30 @@ fn joint(
     j: &urdf_rs::Joint,
     parent_of: &mut [Option<usize>],
 ) -> Result<UrdfJoint, ModelError> {
-    let (file, robot, link_index, joint_index) =
-        (names.file, names.robot, names.links, names.joints);
-    let f = || file.to_owned();
+    let (robot, link_index, joint_index) = (names.robot, names.links, names.joints);
     let element = || format!("joint {:?}", j.name);
     let find = |role: &'static str, link: &str| {
-        link_index
-            .get(link)
-            .copied()
-            .ok_or_else(|| ModelError::UrdfDanglingJoint {
-                file: f(),
+        link_index.get(link).copied().ok_or_else(|| {
+            ModelError::from(UrdfError::DanglingJoint {
                 joint: j.name.clone(),
                 role,
                 link: link.to_owned(),
             })
+        })
     };
     let parent = find("parent link", &j.parent.link)?;
     let child = find("child link", &j.child.link)?;
     if parent == child {
-        return Err(ModelError::UrdfCycle {
-            file: f(),
+        return Err(ModelError::from(UrdfError::Cycle {
             link: j.child.link.clone(),
-        });
+        }));
     }
     if let Some(first) = parent_of[child] {
-        return Err(ModelError::UrdfTwoParents {
-            file: f(),
+        return Err(ModelError::from(UrdfError::TwoParents {
             link: j.child.link.clone(),
             first: robot.joints[first].name.clone(),
             second: j.name.clone(),
-        });
+        }));
     }
     parent_of[child] = Some(ji);
     let kind = match j.joint_type {
@@ -300,15 +243,14 @@ fn joint(
         urdf_rs::JointType::Planar => JointKind::Planar,
         urdf_rs::JointType::Spherical => JointKind::Spherical,
     };
-    let parent_from_joint = pose(file, &element, &j.origin)?;
-    let axis = joint_axis(file, j, kind)?;
+    let parent_from_joint = pose(&element, &j.origin)?;
+    let axis = joint_axis(j, kind)?;
     let (lower, upper) = match kind {
         JointKind::Revolute | JointKind::Prismatic => {
             let (lo, hi) = (j.limit.lower, j.limit.upper);
             for (field, x) in [("limit lower", lo), ("limit upper", hi)] {
                 if x.is_nan() || (x.is_finite() && x.abs() > MAX_JOINT_MAGNITUDE) {
                     return Err(bad(
-                        file,
                         element(),
                         field,
                         x,
@@ -320,16 +262,14 @@ fn joint(
             }
             #[allow(clippy::float_cmp)] // urdf-rs gives exactly 0, 0 for a missing <limit>
             if lo == hi {
-                return Err(ModelError::UrdfMissingLimits {
-                    file: f(),
+                return Err(ModelError::from(UrdfError::MissingLimits {
                     joint: j.name.clone(),
                     kind: kind.name(),
                     value: lo,
-                });
+                }));
             }
             if lo > hi {
                 return Err(bad(
-                    file,
                     element(),
                     "limit lower",
                     lo,
@@ -350,7 +290,6 @@ fn joint(
         // 1e6 (rad/s, m/s, per second) is no real joint's.
         if x.is_nan() || x < 0.0 || (x.is_finite() && x > 1e6) {
             return Err(bad(
-                file,
                 element(),
                 field,
                 x,
@@ -361,25 +300,16 @@ fn joint(
     let mimic = match &j.mimic {
         Some(m) => {
             let joint = joint_index.get(m.joint.as_str()).copied().ok_or_else(|| {
-                ModelError::UrdfDanglingJoint {
-                    file: f(),
+                ModelError::from(UrdfError::DanglingJoint {
                     joint: j.name.clone(),
                     role: "mimicked joint",
                     link: m.joint.clone(),
-                }
+                })
             })?;
             let multiplier = m.multiplier.unwrap_or(1.0);
             let offset = m.offset.unwrap_or(0.0);
+            check_values(&element, "mimic multiplier", &[multiplier], 1e6, false)?;
             check_values(
-                file,
-                &element,
-                "mimic multiplier",
-                &[multiplier],
-                1e6,
-                false,
-            )?;
-            check_values(
-                file,
                 &element,
                 "mimic offset",
                 &[offset],
@@ -417,18 +347,15 @@ fn link_order(
     robot: &urdf_rs::Robot,
     joints: &[UrdfJoint],
     parent_of: &[Option<usize>],
-    file: &str,
 ) -> Result<Vec<usize>, ModelError> {
-    let f = || file.to_owned();
     // One root, every link reachable from it (else a cycle).
     let root_links: Vec<usize> = (0..robot.links.len())
         .filter(|&i| parent_of[i].is_none())
         .collect();
     if root_links.is_empty() {
-        return Err(ModelError::UrdfCycle {
-            file: f(),
+        return Err(ModelError::from(UrdfError::Cycle {
             link: robot.links[0].name.clone(),
-        });
+        }));
     }
     let mut children: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
     for (ji, j) in joints.iter().enumerate() {
@@ -450,21 +377,19 @@ fn link_order(
         }
     }
     if let Some(l) = reached.iter().position(|r| !r) {
-        return Err(ModelError::UrdfCycle {
-            file: f(),
+        return Err(ModelError::from(UrdfError::Cycle {
             link: robot.links[l].name.clone(),
-        });
+        }));
     }
     if root_links.len() > 1 {
-        return Err(ModelError::UrdfRoot {
-            file: f(),
+        return Err(ModelError::from(UrdfError::Root {
             roots: root_links
                 .iter()
                 .take(10)
                 .map(|&i| robot.links[i].name.clone())
                 .collect(),
             count: root_links.len(),
-        });
+        }));
     }
     Ok(order)
 }
@@ -475,8 +400,7 @@ fn links(
     robot: &urdf_rs::Robot,
     order: &[usize],
     parent_of: &[Option<usize>],
-    file: &str,
-    roots: &mesh::MeshRoots<'_>,
+    roots: &mesh::MeshRoots,
 ) -> Result<(Vec<UrdfLink>, Vec<MissingMesh>), ModelError> {
     let named: HashMap<&str, &urdf_rs::Material> = robot
         .materials
@@ -490,33 +414,33 @@ fn links(
         let mut visuals = Vec::new();
         for (k, v) in l.visual.iter().enumerate() {
             let element = || format!("link {:?} visual {k}", l.name);
-            let found = geometry(file, &element, &l.name, &v.geometry, roots);
+            let found = geometry(&element, &l.name, &v.geometry, roots);
             let Some(geometry) = keep_missing(found, &l.name, &v.geometry, false, &mut missing)?
             else {
                 continue;
             };
             visuals.push(Visual {
                 name: v.name.clone(),
-                link_from_geometry: pose(file, &element, &v.origin)?,
+                link_from_geometry: pose(&element, &v.origin)?,
                 geometry,
                 material: v
                     .material
                     .as_ref()
-                    .map(|m| material(file, &element, m, &named))
+                    .map(|m| material(&element, m, &named))
                     .transpose()?,
             });
         }
         let mut collisions = Vec::new();
         for (k, c) in l.collision.iter().enumerate() {
             let element = || format!("link {:?} collision {k}", l.name);
-            let found = geometry(file, &element, &l.name, &c.geometry, roots);
+            let found = geometry(&element, &l.name, &c.geometry, roots);
             let Some(geometry) = keep_missing(found, &l.name, &c.geometry, true, &mut missing)?
             else {
                 continue;
             };
             collisions.push(Collision {
                 name: c.name.clone(),
-                link_from_geometry: pose(file, &element, &c.origin)?,
+                link_from_geometry: pose(&element, &c.origin)?,
                 geometry,
             });
         }
@@ -528,14 +452,14 @@ fn links(
             moving_joints: Vec::new(),
             visuals,
             collisions,
-            inertial: inertial::parse(file, l)?,
+            inertial: inertial::parse(l)?,
         });
     }
     Ok((links, missing))
 }
 
 /// Refuses mimic joints that follow each other in a circle (no value would satisfy them).
-fn check_mimic_cycles(joints: &[UrdfJoint], file: &str) -> Result<(), ModelError> {
+fn check_mimic_cycles(joints: &[UrdfJoint]) -> Result<(), ModelError> {
     // 0: not visited, 1: on the current path, 2: done (leads to a joint that is not a mimic).
     let mut state = vec![0u8; joints.len()];
     for start in 0..joints.len() {
@@ -550,10 +474,9 @@ fn check_mimic_cycles(joints: &[UrdfJoint], file: &str) -> Result<(), ModelError
             }
         }
         if state[i] == 1 && joints[i].mimic.is_some() && path.contains(&i) {
-            return Err(ModelError::UrdfMimicCycle {
-                file: file.to_owned(),
+            return Err(ModelError::from(UrdfError::MimicCycle {
                 joint: joints[i].name.clone(),
-            });
+            }));
         }
         for p in path {
             state[p] = 2;
@@ -573,7 +496,10 @@ fn keep_missing(
 ) -> Result<Option<Geometry>, ModelError> {
     let reason = match found {
         Ok(g) => return Ok(Some(g)),
-        Err(ModelError::UrdfMeshNotFound { searched, .. }) => {
+        Err(ModelError::Urdf {
+            error: UrdfError::MeshNotFound { searched, .. },
+            ..
+        }) => {
             if searched.is_empty() {
                 "not found: a URDF given as text resolves meshes only with a base folder".into()
             } else {
@@ -589,7 +515,10 @@ fn keep_missing(
                 format!("not found (looked for {list})")
             }
         }
-        Err(ModelError::UrdfMeshOutsideRoots { condition, .. }) => format!("refused: {condition}"),
+        Err(ModelError::Urdf {
+            error: UrdfError::MeshOutsideRoots { condition, .. },
+            ..
+        }) => format!("refused: {condition}"),
         Err(e) => return Err(e),
     };
     let reference = match g {
@@ -607,25 +536,20 @@ fn keep_missing(
 
 /// The unit axis of a joint: as given for a movable joint (URDF's default is x), refused
 /// when zero; ignored (x) for a fixed joint, whose axis means nothing.
-fn joint_axis(
-    file: &str,
-    j: &urdf_rs::Joint,
-    kind: JointKind,
-) -> Result<Unit<Vector3<f64>>, ModelError> {
+fn joint_axis(j: &urdf_rs::Joint, kind: JointKind) -> Result<Unit<Vector3<f64>>, ModelError> {
     if !kind.is_single_dof() {
         return Ok(Vector3::x_axis());
     }
     let a = j.axis.xyz.0;
     let element = || format!("joint {:?}", j.name);
-    check_values(file, &element, "axis", &a, 1e6, false)?;
+    check_values(&element, "axis", &a, 1e6, false)?;
     let v = Vector3::from(a);
     let norm = v.norm();
     if norm.is_nan() || norm <= 1e-9 {
-        return Err(ModelError::UrdfZeroAxis {
-            file: file.to_owned(),
+        return Err(ModelError::from(UrdfError::ZeroAxis {
             joint: j.name.clone(),
             axis: a,
-        });
+        }));
     }
     Ok(Unit::new_normalize(v))
 }
@@ -635,24 +559,21 @@ fn joint_axis(
 fn unique_names<'a>(
     names: impl Iterator<Item = &'a str>,
     element: &'static str,
-    file: &str,
 ) -> Result<HashMap<&'a str, usize>, ModelError> {
     let mut index = HashMap::new();
     for (i, name) in names.enumerate() {
         if name.trim().is_empty() {
-            return Err(ModelError::UrdfMissingAttribute {
-                file: file.to_owned(),
+            return Err(ModelError::from(UrdfError::MissingAttribute {
                 element: element.into(),
                 attribute: "name",
                 offset: 0,
-            });
+            }));
         }
         if index.insert(name, i).is_some() {
-            return Err(ModelError::UrdfDuplicateName {
-                file: file.to_owned(),
+            return Err(ModelError::from(UrdfError::DuplicateName {
                 kind: element,
                 name: name.to_owned(),
-            });
+            }));
         }
     }
     Ok(index)

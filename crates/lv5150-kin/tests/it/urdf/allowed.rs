@@ -2,6 +2,7 @@
 //! loads, or gets a message naming the cause.
 
 use lv5150_kin::ModelError;
+use lv5150_kin::UrdfError;
 use lv5150_kin::urdf::{UrdfModel, UrdfOptions, load_urdf_str};
 
 use super::workspace;
@@ -23,7 +24,9 @@ fn a_fixed_joint_needs_no_meaningful_axis() {
     assert!(load(&xml).is_ok());
     // A movable joint with a zero axis is still refused, by name.
     let bad = minimal().replacen(r#"<axis xyz="0 -1 0"/>"#, r#"<axis xyz="0 0 0"/>"#, 1);
-    assert!(matches!(load(&bad), Err(ModelError::UrdfZeroAxis { joint, .. }) if joint == "j2"));
+    assert!(
+        matches!(load(&bad), Err(ModelError::Urdf { error: UrdfError::ZeroAxis { joint, .. }, .. }) if joint == "j2")
+    );
 }
 
 #[test]
@@ -95,7 +98,16 @@ fn a_base_link_below_the_root_gives_poses_in_its_frame() {
         r#"name="mount" type="continuous""#,
     );
     let r = load_urdf_str(&moving, &UrdfOptions::default().with_base_link("l1"));
-    assert!(matches!(r, Err(ModelError::UrdfNotFamily { .. })), "{r:?}");
+    assert!(
+        matches!(
+            r,
+            Err(ModelError::Urdf {
+                error: UrdfError::NotFamily { .. },
+                ..
+            })
+        ),
+        "{r:?}"
+    );
 }
 
 #[test]
@@ -108,7 +120,13 @@ fn mimic_cycles_are_refused() {
 </robot>"#,
     );
     assert!(
-        matches!(load(&xml), Err(ModelError::UrdfMimicCycle { .. })),
+        matches!(
+            load(&xml),
+            Err(ModelError::Urdf {
+                error: UrdfError::MimicCycle { .. },
+                ..
+            })
+        ),
         "{:?}",
         load(&xml)
     );
@@ -123,7 +141,7 @@ fn absurd_speed_limits_are_refused_not_replaced() {
     let xml = minimal().replacen(r#"velocity="1""#, r#"velocity="1e7""#, 1);
     let r = load(&xml);
     assert!(
-        matches!(&r, Err(ModelError::UrdfBadValue { field, .. }) if *field == "limit velocity"),
+        matches!(&r, Err(ModelError::Urdf { error: UrdfError::BadValue { field, .. }, .. }) if *field == "limit velocity"),
         "{r:?}"
     );
 }

@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use lv5150_kin::ModelError;
+use lv5150_kin::UrdfError;
 use lv5150_kin::urdf::{MAX_BYTES, UrdfOptions, load_urdf, load_urdf_str};
 
 use super::workspace;
@@ -21,101 +22,138 @@ type Expect = fn(&ModelError) -> bool;
 
 /// Every file of the corpus and the error it must give.
 const CASES: &[(&str, Expect)] = &[
-    ("not_xml", |e| matches!(e, ModelError::UrdfSyntax { .. })),
+    ("not_xml", |e| {
+        matches!(
+            e,
+            ModelError::Urdf {
+                error: UrdfError::Syntax { .. },
+                ..
+            }
+        )
+    }),
     (
         "unclosed_tags",
-        |e| matches!(e, ModelError::UrdfSyntax { reason, .. } if reason.contains("never closed")),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::Syntax { reason, .. }, .. } if reason.contains("never closed")),
     ),
     (
         "mismatched_tags",
-        |e| matches!(e, ModelError::UrdfSyntax { reason, .. } if reason.contains("does not match")),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::Syntax { reason, .. }, .. } if reason.contains("does not match")),
     ),
     (
         "missing_link_name",
-        |e| matches!(e, ModelError::UrdfMissingAttribute { element, attribute: "name", .. } if element == "link"),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::MissingAttribute { element, attribute: "name", .. }, .. } if element == "link"),
     ),
     (
         "missing_joint_name",
-        |e| matches!(e, ModelError::UrdfMissingAttribute { element, attribute: "name", .. } if element == "joint"),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::MissingAttribute { element, attribute: "name", .. }, .. } if element == "joint"),
     ),
     (
         "unknown_joint_type",
-        |e| matches!(e, ModelError::UrdfUnknownJointType { joint, value, .. } if joint == "j3" && value == "hinge"),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::UnknownJointType { joint, value, .. }, .. } if joint == "j3" && value == "hinge"),
     ),
     (
         "duplicate_link",
-        |e| matches!(e, ModelError::UrdfDuplicateName { kind: "link", name, .. } if name == "l2"),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::DuplicateName { kind: "link", name, .. }, .. } if name == "l2"),
     ),
-    ("cycle", |e| matches!(e, ModelError::UrdfCycle { .. })),
+    ("cycle", |e| {
+        matches!(
+            e,
+            ModelError::Urdf {
+                error: UrdfError::Cycle { .. },
+                ..
+            }
+        )
+    }),
     (
         "two_parents",
-        |e| matches!(e, ModelError::UrdfTwoParents { link, second, .. } if link == "l3" && second == "again"),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::TwoParents { link, second, .. }, .. } if link == "l3" && second == "again"),
     ),
     (
         "dangling_joint",
-        |e| matches!(e, ModelError::UrdfDanglingJoint { joint, link, role: "child link", .. } if joint == "ghost_joint" && link == "ghost"),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::DanglingJoint { joint, link, role: "child link", .. }, .. } if joint == "ghost_joint" && link == "ghost"),
     ),
     (
         "two_roots",
-        |e| matches!(e, ModelError::UrdfRoot { roots, .. } if roots.len() == 2),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::Root { roots, .. }, .. } if roots.len() == 2),
     ),
     (
         "nan_origin",
-        |e| matches!(e, ModelError::UrdfBadValue { element, field: "origin xyz", value, .. } if element.contains("j3") && value.is_nan()),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::BadValue { element, field: "origin xyz", value, .. }, .. } if element.contains("j3") && value.is_nan()),
     ),
     (
         "huge_origin",
-        |e| matches!(e, ModelError::UrdfBadValue { field: "origin xyz", value, .. } if *value == 1e308),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::BadValue { field: "origin xyz", value, .. }, .. } if *value == 1e308),
     ),
     (
         "infinite_rpy",
-        |e| matches!(e, ModelError::UrdfBadValue { field: "origin rpy", value, .. } if value.is_infinite()),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::BadValue { field: "origin rpy", value, .. }, .. } if value.is_infinite()),
     ),
     (
         "zero_axis",
-        |e| matches!(e, ModelError::UrdfZeroAxis { joint, .. } if joint == "j4"),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::ZeroAxis { joint, .. }, .. } if joint == "j4"),
     ),
     (
         "revolute_without_limits",
-        |e| matches!(e, ModelError::UrdfMissingLimits { joint, kind: "revolute", .. } if joint == "j1"),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::MissingLimits { joint, kind: "revolute", .. }, .. } if joint == "j1"),
     ),
     (
         "negative_box_size",
-        |e| matches!(e, ModelError::UrdfBadValue { field: "box size", value, .. } if *value == -0.2),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::BadValue { field: "box size", value, .. }, .. } if *value == -0.2),
     ),
     ("zero_sphere_radius", |e| {
         matches!(
             e,
-            ModelError::UrdfBadValue {
-                field: "sphere radius",
+            ModelError::Urdf {
+                error: UrdfError::BadValue {
+                    field: "sphere radius",
+                    ..
+                },
                 ..
             }
         )
     }),
     ("four_joints", |e| {
-        matches!(e, ModelError::UrdfJointCount { count: 4, .. })
+        matches!(
+            e,
+            ModelError::Urdf {
+                error: UrdfError::JointCount { count: 4, .. },
+                ..
+            }
+        )
     }),
     (
         "prismatic_in_chain",
-        |e| matches!(e, ModelError::UrdfNotFamily { joint, condition, .. } if joint == "j3" && condition.contains("prismatic")),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::NotFamily { joint, condition, .. }, .. } if joint == "j3" && condition.contains("prismatic")),
     ),
     (
         "pitch_not_parallel",
-        |e| matches!(e, ModelError::UrdfNotFamily { joint, condition, .. } if joint == "j3" && condition.contains("parallel")),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::NotFamily { joint, condition, .. }, .. } if joint == "j3" && condition.contains("parallel")),
     ),
     (
         "yaw_not_perpendicular",
-        |e| matches!(e, ModelError::UrdfNotFamily { joint, condition, .. } if joint == "j2" && condition.contains("perpendicular")),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::NotFamily { joint, condition, .. }, .. } if joint == "j2" && condition.contains("perpendicular")),
     ),
     (
         "roll_out_of_plane",
-        |e| matches!(e, ModelError::UrdfNotFamily { joint, condition, value, .. } if joint == "j5" && condition.contains("plane") && (value.abs() - 0.03).abs() < 1e-12),
+        |e| matches!(e, ModelError::Urdf { error: UrdfError::NotFamily { joint, condition, value, .. }, .. } if joint == "j5" && condition.contains("plane") && (value.abs() - 0.03).abs() < 1e-12),
     ),
     ("deeply_nested", |e| {
-        matches!(e, ModelError::UrdfTooDeep { .. })
+        matches!(
+            e,
+            ModelError::Urdf {
+                error: UrdfError::TooDeep { .. },
+                ..
+            }
+        )
     }),
     ("entity_bomb", |e| {
-        matches!(e, ModelError::UrdfDoctype { .. })
+        matches!(
+            e,
+            ModelError::Urdf {
+                error: UrdfError::Doctype { .. },
+                ..
+            }
+        )
     }),
 ];
 
@@ -229,9 +267,12 @@ fn a_file_over_the_limit_is_refused_before_reading() {
     assert!(
         matches!(
             r,
-            Err(ModelError::UrdfTooLarge {
-                what: "bytes",
-                max: MAX_BYTES,
+            Err(ModelError::Urdf {
+                error: UrdfError::TooLarge {
+                    what: "bytes",
+                    max: MAX_BYTES,
+                    ..
+                },
                 ..
             })
         ),
@@ -239,7 +280,13 @@ fn a_file_over_the_limit_is_refused_before_reading() {
     );
     assert!(took < Duration::from_secs(2));
     let r = load_urdf_str(&text, &UrdfOptions::default());
-    assert!(matches!(r, Err(ModelError::UrdfTooLarge { .. })));
+    assert!(matches!(
+        r,
+        Err(ModelError::Urdf {
+            error: UrdfError::TooLarge { .. },
+            ..
+        })
+    ));
     std::fs::remove_file(&path).unwrap();
 }
 
@@ -251,8 +298,11 @@ fn many_small_elements_are_refused() {
     assert!(
         matches!(
             r,
-            Err(ModelError::UrdfTooLarge {
-                what: "elements",
+            Err(ModelError::Urdf {
+                error: UrdfError::TooLarge {
+                    what: "elements",
+                    ..
+                },
                 ..
             })
         ),
@@ -265,13 +315,24 @@ fn many_small_elements_are_refused() {
 fn an_unknown_tool_link_is_named() {
     let options = UrdfOptions::default().with_tool_link("nowhere");
     let r = load_urdf(corpus().join("valid_minimal.urdf"), &options);
-    assert!(matches!(r, Err(ModelError::UrdfUnknownLink { link, .. }) if link == "nowhere"));
+    assert!(
+        matches!(r, Err(ModelError::Urdf { error: UrdfError::UnknownLink { link, .. }, .. }) if link == "nowhere")
+    );
 }
 
 #[test]
 fn missing_file_is_an_io_error() {
     let r = load_urdf(corpus().join("no_such_file.urdf"), &UrdfOptions::default());
-    assert!(matches!(r, Err(ModelError::UrdfIo { .. })), "{r:?}");
+    assert!(
+        matches!(
+            r,
+            Err(ModelError::Urdf {
+                error: UrdfError::Io { .. },
+                ..
+            })
+        ),
+        "{r:?}"
+    );
 }
 
 /// `package://` meshes resolve below the URDF's folder, in ROS packages above it and in the

@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 
 use lv5150_kin::ModelError;
+use lv5150_kin::UrdfError;
 use lv5150_kin::urdf::{UrdfOptions, load_urdf, load_urdf_str};
 
 use super::workspace;
@@ -72,7 +73,7 @@ fn text_after_the_robot_is_refused() {
     let xml = format!("{}trailing words", minimal());
     let e = load_urdf_str(&xml, &UrdfOptions::default()).unwrap_err();
     assert!(
-        matches!(&e, ModelError::UrdfSyntax { reason, .. } if reason.contains("after the closing")),
+        matches!(&e, ModelError::Urdf { error: UrdfError::Syntax { reason, .. }, .. } if reason.contains("after the closing")),
         "{e}"
     );
     // Comments and white space after it are fine.
@@ -99,7 +100,7 @@ fn a_fifo_is_refused_instead_of_blocking() {
     }
     let r = load_urdf(&fifo, &UrdfOptions::default());
     assert!(
-        matches!(&r, Err(ModelError::UrdfIo { reason, .. }) if reason.contains("not a regular file")),
+        matches!(&r, Err(ModelError::Urdf { error: UrdfError::Io { reason, .. }, .. }) if reason.contains("not a regular file")),
         "{r:?}"
     );
     // A FIFO as a mesh is left out, said to be no regular file, and the arm loads.
