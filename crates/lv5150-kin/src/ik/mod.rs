@@ -9,6 +9,7 @@
 //! - `refine`: the same candidates made exact to a URDF's own chain.
 
 mod candidate;
+mod closed_form;
 mod kernel;
 mod limits;
 mod refine;
