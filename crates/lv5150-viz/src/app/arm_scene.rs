@@ -391,17 +391,19 @@ impl ArmVisuals {
             if let Some(other) = skip_where_same {
                 let solid = frame_of(other, part.frame) * frame_from_mesh;
                 let ghost = world_from_frame * frame_from_mesh;
+                // Within a tenth of a millimetre and a few thousandths of a degree: closer
+                // than that, a translucent ghost would only fight the solid for its pixels.
                 let same_place =
-                    (solid.translation.vector - ghost.translation.vector).norm() < 1e-6;
+                    (solid.translation.vector - ghost.translation.vector).norm() < 1e-4;
                 let relative = (solid.rotation.inverse() * ghost.rotation).to_rotation_matrix();
                 let same_look = if part.symmetric {
                     // Identity or a half turn about a mesh axis: a diagonal of ±1.
                     let m = relative.matrix();
                     (0..3).all(|r| {
-                        (0..3).all(|c| (m[(r, c)].abs() - f64::from(u8::from(r == c))).abs() < 1e-6)
+                        (0..3).all(|c| (m[(r, c)].abs() - f64::from(u8::from(r == c))).abs() < 1e-4)
                     })
                 } else {
-                    relative.angle() < 1e-6
+                    relative.angle() < 1e-4
                 };
                 if same_place && same_look {
                     continue;
@@ -551,8 +553,8 @@ pub struct SceneOptions {
     pub tool_axes: bool,
     /// The target marker.
     pub target_marker: bool,
-    /// The other IK candidates as translucent ghosts.
-    pub ghosts: bool,
+    /// Which IK candidates are drawn besides the chosen one (as translucent ghosts).
+    pub candidates: ShownCandidates,
     /// The trail of the planned move.
     pub trail: bool,
     /// The reachable-workspace outline for the current pitch.
@@ -568,7 +570,7 @@ impl Default for SceneOptions {
             base_axes: true,
             tool_axes: true,
             target_marker: true,
-            ghosts: true,
+            candidates: ShownCandidates::Solutions,
             trail: true,
             workspace: false,
             flat_lighting: false,
@@ -585,12 +587,76 @@ impl SceneOptions {
             base_axes: false,
             tool_axes: false,
             target_marker: false,
-            ghosts: false,
+            candidates: ShownCandidates::Chosen,
             trail: false,
             workspace: false,
             flat_lighting: true,
         }
     }
+}
+
+/// Which IK candidates the 3D view draws as ghosts besides the chosen (solid) one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ShownCandidates {
+    /// Only the chosen solution, solid.
+    Chosen,
+    /// Also the other exact solutions within the limits (green).
+    #[default]
+    Solutions,
+    /// Every candidate with joint values: solutions, outside the limits (orange), not a
+    /// solution (red).
+    All,
+}
+
+impl ShownCandidates {
+    /// Whether a candidate of `status` is drawn.
+    #[must_use]
+    pub fn shows(self, status: &CandidateStatus) -> bool {
+        match self {
+            ShownCandidates::Chosen => false,
+            ShownCandidates::Solutions => matches!(status, CandidateStatus::Solution),
+            ShownCandidates::All => true,
+        }
+    }
+
+    /// A short name for a control.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            ShownCandidates::Chosen => "chosen",
+            ShownCandidates::Solutions => "solutions",
+            ShownCandidates::All => "all candidates",
+        }
+    }
+}
+
+/// Two configurations closer than this in every joint (rad) are drawn once.
+pub const SAME_CONFIGURATION_RAD: f64 = 1e-6;
+
+/// The candidates drawn as ghosts: those `shown` lets through with joint values, not the
+/// solid arm's configuration `solid_q`, each configuration once (the first, in candidate
+/// order, of a set of identical ones: a vertical approach gives pairs).
+#[must_use]
+pub fn ghost_candidates<'a>(
+    candidates: &'a Candidates,
+    shown: ShownCandidates,
+    chosen: Option<usize>,
+    solid_q: &Joints,
+) -> Vec<(&'a Joints, &'a CandidateStatus)> {
+    let mut out: Vec<(&Joints, &CandidateStatus)> = Vec::new();
+    for c in &candidates.candidates {
+        let Some(q) = &c.q else { continue };
+        let same = |other: &Joints| (q - other).amax() < SAME_CONFIGURATION_RAD;
+        if Some(c.index) == chosen
+            || !shown.shows(&c.status)
+            || same(solid_q)
+            || out.iter().any(|(other, _)| same(other))
+        {
+            continue;
+        }
+        out.push((q, &c.status));
+    }
+    out
 }
 
 /// Where the reachable-workspace outline is drawn.
@@ -631,8 +697,9 @@ pub struct ArmSceneInput<'a> {
 pub const WORKSPACE_COLOR: Rgba = Rgba::new(0.1, 0.45, 0.95, 0.9);
 /// Colour of the trail.
 pub const TRAIL_COLOR: Rgba = Rgba::new(0.85, 0.1, 0.75, 1.0);
-/// Colour of the target marker.
-pub const TARGET_COLOR: Rgba = Rgba::new(0.9, 0.05, 0.05, 1.0);
+/// Colour of the target marker: cyan, a hue no ghost, link or line of the scene uses (red
+/// is the ghosts' "not a solution").
+pub const TARGET_COLOR: Rgba = Rgba::new(0.0, 0.72, 0.9, 1.0);
 
 /// Builds the whole scene of the arm.
 #[must_use]
@@ -660,21 +727,15 @@ pub fn build_scene(input: &ArmSceneInput<'_>, options: &SceneOptions) -> Scene {
     if options.tool_axes {
         scene.add_axes(&frames.tool, 0.06);
     }
-    if let (true, Some(candidates)) = (options.ghosts, input.candidates) {
-        for c in &candidates.candidates {
-            if Some(c.index) == input.chosen {
-                continue;
-            }
-            if let Some(q) = &c.q {
-                let ghost_frames = arm.link_frames(q);
-                input.visuals.add_parts(
-                    &mut scene,
-                    &ghost_frames,
-                    input.gripper,
-                    Some(status_color(&c.status)),
-                    Some(&frames),
-                );
-            }
+    if let Some(candidates) = input.candidates {
+        for (q, status) in ghost_candidates(candidates, options.candidates, input.chosen, input.q) {
+            input.visuals.add_parts(
+                &mut scene,
+                &arm.link_frames(q),
+                input.gripper,
+                Some(status_color(status)),
+                Some(&frames),
+            );
         }
     }
     if let Some(q) = input.ghost_of {

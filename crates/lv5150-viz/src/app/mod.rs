@@ -2,7 +2,8 @@
 //!
 //! - [`arm_scene`]: the arm's scene from its state, for any target (window, image, canvas).
 //! - [`state`]: the viewer's state and logic (FK/IK modes, candidates, moves), GUI-free.
-//! - [`ui`]: the egui panels over that state.
+//! - [`ui`]: the egui panels over that state; [`torque_view`]: its torque bars and plot.
+//! - [`wording`]: numbers and messages as a person reads them (joints `q1`…`q5`).
 //! - [`report`]: the FK/IK reports printed by the CLI and shown in the viewer.
 //! - `batch`, `cli`, `window` (native only): CSV batches, the `lv5150` commands, the window.
 
@@ -11,7 +12,9 @@ mod error;
 pub mod fonts;
 pub mod report;
 pub mod state;
+pub mod torque_view;
 pub mod ui;
+pub mod wording;
 
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod batch;

@@ -11,6 +11,7 @@ use super::arm_scene::{
     self, ArmSceneInput, ArmVisuals, Gripper, SceneOptions, WorkspaceSlice,
     default_camera_distance, default_camera_target,
 };
+use super::wording;
 use crate::{OrbitCamera, Scene, ViewPreset, VizError};
 
 /// Which way the arm is being set.
@@ -75,48 +76,59 @@ pub enum MoveKind {
     Line,
 }
 
-/// A planned move: time-stamped configurations, played back at an adjustable speed.
+/// A planned move: time-stamped configurations and their joint torques, played back at an
+/// adjustable speed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Animation {
     /// `(t_s, q)` samples in time order, the first at 0.
     pub samples: Vec<(f64, Joints)>,
+    /// The joint torques (N·m) at each sample, by inverse dynamics; empty when the arm has
+    /// no dynamics model.
+    pub tau: Vec<Joints>,
     /// Wall-clock time since the start (s).
     pub elapsed_s: f64,
     /// Playback speed: 1 plays the plan in real time, 2 twice as fast.
     pub speed_factor: f64,
 }
 
+/// Duration of the fallback move when the planner refuses a joint move (s).
+const FALLBACK_DURATION_S: f64 = 2.0;
+
 impl Animation {
     /// Plans a move with the core's trajectory module (falls back to a quintic joint
     /// interpolation of 2 s if the planner refuses, e.g. a start outside the limits);
-    /// `Err` explains a Cartesian line that cannot be followed.
+    /// `Err` explains a Cartesian line that cannot be followed. A move over the effort
+    /// limits is planned (the viewer warns and shows where, see
+    /// [`super::torque_view::first_over_limit`]).
     ///
     /// # Errors
     /// The planner's message when a straight line is asked for and cannot be planned.
     pub fn plan(arm: &Arm, from: &Joints, to: &Joints, kind: MoveKind) -> Result<Self, String> {
+        let planner = arm.with_effort_check(false);
         let planned = match kind {
-            MoveKind::Joint => arm
+            MoveKind::Joint => planner
                 .plan_joint(from, to, Profile::Trapezoidal, 60.0)
-                .map_err(|e| e.to_string()),
+                .map_err(|e| wording::plan_error(&e)),
             MoveKind::Line => {
                 let goal = arm.fk(to);
-                arm.plan_line(from, &goal, &CartesianOptions::default())
-                    .map_err(|e| e.to_string())
+                planner
+                    .plan_line(from, &goal, &CartesianOptions::default())
+                    .map_err(|e| wording::plan_error(&e))
             }
         };
-        let samples: Vec<(f64, Joints)> = match (planned, kind) {
-            (Ok(trajectory), _) => trajectory.iter().map(|s| (s.t, s.q)).collect(),
+        let (samples, tau) = match (planned, kind) {
+            (Ok(trajectory), _) => (
+                trajectory.iter().map(|s| (s.t, s.q)).collect(),
+                arm.dynamics()
+                    .map(|d| d.trajectory_torques(&trajectory))
+                    .unwrap_or_default(),
+            ),
             (Err(why), MoveKind::Line) => return Err(why),
-            (Err(_), MoveKind::Joint) => (0..=60)
-                .map(|k| {
-                    let t = f64::from(k) / 60.0;
-                    let s = t * t * t * (10.0 - 15.0 * t + 6.0 * t * t);
-                    (2.0 * t, from + (to - from) * s)
-                })
-                .collect(),
+            (Err(_), MoveKind::Joint) => quintic_fallback(arm, from, to),
         };
         Ok(Self {
             samples,
+            tau,
             elapsed_s: 0.0,
             speed_factor: 1.0,
         })
@@ -128,20 +140,49 @@ impl Animation {
         self.samples.last().map_or(0.0, |s| s.0)
     }
 
+    /// The time reached in the plan (s at speed 1): wall-clock time × speed.
+    #[must_use]
+    pub fn plan_time_s(&self) -> f64 {
+        (self.elapsed_s * self.speed_factor).min(self.duration_s())
+    }
+
+    /// The index after the current time and the weight of the sample before it.
+    fn bracket(&self) -> (usize, f64) {
+        let t = self.elapsed_s * self.speed_factor;
+        let i = self.samples.partition_point(|s| s.0 <= t);
+        let s = match (self.samples.get(i.wrapping_sub(1)), self.samples.get(i)) {
+            (Some(a), Some(b)) if b.0 > a.0 => ((t - a.0) / (b.0 - a.0)).clamp(0.0, 1.0),
+            _ => 0.0,
+        };
+        (i, s)
+    }
+
+    /// `values` (one per sample) at the current time, linear between samples.
+    fn interpolate(&self, values: &[Joints]) -> Option<Joints> {
+        let (i, s) = self.bracket();
+        match (values.get(i.wrapping_sub(1)), values.get(i)) {
+            (Some(a), Some(b)) => Some(a + (b - a) * s),
+            (Some(a), None) => Some(*a),
+            (None, b) => b.copied(),
+        }
+    }
+
     /// The configuration at the current time (linear between samples).
     #[must_use]
     pub fn current(&self) -> Joints {
-        let t = self.elapsed_s * self.speed_factor;
-        let i = self.samples.partition_point(|s| s.0 <= t);
+        let (i, s) = self.bracket();
         match (self.samples.get(i.wrapping_sub(1)), self.samples.get(i)) {
-            (Some(a), Some(b)) if b.0 > a.0 => {
-                let s = ((t - a.0) / (b.0 - a.0)).clamp(0.0, 1.0);
-                a.1 + (b.1 - a.1) * s
-            }
-            (Some(a), _) => a.1,
+            (Some(a), Some(b)) => a.1 + (b.1 - a.1) * s,
+            (Some(a), None) => a.1,
             (None, Some(b)) => b.1,
             (None, None) => Joints::zeros(),
         }
+    }
+
+    /// The joint torques at the current time (N·m), `None` without a dynamics model.
+    #[must_use]
+    pub fn current_tau(&self) -> Option<Joints> {
+        self.interpolate(&self.tau)
     }
 
     /// The last configuration.
@@ -171,6 +212,27 @@ impl Animation {
         }
         points
     }
+}
+
+/// A quintic joint interpolation over [`FALLBACK_DURATION_S`] (61 samples) and its torques
+/// by inverse dynamics (`s(τ) = 10τ³ − 15τ⁴ + 6τ⁵` and its derivatives).
+fn quintic_fallback(arm: &Arm, from: &Joints, to: &Joints) -> (Vec<(f64, Joints)>, Vec<Joints>) {
+    let delta = to - from;
+    let duration = FALLBACK_DURATION_S;
+    let mut samples = Vec::with_capacity(61);
+    let mut tau = Vec::new();
+    for k in 0..=60 {
+        let u = f64::from(k) / 60.0;
+        let s = u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+        let ds = 30.0 * u * u * (1.0 - u) * (1.0 - u) / duration;
+        let dds = 60.0 * u * (1.0 - 3.0 * u + 2.0 * u * u) / (duration * duration);
+        let q = from + delta * s;
+        samples.push((duration * u, q));
+        if let Some(d) = arm.dynamics() {
+            tau.push(d.inverse_dynamics(&q, &(delta * ds), &(delta * dds)));
+        }
+    }
+    (samples, tau)
 }
 
 /// Whether `arm` has the Lab-Volt 5150's kinematics: FK of every Table 2 case as the preset's
@@ -365,9 +427,44 @@ impl AppState {
     /// Plans the move to the selected candidate anew (after a change of target, pick or
     /// move kind).
     pub fn replan(&mut self) {
-        self.plan = self
-            .selected_q()
-            .map(|to| Animation::plan(&self.arm, &self.q(), &to, self.move_kind));
+        let refused = self.selected_outside_limits();
+        self.plan = self.selected_q().map(|to| match refused {
+            Some(why) => Err(why),
+            None => Animation::plan(&self.arm, &self.q(), &to, self.move_kind),
+        });
+    }
+
+    /// Why no move may go to the selected candidate: it is outside the joint limits (the
+    /// arm would pass through its stops, or its base).
+    fn selected_outside_limits(&self) -> Option<String> {
+        let i = self.selected()?;
+        let c = self.ik.as_ref()?.candidates.candidates.get(i)?;
+        match &c.status {
+            CandidateStatus::OutsideLimits { .. } => Some(format!(
+                "candidate {i} is {}: a move there is refused",
+                AppState::describe_status(&c.status)
+            )),
+            _ => None,
+        }
+    }
+
+    /// Switches to FK or IK. Into IK, the target starts at the shown pose, so that the arm
+    /// stays where it is (the current configuration is then the chosen solution).
+    pub fn set_mode(&mut self, mode: Mode) {
+        if mode == self.mode {
+            return;
+        }
+        if let Some(a) = self.animation.take() {
+            self.joints_deg = joints_to_deg(&a.current());
+        }
+        self.mode = mode;
+        if mode == Mode::Ik {
+            let q = self.q();
+            self.target = TargetInput::from_xyzpr(&self.arm.fk_xyzpr(&q));
+            self.fixed_target_pose = Some(self.arm.fk(&q));
+            self.picked = None;
+        }
+        self.solve();
     }
 
     /// Picks candidate `i` instead of the paper's choice (`None` returns to the choice).
@@ -392,7 +489,7 @@ impl AppState {
         let best = candidates.best();
         let failure = match best {
             Some(_) => None,
-            None => Some(candidates.failure().to_string()),
+            None => Some(wording::ik_error(&candidates.failure())),
         };
         Ok(IkView {
             pose,
@@ -450,7 +547,13 @@ impl AppState {
         let Some(animation) = &mut self.animation else {
             return false;
         };
-        animation.elapsed_s += dt_s.clamp(0.0, 0.25);
+        // Clock time, however slow the frames: only a non-finite or negative step is
+        // refused (a frame never lasts a minute while a move plays).
+        animation.elapsed_s += if dt_s.is_finite() {
+            dt_s.clamp(0.0, 60.0)
+        } else {
+            0.0
+        };
         animation.speed_factor = self.speed_factor;
         if animation.finished() {
             let end = animation.end();
@@ -490,12 +593,37 @@ impl AppState {
                 if let Some(Err(why)) = &self.plan {
                     out.push(format!("Move cannot be planned: {why}"));
                 }
+                if let (Some(Ok(plan)), Some(d)) = (&self.plan, self.arm.dynamics())
+                    && let Some((k, t, torque, limit)) =
+                        super::torque_view::first_over_limit(plan, &d.effort_limits())
+                {
+                    out.push(format!(
+                        "The move exceeds an effort limit: at t = {t:.2} s {} needs {} N·m, \
+                         its limit is {} N·m",
+                        wording::joint_label(k),
+                        wording::fixed(torque, 2),
+                        wording::fixed(limit, 2)
+                    ));
+                }
                 if ik.projected_rad > 1e-9 {
                     out.push(format!(
                         "Orientation projected into the arm's plane by {:.2}°",
                         ik.projected_rad.to_degrees()
                     ));
                 }
+            }
+        }
+        if let super::torque_view::TorqueBars::Gravity(bars) = self.torque_bars() {
+            for bar in bars
+                .iter()
+                .filter(|b| b.load == super::torque_view::Load::Over)
+            {
+                out.push(format!(
+                    "{} needs {} N·m to hold this pose, over its effort limit of {} N·m",
+                    bar.label,
+                    wording::fixed(bar.torque_nm, 2),
+                    wording::fixed(bar.limit_nm.unwrap_or(f64::NAN), 2)
+                ));
             }
         }
         let (w, ratio) = self.manipulability();

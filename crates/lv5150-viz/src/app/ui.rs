@@ -9,8 +9,10 @@ use egui::{Color32, RichText};
 use lv5150_kin::{joints_to_deg, paper};
 use nalgebra::Point2;
 
+use super::arm_scene::ShownCandidates;
 use super::report::{FkReport, branch_labels};
 use super::state::{AppState, Mode, MoveKind};
+use super::wording::{count, fixed};
 use crate::ViewPreset;
 
 /// The 3D view's texture as egui knows it.
@@ -157,7 +159,16 @@ pub struct UiState {
     pub urdf_path: String,
     /// A drag in the 3D view is moving the target (not the camera).
     pub dragging_target: bool,
+    /// The side panel is collapsed (the 3D view takes the whole width).
+    pub panel_hidden: bool,
 }
+
+/// The side panel's width when it opens (points).
+pub const PANEL_DEFAULT_WIDTH: f32 = 380.0;
+/// The narrowest the side panel may be dragged (points).
+pub const PANEL_MIN_WIDTH: f32 = 240.0;
+/// The widest the side panel may be, as a fraction of the window: the 3D view keeps the rest.
+pub const PANEL_MAX_FRACTION: f32 = 0.45;
 
 /// Pixels around the target marker within which a drag grabs the target.
 const GRAB_RADIUS_PX: f64 = 18.0;
@@ -181,14 +192,18 @@ pub fn show(
         ui_state.urdf_path = path.display().to_string();
         requests.open_urdf = Some(path);
     }
+    let max_width = (ui.available_width() * PANEL_MAX_FRACTION).max(PANEL_MIN_WIDTH);
+    let mut open = !ui_state.panel_hidden;
     egui::Panel::left("controls")
         .resizable(true)
-        .default_size(430.0)
-        .show(ui, |ui| {
+        .default_size(PANEL_DEFAULT_WIDTH.min(max_width))
+        .size_range(PANEL_MIN_WIDTH.min(max_width)..=max_width)
+        .show_collapsible(ui, &mut open, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
                 controls(ui, state, ui_state, &mut requests);
             });
         });
+    ui_state.panel_hidden = !open;
     egui::CentralPanel::no_frame().show(ui, |ui| {
         view_3d(ui, state, ui_state, view, &mut requests);
     });
@@ -208,15 +223,11 @@ fn controls(
 ) {
     ui.heading(format!("lv5150 — {}", state.robot_name));
     ui.horizontal(|ui| {
-        let before = state.mode;
-        ui.selectable_value(&mut state.mode, Mode::Fk, "FK: set joints");
-        ui.selectable_value(&mut state.mode, Mode::Ik, "IK: set a target");
-        if state.mode != before {
-            state.animation = None;
-            if state.mode == Mode::Ik {
-                state.solve();
-            }
-        }
+        let mut mode = state.mode;
+        ui.selectable_value(&mut mode, Mode::Fk, "FK: set joints");
+        ui.selectable_value(&mut mode, Mode::Ik, "IK: set a target")
+            .on_hover_text("The target starts at the arm's current pose");
+        state.set_mode(mode);
     });
     ui.horizontal_wrapped(|ui| {
         if state.is_lab_volt {
@@ -238,6 +249,10 @@ fn controls(
         Mode::Fk => fk_controls(ui, state),
         Mode::Ik => ik_controls(ui, state),
     }
+    ui.separator();
+    egui::CollapsingHeader::new(RichText::new("Joint torques").strong())
+        .default_open(true)
+        .show(ui, |ui| super::torque_view::show(ui, state));
     ui.separator();
     warnings(ui, state);
     ui.separator();
@@ -264,7 +279,8 @@ fn fk_controls(ui: &mut egui::Ui, state: &mut AppState) {
                         .speed(0.5)
                         .range(range)
                         .suffix("°")
-                        .max_decimals(3),
+                        .max_decimals(3)
+                        .custom_formatter(|v, _| fixed(v, 3)),
                 )
                 .changed();
             ui.end_row();
@@ -276,18 +292,16 @@ fn fk_controls(ui: &mut egui::Ui, state: &mut AppState) {
     }
     let report = FkReport::new(&state.arm, &state.shown_q());
     ui.label(RichText::new("Tool pose").strong());
+    let [x, y, z] = report.xyz_mm.map(|v| fixed(v, 3));
+    let (pitch, roll) = (fixed(report.pitch_deg, 3), fixed(report.roll_deg, 3));
     ui.monospace(format!(
-        "x = {:9.3} mm   pitch = {:8.3}°\ny = {:9.3} mm   roll  = {:8.3}°\nz = {:9.3} mm",
-        report.xyz_mm[0], report.pitch_deg, report.xyz_mm[1], report.roll_deg, report.xyz_mm[2]
+        "x = {x:>9} mm   pitch = {pitch:>8}°\ny = {y:>9} mm   roll  = {roll:>8}°\nz = {z:>9} mm"
     ));
     ui.label("base_from_tool (translation in m):");
     let mut matrix = String::new();
     for row in &report.base_from_tool {
-        _ = writeln!(
-            matrix,
-            "[{:>9.5} {:>9.5} {:>9.5} {:>9.5}]",
-            row[0], row[1], row[2], row[3]
-        );
+        let [a, b, c, d] = row.map(|v| fixed(v, 5));
+        _ = writeln!(matrix, "[{a:>9} {b:>9} {c:>9} {d:>9}]");
     }
     ui.monospace(matrix.trim_end());
 }
@@ -334,7 +348,8 @@ fn ik_controls(ui: &mut egui::Ui, state: &mut AppState) {
                 egui::DragValue::new(value)
                     .speed(1.0)
                     .suffix(" mm")
-                    .max_decimals(2),
+                    .max_decimals(2)
+                    .custom_formatter(|v, _| fixed(v, 2)),
             );
         }
         ui.end_row();
@@ -343,14 +358,16 @@ fn ik_controls(ui: &mut egui::Ui, state: &mut AppState) {
             egui::DragValue::new(&mut target.pitch_deg)
                 .speed(0.5)
                 .suffix("°")
-                .max_decimals(2),
+                .max_decimals(2)
+                .custom_formatter(|v, _| fixed(v, 2)),
         );
         ui.label("roll");
         ui.add(
             egui::DragValue::new(&mut target.roll_deg)
                 .speed(0.5)
                 .suffix("°")
-                .max_decimals(2),
+                .max_decimals(2)
+                .custom_formatter(|v, _| fixed(v, 2)),
         );
         ui.end_row();
     });
@@ -359,7 +376,7 @@ fn ik_controls(ui: &mut egui::Ui, state: &mut AppState) {
         &mut keep,
         "Keep the orientation fixed in the world (may need projecting)",
     )
-    .on_hover_text("Drag the red target marker in the 3D view to move the target.");
+    .on_hover_text("Drag the cyan target marker in the 3D view to move the target.");
     if keep != state.keep_world_orientation {
         state.keep_world_orientation = keep;
         state.fixed_target_pose = state.ik.as_ref().map(|ik| ik.pose);
@@ -398,12 +415,37 @@ fn ik_controls(ui: &mut egui::Ui, state: &mut AppState) {
     );
     if let Some(Ok(plan)) = &state.plan {
         ui.label(format!(
-            "planned move: {:.2} s at 1×, {} samples",
+            "planned move: {:.2} s at 1×, {}",
             plan.duration_s(),
-            plan.samples.len()
+            count(plan.samples.len(), "sample", "samples")
         ));
     }
 }
+
+/// The candidates table's columns and their tooltips.
+const CANDIDATE_HEADERS: [(&str, &str); 11] = [
+    (
+        "#",
+        "Candidate index (★ = the paper's choice); click a row to move there instead",
+    ),
+    ("status", "Hover for the FK residual of the candidate"),
+    ("q1", "Waist (°)"),
+    ("q2", "Shoulder (°)"),
+    ("q3", "Elbow (°)"),
+    ("q4", "Wrist pitch (°)"),
+    ("q5", "Wrist roll (°)"),
+    (
+        "Δq (rad)",
+        "Weighted joint displacement from the current configuration (rad); the choice is \
+         the solution with the least",
+    ),
+    (
+        "shoulder",
+        "Shoulder branch: the arm in front of or behind the base axis",
+    ),
+    ("S234", "Sign of sin(θ2 + θ3 + θ4), the wrist branch"),
+    ("elbow", "Elbow up or down"),
+];
 
 fn candidates_table(ui: &mut egui::Ui, state: &mut AppState) {
     let Some(ik) = &state.ik else {
@@ -413,70 +455,104 @@ fn candidates_table(ui: &mut egui::Ui, state: &mut AppState) {
     let selected = state.selected();
     let chosen = ik.chosen;
     let mut pick = None;
-    ui.label(RichText::new("The eight candidates").strong());
-    egui::Grid::new("candidates")
-        .striped(true)
-        .num_columns(11)
+    ui.label(RichText::new("The eight candidates").strong())
+        .on_hover_text("Click anywhere in a row to move to that candidate");
+    egui::ScrollArea::horizontal()
+        .id_salt("candidates scroll")
         .show(ui, |ui| {
-            for h in [
-                "#", "shoulder", "S234", "elbow", "q1", "q2", "q3", "q4", "q5", "displ.", "status",
-            ] {
-                ui.label(RichText::new(h).small().strong());
-            }
-            ui.end_row();
-            for c in &ik.candidates.candidates {
-                let (shoulder, wrist, elbow) = branch_labels(&c.branch);
-                let mark = if Some(c.index) == chosen { "★" } else { "" };
-                let label = format!("{}{mark}", c.index);
-                let is_selected = Some(c.index) == selected;
-                let enabled = c.q.is_some();
-                if ui
-                    .add_enabled(enabled, egui::Button::selectable(is_selected, label))
-                    .on_hover_text("Click to move to this candidate instead (★ = the choice)")
-                    .clicked()
-                {
-                    pick = Some(c.index);
-                }
-                ui.label(shoulder);
-                ui.label(wrist);
-                ui.label(elbow);
-                match &c.q {
-                    Some(q) => {
-                        for d in joints_to_deg(q) {
-                            ui.monospace(format!("{d:7.2}"));
+            egui::Grid::new("candidates")
+                .striped(true)
+                .num_columns(CANDIDATE_HEADERS.len())
+                .show(ui, |ui| {
+                    for (h, tip) in CANDIDATE_HEADERS {
+                        ui.label(RichText::new(h).small().strong())
+                            .on_hover_text(tip);
+                    }
+                    ui.end_row();
+                    for c in &ik.candidates.candidates {
+                        if candidate_row(ui, c, chosen, selected) {
+                            pick = Some(c.index);
                         }
-                        ui.monospace(format!("{:.3}", c.displacement));
+                        ui.end_row();
                     }
-                    None => {
-                        for _ in 0..6 {
-                            ui.label("–");
-                        }
-                    }
-                }
-                let color = match c.status {
-                    lv5150_kin::CandidateStatus::Solution => Color32::from_rgb(20, 140, 50),
-                    lv5150_kin::CandidateStatus::OutsideLimits { .. } => {
-                        Color32::from_rgb(200, 110, 0)
-                    }
-                    _ => Color32::from_rgb(190, 30, 30),
-                };
-                let residual = if c.position_error.is_finite() {
-                    format!(
-                        "residual {:.2e} mm, {:.2e}°",
-                        c.position_error * 1e3,
-                        c.rotation_error.to_degrees()
-                    )
-                } else {
-                    "no joint values".into()
-                };
-                ui.colored_label(color, AppState::describe_status(&c.status))
-                    .on_hover_text(residual);
-                ui.end_row();
-            }
+                });
         });
     if let Some(i) = pick {
         state.pick(if Some(i) == chosen { None } else { Some(i) });
     }
+}
+
+/// One row of the candidates table; returns whether it was clicked (anywhere in the row,
+/// for a candidate with joint values).
+fn candidate_row(
+    ui: &mut egui::Ui,
+    c: &lv5150_kin::Candidate,
+    chosen: Option<usize>,
+    selected: Option<usize>,
+) -> bool {
+    let enabled = c.q.is_some();
+    let sense = if enabled {
+        egui::Sense::click()
+    } else {
+        egui::Sense::hover()
+    };
+    let cell = |ui: &mut egui::Ui, text: RichText| {
+        ui.add(egui::Label::new(text).sense(sense).selectable(false))
+            .clicked()
+    };
+    let (shoulder, wrist, elbow) = branch_labels(&c.branch);
+    let mark = if Some(c.index) == chosen { "★" } else { "" };
+    let mut clicked = ui
+        .add_enabled(
+            enabled,
+            egui::Button::selectable(Some(c.index) == selected, format!("{}{mark}", c.index)),
+        )
+        .on_hover_text("Click to move to this candidate instead (★ = the choice)")
+        .clicked();
+    clicked |= status_cell(ui, c, sense);
+    match &c.q {
+        Some(q) => {
+            for d in joints_to_deg(q) {
+                clicked |= cell(ui, RichText::new(format!("{:>7}", fixed(d, 2))).monospace());
+            }
+            clicked |= cell(ui, RichText::new(fixed(c.displacement, 3)).monospace());
+        }
+        None => {
+            for _ in 0..6 {
+                ui.label("–");
+            }
+        }
+    }
+    for text in [shoulder, wrist, elbow] {
+        clicked |= cell(ui, RichText::new(text));
+    }
+    clicked
+}
+
+/// The status cell, coloured, with the FK residual on hover; whether it was clicked.
+fn status_cell(ui: &mut egui::Ui, c: &lv5150_kin::Candidate, sense: egui::Sense) -> bool {
+    let color = match c.status {
+        lv5150_kin::CandidateStatus::Solution => Color32::from_rgb(20, 140, 50),
+        lv5150_kin::CandidateStatus::OutsideLimits { .. } => Color32::from_rgb(200, 110, 0),
+        _ => Color32::from_rgb(190, 30, 30),
+    };
+    let residual = if c.position_error.is_finite() {
+        format!(
+            "FK residual {:.2e} mm, {:.2e}°",
+            c.position_error * 1e3,
+            c.rotation_error.to_degrees()
+        )
+    } else {
+        "no joint values".into()
+    };
+    let status = ui
+        .add(
+            egui::Label::new(RichText::new(AppState::describe_status(&c.status)).color(color))
+                .sense(sense)
+                .selectable(false),
+        )
+        .on_hover_text(residual);
+    status.clicked()
 }
 
 fn warnings(ui: &mut egui::Ui, state: &AppState) {
@@ -523,7 +599,17 @@ fn view_controls(
         ui.checkbox(&mut o.floor_grid, "floor");
         ui.checkbox(&mut o.base_axes, "base axes");
         ui.checkbox(&mut o.tool_axes, "tool axes");
-        ui.checkbox(&mut o.ghosts, "ghosts");
+        ui.label("ghosts:").on_hover_text(
+            "Which IK candidates are drawn besides the chosen one: green solutions, orange \
+             outside the joint limits, red not a solution",
+        );
+        for shown in [
+            ShownCandidates::Chosen,
+            ShownCandidates::Solutions,
+            ShownCandidates::All,
+        ] {
+            ui.selectable_value(&mut o.candidates, shown, shown.name());
+        }
         ui.checkbox(&mut o.trail, "trail");
         ui.checkbox(&mut o.target_marker, "target");
         ui.checkbox(&mut o.workspace, "workspace (this pitch)");
@@ -638,13 +724,34 @@ fn view_3d(
             state.camera.zoom(1.0 / f64::from(zoom));
         }
     }
+    panel_toggle(ui, rect, ui_state);
     if state.mode == Mode::Ik {
         ui.painter().text(
-            rect.left_top() + egui::vec2(8.0, 8.0),
+            rect.left_top() + egui::vec2(8.0, 34.0),
             egui::Align2::LEFT_TOP,
-            "Drag the red target marker (or shift-drag) to move the target",
+            "Drag the cyan target marker (or shift-drag) to move the target",
             egui::FontId::proportional(13.0),
             Color32::from_gray(60),
         );
+    }
+}
+
+/// The button at the 3D view's top left that hides or shows the side panel.
+fn panel_toggle(ui: &mut egui::Ui, rect: egui::Rect, ui_state: &mut UiState) {
+    let toggle = if ui_state.panel_hidden {
+        "» panel"
+    } else {
+        "« panel"
+    };
+    let toggle_rect = egui::Rect::from_min_size(
+        rect.left_top() + egui::vec2(6.0, 6.0),
+        egui::vec2(72.0, 22.0),
+    );
+    if ui
+        .put(toggle_rect, egui::Button::new(toggle))
+        .on_hover_text("Show or hide the side panel (or drag its edge)")
+        .clicked()
+    {
+        ui_state.panel_hidden = !ui_state.panel_hidden;
     }
 }

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
@@ -42,6 +42,7 @@ pub fn run_viewer(args: &ViewArgs) -> Result<(), AppError> {
         frames: 0,
         last_frame: Instant::now(),
         started: Instant::now(),
+        next_repaint: None,
     };
     event_loop.run_app(&mut app).map_err(|e| AppError::Window {
         reason: e.to_string(),
@@ -74,6 +75,19 @@ struct ViewerApp {
     frames: u64,
     last_frame: Instant,
     started: Instant,
+    /// When egui asked to be repainted after a delay (a tooltip about to show, an
+    /// animation): the event loop wakes up then.
+    next_repaint: Option<Instant>,
+}
+
+/// When to repaint for egui's `repaint_delay` requested at `now`: `None` for "at once"
+/// (zero) and for "never" (`Duration::MAX`, or any time beyond a day).
+#[must_use]
+pub fn repaint_deadline(now: Instant, delay: Duration) -> Option<Instant> {
+    if delay.is_zero() || delay > Duration::from_secs(86_400) {
+        return None;
+    }
+    now.checked_add(delay)
 }
 
 impl ViewerApp {
@@ -299,10 +313,12 @@ impl ViewerApp {
             self.state.status = format!("saved {}", path.display());
             eprintln!("saved screenshot {}", path.display());
         }
-        let repaint_now = full_output
+        let delay = full_output
             .viewport_output
             .get(&egui::ViewportId::ROOT)
-            .is_some_and(|v| v.repaint_delay.is_zero());
+            .map_or(Duration::MAX, |v| v.repaint_delay);
+        let repaint_now = delay.is_zero();
+        self.next_repaint = repaint_deadline(Instant::now(), delay);
         Ok(moving || repaint_now || self.exit_after_frames.is_some())
     }
 }
@@ -358,6 +374,30 @@ impl ApplicationHandler for ViewerApp {
     }
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
-        event_loop.set_control_flow(ControlFlow::Wait);
+        match self.next_repaint {
+            Some(at) if Instant::now() >= at => {
+                self.next_repaint = None;
+                if let Some(gpu) = self.gpu.as_ref() {
+                    gpu.window.request_redraw();
+                }
+                event_loop.set_control_flow(ControlFlow::Wait);
+            }
+            Some(at) => event_loop.set_control_flow(ControlFlow::WaitUntil(at)),
+            None => event_loop.set_control_flow(ControlFlow::Wait),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_delayed_repaint_is_scheduled_and_never_is_not() {
+        let now = Instant::now();
+        let later = repaint_deadline(now, Duration::from_millis(500));
+        assert_eq!(later, now.checked_add(Duration::from_millis(500)));
+        assert_eq!(repaint_deadline(now, Duration::ZERO), None);
+        assert_eq!(repaint_deadline(now, Duration::MAX), None);
     }
 }

@@ -1,0 +1,417 @@
+//! The torque view: a bar per joint (its torque as a fraction of its effort limit) and the
+//! planned move's torque over time, drawn with egui's painter. The same code runs in the
+//! window and the page; the numbers come from the core's dynamics model
+//! ([`lv5150_kin::Dynamics`]): gravity torques g(q) at rest, inverse dynamics along a move.
+
+use egui::{Color32, RichText, Stroke};
+use lv5150_kin::{Arm, Joints};
+
+use super::state::{Animation, AppState};
+use super::wording::{fixed, joint_label};
+
+/// Above this fraction of its effort limit a joint is shown as near the limit.
+pub const NEAR_LIMIT_FRACTION: f64 = 0.8;
+
+/// How loaded a joint is, which decides its bar's colour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Load {
+    /// Below [`NEAR_LIMIT_FRACTION`] of the limit.
+    Low,
+    /// From [`NEAR_LIMIT_FRACTION`] to the limit.
+    Near,
+    /// Over the limit.
+    Over,
+    /// The joint has no effort limit.
+    Unlimited,
+}
+
+impl Load {
+    /// The load of a torque at `fraction` of its limit (`None`: no limit).
+    #[must_use]
+    pub fn of(fraction: Option<f64>) -> Load {
+        match fraction {
+            None => Load::Unlimited,
+            Some(f) if f > 1.0 => Load::Over,
+            Some(f) if f >= NEAR_LIMIT_FRACTION => Load::Near,
+            Some(_) => Load::Low,
+        }
+    }
+
+    /// The bar's colour.
+    #[must_use]
+    pub fn color(self) -> Color32 {
+        match self {
+            Load::Low => Color32::from_rgb(40, 150, 70),
+            Load::Near => Color32::from_rgb(225, 150, 0),
+            Load::Over => Color32::from_rgb(205, 30, 30),
+            Load::Unlimited => Color32::from_gray(140),
+        }
+    }
+}
+
+/// One joint's bar.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TorqueBar {
+    /// `q1`…`q5`, as the tables number the joints.
+    pub label: String,
+    /// The joint's name in the model.
+    pub joint_name: String,
+    /// The torque (N·m, signed).
+    pub torque_nm: f64,
+    /// The effort limit (N·m); `None` when the model gives none.
+    pub limit_nm: Option<f64>,
+    /// `|torque| / limit`; `None` without a limit.
+    pub fraction: Option<f64>,
+    /// Its load class.
+    pub load: Load,
+}
+
+/// What the bars show now.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TorqueBars {
+    /// The torques that hold the shown pose against gravity.
+    Gravity(Vec<TorqueBar>),
+    /// The torques of the move at its current time `t_s` (inverse dynamics).
+    Move {
+        /// Time in the plan (s, at speed 1).
+        t_s: f64,
+        /// The bars.
+        bars: Vec<TorqueBar>,
+    },
+    /// The arm has no masses: why, for a person (instead of bars of zeros).
+    NoMasses(String),
+}
+
+/// Why `arm` has no torques to show, or `None` when it has masses.
+#[must_use]
+pub fn no_masses_reason(arm: &Arm) -> Option<String> {
+    match arm.dynamics() {
+        None => Some("No torques: this arm has no dynamics model (no masses).".into()),
+        Some(d) if d.moving_mass() <= 0.0 => Some(
+            "No torques: the arm's moving links carry no masses (its URDF has no <inertial>)."
+                .into(),
+        ),
+        Some(_) => None,
+    }
+}
+
+/// The bars of torques `tau` on `arm`'s joints, against its effort limits; `None` when the
+/// arm has no masses.
+#[must_use]
+pub fn torque_bars(arm: &Arm, tau: &Joints) -> Option<Vec<TorqueBar>> {
+    if no_masses_reason(arm).is_some() {
+        return None;
+    }
+    let limits = arm.dynamics()?.effort_limits();
+    Some(
+        (0..5)
+            .map(|k| {
+                let limit_nm = (limits[k].is_finite() && limits[k] > 0.0).then_some(limits[k]);
+                let fraction = limit_nm.map(|l| tau[k].abs() / l);
+                TorqueBar {
+                    label: joint_label(k),
+                    joint_name: arm.joints()[k].name.clone(),
+                    torque_nm: tau[k],
+                    limit_nm,
+                    fraction,
+                    load: Load::of(fraction),
+                }
+            })
+            .collect(),
+    )
+}
+
+/// The first sample of a planned move where a joint's torque exceeds its effort limit:
+/// `(joint, t_s, torque_nm, limit_nm)`, the joint of the largest relative excess there.
+#[must_use]
+pub fn first_over_limit(
+    animation: &Animation,
+    limits: &[f64; 5],
+) -> Option<(usize, f64, f64, f64)> {
+    for ((t, _), tau) in animation.samples.iter().zip(&animation.tau) {
+        let worst = (0..5)
+            .filter(|&k| limits[k].is_finite() && tau[k].abs() > limits[k])
+            .max_by(|&a, &b| (tau[a].abs() / limits[a]).total_cmp(&(tau[b].abs() / limits[b])));
+        if let Some(k) = worst {
+            return Some((k, *t, tau[k], limits[k]));
+        }
+    }
+    None
+}
+
+impl AppState {
+    /// The torque bars of what is shown: the move's torques at its current time while a
+    /// move plays, else the gravity torques of the shown pose.
+    #[must_use]
+    pub fn torque_bars(&self) -> TorqueBars {
+        if let Some(why) = no_masses_reason(&self.arm) {
+            return TorqueBars::NoMasses(why);
+        }
+        if let Some(animation) = &self.animation
+            && let Some(tau) = animation.current_tau()
+            && let Some(bars) = torque_bars(&self.arm, &tau)
+        {
+            return TorqueBars::Move {
+                t_s: animation.plan_time_s(),
+                bars,
+            };
+        }
+        let g = self
+            .arm
+            .dynamics()
+            .map_or_else(Joints::zeros, |d| d.gravity_torques(&self.shown_q()));
+        match torque_bars(&self.arm, &g) {
+            Some(bars) => TorqueBars::Gravity(bars),
+            None => TorqueBars::NoMasses("No torques.".into()),
+        }
+    }
+
+    /// The planned move whose torques the plot shows: the one playing, else the plan to the
+    /// selected candidate (IK mode).
+    #[must_use]
+    pub fn torque_plot_move(&self) -> Option<&Animation> {
+        if let Some(a) = &self.animation {
+            return Some(a);
+        }
+        match &self.plan {
+            Some(Ok(plan)) if self.mode == super::state::Mode::Ik => Some(plan),
+            _ => None,
+        }
+    }
+}
+
+/// The colour of joint `k`'s curve in the plot.
+#[must_use]
+pub fn joint_color(k: usize) -> Color32 {
+    const COLORS: [Color32; 5] = [
+        Color32::from_rgb(31, 119, 180),
+        Color32::from_rgb(255, 127, 14),
+        Color32::from_rgb(44, 160, 44),
+        Color32::from_rgb(214, 39, 40),
+        Color32::from_rgb(148, 103, 189),
+    ];
+    COLORS[k % 5]
+}
+
+/// The plot's vertical half-range (N·m): the largest torque of the move, and every effort
+/// limit that is not far beyond it (a limit more than four times the peak would flatten the
+/// curves; it is named in the legend instead), with a 10 % margin.
+#[must_use]
+pub fn plot_half_range_nm(tau: &[Joints], limits: &[f64; 5]) -> f64 {
+    let peak = tau.iter().map(Joints::amax).fold(0.0_f64, f64::max);
+    let shown_limit = limits
+        .iter()
+        .filter(|l| l.is_finite() && **l > 0.0 && **l <= 4.0 * peak.max(1e-9))
+        .fold(0.0_f64, |a, l| a.max(*l));
+    let range = peak.max(shown_limit) * 1.1;
+    if range.is_finite() && range > 1e-9 {
+        range
+    } else {
+        1.0
+    }
+}
+
+/// The torque section of the panel: the bars, and the plot of the planned move.
+pub fn show(ui: &mut egui::Ui, state: &AppState) {
+    match state.torque_bars() {
+        TorqueBars::NoMasses(why) => {
+            ui.label(why);
+            return;
+        }
+        TorqueBars::Gravity(bars) => {
+            ui.label("Holding this pose against gravity:")
+                .on_hover_text("g(q), the torques at rest, from the model's masses");
+            bar_grid(ui, &bars);
+        }
+        TorqueBars::Move { t_s, bars } => {
+            ui.label(format!("During the move, t = {t_s:.2} s:"))
+                .on_hover_text("Inverse dynamics τ(q, q̇, q̈) of the planned move");
+            bar_grid(ui, &bars);
+        }
+    }
+    if let (Some(animation), Some(d)) = (state.torque_plot_move(), state.arm.dynamics())
+        && !animation.tau.is_empty()
+    {
+        let cursor = state.animation.as_ref().map(Animation::plan_time_s);
+        ui.label(RichText::new("Torque over the planned move").strong());
+        plot(ui, animation, &d.effort_limits(), cursor);
+    }
+}
+
+fn bar_grid(ui: &mut egui::Ui, bars: &[TorqueBar]) {
+    egui::Grid::new("torque bars")
+        .num_columns(3)
+        .show(ui, |ui| {
+            for bar in bars {
+                ui.label(&bar.label).on_hover_text(&bar.joint_name);
+                let (fill, text) = match (bar.fraction, bar.limit_nm) {
+                    (Some(f), Some(l)) => (f, format!("{:.0} % of {} N·m", f * 100.0, fixed(l, 1))),
+                    _ => (0.0, "no effort limit".to_owned()),
+                };
+                ui.monospace(format!("{:>8} N·m", fixed(bar.torque_nm, 3)));
+                #[allow(clippy::cast_possible_truncation, reason = "a fraction for a bar")]
+                let shown = fill.clamp(0.0, 1.0) as f32;
+                ui.add(
+                    egui::ProgressBar::new(shown)
+                        .desired_width(150.0)
+                        .fill(bar.load.color())
+                        .text(RichText::new(text).small()),
+                )
+                .on_hover_text(match bar.load {
+                    Load::Over => "over the effort limit",
+                    Load::Near => "near the effort limit",
+                    Load::Low => "within the effort limit",
+                    Load::Unlimited => "the model gives no effort limit",
+                });
+                ui.end_row();
+            }
+        });
+}
+
+#[allow(
+    clippy::cast_possible_truncation,
+    reason = "plot coordinates in points are small"
+)]
+fn plot(ui: &mut egui::Ui, animation: &Animation, limits: &[f64; 5], cursor_s: Option<f64>) {
+    let width = ui.available_width().clamp(160.0, 420.0);
+    let (rect, response) = ui.allocate_exact_size(egui::vec2(width, 140.0), egui::Sense::hover());
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 2.0, Color32::WHITE);
+    painter.rect_stroke(
+        rect,
+        2.0,
+        Stroke::new(1.0, Color32::from_gray(170)),
+        egui::StrokeKind::Inside,
+    );
+    let duration = animation.duration_s().max(1e-9);
+    let half = plot_half_range_nm(&animation.tau, limits);
+    let x_of = |t: f64| rect.left() + (t / duration) as f32 * rect.width();
+    let y_of = |tau: f64| rect.center().y - (tau / half) as f32 * (rect.height() / 2.0 - 4.0);
+    painter.hline(
+        rect.x_range(),
+        rect.center().y,
+        Stroke::new(1.0, Color32::from_gray(200)),
+    );
+    for (k, limit) in limits.iter().enumerate() {
+        if limit.is_finite() && *limit < half {
+            for y in [y_of(*limit), y_of(-limit)] {
+                painter.extend(egui::Shape::dashed_line(
+                    &[egui::pos2(rect.left(), y), egui::pos2(rect.right(), y)],
+                    Stroke::new(1.0, joint_color(k)),
+                    5.0,
+                    4.0,
+                ));
+            }
+        }
+    }
+    let step = (animation.samples.len() / 400).max(1);
+    for k in 0..5 {
+        let points: Vec<egui::Pos2> = animation
+            .samples
+            .iter()
+            .zip(&animation.tau)
+            .step_by(step)
+            .map(|((t, _), tau)| egui::pos2(x_of(*t), y_of(tau[k])))
+            .collect();
+        painter.add(egui::Shape::line(points, Stroke::new(1.5, joint_color(k))));
+    }
+    if let Some(t) = cursor_s {
+        painter.vline(
+            x_of(t.clamp(0.0, duration)),
+            rect.y_range(),
+            Stroke::new(1.5, Color32::from_gray(40)),
+        );
+    }
+    let font = egui::FontId::proportional(11.0);
+    let grey = Color32::from_gray(90);
+    painter.text(
+        rect.left_top() + egui::vec2(3.0, 2.0),
+        egui::Align2::LEFT_TOP,
+        format!("+{} N·m", fixed(half, 2)),
+        font.clone(),
+        grey,
+    );
+    painter.text(
+        rect.left_bottom() + egui::vec2(3.0, -2.0),
+        egui::Align2::LEFT_BOTTOM,
+        format!("−{} N·m", fixed(half, 2)),
+        font.clone(),
+        grey,
+    );
+    painter.text(
+        rect.right_bottom() + egui::vec2(-3.0, -2.0),
+        egui::Align2::RIGHT_BOTTOM,
+        format!("{duration:.2} s"),
+        font,
+        grey,
+    );
+    response.on_hover_text("Dashed: the effort limits (±), in each joint's colour");
+    legend(ui, animation, limits, half);
+}
+
+fn legend(ui: &mut egui::Ui, animation: &Animation, limits: &[f64; 5], half: f64) {
+    ui.horizontal_wrapped(|ui| {
+        for (k, limit) in limits.iter().enumerate() {
+            let peak = animation
+                .tau
+                .iter()
+                .map(|t| t[k].abs())
+                .fold(0.0_f64, f64::max);
+            let limit_text = if !limit.is_finite() {
+                "no limit".to_owned()
+            } else if *limit >= half {
+                format!("limit {} off the scale", fixed(*limit, 1))
+            } else {
+                format!("limit {}", fixed(*limit, 1))
+            };
+            ui.colored_label(
+                joint_color(k),
+                format!(
+                    "{} peak {} N·m ({limit_text})",
+                    joint_label(k),
+                    fixed(peak, 2)
+                ),
+            );
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn loads_change_near_and_over_the_limit() {
+        assert_eq!(Load::of(None), Load::Unlimited);
+        assert_eq!(Load::of(Some(0.5)), Load::Low);
+        assert_eq!(Load::of(Some(0.85)), Load::Near);
+        assert_eq!(Load::of(Some(1.0)), Load::Near);
+        assert_eq!(Load::of(Some(1.2)), Load::Over);
+    }
+
+    #[test]
+    fn the_plot_range_keeps_near_limits_and_drops_far_ones() {
+        let tau = vec![Joints::new(1.0, -2.0, 0.5, 0.0, 0.0)];
+        // A limit of 3 N·m is within four times the peak (2): shown.
+        let near = plot_half_range_nm(&tau, &[3.0, f64::INFINITY, 100.0, 100.0, 100.0]);
+        assert!((near - 3.3).abs() < 1e-12, "{near}");
+        // Only far limits: the peak sets the range.
+        let far = plot_half_range_nm(&tau, &[100.0; 5]);
+        assert!((far - 2.2).abs() < 1e-12, "{far}");
+        assert!((plot_half_range_nm(&[], &[f64::INFINITY; 5]) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_lab_volt_estimate_gives_bars_and_a_massless_arm_says_so() {
+        let arm = Arm::lab_volt_5150();
+        let q = lv5150_kin::joints_from_deg([0.0, 30.0, -60.0, 0.0, 0.0]);
+        let Some(d) = arm.dynamics() else {
+            panic!("the preset carries an estimate");
+        };
+        let bars = torque_bars(&arm, &d.gravity_torques(&q));
+        assert!(bars.is_some_and(|b| b.len() == 5 && b[1].label == "q2"));
+        let massless = arm.with_dynamics(lv5150_kin::Dynamics::massless(arm.chain()));
+        assert!(torque_bars(&massless, &Joints::zeros()).is_none());
+        assert!(no_masses_reason(&massless).is_some_and(|r| r.contains("no masses")));
+    }
+}
