@@ -14,7 +14,18 @@ use crate::{RenderContext, Renderer};
 
 /// Kinematics of the Lab-Volt 5150: a 3D viewer, offscreen renders, FK and IK.
 #[derive(Debug, Parser)]
-#[command(name = "lv5150", version, about)]
+#[command(
+    name = "lv5150",
+    version,
+    about = "lv5150: forward and inverse kinematics of 5-DOF arms (the Lab-Volt 5150 built \
+             in, or any URDF), a 3D viewer, offscreen renders and joint torques",
+    long_about = "lv5150: forward and inverse kinematics of 5-DOF arms, after the Lab-Volt 5150 \
+                  paper; the built-in arm, or any 5-DOF arm from its URDF (--urdf).\n\n\
+                  Without a command the 3D viewer opens (FK sliders, the eight IK candidates, \
+                  moves, torques). `lv5150 render` draws a pose into a PNG without a window; \
+                  `fk`, `ik`, `torque` and `reach` print reports (text or --json); \
+                  `ik --in poses.csv --out joints.csv` solves a file of targets."
+)]
 pub struct Cli {
     /// What to do; without one, the viewer opens.
     #[command(subcommand)]
@@ -55,21 +66,21 @@ pub struct ViewArgs {
 
 /// `lv5150 render`.
 #[derive(Debug, Args)]
+#[command(group(
+    clap::ArgGroup::new("pose")
+        .required(true)
+        .args(["joints_deg", "target"])
+))]
 pub struct RenderArgs {
     /// The arm.
     #[command(flatten)]
     pub robot: RobotArgs,
-    /// Joint values in degrees, `q1,q2,q3,q4,q5`.
-    #[arg(
-        long,
-        value_name = "DEG,...",
-        allow_hyphen_values = true,
-        conflicts_with = "target",
-        required_unless_present = "target"
-    )]
+    /// Joint values in degrees, `q1,q2,q3,q4,q5` (or give --target).
+    #[arg(long, value_name = "DEG,...", allow_hyphen_values = true)]
     pub joints_deg: Option<String>,
-    /// A target `x,y,z,pitch,roll` (mm and deg): the chosen solution is drawn solid, the
-    /// other candidates as ghosts.
+    /// A target `x,y,z,pitch,roll` (mm and deg), instead of --joints-deg: the chosen
+    /// solution is drawn solid, the other candidates as ghosts; an unreachable target is an
+    /// error.
     #[arg(long, value_name = "X,Y,Z,P,R", allow_hyphen_values = true)]
     pub target: Option<String>,
     /// Image size.
@@ -168,7 +179,11 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
         }
         Some(Command::Fk(args)) => {
             let q = joints_from_deg(parse_list::<5>("--joints-deg", &args.joints_deg)?);
-            let report = FkReport::new(&args.robot.arm()?, &q);
+            let arm = args.robot.arm()?;
+            let report = FkReport::new(&arm, &q);
+            for warning in limit_warnings(&arm, &q) {
+                eprintln!("warning: {warning}");
+            }
             if args.json {
                 writeln_out(out, &serde_json::to_string_pretty(&report)?)
             } else {
@@ -179,6 +194,27 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
         Some(Command::Torque(args)) => super::torque::run(&args, out),
         Some(Command::Reach(args)) => super::reach::run_reach(&args, out),
     }
+}
+
+/// A sentence for each joint of `q` outside `arm`'s limits, joints named `q1`…`q5`.
+#[must_use]
+pub fn limit_warnings(arm: &Arm, q: &Joints) -> Vec<String> {
+    use super::wording::{fixed, joint_label};
+    arm.joints()
+        .iter()
+        .enumerate()
+        .filter(|(k, j)| !(j.lower..=j.upper).contains(&q[*k]))
+        .map(|(k, j)| {
+            format!(
+                "{} = {}° is outside its limits [{}°, {}°] ({}); the pose is computed anyway",
+                joint_label(k),
+                fixed(q[k].to_degrees(), 3),
+                fixed(j.lower.to_degrees(), 2),
+                fixed(j.upper.to_degrees(), 2),
+                j.name
+            )
+        })
+        .collect()
 }
 
 fn writeln_out(out: &mut dyn Write, text: &str) -> Result<(), AppError> {
@@ -230,7 +266,8 @@ fn run_ik(args: &IkArgs, out: &mut dyn Write) -> Result<(), AppError> {
 /// The state the render command draws.
 ///
 /// # Errors
-/// [`AppError::InvalidArgument`] for values that cannot be parsed.
+/// [`AppError::InvalidArgument`] for values that cannot be parsed, and for a `--target`
+/// without a solution (the message says why).
 pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
     let view = parse_view(&args.view)?;
     let (width, height) = parse_size(&args.size)?;
@@ -252,10 +289,20 @@ pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
             roll_deg: t[4],
         });
         // The image shows the solution itself, not the move from home.
-        if let Some(q) = state.selected_q() {
-            state.joints_deg = lv5150_kin::joints_to_deg(&q);
-            state.solve();
-        }
+        let Some(q) = state.selected_q() else {
+            let why = state.ik.as_ref().and_then(|ik| ik.failure.clone());
+            return Err(AppError::InvalidArgument {
+                what: "--target",
+                value: target.clone(),
+                reason: format!(
+                    "no solution to draw: {}",
+                    why.unwrap_or_else(|| "the target cannot be solved".into())
+                ),
+            });
+        };
+        state.joints_deg = lv5150_kin::joints_to_deg(&q);
+        state.solve();
+        state.options.candidates = super::arm_scene::ShownCandidates::All;
     } else if let Some(joints) = &args.joints_deg {
         state.joints_deg = parse_list::<5>("--joints-deg", joints)?;
     }

@@ -115,6 +115,17 @@ pub struct CandidateReport {
     pub rotation_error_rad: Option<f64>,
 }
 
+/// A residual: three decimals from 0.001 up, else scientific (`5.89e-14`, `0`).
+fn small_or_fixed(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if x.abs() >= 1e-3 {
+        format!("{x:.3}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
 fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
 }
@@ -203,7 +214,7 @@ impl IkReport {
             c[4]
         );
         s.push_str(
-            "   #  shoulder wrist elbow       q1       q2       q3       q4       q5  displ(rad)  pos err(mm)  status\n",
+            "   #  shoulder wrist elbow       q1       q2       q3       q4       q5  displ(rad)  pos err(mm)  rot err(deg)  status\n",
         );
         for r in &self.candidates {
             let mark = if Some(r.index) == self.chosen {
@@ -212,10 +223,11 @@ impl IkReport {
                 " "
             };
             let q = match r.q_deg {
-                Some(q) => format!(
-                    "{:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3}",
-                    q[0], q[1], q[2], q[3], q[4]
-                ),
+                Some(q) => q
+                    .iter()
+                    .map(|v| format!("{:>8}", super::wording::fixed(*v, 3)))
+                    .collect::<Vec<_>>()
+                    .join(" "),
                 None => format!("{:>44}", "-"),
             };
             let d = r
@@ -223,20 +235,24 @@ impl IkReport {
                 .map_or_else(|| "-".to_string(), |d| format!("{d:.4}"));
             let e = r
                 .position_error_m
-                .map_or_else(|| "-".to_string(), |e| format!("{:.2e}", e * 1e3));
+                .map_or_else(|| "-".to_string(), |e| small_or_fixed(e * 1e3));
+            let o = r
+                .rotation_error_rad
+                .map_or_else(|| "-".to_string(), |o| small_or_fixed(o.to_degrees()));
             _ = writeln!(
                 s,
-                "{mark}  {}  {:<8} {:<5} {:<5} {q}  {d:>10}  {e:>11}  {}",
+                "{mark}  {}  {:<8} {:<5} {:<5} {q}  {d:>10}  {e:>11}  {o:>12}  {}",
                 r.index, r.shoulder, r.wrist, r.elbow, r.detail
             );
         }
         s.push('\n');
         match (self.chosen, self.chosen_q_deg, &self.failure) {
             (Some(i), Some(q), _) => {
+                let q: Vec<String> = q.iter().map(|v| super::wording::fixed(*v, 3)).collect();
                 _ = writeln!(
                     s,
-                    "chosen: candidate {i}: {:.3}, {:.3}, {:.3}, {:.3}, {:.3} deg (least weighted displacement)",
-                    q[0], q[1], q[2], q[3], q[4]
+                    "chosen: candidate {i}: {} deg (least weighted displacement)",
+                    q.join(", ")
                 );
             }
             (_, _, Some(why)) => _ = writeln!(s, "no solution: {why}"),

@@ -12,7 +12,9 @@
 
 mod cli;
 mod cli_reliability;
+mod cli_words;
 mod common;
+mod panels;
 mod pixels;
 mod robots;
 mod viewer;
