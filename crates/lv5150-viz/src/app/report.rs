@@ -190,7 +190,9 @@ impl IkReport {
             candidates: all.candidates.iter().map(CandidateReport::new).collect(),
             chosen: best.map(|b| b.index),
             chosen_q_deg: best.map(|b| joints_to_deg(&b.q)),
-            failure: best.is_none().then(|| all.failure().to_string()),
+            failure: best
+                .is_none()
+                .then(|| super::wording::ik_error(&all.failure())),
         }
     }
 

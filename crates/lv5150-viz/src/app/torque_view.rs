@@ -194,14 +194,14 @@ pub fn joint_color(k: usize) -> Color32 {
 }
 
 /// The plot's vertical half-range (N·m): the largest torque of the move, and every effort
-/// limit that is not far beyond it (a limit more than four times the peak would flatten the
+/// limit that is not far beyond it (a limit more than twice the peak would flatten the
 /// curves; it is named in the legend instead), with a 10 % margin.
 #[must_use]
 pub fn plot_half_range_nm(tau: &[Joints], limits: &[f64; 5]) -> f64 {
     let peak = tau.iter().map(Joints::amax).fold(0.0_f64, f64::max);
     let shown_limit = limits
         .iter()
-        .filter(|l| l.is_finite() && **l > 0.0 && **l <= 4.0 * peak.max(1e-9))
+        .filter(|l| l.is_finite() && **l > 0.0 && **l <= 2.0 * peak.max(1e-9))
         .fold(0.0_f64, |a, l| a.max(*l));
     let range = peak.max(shown_limit) * 1.1;
     if range.is_finite() && range > 1e-9 {
@@ -240,32 +240,53 @@ pub fn show(ui: &mut egui::Ui, state: &AppState) {
 
 fn bar_grid(ui: &mut egui::Ui, bars: &[TorqueBar]) {
     egui::Grid::new("torque bars")
-        .num_columns(3)
+        .num_columns(4)
         .show(ui, |ui| {
             for bar in bars {
                 ui.label(&bar.label).on_hover_text(&bar.joint_name);
-                let (fill, text) = match (bar.fraction, bar.limit_nm) {
-                    (Some(f), Some(l)) => (f, format!("{:.0} % of {} N·m", f * 100.0, fixed(l, 1))),
-                    _ => (0.0, "no effort limit".to_owned()),
-                };
                 ui.monospace(format!("{:>8} N·m", fixed(bar.torque_nm, 3)));
-                #[allow(clippy::cast_possible_truncation, reason = "a fraction for a bar")]
-                let shown = fill.clamp(0.0, 1.0) as f32;
-                ui.add(
-                    egui::ProgressBar::new(shown)
-                        .desired_width(150.0)
-                        .fill(bar.load.color())
-                        .text(RichText::new(text).small()),
-                )
-                .on_hover_text(match bar.load {
-                    Load::Over => "over the effort limit",
-                    Load::Near => "near the effort limit",
-                    Load::Low => "within the effort limit",
-                    Load::Unlimited => "the model gives no effort limit",
-                });
+                load_bar(ui, bar);
+                let text = match (bar.fraction, bar.limit_nm) {
+                    (Some(f), Some(l)) => format!("{:.0} % of {} N·m", f * 100.0, fixed(l, 1)),
+                    _ => "no effort limit".to_owned(),
+                };
+                ui.label(RichText::new(text).small().color(match bar.load {
+                    Load::Over => Load::Over.color(),
+                    _ => ui.visuals().text_color(),
+                }));
                 ui.end_row();
             }
         });
+}
+
+/// Width of a torque bar (points); the bar's full width is the effort limit.
+const BAR_WIDTH: f32 = 110.0;
+
+/// One bar: the fraction of the limit filled in the load's colour, a tick at
+/// [`NEAR_LIMIT_FRACTION`]; over the limit the whole bar is red.
+fn load_bar(ui: &mut egui::Ui, bar: &TorqueBar) {
+    let (rect, response) =
+        ui.allocate_exact_size(egui::vec2(BAR_WIDTH, 12.0), egui::Sense::hover());
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 1.0, Color32::from_gray(225));
+    #[allow(clippy::cast_possible_truncation, reason = "a fraction for a bar")]
+    let filled = bar.fraction.unwrap_or(0.0).clamp(0.0, 1.0) as f32;
+    let mut fill = rect;
+    fill.set_width(rect.width() * filled);
+    painter.rect_filled(fill, 1.0, bar.load.color());
+    #[allow(clippy::cast_possible_truncation, reason = "a constant fraction")]
+    let tick = rect.left() + rect.width() * NEAR_LIMIT_FRACTION as f32;
+    painter.vline(
+        tick,
+        rect.y_range(),
+        Stroke::new(1.0, Color32::from_gray(150)),
+    );
+    response.on_hover_text(match bar.load {
+        Load::Over => "over the effort limit (the bar's end)",
+        Load::Near => "near the effort limit (past the tick at 80 %)",
+        Load::Low => "within the effort limit (the bar's end; the tick is 80 %)",
+        Load::Unlimited => "the model gives no effort limit",
+    });
 }
 
 #[allow(
@@ -392,7 +413,7 @@ mod tests {
     #[test]
     fn the_plot_range_keeps_near_limits_and_drops_far_ones() {
         let tau = vec![Joints::new(1.0, -2.0, 0.5, 0.0, 0.0)];
-        // A limit of 3 N·m is within four times the peak (2): shown.
+        // A limit of 3 N·m is within twice the peak (2): shown.
         let near = plot_half_range_nm(&tau, &[3.0, f64::INFINITY, 100.0, 100.0, 100.0]);
         assert!((near - 3.3).abs() < 1e-12, "{near}");
         // Only far limits: the peak sets the range.

@@ -594,11 +594,8 @@ fn view_controls(
         }
     });
     ui.label("Drag: orbit · right/middle drag or two fingers: pan · wheel or pinch: zoom");
-    ui.horizontal_wrapped(|ui| {
+    ui.horizontal(|ui| {
         let o = &mut state.options;
-        ui.checkbox(&mut o.floor_grid, "floor");
-        ui.checkbox(&mut o.base_axes, "base axes");
-        ui.checkbox(&mut o.tool_axes, "tool axes");
         ui.label("ghosts:").on_hover_text(
             "Which IK candidates are drawn besides the chosen one: green solutions, orange \
              outside the joint limits, red not a solution",
@@ -610,6 +607,12 @@ fn view_controls(
         ] {
             ui.selectable_value(&mut o.candidates, shown, shown.name());
         }
+    });
+    ui.horizontal_wrapped(|ui| {
+        let o = &mut state.options;
+        ui.checkbox(&mut o.floor_grid, "floor");
+        ui.checkbox(&mut o.base_axes, "base axes");
+        ui.checkbox(&mut o.tool_axes, "tool axes");
         ui.checkbox(&mut o.trail, "trail");
         ui.checkbox(&mut o.target_marker, "target");
         ui.checkbox(&mut o.workspace, "workspace (this pitch)");

@@ -17,4 +17,5 @@ mod common;
 mod panels;
 mod pixels;
 mod robots;
+mod ui_image;
 mod viewer;

@@ -582,3 +582,38 @@ fn identical_candidates_are_drawn_once_and_the_target_has_its_own_colour() {
         assert!(d > 0.5, "target {TARGET_COLOR:?} like a ghost {g:?}");
     }
 }
+
+#[test]
+fn an_outside_limits_failure_names_the_joints_as_the_table_does() {
+    let mut state = AppState::new(Arm::lab_volt_5150()).unwrap();
+    state.set_mode(Mode::Ik);
+    let mut found = None;
+    'search: for x in [-300.0, -200.0, -100.0, 100.0, 200.0, 300.0, 400.0] {
+        for z in [-100.0, 0.0, 100.0, 300.0, 500.0] {
+            for pitch in [-90.0, -45.0, 0.0, 45.0, 90.0] {
+                state.set_target(TargetInput {
+                    xyz_mm: [x, 10.0, z],
+                    pitch_deg: pitch,
+                    roll_deg: 0.0,
+                });
+                if let Some(why) = state.ik.as_ref().and_then(|ik| ik.failure.clone())
+                    && why.contains("outside the joint limits")
+                {
+                    found = Some(why);
+                    break 'search;
+                }
+            }
+        }
+    }
+    let why = found.expect("a target whose exact solutions are all outside the limits");
+    assert!(why.contains(" = ") && why.contains('°'), "{why}");
+    assert!((1..=5).any(|k| why.contains(&format!("q{k} ="))), "{why}");
+    for k in 0..5 {
+        assert!(!why.contains(&format!("joint {k}")), "{why}");
+    }
+    assert!(
+        state.warnings().iter().any(|w| w.contains(&why)),
+        "{:?}",
+        state.warnings()
+    );
+}
