@@ -1,7 +1,7 @@
 //! The viewer under Xvfb: starts, renders frames, takes a screenshot, exits.
 
+use std::io::{BufRead as _, BufReader};
 use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
 
 use crate::common::{bin, scratch};
 
@@ -9,43 +9,43 @@ struct Xvfb(Child);
 
 impl Drop for Xvfb {
     fn drop(&mut self) {
-        let _ = self.0.kill();
+        // SIGTERM, so that the server removes its lock file and socket (SIGKILL leaves them
+        // behind, and stale sockets used to make later runs think every display was taken).
+        let terminated = Command::new("kill")
+            .arg(self.0.id().to_string())
+            .status()
+            .is_ok_and(|s| s.success());
+        if !terminated {
+            let _ = self.0.kill();
+        }
         let _ = self.0.wait();
     }
 }
 
+/// Starts Xvfb on a display it picks itself (`-displayfd`: the server skips displays in use,
+/// reclaims stale ones and writes the number once it accepts connections).
 fn start_xvfb() -> Option<(Xvfb, String)> {
-    for n in 90..110 {
-        if std::path::Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() {
-            continue;
-        }
-        let display = format!(":{n}");
-        let Ok(child) = Command::new("Xvfb")
-            .args([
-                display.as_str(),
-                "-screen",
-                "0",
-                "1280x800x24",
-                "-nolisten",
-                "tcp",
-            ])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-        else {
-            return None;
-        };
-        let guard = Xvfb(child);
-        let socket = format!("/tmp/.X11-unix/X{n}");
-        let start = Instant::now();
-        while start.elapsed() < Duration::from_secs(10) {
-            if std::path::Path::new(&socket).exists() {
-                return Some((guard, display));
-            }
-            std::thread::sleep(Duration::from_millis(50));
-        }
-    }
-    None
+    let mut child = Command::new("Xvfb")
+        .args([
+            "-displayfd",
+            "1",
+            "-screen",
+            "0",
+            "1280x800x24",
+            "-nolisten",
+            "tcp",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .ok()?;
+    let stdout = child.stdout.take()?;
+    let guard = Xvfb(child);
+    let mut line = String::new();
+    // Blocks until the server is ready, or returns at its exit (end of file).
+    BufReader::new(stdout).read_line(&mut line).ok()?;
+    let n: u32 = line.trim().parse().ok()?;
+    Some((guard, format!(":{n}")))
 }
 
 #[test]
