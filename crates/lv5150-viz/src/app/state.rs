@@ -248,6 +248,9 @@ pub fn is_lab_volt(arm: &Arm) -> bool {
     })
 }
 
+/// The camera zooms out to at most this many times the arm's default framing distance.
+pub const MAX_VIEW_DISTANCE_FACTOR: f64 = 6.0;
+
 /// Manipulability below this fraction of the home value is shown as "near a singularity".
 pub const SINGULARITY_FRACTION: f64 = 0.1;
 
@@ -689,6 +692,18 @@ impl AppState {
         arm_scene::build_scene(&input, &self.options)
     }
 
+    /// Zooms the camera by `factor` (above 1: farther), at most ×1.5 or ÷1.5 a call (one
+    /// fast wheel flick), and never farther than [`MAX_VIEW_DISTANCE_FACTOR`] times the
+    /// arm's framing distance (so the arm cannot shrink to a few pixels).
+    pub fn zoom_view(&mut self, factor: f64) {
+        if !(factor.is_finite() && factor > 0.0) {
+            return;
+        }
+        self.camera.zoom(factor.clamp(1.0 / 1.5, 1.5));
+        let max = MAX_VIEW_DISTANCE_FACTOR * default_camera_distance(&self.arm);
+        self.camera.distance_m = self.camera.distance_m.min(max);
+    }
+
     /// Moves the target so that it lies on the ray from the camera through a pixel, at the
     /// depth it had (the drag plane faces the camera). `width`/`height` are the view's size.
     pub fn drag_target_to_pixel(&mut self, pixel: nalgebra::Point2<f64>, width: u32, height: u32) {
@@ -818,6 +833,23 @@ mod tests {
         }
         assert!(state.animation.is_none());
         assert!((state.q() - to).amax() < 1e-9);
+    }
+
+    #[test]
+    fn zooming_out_is_bounded() {
+        let Ok(mut state) = AppState::new(Arm::lab_volt_5150()) else {
+            return;
+        };
+        let start = state.camera.distance_m;
+        state.zoom_view(100.0);
+        assert!((state.camera.distance_m - 1.5 * start).abs() < 1e-12);
+        for _ in 0..100 {
+            state.zoom_view(100.0);
+        }
+        let max = MAX_VIEW_DISTANCE_FACTOR * default_camera_distance(&state.arm);
+        assert!((state.camera.distance_m - max).abs() < 1e-12);
+        state.zoom_view(f64::NAN);
+        assert!((state.camera.distance_m - max).abs() < 1e-12);
     }
 
     #[test]

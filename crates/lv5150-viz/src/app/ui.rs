@@ -696,7 +696,7 @@ fn view_3d(
             .camera
             .pan(-f64::from(d.x) * scale, f64::from(d.y) * scale);
         if touch.zoom_delta > 0.0 {
-            state.camera.zoom(1.0 / f64::from(touch.zoom_delta));
+            state.zoom_view(1.0 / f64::from(touch.zoom_delta));
         }
     } else if response.dragged_by(egui::PointerButton::Primary) {
         if ui_state.dragging_target {
@@ -721,10 +721,10 @@ fn view_3d(
     if response.hovered() && multi_touch.is_none() {
         let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
         if scroll != 0.0 {
-            state.camera.zoom((-f64::from(scroll) * 0.002).exp());
+            state.zoom_view((-f64::from(scroll) * 0.002).exp());
         }
         if (zoom - 1.0).abs() > 1e-6 && zoom > 0.0 {
-            state.camera.zoom(1.0 / f64::from(zoom));
+            state.zoom_view(1.0 / f64::from(zoom));
         }
     }
     panel_toggle(ui, rect, ui_state);
