@@ -229,6 +229,12 @@ pub fn show(ui: &mut egui::Ui, state: &AppState) {
             bar_grid(ui, &bars);
         }
     }
+    if let Some(d) = state.arm.dynamics()
+        && d.sources().iter().any(|s| s.starts_with("ESTIMATE"))
+    {
+        ui.label(RichText::new("The masses are an estimate (docs/dynamics.md).").small())
+            .on_hover_text(d.sources().join("\n"));
+    }
     if let (Some(animation), Some(d)) = (state.torque_plot_move(), state.arm.dynamics())
         && !animation.tau.is_empty()
     {
@@ -239,13 +245,19 @@ pub fn show(ui: &mut egui::Ui, state: &AppState) {
 }
 
 fn bar_grid(ui: &mut egui::Ui, bars: &[TorqueBar]) {
+    // Joints without a limit: grey bars relative to the largest of them.
+    let unlimited_scale = bars
+        .iter()
+        .filter(|b| b.load == Load::Unlimited)
+        .map(|b| b.torque_nm.abs())
+        .fold(0.0_f64, f64::max);
     egui::Grid::new("torque bars")
         .num_columns(4)
         .show(ui, |ui| {
             for bar in bars {
                 ui.label(&bar.label).on_hover_text(&bar.joint_name);
                 ui.monospace(format!("{:>8} N·m", fixed(bar.torque_nm, 3)));
-                load_bar(ui, bar);
+                load_bar(ui, bar, unlimited_scale);
                 let text = match (bar.fraction, bar.limit_nm) {
                     (Some(f), Some(l)) => format!("{:.0} % of {} N·m", f * 100.0, fixed(l, 1)),
                     _ => "no effort limit".to_owned(),
@@ -263,29 +275,37 @@ fn bar_grid(ui: &mut egui::Ui, bars: &[TorqueBar]) {
 const BAR_WIDTH: f32 = 110.0;
 
 /// One bar: the fraction of the limit filled in the load's colour, a tick at
-/// [`NEAR_LIMIT_FRACTION`]; over the limit the whole bar is red.
-fn load_bar(ui: &mut egui::Ui, bar: &TorqueBar) {
+/// [`NEAR_LIMIT_FRACTION`]; over the limit the whole bar is red. Without a limit, grey: the
+/// torque relative to `unlimited_scale` (the largest torque of the joints without one).
+fn load_bar(ui: &mut egui::Ui, bar: &TorqueBar, unlimited_scale: f64) {
     let (rect, response) =
         ui.allocate_exact_size(egui::vec2(BAR_WIDTH, 12.0), egui::Sense::hover());
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 1.0, Color32::from_gray(225));
+    let fraction = match bar.fraction {
+        Some(f) => f,
+        None if unlimited_scale > 0.0 => bar.torque_nm.abs() / unlimited_scale,
+        None => 0.0,
+    };
     #[allow(clippy::cast_possible_truncation, reason = "a fraction for a bar")]
-    let filled = bar.fraction.unwrap_or(0.0).clamp(0.0, 1.0) as f32;
+    let filled = fraction.clamp(0.0, 1.0) as f32;
     let mut fill = rect;
     fill.set_width(rect.width() * filled);
     painter.rect_filled(fill, 1.0, bar.load.color());
-    #[allow(clippy::cast_possible_truncation, reason = "a constant fraction")]
-    let tick = rect.left() + rect.width() * NEAR_LIMIT_FRACTION as f32;
-    painter.vline(
-        tick,
-        rect.y_range(),
-        Stroke::new(1.0, Color32::from_gray(150)),
-    );
+    if bar.load != Load::Unlimited {
+        #[allow(clippy::cast_possible_truncation, reason = "a constant fraction")]
+        let tick = rect.left() + rect.width() * NEAR_LIMIT_FRACTION as f32;
+        painter.vline(
+            tick,
+            rect.y_range(),
+            Stroke::new(1.0, Color32::from_gray(150)),
+        );
+    }
     response.on_hover_text(match bar.load {
         Load::Over => "over the effort limit (the bar's end)",
         Load::Near => "near the effort limit (past the tick at 80 %)",
         Load::Low => "within the effort limit (the bar's end; the tick is 80 %)",
-        Load::Unlimited => "the model gives no effort limit",
+        Load::Unlimited => "no effort limit: the bar is relative to the largest such torque",
     });
 }
 

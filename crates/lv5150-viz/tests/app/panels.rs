@@ -617,3 +617,21 @@ fn an_outside_limits_failure_names_the_joints_as_the_table_does() {
         state.warnings()
     );
 }
+
+#[test]
+fn the_lab_volt_shows_estimated_torques_without_limits() {
+    let mut state = AppState::new(Arm::lab_volt_5150()).unwrap();
+    state.load_table2(1);
+    let TorqueBars::Gravity(bars) = state.torque_bars() else {
+        panic!("the preset carries an estimate")
+    };
+    assert!(
+        bars.iter()
+            .all(|b| b.load == Load::Unlimited && b.limit_nm.is_none())
+    );
+    assert!(bars[1].torque_nm.abs() > 0.1, "{:?}", bars[1]);
+    let mut h = Harness::new(state, 1280.0, 1000.0);
+    let text = h.settle().all_text();
+    assert!(text.contains("The masses are an estimate"), "{text}");
+    assert!(text.contains("no effort limit"), "{text}");
+}
