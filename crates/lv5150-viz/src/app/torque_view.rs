@@ -386,8 +386,39 @@ fn plot(ui: &mut egui::Ui, animation: &Animation, limits: &[f64; 5], cursor_s: O
         font,
         grey,
     );
-    response.on_hover_text("Dashed: the effort limits (±), in each joint's colour");
+    let hover = response.hover_pos().map(|p| {
+        let t = f64::from((p.x - rect.left()) / rect.width()) * duration;
+        painter.vline(
+            p.x,
+            rect.y_range(),
+            Stroke::new(1.0, Color32::from_gray(170)),
+        );
+        readout(animation, t)
+    });
+    response.on_hover_text(format!(
+        "{}Dashed: the effort limits (±), in each joint's colour",
+        hover.unwrap_or_default()
+    ));
     legend(ui, animation, limits, half);
+}
+
+/// The torques of the plan at time `t_s` (the sample at or before it), one line per joint.
+#[must_use]
+pub fn readout(animation: &Animation, t_s: f64) -> String {
+    use std::fmt::Write as _;
+    let i = animation
+        .samples
+        .partition_point(|s| s.0 <= t_s)
+        .saturating_sub(1);
+    let Some(tau) = animation.tau.get(i) else {
+        return String::new();
+    };
+    let t = animation.samples.get(i).map_or(0.0, |s| s.0);
+    let mut text = format!("t = {t:.2} s\n");
+    for k in 0..5 {
+        let _ = writeln!(text, "{}: {} N·m", joint_label(k), fixed(tau[k], 3));
+    }
+    text
 }
 
 fn legend(ui: &mut egui::Ui, animation: &Animation, limits: &[f64; 5], half: f64) {
@@ -420,6 +451,40 @@ fn legend(ui: &mut egui::Ui, animation: &Animation, limits: &[f64; 5], half: f64
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_readout_gives_the_sample_at_the_pointers_time() {
+        let animation = Animation {
+            samples: vec![
+                (0.0, Joints::zeros()),
+                (1.0, Joints::zeros()),
+                (2.0, Joints::zeros()),
+            ],
+            tau: vec![
+                Joints::repeat(1.0),
+                Joints::new(-0.0001, 2.5, 0.0, 0.0, 0.0),
+                Joints::repeat(3.0),
+            ],
+            elapsed_s: 0.0,
+            speed_factor: 1.0,
+        };
+        let text = readout(&animation, 1.5);
+        assert!(text.starts_with("t = 1.00 s"), "{text}");
+        assert!(
+            text.contains("q1: 0.000 N·m") && text.contains("q2: 2.500 N·m"),
+            "{text}"
+        );
+        assert!(
+            readout(
+                &Animation {
+                    tau: Vec::new(),
+                    ..animation
+                },
+                1.0
+            )
+            .is_empty()
+        );
+    }
 
     #[test]
     fn loads_change_near_and_over_the_limit() {
