@@ -273,11 +273,7 @@ pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
     let (width, height) = parse_size(&args.size)?;
     let mut state = args.robot.state()?;
     state.gripper_mm = super::parse_gripper_mm(args.gripper_mm)?;
-    state.gripper_fraction = if args.gripper_open.is_finite() {
-        args.gripper_open.clamp(0.0, 1.0)
-    } else {
-        0.5
-    };
+    state.gripper_fraction = super::parse_gripper_open(args.gripper_open)?;
     state.options.workspace = args.workspace;
     state.camera.set_view(view);
     if let Some(target) = &args.target {

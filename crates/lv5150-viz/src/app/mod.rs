@@ -89,6 +89,22 @@ pub fn parse_gripper_mm(value: f64) -> Result<f64, AppError> {
     }
 }
 
+/// Checks the opening of a URDF arm's gripper joints: finite, from 0 (closed) to 1 (open).
+///
+/// # Errors
+/// [`AppError::InvalidArgument`] naming `--gripper-open` and the range otherwise.
+pub fn parse_gripper_open(value: f64) -> Result<f64, AppError> {
+    if value.is_finite() && (0.0..=1.0).contains(&value) {
+        Ok(value)
+    } else {
+        Err(AppError::InvalidArgument {
+            what: "--gripper-open",
+            value: value.to_string(),
+            reason: "the opening is a fraction from 0 (closed) to 1 (open)".into(),
+        })
+    }
+}
+
 /// Parses an image size such as `1280x720`.
 ///
 /// # Errors

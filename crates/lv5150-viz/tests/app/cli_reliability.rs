@@ -305,6 +305,16 @@ fn sizes_and_gripper_openings_are_checked_with_their_range() {
             "{err}"
         );
     }
+    // A URDF arm's opening is a fraction: out of [0, 1] is refused, not clamped.
+    for opening in ["nan", "-0.5", "1.5"] {
+        let result = render(&["--size", "16x16", "--gripper-open", opening]);
+        assert!(!result.status.success(), "{opening}");
+        let err = stderr(&result);
+        assert!(
+            err.contains("--gripper-open") && err.contains("from 0 (closed) to 1 (open)"),
+            "{err}"
+        );
+    }
     assert!(!out.exists());
 }
 
