@@ -4,7 +4,6 @@
 use std::f64::consts::PI;
 
 use nalgebra::{Isometry3, IsometryMatrix3, Vector3};
-use serde::{Deserialize, Serialize};
 
 use crate::{Joints, ModelError};
 
@@ -34,7 +33,8 @@ pub const MAX_WEIGHT: f64 = 1.0e6;
 ///
 /// The Lab-Volt 5150 has `a1 = a4 = 0`, `a2 = a3 = 0.19025`, `d5 = 0.115` (the paper's "d4",
 /// the tool length) and, on its base, `d1 = 0.2554`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DhParams {
     /// Height of the shoulder axis above the base frame (m).
     pub d1: f64,
@@ -51,7 +51,8 @@ pub struct DhParams {
 }
 
 /// Whether a joint turns with or against its DH angle: `θ = sign·q + offset`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Direction {
     /// `θ = q + offset`.
     #[default]
@@ -86,7 +87,8 @@ impl Direction {
 
 /// One joint: its name, how its value maps to the DH angle, its limits, and its weight in the
 /// displacement measure used to choose among solutions.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Joint {
     /// A name a person reads (`"shoulder"`), also used to match URDF joints.
     pub name: String,
@@ -139,7 +141,8 @@ impl Joint {
 }
 
 /// A set of joints (indices 0 to 4), as a bit set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct JointSet(u8);
 
 impl JointSet {
@@ -172,7 +175,8 @@ impl JointSet {
 }
 
 /// Per-joint speed limits for motion planning, in joint units (rad/s, rad/s²).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MotionLimits {
     /// Largest joint speed (rad/s), > 0.
     pub velocity: [f64; 5],
@@ -193,7 +197,8 @@ impl Default for MotionLimits {
 }
 
 /// Everything that defines an arm, as plain data. [`Arm::new`] validates it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ArmSpec {
     /// A name a person reads.
     pub name: String,
@@ -213,12 +218,15 @@ pub struct ArmSpec {
     /// A rest configuration within the limits (rad), the default "current" configuration.
     pub home: [f64; 5],
     /// Joint speed and acceleration limits for motion planning.
-    #[serde(default)]
+    #[cfg_attr(feature = "serde", serde(default))]
     pub motion: MotionLimits,
     /// The chain of the URDF the DH model above was derived from, and the fit between them
     /// (`None` for the preset and DH arms). When the fit is not exact, FK is this chain's and
     /// IK refines each closed-form candidate on it.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub chain: Option<crate::ChainFit>,
 }
 
@@ -238,11 +246,13 @@ pub struct ArmSpec {
 /// let p_mm = base_from_tool.translation.vector * 1e3;
 /// assert!((p_mm.x - 90.12).abs() < 0.3 && (p_mm.z - 33.19).abs() < 0.3);
 /// ```
-#[derive(Debug, Clone, Serialize, Deserialize)]
-#[serde(try_from = "StoredArm", into = "StoredArm")]
+#[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "StoredArm", into = "StoredArm"))]
 pub struct Arm {
     spec: ArmSpec,
     /// Attached collision model (not serialised: rebuild it from the URDF after loading).
+    #[cfg(feature = "collision")]
     pub(crate) collision: Option<std::sync::Arc<crate::CollisionModel>>,
     /// Attached dynamics model (serialised beside the spec).
     pub(crate) dynamics: Option<std::sync::Arc<crate::Dynamics>>,
@@ -262,11 +272,24 @@ impl PartialEq for Arm {
         self.spec == other.spec
             && self.dynamics() == other.dynamics()
             && self.effort_check == other.effort_check
-            && match (&self.collision, &other.collision) {
-                (None, None) => true,
-                (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b) || a.spec() == b.spec(),
-                _ => false,
-            }
+            && self.same_collision(other)
+    }
+}
+
+impl Arm {
+    #[cfg(feature = "collision")]
+    fn same_collision(&self, other: &Arm) -> bool {
+        match (&self.collision, &other.collision) {
+            (None, None) => true,
+            (Some(a), Some(b)) => std::sync::Arc::ptr_eq(a, b) || a.spec() == b.spec(),
+            _ => false,
+        }
+    }
+
+    #[cfg(not(feature = "collision"))]
+    #[allow(clippy::unused_self)] // the same signature with and without the feature
+    fn same_collision(&self, _other: &Arm) -> bool {
+        true
     }
 }
 
@@ -287,7 +310,8 @@ impl From<Arm> for ArmSpec {
 /// dynamics model (with any payload) under `"dynamics"`. A plain `ArmSpec` reads as an arm
 /// without dynamics. The collision model is not part of it (see
 /// [`crate::CollisionModel::spec`]).
-#[derive(Serialize, Deserialize)]
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
 struct StoredArm {
     #[serde(flatten)]
     spec: ArmSpec,
@@ -295,6 +319,7 @@ struct StoredArm {
     dynamics: Option<crate::Dynamics>,
 }
 
+#[cfg(feature = "serde")]
 impl TryFrom<StoredArm> for Arm {
     type Error = ModelError;
     fn try_from(stored: StoredArm) -> Result<Self, ModelError> {
@@ -306,6 +331,7 @@ impl TryFrom<StoredArm> for Arm {
     }
 }
 
+#[cfg(feature = "serde")]
 impl From<Arm> for StoredArm {
     fn from(arm: Arm) -> Self {
         StoredArm {
@@ -481,6 +507,7 @@ impl Arm {
         let offsets = spec.joints.clone().map(|j| j.offset);
         let scale = dh.a2 + dh.a3 + dh.a1.abs() + dh.a4.abs() + dh.d5.abs() + dh.d1.abs();
         Ok(Arm {
+            #[cfg(feature = "collision")]
             collision: None,
             dynamics: None,
             effort_check: true,
@@ -737,6 +764,7 @@ mod tests {
         assert!(Arm::new(s).is_ok());
     }
 
+    #[cfg(feature = "serde")]
     #[test]
     fn serde_round_trip_validates() {
         let arm = Arm::lab_volt_5150();
@@ -747,6 +775,7 @@ mod tests {
         assert!(serde_json::from_str::<Arm>(&bad).is_err());
     }
 
+    #[cfg(feature = "serde")]
     #[test]
     fn serde_and_equality_keep_the_dynamics_and_the_payload() {
         let arm = Arm::lab_volt_5150();

@@ -6,7 +6,6 @@
 //! R(a4, q4) · F5`, with `R(a, q)` the rotation by `q` about the unit axis `a`.
 
 use nalgebra::{Isometry3, Matrix5, Matrix6x5, Unit, UnitQuaternion, Vector3, Vector5, Vector6};
-use serde::{Deserialize, Serialize};
 
 use crate::{Arm, Joints};
 
@@ -21,7 +20,8 @@ use crate::{Arm, Joints};
 /// let d = arm.chain().fk(&q).translation.vector - arm.fk(&q).translation.vector;
 /// assert!(d.norm() < 1e-12);
 /// ```
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SerialChain {
     /// The fixed transforms: `frames[0]` is `root_from_joint0` (joint 0 at zero), `frames[k]`
     /// for k = 1..=4 is `joint{k-1}_from_joint{k}`, `frames[5]` is `joint4_from_tool`.
@@ -172,7 +172,8 @@ const MAX_CONSTRAINED_STEPS: usize = 30;
 
 /// How far the DH model of an arm is from the chain of the file it was derived from: the
 /// largest differences of the tool pose over the joint limits.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct UrdfFit {
     /// Largest distance between the two tool points (m).
     pub position_m: f64,
@@ -193,7 +194,8 @@ impl UrdfFit {
 }
 
 /// The chain of the file an arm was derived from, and how well the DH model fits it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ChainFit {
     /// The file's own kinematics.
     pub chain: SerialChain,

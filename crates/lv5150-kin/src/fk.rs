@@ -146,6 +146,7 @@ impl Arm {
 
     /// The closed-form FK of the DH model as an isometry (the file's chain may differ by the
     /// [fit](Arm::urdf_fit)).
+    #[cfg(feature = "urdf")]
     pub(crate) fn fk_dh(&self, q: &Joints) -> Isometry3<f64> {
         to_isometry(&self.fk_dh_frame(q))
     }

@@ -3,17 +3,20 @@
 mod arm;
 mod batch;
 mod chain;
+#[cfg(feature = "collision")]
 mod collision;
 pub mod dynamics;
 mod error;
 mod fk;
 mod ik;
 pub mod interrupt;
+#[cfg(any(feature = "urdf", feature = "collision"))]
 pub mod mesh_file;
 pub mod paper;
 mod pose;
 mod reach;
 mod trajectory;
+#[cfg(feature = "urdf")]
 pub mod urdf;
 
 pub use arm::{
@@ -22,18 +25,19 @@ pub use arm::{
 };
 pub use batch::{BATCH_CHUNK, JOINTS_LEN, POSE_LEN};
 pub use chain::{ChainFit, SerialChain, UrdfFit};
+#[cfg(feature = "collision")]
 pub use collision::{
-    CollidingPair, CollisionModel, CollisionReport, CollisionSpec, HULL_DIRECTIONS,
-    HULL_POINT_BUDGET, LinkShape, MAX_MESH_BYTES, MAX_MESH_TRIANGLES, MAX_SHAPES, Obstacle,
-    PairSet, Shape, hull_support_points, stl_points,
+    CollisionModel, CollisionReport, CollisionSpec, HULL_DIRECTIONS, HULL_POINT_BUDGET, LinkShape,
+    MAX_MESH_BYTES, MAX_MESH_TRIANGLES, MAX_SHAPES, Obstacle, PairSet, Shape, hull_support_points,
+    stl_points,
 };
 pub use dynamics::{Dynamics, Payload, RigidBody};
 pub use error::{IkError, LimitViolation, ModelError, PlanError, UrdfError};
 pub use fk::{LinkFrames, reference};
 pub use ik::{
-    Branch, Candidate, CandidateStatus, Candidates, Elbow, IkOptions, LIMIT_TOLERANCE,
-    PLANE_TOLERANCE, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, Shoulder, Sign,
-    Solution,
+    Branch, Candidate, CandidateStatus, Candidates, CollidingPair, Elbow, IkOptions,
+    LIMIT_TOLERANCE, PLANE_TOLERANCE, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE,
+    Shoulder, Sign, Solution,
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use reach::{MAX_PITCHES, MAX_VOXELS, ReachGrid, ReachabilityMap};
@@ -50,7 +54,7 @@ pub type Joints = nalgebra::Vector5<f64>;
 pub struct WorkspaceReadme;
 
 /// The Rust examples of the URDF guide, compiled as doctests.
-#[cfg(doctest)]
+#[cfg(all(doctest, feature = "urdf"))]
 #[doc = include_str!("../../../docs/urdf.md")]
 pub struct UrdfGuide;
 

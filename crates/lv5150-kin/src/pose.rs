@@ -4,7 +4,6 @@
 use nalgebra::{
     Isometry3, IsometryMatrix3, Matrix3, Matrix4, Rotation3, Translation3, UnitQuaternion, Vector3,
 };
-use serde::{Deserialize, Serialize};
 
 use crate::IkError;
 
@@ -141,7 +140,8 @@ impl<T: Target + ?Sized> Target for &T {
 /// The plane is the vertical plane through the base axis and the flange (on the roll axis;
 /// for a tool point off that axis, a little beside the tool point); "horizontal" and
 /// "vertical" are those of the arm's base frame (its mount), not of the root frame.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Xyzpr {
     /// Tool point in the root frame (m).
     pub position: Vector3<f64>,

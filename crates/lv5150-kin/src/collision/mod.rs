@@ -11,6 +11,7 @@
 mod checks;
 mod pairs;
 mod shape;
+#[cfg(feature = "urdf")]
 mod urdf;
 
 use std::sync::Arc;
@@ -18,10 +19,10 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, IsometryMatrix3, UnitQuaternion, Vector3};
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::SharedShape;
-use serde::{Deserialize, Serialize};
 
 use crate::arm::Arm;
 use crate::error::ModelError;
+pub(crate) use crate::ik::CollidingPair;
 
 pub use shape::{
     HULL_DIRECTIONS, HULL_POINT_BUDGET, MAX_MESH_BYTES, MAX_MESH_TRIANGLES, Shape,
@@ -29,7 +30,8 @@ pub use shape::{
 };
 
 /// One shape of a link, on the DH frame the link rides on.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LinkShape {
     /// The link's name (all shapes of a link share it; pairs are between links).
     pub link: String,
@@ -43,7 +45,8 @@ pub struct LinkShape {
 }
 
 /// A named obstacle, fixed in the root frame.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Obstacle {
     /// A unique name, used in reports.
     pub name: String,
@@ -53,19 +56,9 @@ pub struct Obstacle {
     pub shape: Shape,
 }
 
-/// A pair of things that collide (distance at or below the margin).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CollidingPair {
-    /// First body: a link name.
-    pub a: String,
-    /// Second body: a link name, `table`, or an obstacle's name.
-    pub b: String,
-    /// Their distance (m); 0 when they touch or overlap.
-    pub distance: f64,
-}
-
 /// The result of [`CollisionModel::check`].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CollisionReport {
     /// Every pair at or below the margin.
     pub colliding: Vec<CollidingPair>,
@@ -106,7 +99,8 @@ struct Fixed {
 
 /// Which body pairs are checked. Indices into the model's links (in the order given) and,
 /// for environment pairs, into [`CollisionModel::environment_names`].
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PairSet {
     /// Link–link pairs `(i, j)`, `i < j`.
     pub links: Vec<(usize, usize)>,
@@ -128,7 +122,8 @@ pub struct CollisionModel {
 
 /// A collision model as plain data: what [`CollisionModel::from_spec`] rebuilds it from
 /// (without sampling again), and what serialises with an arm (the Python bindings pickle it).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CollisionSpec {
     /// The link shapes.
     pub shapes: Vec<LinkShape>,

@@ -1,14 +1,14 @@
 //! A rigid body: mass, centre of mass and inertia about it, and lumping bodies together.
 
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
-use serde::{Deserialize, Serialize};
 
 use super::Payload;
+use super::inertial::{Inertial, MAX_MASS, physical_problem};
 use crate::ModelError;
-use crate::urdf::{Inertial, physical_problem};
 
 /// Mass, centre of mass and inertia of a rigid body, in the frame of the body it rides on.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RigidBody {
     /// Mass (kg).
     pub mass: f64,
@@ -58,7 +58,7 @@ impl RigidBody {
         Ok(body)
     }
 
-    /// Whether it is physical: a finite mass `>= 0` (at most [`crate::urdf::MAX_MASS`]), a
+    /// Whether it is physical: a finite mass `>= 0` (at most [`MAX_MASS`]), a
     /// finite centre of mass within [`crate::MAX_LENGTH`], an inertia that is zero (a point
     /// mass) or a rigid body's (positive definite, triangle inequality).
     ///
@@ -69,7 +69,7 @@ impl RigidBody {
             what: what.to_owned(),
             condition,
         };
-        if !(self.mass.is_finite() && (0.0..=crate::urdf::MAX_MASS).contains(&self.mass)) {
+        if !(self.mass.is_finite() && (0.0..=MAX_MASS).contains(&self.mass)) {
             return Err(bad(format!(
                 "mass {} must be a finite number >= 0 kg",
                 self.mass

@@ -30,6 +30,7 @@ mod body;
 mod crba;
 mod estimate;
 mod forward;
+mod inertial;
 mod local;
 mod motion;
 mod rnea;
@@ -37,20 +38,22 @@ mod rnea;
 use std::sync::Arc;
 
 use nalgebra::{Matrix3, Vector3};
-use serde::{Deserialize, Serialize};
 
+#[cfg(feature = "urdf")]
 use crate::urdf::UrdfModel;
-use crate::{Arm, Joints, ModelError, SerialChain};
+use crate::{Arm, ModelError, SerialChain};
 
 pub use body::RigidBody;
 pub use estimate::LAB_VOLT_MASS_SOURCES;
+pub use inertial::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
 pub use motion::EffortViolation;
 
 /// Standard gravity (m/s²), the default magnitude.
 pub const STANDARD_GRAVITY: f64 = 9.806_65;
 
 /// A mass carried at the tool: mass, centre of mass and inertia in the tool frame.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Payload {
     /// Mass (kg).
     pub mass: f64,
@@ -76,8 +79,9 @@ impl Payload {
 /// The dynamics model of an arm: its chain, one rigid body per joint, gravity, the joints'
 /// effort limits. Deserialising validates the bodies and the payload as
 /// [`Dynamics::new`] and [`Dynamics::with_payload`] do.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "Stored")]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "Stored"))]
 pub struct Dynamics {
     chain: SerialChain,
     /// The links' bodies, without the payload.
@@ -87,17 +91,18 @@ pub struct Dynamics {
     bodies: [RigidBody; 5],
     gravity: Vector3<f64>,
     /// `null` in JSON where there is no limit.
-    #[serde(with = "no_limit_as_null")]
+    #[cfg_attr(feature = "serde", serde(with = "no_limit_as_null"))]
     effort: [f64; 5],
     massless_links: Vec<String>,
     sources: Vec<String>,
     /// `bodies` on the joint-aligned chain, what the algorithms run on.
-    #[serde(skip)]
+    #[cfg_attr(feature = "serde", serde(skip))]
     local: local::Local,
 }
 
 /// What a serialised [`Dynamics`] holds (the derived bodies are recomputed).
-#[derive(Deserialize)]
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
 struct Stored {
     chain: SerialChain,
     links: [RigidBody; 5],
@@ -110,6 +115,7 @@ struct Stored {
 }
 
 /// Effort limits with `+inf` (no limit) as `null`, which JSON can carry.
+#[cfg(feature = "serde")]
 mod no_limit_as_null {
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
@@ -122,6 +128,7 @@ mod no_limit_as_null {
     }
 }
 
+#[cfg(feature = "serde")]
 impl TryFrom<Stored> for Dynamics {
     type Error = ModelError;
     fn try_from(s: Stored) -> Result<Dynamics, ModelError> {
@@ -152,7 +159,7 @@ impl Dynamics {
         }
         if let Some(k) = effort.iter().position(|e| e.is_nan() || *e <= 0.0) {
             return Err(ModelError::BadInertia {
-                what: format!("the effort limit of joint {k}"),
+                what: format!("the effort limit of q{}", k + 1),
                 condition: format!("{} must be > 0 (+inf for none)", effort[k]),
             });
         }
@@ -168,10 +175,11 @@ impl Dynamics {
     /// `<inertial>` lumped into the body of the joint it rides on, the gripper's links at
     /// `gripper` values (by joint name; zero when not given), effort limits from
     /// `<limit effort>` (none where it is 0 or missing).
+    #[cfg(feature = "urdf")]
     #[must_use]
     pub fn from_model(model: &UrdfModel, gripper: &[(&str, f64)]) -> Dynamics {
         let chain = model.arm.chain();
-        let zero = Joints::zeros();
+        let zero = crate::Joints::zeros();
         let values = model.joint_values(&zero, gripper);
         let base_from_link = model.chain_fk(&values);
         let base_from_joint = chain.joint_frames(&zero);

@@ -1,12 +1,11 @@
 //! Torques along a planned move, and the first sample where one exceeds its joint's limit.
 
-use serde::{Deserialize, Serialize};
-
 use super::Dynamics;
 use crate::{Joints, Trajectory};
 
 /// A joint torque beyond its effort limit at a sample of a move.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct EffortViolation {
     /// The joint (0 to 4).
     pub joint: usize,

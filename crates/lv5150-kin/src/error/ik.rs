@@ -2,7 +2,7 @@
 
 use super::{Q, Sig};
 use crate::arm::JointSet;
-use crate::collision::CollidingPair;
+use crate::ik::CollidingPair;
 
 /// Why a pose could not be solved, or why the input was refused.
 ///
@@ -81,7 +81,8 @@ pub enum IkError {
 }
 
 /// One exact solution that violates joint limits, as reported by [`IkError::OutsideLimits`].
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LimitViolation {
     /// Index of the candidate (0 to 7) in [`crate::Candidates`] order.
     pub candidate: usize,

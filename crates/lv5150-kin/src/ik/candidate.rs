@@ -1,12 +1,23 @@
 //! What a candidate is: its branch, its status and errors, and the choice among the eight.
 
-use serde::{Deserialize, Serialize};
-
 use super::PLANE_TOLERANCE;
 use crate::{IkError, JointSet, Joints, LimitViolation};
 
+/// A pair of things that collide (distance at or below the margin).
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct CollidingPair {
+    /// First body: a link name.
+    pub a: String,
+    /// Second body: a link name, `table`, or an obstacle's name.
+    pub b: String,
+    /// Their distance (m); 0 when they touch or overlap.
+    pub distance: f64,
+}
+
 /// Which way the arm faces the target: θ1 = atan2(Py, Px) (eq. 28) or θ1 + π (eq. 29).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Shoulder {
     /// θ1 points at the tool point: the arm reaches forward.
     Front,
@@ -15,7 +26,8 @@ pub enum Shoulder {
 }
 
 /// The sign chosen for S234 in eq. (35), or for S3 in eq. (40).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Sign {
     /// The root taken with `−` (the paper's first sign of `∓`).
     Negative,
@@ -25,7 +37,8 @@ pub enum Sign {
 
 /// Whether the elbow lies above or below the line from the shoulder axis to the wrist axis,
 /// as a person sees it from the side the arm reaches to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Elbow {
     /// Elbow above the shoulder–wrist line.
     Up,
@@ -34,7 +47,8 @@ pub enum Elbow {
 }
 
 /// The branch of a candidate: its place among the eight.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Branch {
     /// θ1 or θ1 + π.
     pub shoulder: Shoulder,
@@ -82,7 +96,8 @@ impl Branch {
 }
 
 /// What a candidate turned out to be.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[non_exhaustive]
 pub enum CandidateStatus {
     /// FK of the joints reproduces the target and every joint is within its limits.
@@ -130,7 +145,8 @@ impl CandidateStatus {
 }
 
 /// One of the eight candidates of the paper's algorithm.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Candidate {
     /// Position in the fixed order (0 to 7), see [`Branch::of_index`].
     pub index: usize,
@@ -163,7 +179,8 @@ impl Candidate {
 }
 
 /// The chosen solution.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Solution {
     /// Joint values (rad).
     pub q: Joints,
@@ -182,7 +199,8 @@ pub struct Solution {
 }
 
 /// All eight candidates for a target, and what the choice needs to explain itself.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Candidates {
     /// The candidates in the fixed order of [`Branch::of_index`].
     pub candidates: [Candidate; 8],
@@ -192,7 +210,7 @@ pub struct Candidates {
     /// this angle (their errors are measured against that pose).
     pub plane_angle: f64,
     /// For each candidate with status [`CandidateStatus::Collision`], the colliding pairs.
-    pub(super) collisions: [Vec<crate::CollidingPair>; 8],
+    pub(super) collisions: [Vec<CollidingPair>; 8],
     pub(super) lower: [f64; 5],
     pub(super) upper: [f64; 5],
 }
@@ -217,7 +235,7 @@ impl Candidates {
     /// The pairs that collide for candidate `index` (empty unless its status is
     /// [`CandidateStatus::Collision`]).
     #[must_use]
-    pub fn collisions(&self, index: usize) -> &[crate::CollidingPair] {
+    pub fn collisions(&self, index: usize) -> &[CollidingPair] {
         self.collisions.get(index).map_or(&[], Vec::as_slice)
     }
 
@@ -267,7 +285,7 @@ impl Candidates {
                 _ => None,
             })
             .collect();
-        let blocked: Vec<(usize, Vec<crate::CollidingPair>)> = self
+        let blocked: Vec<(usize, Vec<CollidingPair>)> = self
             .candidates
             .iter()
             .filter(|c| matches!(c.status, CandidateStatus::Collision { .. }))

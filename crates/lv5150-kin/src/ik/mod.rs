@@ -17,7 +17,8 @@ mod solve;
 mod task;
 
 pub use candidate::{
-    Branch, Candidate, CandidateStatus, Candidates, Elbow, IkOptions, Shoulder, Sign, Solution,
+    Branch, Candidate, CandidateStatus, Candidates, CollidingPair, Elbow, IkOptions, Shoulder,
+    Sign, Solution,
 };
 pub(crate) use kernel::{Mode, check_current};
 

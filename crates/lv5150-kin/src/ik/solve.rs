@@ -2,7 +2,7 @@
 
 use nalgebra::IsometryMatrix3;
 
-use super::{CandidateStatus, Candidates, IkOptions, Mode, Solution, check_current};
+use super::{Candidates, IkOptions, Mode, Solution, check_current};
 use crate::pose::Target;
 use crate::{Arm, IkError, Joints};
 
@@ -61,8 +61,14 @@ impl Arm {
         Ok(all)
     }
 
+    /// Without the `collision` feature there is no collision model: nothing to mark.
+    #[cfg(not(feature = "collision"))]
+    #[allow(clippy::unused_self)] // no collision model without the feature: nothing to mark
+    pub(crate) fn mark_collisions(&self, _all: &mut Candidates, _until_free: bool) {}
+
     /// Checks the solutions against the attached collision model, nearest first; with
     /// `until_free`, stops at the first that is free (enough for the choice).
+    #[cfg(feature = "collision")]
     pub(crate) fn mark_collisions(&self, all: &mut Candidates, until_free: bool) {
         let Some(model) = self.collision.as_deref() else {
             return;
@@ -80,7 +86,7 @@ impl Arm {
             };
             let report = model.check(self, &q);
             if report.is_colliding() {
-                all.candidates[index].status = CandidateStatus::Collision {
+                all.candidates[index].status = super::CandidateStatus::Collision {
                     pairs: report.colliding.len(),
                 };
                 all.collisions[index] = report.colliding;

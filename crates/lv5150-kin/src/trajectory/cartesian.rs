@@ -4,7 +4,6 @@
 use std::f64::consts::PI;
 
 use nalgebra::{Point3, Vector3};
-use serde::{Deserialize, Serialize};
 
 use super::path::{Arc, Line, Path, ROTATION_LENGTH_M_PER_RAD, Waypoints};
 use super::time_law::TimeLaw;
@@ -17,7 +16,8 @@ use crate::interrupt::interrupted;
 use crate::pose::{Target, Xyzpr};
 
 /// Options of a Cartesian move. SI units.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CartesianOptions {
     /// Cruise speed of the tool point (m/s).
     pub speed: f64,

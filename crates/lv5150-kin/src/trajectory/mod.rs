@@ -18,7 +18,6 @@ mod sweep;
 mod time_law;
 
 use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
 
 use crate::Joints;
 use crate::arm::Arm;
@@ -29,7 +28,8 @@ pub use cartesian::CartesianOptions;
 pub use sweep::COLLISION_STEP_RAD;
 
 /// The shape of a joint move's speed over time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Profile {
     /// Constant acceleration, cruise at the speed limit, constant deceleration (a triangle
     /// when the move is too short to reach the speed limit).
@@ -44,7 +44,8 @@ pub enum Profile {
 pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// One sample of a trajectory.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Sample {
     /// Time from the start (s).
     pub t: f64,
@@ -68,7 +69,8 @@ pub struct Sample {
 /// println!("{} samples over {:.2} s", move_.samples().len(), move_.duration());
 /// # Ok::<(), lv5150_kin::PlanError>(())
 /// ```
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Trajectory {
     samples: Vec<Sample>,
     /// Target tool point of each sample for Cartesian moves (m); empty for joint moves.

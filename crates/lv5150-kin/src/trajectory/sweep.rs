@@ -4,9 +4,8 @@ use std::f64::consts::PI;
 
 use crate::Joints;
 use crate::arm::Arm;
-use crate::collision::CollidingPair;
 use crate::error::PlanError;
-use crate::interrupt::interrupted;
+use crate::ik::CollidingPair;
 
 /// Largest joint change between two collision checks along a move (rad): 0.5°, so that no
 /// point of the Lab-Volt (at most 0.56 m from any joint axis) moves more than 5 mm unchecked.
@@ -14,6 +13,7 @@ pub const COLLISION_STEP_RAD: f64 = 0.5 * PI / 180.0;
 
 /// Most checks of one sweep (a joint move over the whole range of a continuous joint of
 /// 10⁴ rad needs about this many).
+#[cfg(feature = "collision")]
 const MAX_CHECKS: usize = 1_000_000;
 
 /// The first colliding configuration of a sweep.
@@ -33,7 +33,27 @@ impl Arm {
     ///
     /// # Errors
     /// [`PlanError::Interrupted`] when the hook of [`crate::interrupt`] asks to stop.
+    #[cfg_attr(
+        not(feature = "collision"),
+        allow(clippy::unused_self, clippy::unnecessary_wraps)
+    )]
     pub(super) fn first_collision(
+        &self,
+        from: &Joints,
+        to: &Joints,
+        check_from: bool,
+    ) -> Result<Option<Hit>, PlanError> {
+        #[cfg(not(feature = "collision"))]
+        {
+            let _ = (from, to, check_from);
+            Ok(None)
+        }
+        #[cfg(feature = "collision")]
+        self.sweep(from, to, check_from)
+    }
+
+    #[cfg(feature = "collision")]
+    fn sweep(
         &self,
         from: &Joints,
         to: &Joints,
@@ -47,7 +67,7 @@ impl Arm {
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let checks = ((delta.amax() / COLLISION_STEP_RAD).ceil() as usize).clamp(1, MAX_CHECKS);
         for c in usize::from(!check_from)..=checks {
-            if c % 64 == 0 && interrupted() {
+            if c % 64 == 0 && crate::interrupt::interrupted() {
                 return Err(PlanError::Interrupted);
             }
             let fraction = c as f64 / checks as f64;

@@ -28,7 +28,7 @@ use std::path::{Path, PathBuf};
 use crate::error::UrdfError;
 use crate::{Arm, ModelError};
 
-pub use inertial::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
+pub use crate::dynamics::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
 pub use model::{
     Collision, Geometry, JointKind, Material, Mimic, MissingMesh, UrdfJoint, UrdfLink, UrdfModel,
     UrdfOptions, Visual, dh_frame,

@@ -3,7 +3,6 @@
 use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
-use serde::Serialize;
 
 use super::Inertial;
 use crate::{Arm, Joints, LinkFrames};
@@ -93,8 +92,9 @@ impl UrdfOptions {
 }
 
 /// A URDF joint type.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum JointKind {
     /// Rotation about the axis, within limits.
     Revolute,
@@ -138,7 +138,8 @@ impl JointKind {
 }
 
 /// A joint that follows another: `value = multiplier · value(joint) + offset`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Mimic {
     /// Index of the joint followed, in [`UrdfModel::joints`].
     pub joint: usize,
@@ -149,7 +150,8 @@ pub struct Mimic {
 }
 
 /// A URDF joint, validated.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct UrdfJoint {
     /// Its name.
     pub name: String,
@@ -197,8 +199,9 @@ impl UrdfJoint {
 }
 
 /// A shape, in metres.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Geometry {
     /// A box centred on its frame.
     Box {
@@ -236,7 +239,8 @@ pub enum Geometry {
 }
 
 /// A material: a name and a colour (and a texture file as written, unresolved).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Material {
     /// Its name (may be empty).
     pub name: String,
@@ -248,7 +252,8 @@ pub struct Material {
 }
 
 /// A visual element of a link.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Visual {
     /// Its name, if any.
     pub name: Option<String>,
@@ -261,7 +266,8 @@ pub struct Visual {
 }
 
 /// A collision element of a link.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Collision {
     /// Its name, if any.
     pub name: Option<String>,
@@ -272,7 +278,8 @@ pub struct Collision {
 }
 
 /// A URDF link, and where it sits on the arm.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct UrdfLink {
     /// Its name.
     pub name: String,
@@ -295,7 +302,8 @@ pub struct UrdfLink {
 }
 
 /// A mesh reference that could not be resolved: the geometry is left out, the rest loads.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct MissingMesh {
     /// The link it belongs to.
     pub link: String,
@@ -308,7 +316,8 @@ pub struct MissingMesh {
 }
 
 /// An arm loaded from URDF, with every link's geometry.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct UrdfModel {
     /// The arm (its root frame is the base link's frame).
     pub arm: Arm,
