@@ -42,7 +42,7 @@ impl Arm {
 
     /// [`Arm::ik_candidates`] with options: with a collision model attached and
     /// `check_collisions`, every solution is checked and those that collide get the status
-    /// [`CandidateStatus::Collision`].
+    /// [`CandidateStatus::Collision`](super::CandidateStatus::Collision).
     ///
     /// # Errors
     /// As [`Arm::ik_candidates`].
