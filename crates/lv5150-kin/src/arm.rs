@@ -260,9 +260,31 @@ pub struct Arm {
     pub(crate) effort_check: bool,
     pub(crate) signs: [f64; 5],
     pub(crate) offsets: [f64; 5],
-    pub(crate) mount_m: Option<IsometryMatrix3<f64>>,
-    pub(crate) tool_m: Option<IsometryMatrix3<f64>>,
+    /// The spec's mount and tool as rotation-matrix isometries, `None` for the identity
+    /// (composed by [`Arm::in_root`] and [`Arm::at_tool`]).
+    pub(crate) root_from_base: Option<IsometryMatrix3<f64>>,
+    pub(crate) flange_from_tool: Option<IsometryMatrix3<f64>>,
     pub(crate) scale: f64,
+}
+
+impl Arm {
+    /// `root_from_x` of `base_from_x`: a pose in the DH base frame put in the root frame.
+    #[inline]
+    pub(crate) fn in_root(&self, base_from_x: IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
+        match &self.root_from_base {
+            Some(m) => m * base_from_x,
+            None => base_from_x,
+        }
+    }
+
+    /// `x_from_tool` of `x_from_flange`: the tool frame where the flange (DH frame 5) is.
+    #[inline]
+    pub(crate) fn at_tool(&self, x_from_flange: IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
+        match &self.flange_from_tool {
+            Some(t) => x_from_flange * t,
+            None => x_from_flange,
+        }
+    }
 }
 
 impl PartialEq for Arm {
@@ -511,8 +533,8 @@ impl Arm {
             collision: None,
             dynamics: None,
             effort_check: true,
-            mount_m: non_identity(&spec.mount),
-            tool_m: non_identity(&spec.tool),
+            root_from_base: non_identity(&spec.mount),
+            flange_from_tool: non_identity(&spec.tool),
             signs,
             offsets,
             scale,

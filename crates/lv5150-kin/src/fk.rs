@@ -116,11 +116,10 @@ impl Arm {
     #[inline]
     pub(crate) fn flange_frame(&self, q: &Joints) -> IsometryMatrix3<f64> {
         let (r, p) = flange_from_trig(self, &Trig::from_thetas(&self.thetas(q)));
-        let f = IsometryMatrix3::from_parts(p.into(), Rotation3::from_matrix_unchecked(r));
-        match &self.mount_m {
-            Some(m) => m * f,
-            None => f,
-        }
+        self.in_root(IsometryMatrix3::from_parts(
+            p.into(),
+            Rotation3::from_matrix_unchecked(r),
+        ))
     }
 
     /// `base_from_tool` with a rotation matrix: the closed-form FK, before any conversion.
@@ -137,11 +136,7 @@ impl Arm {
     /// The closed-form FK of the DH model, also for an arm whose FK is a file's chain.
     #[inline]
     pub(crate) fn fk_dh_frame(&self, q: &Joints) -> IsometryMatrix3<f64> {
-        let f = self.flange_frame(q);
-        match &self.tool_m {
-            Some(t) => f * t,
-            None => f,
-        }
+        self.at_tool(self.flange_frame(q))
     }
 
     /// The closed-form FK of the DH model as an isometry (the file's chain may differ by the
@@ -182,7 +177,7 @@ impl Arm {
     /// transforms (each frame is needed, so the closed form would not save work here).
     #[must_use]
     pub fn link_frames(&self, q: &Joints) -> LinkFrames {
-        let frames = self.link_frames_m(q);
+        let frames = self.root_from_links(q);
         LinkFrames {
             base: to_isometry(&frames[0]),
             links: std::array::from_fn(|i| to_isometry(&frames[i + 1])),
@@ -191,7 +186,7 @@ impl Arm {
     }
 
     /// Base, frames 1–5 and tool, with rotation matrices.
-    pub(crate) fn link_frames_m(&self, q: &Joints) -> [IsometryMatrix3<f64>; 7] {
+    pub(crate) fn root_from_links(&self, q: &Joints) -> [IsometryMatrix3<f64>; 7] {
         let th = self.thetas(q);
         let dh = self.dh();
         let rows = [
@@ -202,14 +197,13 @@ impl Arm {
             (th[4], dh.d5, 0.0, 1.0, 0.0),
         ];
         let mut out = [IsometryMatrix3::identity(); 7];
-        out[0] = self.mount_m.unwrap_or_else(IsometryMatrix3::identity);
+        out[0] = self
+            .root_from_base
+            .unwrap_or_else(IsometryMatrix3::identity);
         for (i, &(t, d, a, ca, sa)) in rows.iter().enumerate() {
             out[i + 1] = out[i] * dh_frame(t, d, a, ca, sa);
         }
-        out[6] = match &self.tool_m {
-            Some(t) => out[5] * t,
-            None => out[5],
-        };
+        out[6] = self.at_tool(out[5]);
         out
     }
 
@@ -230,7 +224,7 @@ impl Arm {
         if let Some(chain) = self.refined() {
             return chain.jacobian(q);
         }
-        let f = self.link_frames_m(q);
+        let f = self.root_from_links(q);
         let p = f[6].translation.vector;
         let mut j = Matrix6x5::zeros();
         for (i, frame) in f.iter().take(5).enumerate() {

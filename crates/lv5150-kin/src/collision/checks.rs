@@ -20,7 +20,7 @@ enum Pending {
 
 impl CollisionModel {
     pub(super) fn poses(arm: &Arm, q: &Joints) -> [Pose; 7] {
-        let frames = arm.link_frames_m(q);
+        let frames = arm.root_from_links(q);
         std::array::from_fn(|i| to_pose(&frames[i]))
     }
 
@@ -120,7 +120,7 @@ impl CollisionModel {
         stop_at_hit: bool,
         f: &mut dyn FnMut(&str, &str, f64, bool),
     ) {
-        let frames = arm.link_frames_m(q);
+        let frames = arm.root_from_links(q);
         let centre = |b: &Body| frames[b.frame] * Point3::from(b.sphere_center);
         // Every pair with a lower bound from the bounding spheres, nearest first: once a
         // bound exceeds both the margin and the best distance so far, nothing after it can

@@ -50,7 +50,7 @@ impl CollisionModel {
                 l + (h - l) * next()
             });
             let poses = Self::poses(arm, &q);
-            let frames = arm.link_frames_m(&q);
+            let frames = arm.root_from_links(&q);
             for (k, &(i, j)) in candidates.iter().enumerate() {
                 // Bounding spheres first: farther apart than "never touching", the exact
                 // distance cannot change what is kept.

@@ -238,7 +238,7 @@ impl Arm {
             current,
             current_thetas: self.thetas(current),
             tool: self
-                .tool_m
+                .flange_from_tool
                 .map(|t| (t.translation.vector, p + r * t.translation.vector)),
         };
         let a = r.column(2).into_owned();

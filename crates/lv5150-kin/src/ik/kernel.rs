@@ -106,11 +106,11 @@ impl Arm {
 
     /// The flange (DH frame 5) pose in the DH base frame for a tool pose in the root frame.
     pub(super) fn flange_in_base(&self, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
-        let mut f = match &self.mount_m {
+        let mut f = match &self.root_from_base {
             Some(m) => m.inverse() * target,
             None => *target,
         };
-        if let Some(t) = &self.tool_m {
+        if let Some(t) = &self.flange_from_tool {
             f *= t.inverse();
         }
         f

@@ -78,14 +78,8 @@ impl Arm {
             Some(axis) => Rotation3::from_axis_angle(&axis, angle),
             None => Rotation3::identity(),
         };
-        let mut flange = IsometryMatrix3::from_parts(Translation3::from(p), fix * f.rotation);
-        if let Some(m) = &self.mount_m {
-            flange = m * flange;
-        }
-        let reachable = match &self.tool_m {
-            Some(t) => flange * t,
-            None => flange,
-        };
+        let flange = IsometryMatrix3::from_parts(Translation3::from(p), fix * f.rotation);
+        let reachable = self.at_tool(self.in_root(flange));
         (reachable, angle)
     }
 
@@ -126,7 +120,7 @@ impl Arm {
         xyzpr.validate()?;
         check_current(current)?;
         let p_root = xyzpr.position;
-        let tool_point = match &self.mount_m {
+        let tool_point = match &self.root_from_base {
             Some(m) => m.inverse_transform_point(&p_root.into()).coords,
             None => p_root,
         };
@@ -134,7 +128,7 @@ impl Arm {
         // the roll axis the two differ, so the flange is found by a few fixed-point steps
         // (the offset is small against the distance from the base axis).
         let t = self
-            .tool_m
+            .flange_from_tool
             .map_or_else(Vector3::zeros, |t| t.translation.vector);
         let facing = |f: &Vector3<f64>| {
             let ph = len2(f.x, f.y);
@@ -152,15 +146,9 @@ impl Arm {
             r = rotation_from_pitch_roll(c1, s1, xyzpr.pitch, xyzpr.roll);
             p = tool_point - r * t;
         }
-        let mut flange =
+        let flange =
             IsometryMatrix3::from_parts(Translation3::from(p), Rotation3::from_matrix_unchecked(r));
-        if let Some(m) = &self.mount_m {
-            flange = m * flange;
-        }
-        Ok(match &self.tool_m {
-            Some(t) => flange * t,
-            None => flange,
-        })
+        Ok(self.at_tool(self.in_root(flange)))
     }
 
     /// Inverse kinematics of a task-space pose (position, pitch, roll), the way Lab-Volt
@@ -204,11 +192,11 @@ impl Arm {
             (c, s)
         };
         let (pitch, roll) = pitch_roll_of_rotation(&r, c1, s1);
-        let tool_point = match &self.tool_m {
+        let tool_point = match &self.flange_from_tool {
             Some(t) => p + r * t.translation.vector,
             None => p,
         };
-        let position = match &self.mount_m {
+        let position = match &self.root_from_base {
             Some(m) => m.transform_point(&tool_point.into()).coords,
             None => tool_point,
         };
