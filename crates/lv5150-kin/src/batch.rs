@@ -9,7 +9,10 @@
 
 use nalgebra::Matrix4;
 
-use crate::{Arm, IkOptions, Joints, ModelError};
+use crate::Joints;
+use crate::arm::Arm;
+use crate::error::ModelError;
+use crate::ik::IkOptions;
 
 /// Values of a joint row in the batch buffers.
 pub const JOINTS_LEN: usize = 5;

@@ -19,7 +19,7 @@
 
 use std::path::Path;
 
-use crate::ModelError;
+use crate::error::ModelError;
 
 /// Largest mesh file read (bytes).
 pub const MAX_MESH_BYTES: u64 = 64 << 20;

@@ -5,7 +5,7 @@ use nalgebra::{
     Isometry3, IsometryMatrix3, Matrix3, Matrix4, Rotation3, Translation3, UnitQuaternion, Vector3,
 };
 
-use crate::IkError;
+use crate::error::IkError;
 
 /// Largest deviation from orthonormality accepted in a rotation given as a matrix:
 /// `max |RᵀR − I|` elementwise. Within it the rotation is projected onto the nearest proper

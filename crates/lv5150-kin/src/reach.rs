@@ -15,8 +15,12 @@ use std::f64::consts::PI;
 
 use nalgebra::Vector3;
 
+use crate::Joints;
+use crate::arm::Arm;
+use crate::error::ModelError;
+use crate::ik::IkOptions;
 use crate::ik::Mode;
-use crate::{Arm, IkOptions, Joints, ModelError, Xyzpr};
+use crate::pose::Xyzpr;
 
 /// The most voxels one map or block may have (about 10⁹, 4 GB of fractions; it fits a 32-bit
 /// `usize` too): split larger maps into blocks.

@@ -8,7 +8,8 @@ mod validate;
 
 use nalgebra::{Isometry3, IsometryMatrix3};
 
-use crate::{Joints, ModelError};
+use crate::Joints;
+use crate::error::ModelError;
 
 pub use spec::{
     ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH, MAX_WEIGHT,

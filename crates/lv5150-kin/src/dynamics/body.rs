@@ -4,7 +4,7 @@ use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 
 use super::Payload;
 use super::inertial::{Inertial, MAX_MASS, physical_problem};
-use crate::ModelError;
+use crate::error::ModelError;
 
 /// Mass, centre of mass and inertia of a rigid body, in the frame of the body it rides on.
 #[derive(Debug, Clone, PartialEq)]

@@ -10,7 +10,7 @@
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
 use super::{Dynamics, RigidBody};
-use crate::SerialChain;
+use crate::chain::SerialChain;
 
 /// Where each number of the Lab-Volt estimate comes from, sentences for a person.
 pub const LAB_VOLT_MASS_SOURCES: &[&str] = &[

@@ -9,7 +9,7 @@
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 use super::RigidBody;
-use crate::SerialChain;
+use crate::chain::SerialChain;
 
 /// The joint-aligned form of a chain and its bodies.
 #[derive(Debug, Clone, PartialEq)]

@@ -39,9 +39,9 @@ use std::sync::Arc;
 
 use nalgebra::{Matrix3, Vector3};
 
-#[cfg(feature = "urdf")]
-use crate::urdf::UrdfModel;
-use crate::{Arm, ModelError, SerialChain};
+use crate::arm::Arm;
+use crate::chain::SerialChain;
+use crate::error::ModelError;
 
 pub use body::RigidBody;
 pub use estimate::LAB_VOLT_MASS_SOURCES;
@@ -171,45 +171,21 @@ impl Dynamics {
         Ok(d)
     }
 
-    /// The model of a loaded URDF on its arm's chain ([`Arm::chain`]): each link's
-    /// `<inertial>` lumped into the body of the joint it rides on, the gripper's links at
-    /// `gripper` values (by joint name; zero when not given), effort limits from
-    /// `<limit effort>` (none where it is 0 or missing).
+    /// A model of `chain` with the given link bodies, effort limits, the links that had no
+    /// mass, and where the numbers come from (for loaders; not checked).
     #[cfg(feature = "urdf")]
-    #[must_use]
-    pub fn from_model(model: &UrdfModel, gripper: &[(&str, f64)]) -> Dynamics {
-        let chain = model.arm.chain();
-        let zero = crate::Joints::zeros();
-        let values = model.joint_values(&zero, gripper);
-        let base_from_link = model.chain_fk(&values);
-        let base_from_joint = chain.joint_frames(&zero);
-        let mut bodies: [RigidBody; 5] = std::array::from_fn(|_| RigidBody::massless());
-        let mut massless_links = Vec::new();
-        for (i, link) in model.links.iter().enumerate() {
-            if link.dh_frame == 0 {
-                continue;
-            }
-            if link.inertial.is_massless() {
-                massless_links.push(link.name.clone());
-                continue;
-            }
-            let k = link.dh_frame.min(5) - 1;
-            let joint_from_link = base_from_joint[k].inverse() * base_from_link[i];
-            let part = RigidBody::from_inertial(&link.inertial).transformed(&joint_from_link);
-            bodies[k] = bodies[k].lumped(&part);
-        }
-        let effort = model.arm_joints.map(|j| {
-            let e = model.joints[j].effort;
-            if e > 0.0 { e } else { f64::INFINITY }
-        });
+    pub(crate) fn from_parts(
+        chain: SerialChain,
+        links: [RigidBody; 5],
+        effort: [f64; 5],
+        massless_links: Vec<String>,
+        sources: Vec<String>,
+    ) -> Dynamics {
         let mut d = Dynamics::massless(chain);
-        d.links = bodies;
+        d.links = links;
         d.effort = effort;
         d.massless_links = massless_links;
-        d.sources = vec![format!(
-            "masses and inertias from the <inertial> elements of the URDF of {:?}",
-            model.name
-        )];
+        d.sources = sources;
         d.refresh();
         d
     }

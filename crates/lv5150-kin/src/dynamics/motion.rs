@@ -1,7 +1,8 @@
 //! Torques along a planned move, and the first sample where one exceeds its joint's limit.
 
 use super::Dynamics;
-use crate::{Joints, Trajectory};
+use crate::Joints;
+use crate::trajectory::Trajectory;
 
 /// A joint torque beyond its effort limit at a sample of a move.
 #[derive(Debug, Clone, Copy, PartialEq)]

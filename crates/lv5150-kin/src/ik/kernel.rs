@@ -8,7 +8,9 @@ use std::f64::consts::{FRAC_1_SQRT_2, PI};
 use nalgebra::{IsometryMatrix3, Matrix3, Vector3};
 
 use super::{Candidates, LIMIT_TOLERANCE, PLANE_TOLERANCE, ROTATION_TOLERANCE};
-use crate::{Arm, IkError, JointSet, Joints, MAX_JOINT_MAGNITUDE};
+use crate::Joints;
+use crate::arm::{Arm, JointSet, MAX_JOINT_MAGNITUDE};
+use crate::error::IkError;
 
 /// How much of the candidate list a caller needs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -5,7 +5,8 @@ use std::f64::consts::PI;
 
 use super::LIMIT_TOLERANCE;
 use super::kernel::atan2;
-use crate::{Arm, JointSet, Joints};
+use crate::Joints;
+use crate::arm::{Arm, JointSet};
 
 /// Largest excess over a limit (rad) of a pitch joint of an exact solution that is put back
 /// on the limit and refitted (see `refit_at_limit`): well above the √ε ≈ 1.5e-8 to which a

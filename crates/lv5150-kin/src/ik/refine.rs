@@ -9,8 +9,13 @@ use std::f64::consts::PI;
 use nalgebra::{Isometry3, IsometryMatrix3};
 
 use super::{Candidates, Mode, REFINED_TOLERANCE};
+use crate::Joints;
+use crate::arm::Arm;
+use crate::chain::SerialChain;
+use crate::error::IkError;
 use crate::fk::to_isometry;
-use crate::{Arm, CandidateStatus, IkError, IkOptions, Joints, SerialChain, Solution, Xyzpr};
+use crate::ik::{CandidateStatus, IkOptions, Solution};
+use crate::pose::Xyzpr;
 
 /// How much farther (weighted rad) than the best refined solution a seed may be and still be
 /// refined for the choice: refinement moves a seed by about the fit (a millimetre, a

@@ -3,8 +3,10 @@
 use nalgebra::IsometryMatrix3;
 
 use super::{Candidates, IkOptions, Mode, Solution, check_current};
+use crate::Joints;
+use crate::arm::Arm;
+use crate::error::IkError;
 use crate::pose::Target;
-use crate::{Arm, IkError, Joints};
 
 impl Arm {
     /// The paper's eight candidates for `target` (`base_from_tool`), each classified, with

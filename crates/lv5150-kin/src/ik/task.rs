@@ -4,9 +4,12 @@ use nalgebra::{Isometry3, IsometryMatrix3, Matrix3, Rotation3, Translation3, Vec
 
 use super::kernel::len2;
 use super::{POSITION_TOLERANCE, Solution, check_current};
+use crate::Joints;
+use crate::arm::Arm;
+use crate::error::IkError;
 use crate::fk::{Trig, flange_from_trig, to_isometry};
+use crate::pose::Xyzpr;
 use crate::pose::{Target, pitch_roll_of_rotation, rotation_from_pitch_roll};
-use crate::{Arm, IkError, Joints, Xyzpr};
 
 impl Arm {
     /// The closest pose this arm can reach exactly, and the angle (rad) the orientation was

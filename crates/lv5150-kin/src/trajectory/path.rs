@@ -5,9 +5,10 @@ use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Translation3, UnitQuaternion, Vector3};
 
+use crate::Joints;
 use crate::arm::Arm;
 use crate::error::PlanError;
-use crate::{Joints, Xyzpr};
+use crate::pose::Xyzpr;
 
 /// A path of tool poses parametrised by arc length `u ∈ [0, length]`.
 pub(super) trait Path {

@@ -17,11 +17,11 @@
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use super::{JointKind, Tree, UrdfModel, UrdfOptions, dh_frame, select};
+use crate::Joints;
+use crate::arm::{Arm, ArmSpec, DhParams, Direction, Joint, MotionLimits};
+use crate::chain::{ChainFit, SerialChain, UrdfFit};
+use crate::error::ModelError;
 use crate::error::UrdfError;
-use crate::{
-    Arm, ArmSpec, ChainFit, DhParams, Direction, Joint, Joints, ModelError, MotionLimits,
-    SerialChain, UrdfFit,
-};
 
 fn not_family(joint: &str, condition: impl Into<String>, value: f64) -> ModelError {
     ModelError::from(UrdfError::NotFamily {

@@ -1,7 +1,7 @@
 //! Reading a link's `<inertial>` (urdf-rs) into validated [`Inertial`] data.
 
-use crate::ModelError;
 use crate::dynamics::{Inertial, MAX_MASS, physical_problem, tensor};
+use crate::error::ModelError;
 use crate::error::UrdfError;
 
 /// The validated `<inertial>` of link `l` of `file`.

@@ -4,7 +4,7 @@
 
 use std::path::{Component, Path, PathBuf};
 
-use crate::ModelError;
+use crate::error::ModelError;
 use crate::error::UrdfError;
 
 /// Where mesh references may resolve to.

@@ -15,6 +15,7 @@
 //! transform are derived from the joint origins and axes. A model that is not of the family
 //! gets a [`ModelError`] naming the joint and the condition, never an approximation.
 
+mod dynamics;
 mod family;
 mod inertial;
 mod mesh;
@@ -25,8 +26,9 @@ mod tree;
 
 use std::path::{Path, PathBuf};
 
+use crate::arm::Arm;
+use crate::error::ModelError;
 use crate::error::UrdfError;
-use crate::{Arm, ModelError};
 
 pub use crate::dynamics::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
 pub use model::{

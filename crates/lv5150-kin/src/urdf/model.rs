@@ -5,7 +5,9 @@ use std::path::PathBuf;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::Inertial;
-use crate::{Arm, Joints, LinkFrames};
+use crate::Joints;
+use crate::arm::Arm;
+use crate::fk::LinkFrames;
 
 /// How to load a URDF.
 #[derive(Debug, Clone, PartialEq)]

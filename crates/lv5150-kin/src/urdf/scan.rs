@@ -8,7 +8,7 @@
 //! urdf-rs would report vaguely: unclosed or mismatched tags, a root that is not `<robot>`, a
 //! `<link>` or `<joint>` without a name, a joint of an unknown type.
 
-use crate::ModelError;
+use crate::error::ModelError;
 use crate::error::UrdfError;
 
 /// Largest URDF accepted (bytes).

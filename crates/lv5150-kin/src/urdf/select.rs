@@ -15,7 +15,7 @@
 //! 3. Driven joints below the fifth joint (a jaw, fingers) are the gripper joints.
 
 use super::{JointKind, Tree};
-use crate::ModelError;
+use crate::error::ModelError;
 use crate::error::UrdfError;
 
 /// The arm found in the tree.

@@ -10,8 +10,9 @@ use super::{
     Collision, Geometry, JointKind, Material, Mimic, MissingMesh, UrdfJoint, UrdfLink, Visual,
     inertial, mesh,
 };
+use crate::arm::{MAX_JOINT_MAGNITUDE, MAX_LENGTH};
+use crate::error::ModelError;
 use crate::error::UrdfError;
-use crate::{MAX_JOINT_MAGNITUDE, MAX_LENGTH, ModelError};
 
 /// The validated tree, links ordered parents first.
 pub(crate) struct Tree {
