@@ -18,6 +18,7 @@
 mod dynamics;
 mod family;
 mod inertial;
+mod joints;
 mod mesh;
 mod model;
 mod scan;

@@ -46,7 +46,6 @@ fn is_space(b: u8) -> bool {
 }
 
 /// Scans `text`; `Ok` when urdf-rs may parse it.
-#[allow(clippy::too_many_lines)] // one state machine reads best in one piece
 pub(crate) fn prescan(text: &str) -> Result<(), ModelError> {
     if text.len() as u64 > MAX_BYTES {
         return Err(ModelError::from(UrdfError::TooLarge {
@@ -55,14 +54,18 @@ pub(crate) fn prescan(text: &str) -> Result<(), ModelError> {
             max: MAX_BYTES,
         }));
     }
+    let mut scanner = Scanner {
+        text,
+        b: text.as_bytes(),
+        stack: Vec::new(),
+        elements: 0,
+        seen_root: false,
+    };
     let b = text.as_bytes();
-    let mut stack: Vec<&str> = Vec::new();
-    let mut elements: u64 = 0;
-    let mut seen_root = false;
     let mut i = 0;
     while i < b.len() {
         let lt = b[i..].iter().position(|&c| c == b'<').map(|p| p + i);
-        if seen_root && stack.is_empty() {
+        if scanner.seen_root && scanner.stack.is_empty() {
             // After </robot>: comments and white space only.
             let end = lt.unwrap_or(b.len());
             if let Some(k) = b[i..end].iter().position(|&c| !is_space(c)) {
@@ -75,76 +78,111 @@ pub(crate) fn prescan(text: &str) -> Result<(), ModelError> {
         let Some(lt) = lt else {
             break;
         };
+        i = scanner.markup(lt)?;
+    }
+    if let Some(open) = scanner.stack.last() {
+        return Err(syntax(format!("element <{open}> is never closed")));
+    }
+    if !scanner.seen_root {
+        return Err(syntax("no <robot> element: not XML, or empty".into()));
+    }
+    Ok(())
+}
+
+/// The scanner's state: the open elements, how many were seen, whether `<robot>` was.
+struct Scanner<'t> {
+    text: &'t str,
+    b: &'t [u8],
+    stack: Vec<&'t str>,
+    elements: u64,
+    seen_root: bool,
+}
+
+/// The attributes of a start tag that matter here, and how it ends.
+struct StartTag<'t> {
+    name: Option<&'t str>,
+    kind: Option<&'t str>,
+    self_closing: bool,
+    /// The byte after the tag.
+    end: usize,
+}
+
+impl<'t> Scanner<'t> {
+    /// The markup starting with the `<` at `lt`, checked; the byte after it.
+    fn markup(&mut self, lt: usize) -> Result<usize, ModelError> {
+        let b = self.b;
         let rest = &b[lt..];
         if rest.starts_with(b"<?") {
-            i = find(b, lt, b"?>")
+            return Ok(find(b, lt, b"?>")
                 .ok_or_else(|| syntax(format!("unterminated <? at byte {lt}")))?
-                + 2;
-            continue;
+                + 2);
         }
         if rest.starts_with(b"<!--") {
-            i = find(b, lt + 4, b"-->")
+            return Ok(find(b, lt + 4, b"-->")
                 .ok_or_else(|| syntax(format!("unterminated comment at byte {lt}")))?
-                + 3;
-            continue;
+                + 3);
         }
         if rest.starts_with(b"<![CDATA[") {
-            i = find(b, lt, b"]]>")
+            return Ok(find(b, lt, b"]]>")
                 .ok_or_else(|| syntax(format!("unterminated CDATA at byte {lt}")))?
-                + 3;
-            continue;
+                + 3);
         }
         if rest.starts_with(b"<!") {
             return Err(ModelError::from(UrdfError::Doctype { offset: lt }));
         }
         if rest.starts_with(b"</") {
-            let gt = find(b, lt, b">")
-                .ok_or_else(|| syntax(format!("unterminated closing tag at byte {lt}")))?;
-            let name = text[lt + 2..gt].trim();
-            match stack.pop() {
-                Some(open) if open == name => {}
-                Some(open) => {
-                    return Err(syntax(format!(
-                        "closing tag </{name}> at byte {lt} does not match <{open}>"
-                    )));
-                }
-                None => {
-                    return Err(syntax(format!(
-                        "closing tag </{name}> at byte {lt} without an open element"
-                    )));
-                }
-            }
-            i = gt + 1;
-            continue;
+            return self.closing_tag(lt);
         }
-        // A start tag: name, attributes, `>` or `/>`.
+        self.start_tag(lt)
+    }
+
+    /// A closing tag: it must close the innermost open element.
+    fn closing_tag(&mut self, lt: usize) -> Result<usize, ModelError> {
+        let gt = find(self.b, lt, b">")
+            .ok_or_else(|| syntax(format!("unterminated closing tag at byte {lt}")))?;
+        let name = self.text[lt + 2..gt].trim();
+        match self.stack.pop() {
+            Some(open) if open == name => Ok(gt + 1),
+            Some(open) => Err(syntax(format!(
+                "closing tag </{name}> at byte {lt} does not match <{open}>"
+            ))),
+            None => Err(syntax(format!(
+                "closing tag </{name}> at byte {lt} without an open element"
+            ))),
+        }
+    }
+
+    /// A start tag: name, attributes, `>` or `/>`, within the bounds, one `<robot>` at the
+    /// top, and links and joints that urdf-rs can name.
+    fn start_tag(&mut self, lt: usize) -> Result<usize, ModelError> {
+        let b = self.b;
         let mut j = lt + 1;
         while j < b.len() && !is_space(b[j]) && b[j] != b'>' && b[j] != b'/' {
             j += 1;
         }
-        let name = &text[lt + 1..j];
+        let name = &self.text[lt + 1..j];
         if name.is_empty() {
             return Err(syntax(format!(
                 "a '<' without an element name at byte {lt}"
             )));
         }
-        elements += 1;
-        if elements > MAX_ELEMENTS {
+        self.elements += 1;
+        if self.elements > MAX_ELEMENTS {
             return Err(ModelError::from(UrdfError::TooLarge {
                 what: "elements",
-                size: elements,
+                size: self.elements,
                 max: MAX_ELEMENTS,
             }));
         }
-        if stack.len() + 1 > MAX_DEPTH {
+        if self.stack.len() + 1 > MAX_DEPTH {
             return Err(ModelError::from(UrdfError::TooDeep {
-                depth: stack.len() + 1,
+                depth: self.stack.len() + 1,
                 max: MAX_DEPTH,
                 offset: lt,
             }));
         }
-        if stack.is_empty() {
-            if seen_root {
+        if self.stack.is_empty() {
+            if self.seen_root {
                 return Err(syntax(format!(
                     "a second top-level element <{name}> at byte {lt}"
                 )));
@@ -154,11 +192,28 @@ pub(crate) fn prescan(text: &str) -> Result<(), ModelError> {
                     "the top-level element is <{name}>, not <robot>"
                 )));
             }
-            seen_root = true;
+            self.seen_root = true;
         }
-        let mut attr_name: Option<&str> = None;
-        let mut attr_type: Option<&str> = None;
-        let self_closing;
+        let tag = self.attributes(name, lt, j)?;
+        // Direct children of <robot>: links and joints need names, joints a known type.
+        if self.stack.len() == 1 && (name == "link" || name == "joint") {
+            check_named(name, &tag, lt)?;
+        }
+        if !tag.self_closing {
+            self.stack.push(name);
+        }
+        Ok(tag.end)
+    }
+
+    /// The attributes of the tag `<name` (at `lt`) from byte `j`, to its end.
+    fn attributes(&self, name: &str, lt: usize, mut j: usize) -> Result<StartTag<'t>, ModelError> {
+        let (b, text) = (self.b, self.text);
+        let mut tag = StartTag {
+            name: None,
+            kind: None,
+            self_closing: false,
+            end: j,
+        };
         loop {
             while j < b.len() && is_space(b[j]) {
                 j += 1;
@@ -168,17 +223,16 @@ pub(crate) fn prescan(text: &str) -> Result<(), ModelError> {
                     return Err(syntax(format!("unterminated tag <{name}> at byte {lt}")));
                 }
                 Some(b'>') => {
-                    self_closing = false;
-                    j += 1;
-                    break;
+                    tag.end = j + 1;
+                    return Ok(tag);
                 }
                 Some(b'/') => {
                     if b.get(j + 1) != Some(&b'>') {
                         return Err(syntax(format!("stray '/' in <{name}> at byte {j}")));
                     }
-                    self_closing = true;
-                    j += 2;
-                    break;
+                    tag.self_closing = true;
+                    tag.end = j + 2;
+                    return Ok(tag);
                 }
                 Some(_) => {}
             }
@@ -221,47 +275,38 @@ pub(crate) fn prescan(text: &str) -> Result<(), ModelError> {
                 )));
             }
             match key {
-                "name" => attr_name = Some(value),
-                "type" => attr_type = Some(value),
+                "name" => tag.name = Some(value),
+                "type" => tag.kind = Some(value),
                 _ => {}
             }
             j = vend + 1;
         }
-        // Direct children of <robot>: links and joints need names, joints a known type.
-        if stack.len() == 1 && (name == "link" || name == "joint") {
-            let Some(n) = attr_name.filter(|n| !n.trim().is_empty()) else {
-                return Err(ModelError::from(UrdfError::MissingAttribute {
-                    element: name.to_owned(),
-                    attribute: "name",
-                    offset: lt,
-                }));
-            };
-            if name == "joint" {
-                let Some(t) = attr_type else {
-                    return Err(ModelError::from(UrdfError::MissingAttribute {
-                        element: name.to_owned(),
-                        attribute: "type",
-                        offset: lt,
-                    }));
-                };
-                if !JOINT_TYPES.contains(&t) {
-                    return Err(ModelError::from(UrdfError::UnknownJointType {
-                        joint: n.to_owned(),
-                        value: t.to_owned(),
-                    }));
-                }
-            }
-        }
-        if !self_closing {
-            stack.push(name);
-        }
-        i = j;
     }
-    if let Some(open) = stack.last() {
-        return Err(syntax(format!("element <{open}> is never closed")));
-    }
-    if !seen_root {
-        return Err(syntax("no <robot> element: not XML, or empty".into()));
+}
+
+/// A `<link>` or `<joint>` of `<robot>` (at `lt`) has a name; a joint a type URDF defines.
+fn check_named(element: &str, tag: &StartTag<'_>, lt: usize) -> Result<(), ModelError> {
+    let Some(n) = tag.name.filter(|n| !n.trim().is_empty()) else {
+        return Err(ModelError::from(UrdfError::MissingAttribute {
+            element: element.to_owned(),
+            attribute: "name",
+            offset: lt,
+        }));
+    };
+    if element == "joint" {
+        let Some(t) = tag.kind else {
+            return Err(ModelError::from(UrdfError::MissingAttribute {
+                element: element.to_owned(),
+                attribute: "type",
+                offset: lt,
+            }));
+        };
+        if !JOINT_TYPES.contains(&t) {
+            return Err(ModelError::from(UrdfError::UnknownJointType {
+                joint: n.to_owned(),
+                value: t.to_owned(),
+            }));
+        }
     }
     Ok(())
 }

@@ -4,11 +4,11 @@
 
 use std::collections::HashMap;
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
+use super::joints::{Names, check_mimic_cycles, joint};
 use super::{
-    Collision, Geometry, JointKind, Material, Mimic, MissingMesh, UrdfJoint, UrdfLink, Visual,
-    inertial, mesh,
+    Collision, Geometry, Material, MissingMesh, UrdfJoint, UrdfLink, Visual, inertial, mesh,
 };
 use crate::arm::{MAX_JOINT_MAGNITUDE, MAX_LENGTH};
 use crate::error::ModelError;
@@ -21,7 +21,7 @@ pub(crate) struct Tree {
     pub missing: Vec<MissingMesh>,
 }
 
-fn bad(element: String, field: &'static str, value: f64, condition: &str) -> ModelError {
+pub(super) fn bad(element: String, field: &'static str, value: f64, condition: &str) -> ModelError {
     ModelError::from(UrdfError::BadValue {
         element,
         field,
@@ -30,7 +30,7 @@ fn bad(element: String, field: &'static str, value: f64, condition: &str) -> Mod
     })
 }
 
-fn check_values(
+pub(super) fn check_values(
     element: &dyn Fn() -> String,
     field: &'static str,
     values: &[f64],
@@ -193,155 +193,6 @@ impl Tree {
     }
 }
 
-/// What a joint's checks look names up in.
-struct Names<'a> {
-    robot: &'a urdf_rs::Robot,
-    links: &'a HashMap<&'a str, usize>,
-    joints: &'a HashMap<&'a str, usize>,
-}
-
-/// One joint, checked: its links exist and it is the only parent of its child (recorded in
-/// `parent_of`), its origin, axis, limits and mimic are sane.
-#[allow(clippy::too_many_lines)] // the checks of one joint, in the order of its elements
-fn joint(
-    names: &Names<'_>,
-    ji: usize,
-    j: &urdf_rs::Joint,
-    parent_of: &mut [Option<usize>],
-) -> Result<UrdfJoint, ModelError> {
-    let (robot, link_index, joint_index) = (names.robot, names.links, names.joints);
-    let element = || format!("joint {:?}", j.name);
-    let find = |role: &'static str, link: &str| {
-        link_index.get(link).copied().ok_or_else(|| {
-            ModelError::from(UrdfError::DanglingJoint {
-                joint: j.name.clone(),
-                role,
-                link: link.to_owned(),
-            })
-        })
-    };
-    let parent = find("parent link", &j.parent.link)?;
-    let child = find("child link", &j.child.link)?;
-    if parent == child {
-        return Err(ModelError::from(UrdfError::Cycle {
-            link: j.child.link.clone(),
-        }));
-    }
-    if let Some(first) = parent_of[child] {
-        return Err(ModelError::from(UrdfError::TwoParents {
-            link: j.child.link.clone(),
-            first: robot.joints[first].name.clone(),
-            second: j.name.clone(),
-        }));
-    }
-    parent_of[child] = Some(ji);
-    let kind = match j.joint_type {
-        urdf_rs::JointType::Revolute => JointKind::Revolute,
-        urdf_rs::JointType::Continuous => JointKind::Continuous,
-        urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-        urdf_rs::JointType::Fixed => JointKind::Fixed,
-        urdf_rs::JointType::Floating => JointKind::Floating,
-        urdf_rs::JointType::Planar => JointKind::Planar,
-        urdf_rs::JointType::Spherical => JointKind::Spherical,
-    };
-    let parent_from_joint = pose(&element, &j.origin)?;
-    let axis = joint_axis(j, kind)?;
-    let (lower, upper) = match kind {
-        JointKind::Revolute | JointKind::Prismatic => {
-            let (lo, hi) = (j.limit.lower, j.limit.upper);
-            for (field, x) in [("limit lower", lo), ("limit upper", hi)] {
-                if x.is_nan() || (x.is_finite() && x.abs() > MAX_JOINT_MAGNITUDE) {
-                    return Err(bad(
-                        element(),
-                        field,
-                        x,
-                        &format!(
-                            "must be a number of at most {MAX_JOINT_MAGNITUDE:e} in magnitude, or infinite"
-                        ),
-                    ));
-                }
-            }
-            #[allow(clippy::float_cmp)] // urdf-rs gives exactly 0, 0 for a missing <limit>
-            if lo == hi {
-                return Err(ModelError::from(UrdfError::MissingLimits {
-                    joint: j.name.clone(),
-                    kind: kind.name(),
-                    value: lo,
-                }));
-            }
-            if lo > hi {
-                return Err(bad(
-                    element(),
-                    "limit lower",
-                    lo,
-                    &format!("must be below the upper limit {hi}"),
-                ));
-            }
-            (lo, hi)
-        }
-        JointKind::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
-        _ => (0.0, 0.0),
-    };
-    for (field, x) in [
-        ("limit velocity", j.limit.velocity),
-        ("limit acceleration", j.limit.acceleration),
-        ("limit effort", j.limit.effort),
-    ] {
-        // +inf is how urdf-rs reports a missing acceleration; a finite value above
-        // 1e6 (rad/s, m/s, per second) is no real joint's.
-        if x.is_nan() || x < 0.0 || (x.is_finite() && x > 1e6) {
-            return Err(bad(
-                element(),
-                field,
-                x,
-                "must be a number from 0 (not given) to 1e6",
-            ));
-        }
-    }
-    let mimic = match &j.mimic {
-        Some(m) => {
-            let joint = joint_index.get(m.joint.as_str()).copied().ok_or_else(|| {
-                ModelError::from(UrdfError::DanglingJoint {
-                    joint: j.name.clone(),
-                    role: "mimicked joint",
-                    link: m.joint.clone(),
-                })
-            })?;
-            let multiplier = m.multiplier.unwrap_or(1.0);
-            let offset = m.offset.unwrap_or(0.0);
-            check_values(&element, "mimic multiplier", &[multiplier], 1e6, false)?;
-            check_values(
-                &element,
-                "mimic offset",
-                &[offset],
-                MAX_JOINT_MAGNITUDE,
-                false,
-            )?;
-            Some(Mimic {
-                joint,
-                multiplier,
-                offset,
-            })
-        }
-        None => None,
-    };
-    Ok(UrdfJoint {
-        name: j.name.clone(),
-        kind,
-        parent,
-        child,
-        parent_from_joint,
-        axis,
-        lower,
-        upper,
-        velocity: j.limit.velocity,
-        acceleration: j.limit.acceleration,
-        effort: j.limit.effort,
-        mimic,
-        arm_joint: None,
-    })
-}
-
 /// The links in depth-first order from the one root (parents first); a cycle, a link not
 /// reached, or several roots are refused.
 fn link_order(
@@ -459,33 +310,6 @@ fn links(
     Ok((links, missing))
 }
 
-/// Refuses mimic joints that follow each other in a circle (no value would satisfy them).
-fn check_mimic_cycles(joints: &[UrdfJoint]) -> Result<(), ModelError> {
-    // 0: not visited, 1: on the current path, 2: done (leads to a joint that is not a mimic).
-    let mut state = vec![0u8; joints.len()];
-    for start in 0..joints.len() {
-        let mut path = Vec::new();
-        let mut i = start;
-        while state[i] == 0 {
-            state[i] = 1;
-            path.push(i);
-            match &joints[i].mimic {
-                Some(m) => i = m.joint,
-                None => break,
-            }
-        }
-        if state[i] == 1 && joints[i].mimic.is_some() && path.contains(&i) {
-            return Err(ModelError::from(UrdfError::MimicCycle {
-                joint: joints[i].name.clone(),
-            }));
-        }
-        for p in path {
-            state[p] = 2;
-        }
-    }
-    Ok(())
-}
-
 /// A resolved geometry, or `None` with the mesh listed in `missing` when its reference
 /// cannot be resolved (kinematics needs no mesh); other errors pass through.
 fn keep_missing(
@@ -533,26 +357,6 @@ fn keep_missing(
         reason,
     });
     Ok(None)
-}
-
-/// The unit axis of a joint: as given for a movable joint (URDF's default is x), refused
-/// when zero; ignored (x) for a fixed joint, whose axis means nothing.
-fn joint_axis(j: &urdf_rs::Joint, kind: JointKind) -> Result<Unit<Vector3<f64>>, ModelError> {
-    if !kind.is_single_dof() {
-        return Ok(Vector3::x_axis());
-    }
-    let a = j.axis.xyz.0;
-    let element = || format!("joint {:?}", j.name);
-    check_values(&element, "axis", &a, 1e6, false)?;
-    let v = Vector3::from(a);
-    let norm = v.norm();
-    if norm.is_nan() || norm <= 1e-9 {
-        return Err(ModelError::from(UrdfError::ZeroAxis {
-            joint: j.name.clone(),
-            axis: a,
-        }));
-    }
-    Ok(Unit::new_normalize(v))
 }
 
 /// Index of each name, refusing an empty name or one given twice (`element`: `link` or
