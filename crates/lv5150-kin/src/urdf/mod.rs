@@ -15,6 +15,7 @@
 //! transform are derived from the joint origins and axes. A model that is not of the family
 //! gets a [`ModelError`] naming the joint and the condition, never an approximation.
 
+mod dh_fit;
 mod dynamics;
 mod family;
 mod inertial;
