@@ -195,7 +195,7 @@ impl Default for MotionLimits {
     }
 }
 
-/// Everything that defines an arm, as plain data. [`Arm::new`] validates it.
+/// Everything that defines an arm, as plain data. [`Arm::new`](crate::Arm::new) validates it.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ArmSpec {
