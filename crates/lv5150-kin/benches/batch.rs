@@ -45,6 +45,29 @@ fn batch(c: &mut Criterion) {
     let home = arm.home();
     let (mut out, mut ok) = (vec![0.0; n * 5], vec![false; n]);
 
+    let mut poses = vec![0.0; n * POSE_LEN];
+    let mut g = c.benchmark_group("fk_10k");
+    g.sample_size(30);
+    g.bench_function("fk_matrix_loop_baseline", |b| {
+        b.iter(|| {
+            for (q, o) in qs.iter().zip(poses.chunks_exact_mut(POSE_LEN)) {
+                let m = arm.fk_matrix(black_box(q));
+                for r in 0..4 {
+                    for c in 0..4 {
+                        o[4 * r + c] = m[(r, c)];
+                    }
+                }
+            }
+        });
+    });
+    for threads in [1, 2] {
+        let p = pool(threads);
+        g.bench_function(format!("fk_batch_simd_{threads}_threads"), |b| {
+            b.iter(|| p.install(|| arm.fk_batch(black_box(&q), &mut poses)));
+        });
+    }
+    g.finish();
+
     let mut g = c.benchmark_group("batch_10k");
     g.sample_size(20);
     g.bench_function("ik_loop_baseline", |b| {

@@ -6,10 +6,13 @@
 //! With the default cargo feature `parallel` the rows are computed on rayon's current pool
 //! (the caller's, inside [`rayon::ThreadPool::install`]) in chunks of [`BATCH_CHUNK`] rows.
 //! A buffer of the wrong length is an error ([`ModelError::BufferLength`]), never a panic.
+//! FK of closed-form arms runs on SIMD lanes across rows (`batch/simd.rs`).
 
 use nalgebra::Matrix4;
 
 use crate::{Arm, IkOptions, Joints, ModelError};
+
+mod simd;
 
 /// Values of a joint row in the batch buffers.
 pub const JOINTS_LEN: usize = 5;
@@ -45,33 +48,60 @@ fn check_len(buffer: &'static str, len: usize, expected: usize) -> Result<(), Mo
     }
 }
 
-/// Runs `row(i, out_row, flag)` for every row of `out` (`width` values a row) and `flags`,
-/// in parallel chunks with the feature `parallel`.
-fn for_rows<T, F>(out: &mut [f64], flags: &mut [T], width: usize, row: F)
+/// Runs `chunk(first_row, out_chunk, flags_chunk)` over chunks of [`BATCH_CHUNK`] rows of
+/// `out` (`width` values a row) and `flags`: in parallel with the feature `parallel` when
+/// there is more than one chunk, on the calling thread otherwise (no pool round trip for a
+/// small batch).
+fn for_chunks<T, F>(out: &mut [f64], flags: &mut [T], width: usize, chunk: F)
 where
     T: Send,
-    F: Fn(usize, &mut [f64], &mut T) + Sync,
+    F: Fn(usize, &mut [f64], &mut [T]) + Sync,
 {
-    let chunk = |c: usize, out: &mut [f64], flags: &mut [T]| {
-        for (k, (o, f)) in out.chunks_exact_mut(width).zip(flags).enumerate() {
-            row(c * BATCH_CHUNK + k, o, f);
-        }
-    };
     #[cfg(feature = "parallel")]
-    {
+    if flags.len() > BATCH_CHUNK {
         use rayon::prelude::*;
         out.par_chunks_mut(BATCH_CHUNK * width)
             .zip(flags.par_chunks_mut(BATCH_CHUNK))
             .enumerate()
-            .for_each(|(c, (out, flags))| chunk(c, out, flags));
+            .for_each(|(c, (out, flags))| chunk(c * BATCH_CHUNK, out, flags));
+        return;
     }
-    #[cfg(not(feature = "parallel"))]
     for (c, (out, flags)) in out
         .chunks_mut(BATCH_CHUNK * width)
         .zip(flags.chunks_mut(BATCH_CHUNK))
         .enumerate()
     {
-        chunk(c, out, flags);
+        chunk(c * BATCH_CHUNK, out, flags);
+    }
+}
+
+/// Runs `row(i, out_row, flag)` for every row of `out` (`width` values a row) and `flags`,
+/// in chunks as [`for_chunks`].
+fn for_rows<T, F>(out: &mut [f64], flags: &mut [T], width: usize, row: F)
+where
+    T: Send,
+    F: Fn(usize, &mut [f64], &mut T) + Sync,
+{
+    for_chunks(out, flags, width, |first, out, flags| {
+        for (k, (o, f)) in out.chunks_exact_mut(width).zip(flags).enumerate() {
+            row(first + k, o, f);
+        }
+    });
+}
+
+/// The scalar FK of one joint row into one pose row: [`Arm::fk_matrix`], or NaN everywhere
+/// for a row with a value that is not finite.
+#[inline]
+fn fk_row(arm: &Arm, q: &[f64], out: &mut [f64]) {
+    if !q.iter().all(|v| v.is_finite()) {
+        out.fill(f64::NAN);
+        return;
+    }
+    let m = arm.fk_frame(&Joints::from_column_slice(q)).to_homogeneous();
+    for r in 0..4 {
+        for c in 0..4 {
+            out[4 * r + c] = m[(r, c)];
+        }
     }
 }
 
@@ -83,7 +113,12 @@ fn joints_at(q: &[f64], i: usize) -> Joints {
 
 impl Arm {
     /// FK of every joint row of `q` (`n × 5`, rad) into `out` (`n × 16`, row-major 4 × 4
-    /// `base_from_tool` matrices): [`Arm::fk_matrix`] row by row.
+    /// `base_from_tool` matrices): [`Arm::fk_matrix`] of every row, and NaN everywhere for a
+    /// row with a value that is not finite.
+    ///
+    /// The closed form runs four rows at a time on SIMD lanes (`wide::f64x4`; the same
+    /// formulas, so each value within a few ulps of [`Arm::fk_matrix`]'s); an arm whose FK is a
+    /// file's chain (a fitted URDF) runs row by row.
     ///
     /// ```
     /// use lv5150_kin::Arm;
@@ -104,14 +139,17 @@ impl Arm {
         let n = rows_of("q", q.len(), JOINTS_LEN)?;
         check_len("out", out.len(), n * POSE_LEN)?;
         let mut unit = vec![(); n];
-        for_rows(out, &mut unit, POSE_LEN, |i, o, ()| {
-            let m = self.fk_matrix(&joints_at(q, i));
-            for r in 0..4 {
-                for c in 0..4 {
-                    o[4 * r + c] = m[(r, c)];
-                }
-            }
-        });
+        if self.refined().is_some() {
+            for_rows(out, &mut unit, POSE_LEN, |i, o, ()| {
+                fk_row(self, &q[i * JOINTS_LEN..(i + 1) * JOINTS_LEN], o);
+            });
+        } else {
+            let kernel = simd::FkKernel::new(self);
+            for_chunks(out, &mut unit, POSE_LEN, |first, o, rows| {
+                let q = &q[first * JOINTS_LEN..(first + rows.len()) * JOINTS_LEN];
+                kernel.rows(q, o);
+            });
+        }
         Ok(())
     }
 

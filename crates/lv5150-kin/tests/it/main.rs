@@ -11,6 +11,7 @@
     reason = "test reports"
 )]
 
+mod batch;
 mod collision;
 mod common;
 mod dynamics;

@@ -1,0 +1,166 @@
+//! FK across poses, four at a time: the closed form of [`crate::fk`] on lanes of `f64x4`
+//! (structure of arrays), with `wide`'s vectorised `sin_cos`.
+//!
+//! `wide` picks its instructions when the crate is compiled: AVX (one 256-bit register a
+//! vector) when the build enables it (`-C target-cpu=native` or `target-feature=+avx`),
+//! otherwise pairs of SSE2 registers on x86-64, NEON on aarch64, simd128 on wasm32 when
+//! enabled, and plain scalar code anywhere else. Every group of four rows whose angles are
+//! not all finite and moderate (|θ| ≤ [`LANE_MAX_ANGLE`]) goes through the scalar
+//! [`Arm::fk_matrix`] instead, as do the last rows of a buffer that do not fill a group, and
+//! every arm whose FK is a file's chain (see [`Arm::fk_batch`]).
+
+use nalgebra::Matrix3;
+use wide::f64x4;
+
+use super::{JOINTS_LEN, POSE_LEN};
+use crate::Arm;
+
+/// Rows a vector holds.
+pub(super) const LANES: usize = 4;
+
+/// The largest angle (rad) a lane takes: the three-part range reduction of `sin_cos` is
+/// exact to an ulp far beyond it; past it (or for NaN and infinities) the group goes scalar.
+pub(super) const LANE_MAX_ANGLE: f64 = 1e5;
+
+/// A 3 × 3 matrix of lanes, row-major.
+type M3 = [[f64x4; 3]; 3];
+/// A 3-vector of lanes.
+type V3 = [f64x4; 3];
+
+/// The constant rotation and translation of a mount or a tool, splatted.
+#[derive(Clone, Copy)]
+struct Fixed {
+    r: M3,
+    t: V3,
+}
+
+impl Fixed {
+    fn of(m: &nalgebra::IsometryMatrix3<f64>) -> Fixed {
+        let r: &Matrix3<f64> = m.rotation.matrix();
+        Fixed {
+            r: std::array::from_fn(|i| std::array::from_fn(|j| f64x4::splat(r[(i, j)]))),
+            t: std::array::from_fn(|i| f64x4::splat(m.translation.vector[i])),
+        }
+    }
+}
+
+#[inline]
+fn mat_mul(a: &M3, b: &M3) -> M3 {
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
+    })
+}
+
+#[inline]
+fn mat_vec(a: &M3, v: &V3) -> V3 {
+    std::array::from_fn(|i| a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2])
+}
+
+/// The per-arm constants of the kernel.
+pub(super) struct FkKernel<'a> {
+    arm: &'a Arm,
+    signs: [f64x4; 5],
+    offsets: [f64x4; 5],
+    dh: [f64x4; 6],
+    mount: Option<Fixed>,
+    tool: Option<Fixed>,
+}
+
+impl<'a> FkKernel<'a> {
+    /// The kernel of a closed-form arm (the caller sends arms with a file's chain elsewhere).
+    pub(super) fn new(arm: &'a Arm) -> FkKernel<'a> {
+        let dh = arm.dh();
+        FkKernel {
+            arm,
+            signs: arm.signs.map(f64x4::splat),
+            offsets: arm.offsets.map(f64x4::splat),
+            dh: [dh.d1, dh.a1, dh.a2, dh.a3, dh.a4, dh.d5].map(f64x4::splat),
+            mount: arm.mount_m.as_ref().map(Fixed::of),
+            tool: arm.tool_m.as_ref().map(Fixed::of),
+        }
+    }
+
+    /// FK of the joint rows of `q` into the pose rows of `out` (as many rows in each).
+    pub(super) fn rows(&self, q: &[f64], out: &mut [f64]) {
+        let mut groups = q.chunks_exact(LANES * JOINTS_LEN);
+        let mut outs = out.chunks_exact_mut(LANES * POSE_LEN);
+        for (qg, og) in (&mut groups).zip(&mut outs) {
+            if !self.group(qg, og) {
+                for (qr, or) in qg
+                    .chunks_exact(JOINTS_LEN)
+                    .zip(og.chunks_exact_mut(POSE_LEN))
+                {
+                    super::fk_row(self.arm, qr, or);
+                }
+            }
+        }
+        for (qr, or) in groups
+            .remainder()
+            .chunks_exact(JOINTS_LEN)
+            .zip(outs.into_remainder().chunks_exact_mut(POSE_LEN))
+        {
+            super::fk_row(self.arm, qr, or);
+        }
+    }
+
+    /// Four rows at once; `false` (nothing written) when a lane's angle is not moderate.
+    #[inline]
+    fn group(&self, q: &[f64], out: &mut [f64]) -> bool {
+        let th: [f64x4; 5] = std::array::from_fn(|j| {
+            let v = f64x4::new(std::array::from_fn(|l| q[l * JOINTS_LEN + j]));
+            self.signs[j] * v + self.offsets[j]
+        });
+        let limit = f64x4::splat(LANE_MAX_ANGLE);
+        // NaN compares false, so it fails too.
+        if !th.iter().all(|t| t.abs().simd_le(limit).all()) {
+            return false;
+        }
+        let (s1, c1) = th[0].sin_cos();
+        let (s2, c2) = th[1].sin_cos();
+        let (s3, c3) = th[2].sin_cos();
+        let (s4, c4) = th[3].sin_cos();
+        let (s5, c5) = th[4].sin_cos();
+        let c23 = c2 * c3 - s2 * s3;
+        let s23 = s2 * c3 + c2 * s3;
+        let c234 = c23 * c4 - s23 * s4;
+        let s234 = s23 * c4 + c23 * s4;
+        let [d1, a1, a2, a3, a4, d5] = self.dh;
+        let radial = a1 + a2 * c2 + a3 * c23 + a4 * c234 + d5 * s234;
+        let height = d1 + a2 * s2 + a3 * s23 + a4 * s234 - d5 * c234;
+        let mut r: M3 = [
+            [
+                c1 * c5 * c234 + s1 * s5,
+                s1 * c5 - c1 * s5 * c234,
+                c1 * s234,
+            ],
+            [
+                s1 * c5 * c234 - c1 * s5,
+                -(s1 * s5 * c234) - c1 * c5,
+                s1 * s234,
+            ],
+            [c5 * s234, -(s5 * s234), -c234],
+        ];
+        let mut p: V3 = [c1 * radial, s1 * radial, height];
+        if let Some(m) = &self.mount {
+            let mp = mat_vec(&m.r, &p);
+            p = std::array::from_fn(|i| mp[i] + m.t[i]);
+            r = mat_mul(&m.r, &r);
+        }
+        if let Some(t) = &self.tool {
+            let rt = mat_vec(&r, &t.t);
+            p = std::array::from_fn(|i| p[i] + rt[i]);
+            r = mat_mul(&r, &t.r);
+        }
+        let r = r.map(|row| row.map(f64x4::to_array));
+        let p = p.map(f64x4::to_array);
+        for (l, o) in out.chunks_exact_mut(POSE_LEN).enumerate() {
+            o.copy_from_slice(&[
+                r[0][0][l], r[0][1][l], r[0][2][l], p[0][l], //
+                r[1][0][l], r[1][1][l], r[1][2][l], p[1][l], //
+                r[2][0][l], r[2][1][l], r[2][2][l], p[2][l], //
+                0.0, 0.0, 0.0, 1.0,
+            ]);
+        }
+        true
+    }
+}
