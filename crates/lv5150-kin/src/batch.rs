@@ -12,6 +12,7 @@ use nalgebra::Matrix4;
 
 use crate::{Arm, IkOptions, Joints, ModelError};
 
+pub(crate) mod lanes;
 mod simd;
 
 /// Values of a joint row in the batch buffers.

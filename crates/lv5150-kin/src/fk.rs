@@ -25,13 +25,14 @@ pub(crate) struct Trig {
 impl Trig {
     #[inline]
     pub(crate) fn from_thetas(t: &[f64; 5]) -> Trig {
-        // The pure-Rust libm's sincos inlines and skips the system libm's floating-point
-        // environment handling; it is within 1 ulp like the system one.
-        let (s1, c1) = libm::sincos(t[0]);
-        let (s2, c2) = libm::sincos(t[1]);
-        let (s3, c3) = libm::sincos(t[2]);
-        let (s4, c4) = libm::sincos(t[3]);
-        let (s5, c5) = libm::sincos(t[4]);
+        // The branch-free polynomial of the batch kernels (within two ulps of libm's), so
+        // that a batch row equals the one-pose FK to the bit.
+        let sc = crate::batch::lanes::sin_cos;
+        let (s1, c1) = sc(t[0]);
+        let (s2, c2) = sc(t[1]);
+        let (s3, c3) = sc(t[2]);
+        let (s4, c4) = sc(t[3]);
+        let (s5, c5) = sc(t[4]);
         let c23 = c2 * c3 - s2 * s3;
         let s23 = s2 * c3 + c2 * s3;
         Trig {

@@ -478,6 +478,13 @@ impl PyArm {
     /// >>> arm.fk(np.zeros((2, 3, 5))).shape
     /// (2, 3, 4, 4)
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        if let Ok(one) = q.cast::<PyArray1<f64>>()
+            && one.shape() == [5]
+        {
+            let q = crate::convert::joints_in_place(q, "q")?;
+            check_finite(q.as_slice(), "q")?;
+            return Ok(frame_to_py(py, &self.arm.fk_frame(&q))?.into_any());
+        }
         let array = float_array(q, "q")?;
         if array.shape() == [5] {
             let q = Joints::from_iterator(array.as_array().iter().copied());
@@ -554,8 +561,11 @@ impl PyArm {
         current: Option<&Bound<'py, PyAny>>,
         check_collisions: bool,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let target = pose(T, "T")?;
-        let current = current_or_home(&self.arm, current)?;
+        let target = crate::convert::pose_in_place(T, "T")?;
+        let current = match current {
+            Some(c) => crate::convert::joints_in_place(c, "current")?,
+            None => self.arm.home(),
+        };
         let options = IkOptions { check_collisions };
         Self::solution_to_py(py, self.arm.ik_with(&target, &current, options))
     }

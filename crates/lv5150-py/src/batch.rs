@@ -1,7 +1,7 @@
 //! The batch functions: leading dimensions broadcast by numpy's rules, rows computed by the
 //! core without the GIL, in parallel when the batch is large enough to gain from it.
 
-use lv5150_kin::{Arm, Joints};
+use lv5150_kin::{Arm, IkOptions, JOINTS_LEN, Joints, POSE_LEN};
 use numpy::ndarray::{ArrayView2, ArrayView3};
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::intern;
@@ -9,7 +9,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
 
-use crate::convert::{float_array, joints_row, pose_row, poses, rows, shape_str, write_frame};
+use crate::convert::{float_array, joints_row, pose_row, poses, rows, shape_str};
 use crate::error::value_error;
 use crate::parallel::{CHUNK, SLICE, pool};
 
@@ -188,7 +188,8 @@ fn shaped<'py, T: numpy::Element>(
     Ok(PyArray1::from_vec(py, values).reshape(shape)?.into_any())
 }
 
-/// FK of q (..., 5): (..., 4, 4); rows with NaN or infinities give NaN matrices.
+/// FK of q (..., 5): (..., 4, 4); rows with NaN or infinities give NaN matrices. The core's
+/// [`Arm::fk_batch`] over the array's memory (copied only when it is not float64 C order).
 pub(crate) fn fk_batch<'py>(
     py: Python<'py>,
     arm: &Arm,
@@ -196,22 +197,69 @@ pub(crate) fn fk_batch<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let q = Batched::new(q, "q", &[5])?;
     let lead = q.lead.clone();
-    let flat = q.flat(&lead, &[5])?;
-    let qs = rows(flat.as_array(), "q", 5)?;
-    let n = qs.nrows();
-    let mut out = buffer(n, 16, 0.0)?;
-    let mut finite = buffer(n, 1, false)?;
-    fill_rows(py, &mut out, &mut finite, 16, |i, row| {
-        let q = joints_row(&qs, i);
-        if q.iter().all(|v| v.is_finite()) {
-            write_frame(&arm.fk_frame(&q), row);
-            true
-        } else {
-            row.fill(f64::NAN);
-            false
-        }
+    let flat = contiguous(q.flat(&lead, &[5])?)?;
+    let qs = slice_of(&flat, "q")?;
+    let n = qs.len() / JOINTS_LEN;
+    let mut out = buffer(n, POSE_LEN, 0.0)?;
+    let mut unit = vec![(); n];
+    sliced(py, n, &mut out, &mut unit, POSE_LEN, |first, out, _| {
+        let rows = out.len() / POSE_LEN;
+        arm.fk_batch(&qs[first * JOINTS_LEN..(first + rows) * JOINTS_LEN], out)
+            .map(|()| 0)
     })?;
     shaped(py, out, &lead, &[4, 4])
+}
+
+/// An array in C order: itself when it is, a copy otherwise.
+fn contiguous(array: PyReadonlyArrayDyn<'_, f64>) -> PyResult<PyReadonlyArrayDyn<'_, f64>> {
+    if array.is_c_contiguous() {
+        return Ok(array);
+    }
+    let py = array.py();
+    let np = py.import(intern!(py, "numpy"))?;
+    Ok(np
+        .call_method1(intern!(py, "ascontiguousarray"), (array.as_any(),))?
+        .cast_into::<PyArrayDyn<f64>>()?
+        .readonly())
+}
+
+/// The values of a C-order array.
+fn slice_of<'a>(array: &'a PyReadonlyArrayDyn<'_, f64>, what: &str) -> PyResult<&'a [f64]> {
+    array
+        .as_slice()
+        .map_err(|e| value_error(format!("{what}: {e}")))
+}
+
+/// Runs `run(first_row, out_rows, flags)` over slices of [`SLICE`] rows of `out` (`width`
+/// values a row) and `flags` without the GIL, on the pool of [`pool`] when the batch has
+/// more than one chunk, with a look at Python's signals between slices, so that Ctrl-C
+/// (`KeyboardInterrupt`) stops a long batch within one slice (tens of ms).
+fn sliced<T, F>(
+    py: Python<'_>,
+    n: usize,
+    out: &mut [f64],
+    flags: &mut [T],
+    width: usize,
+    run: F,
+) -> PyResult<()>
+where
+    T: Send,
+    F: Fn(usize, &mut [f64], &mut [T]) -> Result<usize, lv5150_kin::ModelError> + Sync,
+{
+    let pool = if n > CHUNK { Some(pool()?) } else { None };
+    for (s, (out_s, flags_s)) in out
+        .chunks_mut(SLICE * width)
+        .zip(flags.chunks_mut(SLICE))
+        .enumerate()
+    {
+        py.detach(|| match &pool {
+            Some(pool) => pool.install(|| run(s * SLICE, out_s, flags_s)),
+            None => run(s * SLICE, out_s, flags_s),
+        })
+        .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
+        py.check_signals()?;
+    }
+    Ok(())
 }
 
 /// The poses and configurations of a batch IK call, broadcast against each other.
@@ -264,7 +312,7 @@ impl<'py> IkInputs<'py> {
 }
 
 /// IK of T (..., 4, 4) from current (5,) or (..., 5): q (..., 5) (NaN rows where not solved)
-/// and ok (...).
+/// and ok (...). The core's [`Arm::ik_batch`] over the arrays' memory.
 pub(crate) fn ik_batch<'py>(
     py: Python<'py>,
     arm: &Arm,
@@ -272,18 +320,31 @@ pub(crate) fn ik_batch<'py>(
     current: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<IkBatch<'py>> {
     let inputs = IkInputs::new(arm, t, current)?;
-    let (targets, currents) = inputs.views()?;
-    let n = targets.shape()[0];
-    let mut q = buffer(n, 5, f64::NAN)?;
+    let targets = contiguous(inputs.targets.clone())?;
+    let targets = slice_of(&targets, "T")?;
+    let currents = inputs.currents.clone().map(contiguous).transpose()?;
+    let currents = match &currents {
+        Some(c) => slice_of(c, "current")?,
+        None => inputs.one.as_slice(),
+    };
+    let shared = currents.len() == JOINTS_LEN;
+    let n = targets.len() / POSE_LEN;
+    let mut q = buffer(n, JOINTS_LEN, f64::NAN)?;
     let mut ok = buffer(n, 1, false)?;
-    fill_rows(py, &mut q, &mut ok, 5, |i, row| {
-        match arm.ik(&pose_row(&targets, i), &currents.get(i)) {
-            Ok(solution) => {
-                row.copy_from_slice(solution.q.as_slice());
-                true
-            }
-            Err(_) => false,
-        }
+    sliced(py, n, &mut q, &mut ok, JOINTS_LEN, |first, q, ok| {
+        let rows = ok.len();
+        let current = if shared {
+            currents
+        } else {
+            &currents[first * JOINTS_LEN..(first + rows) * JOINTS_LEN]
+        };
+        arm.ik_batch(
+            &targets[first * POSE_LEN..(first + rows) * POSE_LEN],
+            current,
+            IkOptions::default(),
+            q,
+            ok,
+        )
     })?;
     Ok((
         shaped(py, q, &inputs.lead, &[5])?,

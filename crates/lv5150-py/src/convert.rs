@@ -154,6 +154,37 @@ pub(crate) fn pose(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Matrix4<f64>>
     Ok(Matrix4::from_fn(|r, c| view[[r, c]]))
 }
 
+/// A `(4, 4)` pose read in place, element by element, when `obj` is a float64 array of that
+/// shape (any strides): no conversion, no copy of the array, no borrow bookkeeping, no
+/// allocation. Anything else goes through [`pose`].
+pub(crate) fn pose_in_place(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Matrix4<f64>> {
+    if let Ok(array) = obj.cast::<PyArray2<f64>>()
+        && array.shape() == [4, 4]
+    {
+        let mut m = Matrix4::zeros();
+        for r in 0..4 {
+            for c in 0..4 {
+                m[(r, c)] = array.get_owned([r, c]).unwrap_or(f64::NAN);
+            }
+        }
+        return Ok(m);
+    }
+    pose(obj, what)
+}
+
+/// Five joint values read in place as [`pose_in_place`] when `obj` is a float64 array of
+/// shape `(5,)`; anything else goes through [`joints`].
+pub(crate) fn joints_in_place(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Joints> {
+    if let Ok(array) = obj.cast::<PyArray1<f64>>()
+        && array.shape() == [5]
+    {
+        return Ok(Joints::from_fn(|i, _| {
+            array.get_owned([i]).unwrap_or(f64::NAN)
+        }));
+    }
+    joints(obj, what)
+}
+
 /// A position, shape `(3,)`. The core checks its values.
 pub(crate) fn vector3(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vector3<f64>> {
     let array = float_array(obj, what)?;

@@ -12,9 +12,9 @@ use pyo3::PyResult;
 use pyo3::exceptions::PyRuntimeError;
 use rayon::ThreadPool;
 
-/// Poses per parallel task: large enough that scheduling costs nothing, small enough to
-/// balance two to a few dozen cores.
-pub(crate) const CHUNK: usize = 512;
+/// Poses per parallel task: the core's batch chunk (a batch of one chunk runs on the calling
+/// thread, without the pool).
+pub(crate) const CHUNK: usize = lv5150_kin::BATCH_CHUNK;
 
 /// Rows solved between two checks for Python signals (a multiple of [`CHUNK`]): about 30 ms
 /// of IK on two cores, so a `KeyboardInterrupt` stops a long batch promptly.

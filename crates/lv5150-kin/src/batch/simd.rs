@@ -1,26 +1,24 @@
 //! FK across poses, four at a time: the closed form of [`crate::fk`] on lanes of `f64x4`
-//! (structure of arrays), with `wide`'s vectorised `sin_cos`.
+//! (structure of arrays), with the `sin_cos` of [`super::lanes`] that the scalar FK uses too,
+//! so that every row equals [`Arm::fk_matrix`] to the bit.
 //!
 //! `wide` picks its instructions when the crate is compiled: AVX (one 256-bit register a
 //! vector) when the build enables it (`-C target-cpu=native` or `target-feature=+avx`),
 //! otherwise pairs of SSE2 registers on x86-64, NEON on aarch64, simd128 on wasm32 when
 //! enabled, and plain scalar code anywhere else. Every group of four rows whose angles are
-//! not all finite and moderate (|θ| ≤ [`LANE_MAX_ANGLE`]) goes through the scalar
+//! not all finite and moderate (|θ| ≤ [`MAX_ANGLE`]) goes through the scalar
 //! [`Arm::fk_matrix`] instead, as do the last rows of a buffer that do not fill a group, and
 //! every arm whose FK is a file's chain (see [`Arm::fk_batch`]).
 
 use nalgebra::Matrix3;
 use wide::f64x4;
 
+use super::lanes::{MAX_ANGLE, sin_cos_poly};
 use super::{JOINTS_LEN, POSE_LEN};
 use crate::Arm;
 
 /// Rows a vector holds.
 pub(super) const LANES: usize = 4;
-
-/// The largest angle (rad) a lane takes: the three-part range reduction of `sin_cos` is
-/// exact to an ulp far beyond it; past it (or for NaN and infinities) the group goes scalar.
-pub(super) const LANE_MAX_ANGLE: f64 = 1e5;
 
 /// A 3 × 3 matrix of lanes, row-major.
 type M3 = [[f64x4; 3]; 3];
@@ -110,16 +108,16 @@ impl<'a> FkKernel<'a> {
             let v = f64x4::new(std::array::from_fn(|l| q[l * JOINTS_LEN + j]));
             self.signs[j] * v + self.offsets[j]
         });
-        let limit = f64x4::splat(LANE_MAX_ANGLE);
+        let limit = f64x4::splat(MAX_ANGLE);
         // NaN compares false, so it fails too.
         if !th.iter().all(|t| t.abs().simd_le(limit).all()) {
             return false;
         }
-        let (s1, c1) = th[0].sin_cos();
-        let (s2, c2) = th[1].sin_cos();
-        let (s3, c3) = th[2].sin_cos();
-        let (s4, c4) = th[3].sin_cos();
-        let (s5, c5) = th[4].sin_cos();
+        let (s1, c1) = sin_cos_poly(th[0]);
+        let (s2, c2) = sin_cos_poly(th[1]);
+        let (s3, c3) = sin_cos_poly(th[2]);
+        let (s4, c4) = sin_cos_poly(th[3]);
+        let (s5, c5) = sin_cos_poly(th[4]);
         let c23 = c2 * c3 - s2 * s3;
         let s23 = s2 * c3 + c2 * s3;
         let c234 = c23 * c4 - s23 * s4;

@@ -5,13 +5,13 @@ use proptest::prelude::*;
 
 use crate::common::family_member;
 
-/// The largest elementwise difference between `fk_batch`'s rows and `fk_matrix`, and whether
-/// every row with a value that is not finite is NaN everywhere.
-fn fk_batch_against_scalar(arm: &Arm, q: &[f64]) -> f64 {
+/// How many values of `fk_batch`'s rows differ from `fk_matrix`'s in any bit; a row with a
+/// value that is not finite must be NaN everywhere.
+fn fk_batch_against_scalar(arm: &Arm, q: &[f64]) -> usize {
     let n = q.len() / 5;
     let mut out = vec![0.0; n * POSE_LEN];
     arm.fk_batch(q, &mut out).unwrap();
-    let mut worst: f64 = 0.0;
+    let mut differ = 0;
     for i in 0..n {
         let row = &q[5 * i..5 * i + 5];
         let got = &out[POSE_LEN * i..POSE_LEN * (i + 1)];
@@ -19,14 +19,14 @@ fn fk_batch_against_scalar(arm: &Arm, q: &[f64]) -> f64 {
             let m = arm.fk_matrix(&Joints::from_column_slice(row));
             for r in 0..4 {
                 for c in 0..4 {
-                    worst = worst.max((got[4 * r + c] - m[(r, c)]).abs());
+                    differ += usize::from(got[4 * r + c].to_bits() != m[(r, c)].to_bits());
                 }
             }
         } else {
             assert!(got.iter().all(|v| v.is_nan()), "row {i}: {got:?}");
         }
     }
-    worst
+    differ
 }
 
 /// Joint rows from a splitmix64 stream: within ±`span`, with every 97th row carrying a NaN,
@@ -48,20 +48,18 @@ fn rows(n: usize, span: f64, seed: u64) -> Vec<f64> {
 }
 
 #[test]
-fn simd_fk_batch_equals_fk_matrix_on_the_lab_volt() {
+fn simd_fk_batch_equals_fk_matrix_to_the_bit_on_the_lab_volt() {
     let arm = Arm::lab_volt_5150();
     // Not a multiple of four: the last rows go scalar.
     let q = rows(20_003, 4.0 * std::f64::consts::PI, 1);
-    let worst = fk_batch_against_scalar(&arm, &q);
-    assert!(worst <= 1e-15, "{worst:e}");
+    assert_eq!(fk_batch_against_scalar(&arm, &q), 0);
 }
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
     #[test]
-    fn simd_fk_batch_equals_fk_matrix_on_the_family(arm in family_member(), seed in any::<u64>()) {
+    fn simd_fk_batch_equals_fk_matrix_to_the_bit_on_the_family(arm in family_member(), seed in any::<u64>()) {
         let q = rows(1_001, 10.0, seed);
-        let worst = fk_batch_against_scalar(&arm, &q);
-        prop_assert!(worst <= 1e-14, "{worst:e}");
+        prop_assert_eq!(fk_batch_against_scalar(&arm, &q), 0);
     }
 }

@@ -1,0 +1,210 @@
+//! `sin_cos` written once for a scalar `f64` and for a vector of lanes (`wide::f64x4`), with
+//! the same operations in the same order and no fused multiply-add, so that a lane gives
+//! the bits the scalar call gives: the batch kernels equal the one-pose calls to the bit.
+//!
+//! The method is the classic one (Cody–Waite reduction by π/2 in three parts, then the
+//! minimax polynomials of Cephes' `sin` and `cos` on [−π/4, π/4]), branch-free: the quadrant
+//! is found with float operations only, so that it vectorises on plain SSE2. Within
+//! [`MAX_ANGLE`] it is within an ulp or two of libm's; past it (and for NaN and infinities),
+//! the scalar call is libm's and a vector of lanes is sent to the scalar path by its caller.
+
+use std::ops::{Add, Mul, Neg, Sub};
+
+use wide::f64x4;
+
+/// The largest |angle| (rad) the polynomial path takes: the reduction's product of the
+/// quadrant by the first part of π/2 (24 significant bits) stays exact far beyond it.
+pub(crate) const MAX_ANGLE: f64 = 1e5;
+
+/// A float or a vector of floats, with masks for comparisons.
+pub(crate) trait Lane:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
+{
+    /// The result of a comparison.
+    type Mask: Copy;
+    fn splat(v: f64) -> Self;
+    fn abs(self) -> Self;
+    fn eq(self, other: Self) -> Self::Mask;
+    fn lt(self, other: Self) -> Self::Mask;
+    fn le(self, other: Self) -> Self::Mask;
+    fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    fn xor(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
+}
+
+impl Lane for f64 {
+    type Mask = bool;
+    #[inline]
+    fn splat(v: f64) -> Self {
+        v
+    }
+    #[inline]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline]
+    fn eq(self, other: Self) -> bool {
+        self == other
+    }
+    #[inline]
+    fn lt(self, other: Self) -> bool {
+        self < other
+    }
+    #[inline]
+    fn le(self, other: Self) -> bool {
+        self <= other
+    }
+    #[inline]
+    fn or(a: bool, b: bool) -> bool {
+        a | b
+    }
+    #[inline]
+    fn xor(a: bool, b: bool) -> bool {
+        a ^ b
+    }
+    #[inline]
+    fn select(mask: bool, yes: Self, no: Self) -> Self {
+        if mask { yes } else { no }
+    }
+}
+
+impl Lane for f64x4 {
+    type Mask = f64x4;
+    #[inline]
+    fn splat(v: f64) -> Self {
+        f64x4::splat(v)
+    }
+    #[inline]
+    fn abs(self) -> Self {
+        f64x4::abs(self)
+    }
+    #[inline]
+    fn eq(self, other: Self) -> f64x4 {
+        self.simd_eq(other)
+    }
+    #[inline]
+    fn lt(self, other: Self) -> f64x4 {
+        self.simd_lt(other)
+    }
+    #[inline]
+    fn le(self, other: Self) -> f64x4 {
+        self.simd_le(other)
+    }
+    #[inline]
+    fn or(a: f64x4, b: f64x4) -> f64x4 {
+        a | b
+    }
+    #[inline]
+    fn xor(a: f64x4, b: f64x4) -> f64x4 {
+        a ^ b
+    }
+    #[inline]
+    fn select(mask: f64x4, yes: Self, no: Self) -> Self {
+        mask.select(yes, no)
+    }
+}
+
+/// Rounds a value in `[0, 2^51)` to the nearest integer (ties to even) by the magic-number
+/// addition: exact, and two plain additions on every target.
+#[inline]
+fn round_small<L: Lane>(z: L) -> L {
+    let magic = L::splat(6_755_399_441_055_744.0); // 1.5 · 2^52
+    (z + magic) - magic
+}
+
+/// `(sin x, cos x)` for |x| ≤ [`MAX_ANGLE`] (see the module documentation).
+#[inline]
+#[allow(clippy::excessive_precision)] // the constants as published, rounded by the compiler
+pub(crate) fn sin_cos_poly<L: Lane>(x: L) -> (L, L) {
+    // π/2 in three parts: the first two with trailing zero bits, so y·part is exact.
+    const DP1: f64 = 7.853_981_554_508_209_228_515_625E-1 * 2.0;
+    const DP2: f64 = 7.946_627_356_147_928_367_14E-9 * 2.0;
+    const DP3: f64 = 3.061_616_997_868_382_943_07E-17 * 2.0;
+    const S: [f64; 6] = [
+        -1.666_666_666_666_663_072_95E-1,
+        8.333_333_333_322_118_588_78E-3,
+        -1.984_126_982_958_953_859_96E-4,
+        2.755_731_362_138_572_452_13E-6,
+        -2.505_074_776_285_780_728_66E-8,
+        1.589_623_015_765_465_680_60E-10,
+    ];
+    const C: [f64; 6] = [
+        4.166_666_666_666_659_292_18E-2,
+        -1.388_888_888_887_305_641_16E-3,
+        2.480_158_728_885_170_453_48E-5,
+        -2.755_731_417_929_673_881_12E-7,
+        2.087_570_084_197_473_167_78E-9,
+        -1.135_853_652_138_768_173_00E-11,
+    ];
+    let xa = x.abs();
+    let y = round_small(xa * L::splat(std::f64::consts::FRAC_2_PI));
+    let r = ((xa - y * L::splat(DP1)) - y * L::splat(DP2)) - y * L::splat(DP3);
+    // The quadrant y mod 4 with float operations: ⌊y/4⌋ is y/4 − 3/8 rounded (no ties).
+    let m = y - L::splat(4.0) * round_small(y * L::splat(0.25) - L::splat(0.375));
+    let r2 = r * r;
+    let horner = |k: &[f64; 6]| {
+        let mut p = L::splat(k[5]);
+        for &c in k[..5].iter().rev() {
+            p = p * r2 + L::splat(c);
+        }
+        p
+    };
+    let s = r + r * r2 * horner(&S);
+    let c = (L::splat(1.0) - L::splat(0.5) * r2) + r2 * r2 * horner(&C);
+    let one = m.eq(L::splat(1.0));
+    let swap = L::or(one, m.eq(L::splat(3.0)));
+    let sin_negative = L::xor(L::splat(2.0).le(m), x.lt(L::splat(0.0)));
+    let cos_negative = L::or(one, m.eq(L::splat(2.0)));
+    let sin = L::select(swap, c, s);
+    let cos = L::select(swap, s, c);
+    (
+        L::select(sin_negative, -sin, sin),
+        L::select(cos_negative, -cos, cos),
+    )
+}
+
+/// `(sin x, cos x)` of one angle: the polynomial within [`MAX_ANGLE`], libm's beyond (and
+/// for NaN and infinities). The closed-form FK's trig, so that the batch kernels equal it.
+#[inline]
+pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
+    if x.abs() <= MAX_ANGLE {
+        sin_cos_poly(x)
+    } else {
+        libm::sincos(x)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn within_two_ulps_of_libm_and_lanes_equal_the_scalar() {
+        let mut worst: f64 = 0.0;
+        let n = 200_000_u32;
+        for i in 0..n {
+            // Dense near zero and the quadrant edges, then out to MAX_ANGLE.
+            let t = f64::from(i) / f64::from(n);
+            let x = if i % 2 == 0 {
+                8.0 * t - 4.0
+            } else {
+                MAX_ANGLE * (2.0 * t - 1.0)
+            };
+            for x in [x, x * std::f64::consts::FRAC_PI_4, -x] {
+                let (s, c) = sin_cos(x);
+                let (ls, lc) = libm::sincos(x);
+                worst = worst.max((s - ls).abs()).max((c - lc).abs());
+                let (vs, vc) = sin_cos_poly(f64x4::new([x, -x, 0.5 * x, x + 1.0]));
+                let v = [x, -x, 0.5 * x, x + 1.0];
+                for (l, &x) in v.iter().enumerate() {
+                    let (es, ec) = sin_cos(x);
+                    assert_eq!(vs.to_array()[l].to_bits(), es.to_bits(), "sin {x}");
+                    assert_eq!(vc.to_array()[l].to_bits(), ec.to_bits(), "cos {x}");
+                }
+            }
+        }
+        assert!(worst <= 2.5e-16, "{worst:e}");
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        assert!(sin_cos(f64::NAN).0.is_nan());
+    }
+}
