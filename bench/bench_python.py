@@ -72,6 +72,65 @@ def fk_numpy(q: np.ndarray) -> np.ndarray:
     return T
 
 
+def ik_numpy(T: np.ndarray, current: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """The four-branch closed form of the Lab-Volt (shoulder front/back x elbow up/down),
+    vectorised: each branch's joints moved by whole turns to the value nearest `current`,
+    kept when within the limits, the least displacement chosen. No special cases (base
+    axis, stretched elbow, off-plane approach): what a user writes in 40 lines."""
+    n, o, a, p = T[:, :3, 0], T[:, :3, 1], T[:, :3, 2], T[:, :3, 3]
+    t1 = np.arctan2(p[:, 1], p[:, 0])
+    best_q = np.full((len(T), 5), np.nan)
+    best_d = np.full(len(T), np.inf)
+    for back in (False, True):
+        th1 = t1 + np.pi if back else t1
+        c1, s1 = np.cos(th1), np.sin(th1)
+        th5 = np.arctan2(n[:, 0] * s1 - n[:, 1] * c1, o[:, 0] * s1 - o[:, 1] * c1)
+        c234, s234 = -a[:, 2], a[:, 0] * c1 + a[:, 1] * s1
+        th234 = np.arctan2(s234, c234)
+        x = p[:, 0] * c1 + p[:, 1] * s1 - D5 * s234
+        z = p[:, 2] - D1 + D5 * c234
+        c3 = (x * x + z * z - A2 * A2 - A3 * A3) / (2 * A2 * A3)
+        reach = np.abs(c3) <= 1.0
+        for elbow in (-1.0, 1.0):
+            th3 = elbow * np.arccos(np.clip(c3, -1.0, 1.0))
+            th2 = np.arctan2(z, x) - np.arctan2(A3 * np.sin(th3), A2 + A3 * np.cos(th3))
+            q = np.stack([th1, th2, th3, th234 - th2 - th3, th5], axis=1)
+            q = q + 2 * np.pi * np.round((current - q) / (2 * np.pi))
+            ok = reach & np.all((q >= lower - 1e-9) & (q <= upper + 1e-9), axis=1)
+            d = np.where(ok, np.abs(q - current).sum(axis=1), np.inf)
+            better = d < best_d
+            best_q[better], best_d[better] = q[better], d[better]
+    return best_q, np.isfinite(best_d)
+
+
+def threads_probe(poses: int, repeats: int) -> float:
+    """ik_batch ns per pose in this process (run with RAYON_NUM_THREADS set)."""
+    arm = lv5150.Arm.lab_volt_5150()
+    rng = np.random.default_rng(5150)
+    lim = arm.limits
+    Ts = arm.fk(rng.uniform(lim[:, 0], lim[:, 1], size=(poses, 5)))
+    return best_of(lambda: arm.ik_batch(Ts), repeats) / poses * 1e9
+
+
+def bench_threads(poses: int, repeats: int) -> None:
+    """ik_batch on 1 and 2 worker threads, each in a fresh process (the pool is sized once)."""
+    import subprocess
+    import sys
+
+    out = {}
+    for threads in (1, 2):
+        env = dict(os.environ, RAYON_NUM_THREADS=str(threads))
+        res = subprocess.run(
+            [sys.executable, __file__, "--threads-probe", "--poses", str(poses), "--repeats", str(repeats)],
+            env=env, capture_output=True, text=True, check=True,
+        )
+        out[threads] = float(res.stdout.strip().splitlines()[-1])
+    print(
+        f"\nik_batch, {poses} random poses: {out[1]:.0f} ns/pose on 1 thread, {out[2]:.0f} ns/pose on 2 "
+        f"threads: {out[1] / out[2]:.2f}x scaling (load average {os.getloadavg()[0]:.2f})"
+    )
+
+
 def residual(arm: lv5150.Arm, q: np.ndarray, T: np.ndarray) -> float:
     """Largest elementwise |FK(q) - T| over the solved poses."""
     return float(np.abs(arm.fk(q) - T).max()) if len(q) else float("nan")
@@ -102,13 +161,32 @@ def bench_lv5150(arm: lv5150.Arm, qs: np.ndarray, Ts: np.ndarray, repeats: int) 
 
     t = best_of(lambda: arm.fk(qs), repeats)
     rows.append(("lv5150 fk (batch)", t / n, "pose", None, None))
+
+    q_list = list(qs)
+
+    def fk_loop() -> None:
+        fk = arm.fk
+        for q in q_list:
+            fk(q)
+
+    t = best_of(fk_loop, repeats)
+    rows.append(("lv5150 fk (one call per pose)", t / n, "call", None, None))
     return rows
 
 
 def bench_numpy(arm: lv5150.Arm, qs: np.ndarray, repeats: int) -> List[Row]:
     assert np.allclose(fk_numpy(qs), arm.fk(qs), atol=1e-12), "numpy baseline is wrong"
     t = best_of(lambda: fk_numpy(qs), repeats)
-    return [("numpy closed-form fk (vectorised)", t / len(qs), "pose", None, None)]
+    rows: List[Row] = [("numpy closed-form fk (vectorised)", t / len(qs), "pose", None, None)]
+    Ts = arm.fk(qs)
+    lim = arm.limits
+    args = (Ts, arm.home, lim[:, 0], lim[:, 1])
+    t = best_of(lambda: ik_numpy(*args), repeats)
+    q, ok = ik_numpy(*args)
+    ours, _ = arm.ik_batch(Ts)
+    same = float(np.mean(np.all(np.abs(q - ours) < 1e-9, axis=1)))
+    rows.append((f"numpy four-branch ik (same as ours: {same * 100:.0f} %)", t / len(qs), "pose", float(ok.mean()), residual(arm, q[ok], Ts[ok])))
+    return rows
 
 
 def bench_roboticstoolbox(qs: np.ndarray, Ts: np.ndarray, count: int) -> List[Row]:
@@ -161,6 +239,13 @@ def bench_pinocchio(qs: np.ndarray, Ts: np.ndarray, count: int) -> List[Row]:
     model = pin.buildModelFromUrdf(str(URDF))
     data = model.createData()
     frame = model.nframes - 1
+    pad = np.zeros(model.nq - 5)
+    q_pin = [np.concatenate([q, pad]) for q in qs[:count]]
+    t0 = time.perf_counter()
+    for q in q_pin:
+        pin.framesForwardKinematics(model, data, q)
+        data.oMf[frame].homogeneous
+    fk_call = (time.perf_counter() - t0) / count
     solved, worst = 0, 0.0
     t0 = time.perf_counter()
     for T in Ts[:count]:
@@ -180,7 +265,10 @@ def bench_pinocchio(qs: np.ndarray, Ts: np.ndarray, count: int) -> List[Row]:
             solved += 1
             worst = max(worst, e)
     t = time.perf_counter() - t0
-    return [("pinocchio CLIK (damped LS)", t / count, "call", solved / count, worst)]
+    return [
+        ("pinocchio framesForwardKinematics + oMf", fk_call, "call", None, None),
+        ("pinocchio CLIK (damped LS)", t / count, "call", solved / count, worst),
+    ]
 
 
 def so101_targets(arm: lv5150.Arm, ticks: int) -> Tuple[np.ndarray, np.ndarray]:
@@ -363,7 +451,11 @@ def main() -> None:
     parser.add_argument("--others", type=int, default=1000, help="poses for the iterative solvers")
     parser.add_argument("--ticks", type=int, default=2000, help="targets of the SO-101 teleoperation stream")
     parser.add_argument("--map-mm", type=float, default=10.0, help="reachability map resolution; 0 skips")
+    parser.add_argument("--threads-probe", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.threads_probe:
+        print(threads_probe(args.poses, args.repeats))
+        return
 
     arm = lv5150.Arm.lab_volt_5150()
     rng = np.random.default_rng(5150)
@@ -394,6 +486,15 @@ def main() -> None:
     fk_ns = [r[1] for r in rows if r[0] == "numpy closed-form fk (vectorised)"][0]
     lv_fk = [r[1] for r in rows if r[0] == "lv5150 fk (batch)"][0]
     print(f"\nlv5150 fk batch is {fk_ns / lv_fk:.1f}x the numpy closed form.")
+    by_name = {r[0]: r[1] for r in rows}
+    np_ik = [r[1] for r in rows if r[0].startswith("numpy four-branch ik")][0]
+    ik_b, ik_1, fk_1 = by_name["lv5150 ik_batch"], by_name["lv5150 ik (one call per pose)"], by_name["lv5150 fk (one call per pose)"]
+    print(
+        f"lv5150 ik_batch: {ik_b * 1e9:.0f} ns/pose, {np_ik / ik_b:.2f}x the numpy four-branch closed form, "
+        f"{ik_1 / ik_b:.1f}x a Python loop of ik; one ik call costs {ik_1 / fk_1:.2f}x one fk call "
+        f"({ik_1 * 1e9:.0f} ns vs {fk_1 * 1e9:.0f} ns)."
+    )
+    bench_threads(args.poses, args.repeats)
     if SO101.exists():
         so = bench_lerobot(args.ticks, args.repeats) + bench_placo(args.ticks)
         print_table(so)

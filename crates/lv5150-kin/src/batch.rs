@@ -12,6 +12,7 @@ use nalgebra::Matrix4;
 
 use crate::{Arm, IkOptions, Joints, ModelError};
 
+mod ik_simd;
 pub(crate) mod lanes;
 mod simd;
 
@@ -106,7 +107,30 @@ fn fk_row(arm: &Arm, q: &[f64], out: &mut [f64]) {
     }
 }
 
+/// The scalar IK of one pose row from one joint row: [`Arm::ik_with`]'s joints and `true`, or
+/// NaN joints and `false`.
+#[inline]
+fn ik_row(
+    arm: &Arm,
+    target: &[f64],
+    current: &[f64],
+    options: IkOptions,
+    out: &mut [f64],
+    ok: &mut bool,
+) {
+    let t = Matrix4::from_row_slice(target);
+    let cur = Joints::from_column_slice(current);
+    if let Ok(s) = arm.ik_with(&t, &cur, options) {
+        out.copy_from_slice(s.q.as_slice());
+        *ok = true;
+    } else {
+        out.fill(f64::NAN);
+        *ok = false;
+    }
+}
+
 /// Joint row `i` of a flat buffer.
+#[cfg(test)]
 #[inline]
 fn joints_at(q: &[f64], i: usize) -> Joints {
     Joints::from_column_slice(&q[i * JOINTS_LEN..(i + 1) * JOINTS_LEN])
@@ -190,17 +214,35 @@ impl Arm {
         check_len("q_out", q_out.len(), n * JOINTS_LEN)?;
         check_len("ok", ok.len(), n)?;
         let shared = current.len() == JOINTS_LEN;
-        for_rows(q_out, ok, JOINTS_LEN, |i, o, flag| {
-            let t = Matrix4::from_row_slice(&targets[i * POSE_LEN..(i + 1) * POSE_LEN]);
-            let cur = joints_at(current, if shared { 0 } else { i });
-            if let Ok(s) = self.ik_with(&t, &cur, options) {
-                o.copy_from_slice(s.q.as_slice());
-                *flag = true;
+        let cur = |i: usize| {
+            if shared {
+                current
             } else {
-                o.fill(f64::NAN);
-                *flag = false;
+                &current[i * JOINTS_LEN..(i + 1) * JOINTS_LEN]
             }
-        });
+        };
+        match ik_simd::IkKernel::new(self, options) {
+            Some(kernel) => for_chunks(q_out, ok, JOINTS_LEN, |first, o, flags| {
+                let rows = first..first + flags.len();
+                let targets = &targets[rows.start * POSE_LEN..rows.end * POSE_LEN];
+                let current = if shared {
+                    current
+                } else {
+                    &current[rows.start * JOINTS_LEN..rows.end * JOINTS_LEN]
+                };
+                kernel.rows(targets, current, shared, o, flags);
+            }),
+            None => for_rows(q_out, ok, JOINTS_LEN, |i, o, flag| {
+                ik_row(
+                    self,
+                    &targets[i * POSE_LEN..(i + 1) * POSE_LEN],
+                    cur(i),
+                    options,
+                    o,
+                    flag,
+                );
+            }),
+        }
         Ok(ok.iter().filter(|&&b| b).count())
     }
 }

@@ -197,10 +197,11 @@ pub(crate) fn fk_batch<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let q = Batched::new(q, "q", &[5])?;
     let lead = q.lead.clone();
+    let n: usize = lead.iter().product();
+    // The result first: a batch too large to hold is a MemoryError saying so, before any copy.
+    let mut out = buffer(n, POSE_LEN, 0.0)?;
     let flat = contiguous(q.flat(&lead, &[5])?)?;
     let qs = slice_of(&flat, "q")?;
-    let n = qs.len() / JOINTS_LEN;
-    let mut out = buffer(n, POSE_LEN, 0.0)?;
     let mut unit = vec![(); n];
     sliced(py, n, &mut out, &mut unit, POSE_LEN, |first, out, _| {
         let rows = out.len() / POSE_LEN;
@@ -320,6 +321,10 @@ pub(crate) fn ik_batch<'py>(
     current: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<IkBatch<'py>> {
     let inputs = IkInputs::new(arm, t, current)?;
+    let n: usize = inputs.lead.iter().product();
+    // The results first: a batch too large to hold is a MemoryError saying so, before any copy.
+    let mut q = buffer(n, JOINTS_LEN, f64::NAN)?;
+    let mut ok = buffer(n, 1, false)?;
     let targets = contiguous(inputs.targets.clone())?;
     let targets = slice_of(&targets, "T")?;
     let currents = inputs.currents.clone().map(contiguous).transpose()?;
@@ -328,9 +333,6 @@ pub(crate) fn ik_batch<'py>(
         None => inputs.one.as_slice(),
     };
     let shared = currents.len() == JOINTS_LEN;
-    let n = targets.len() / POSE_LEN;
-    let mut q = buffer(n, JOINTS_LEN, f64::NAN)?;
-    let mut ok = buffer(n, 1, false)?;
     sliced(py, n, &mut q, &mut ok, JOINTS_LEN, |first, q, ok| {
         let rows = ok.len();
         let current = if shared {

@@ -20,10 +20,16 @@ use crate::Arm;
 /// Rows a vector holds.
 pub(super) const LANES: usize = 4;
 
+/// `[d1, a1, a2, a3, a4, d5]` of an arm, splatted.
+pub(super) fn dh_lanes(arm: &Arm) -> [f64x4; 6] {
+    let dh = arm.dh();
+    [dh.d1, dh.a1, dh.a2, dh.a3, dh.a4, dh.d5].map(f64x4::splat)
+}
+
 /// A 3 × 3 matrix of lanes, row-major.
-type M3 = [[f64x4; 3]; 3];
+pub(super) type M3 = [[f64x4; 3]; 3];
 /// A 3-vector of lanes.
-type V3 = [f64x4; 3];
+pub(super) type V3 = [f64x4; 3];
 
 /// The constant rotation and translation of a mount or a tool, splatted.
 #[derive(Clone, Copy)]
@@ -54,6 +60,56 @@ fn mat_vec(a: &M3, v: &V3) -> V3 {
     std::array::from_fn(|i| a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2])
 }
 
+/// [`crate::fk::Trig`] on lanes.
+#[derive(Clone, Copy)]
+pub(super) struct TrigLanes {
+    pub c1: f64x4,
+    pub s1: f64x4,
+    pub c2: f64x4,
+    pub s2: f64x4,
+    pub c23: f64x4,
+    pub s23: f64x4,
+    pub c234: f64x4,
+    pub s234: f64x4,
+    pub c5: f64x4,
+    pub s5: f64x4,
+}
+
+/// `crate::fk::flange_from_trig` on lanes, the same operations in the same order; `dh` is
+/// `[d1, a1, a2, a3, a4, d5]` splatted.
+#[inline]
+pub(super) fn flange_lanes(dh: &[f64x4; 6], t: &TrigLanes) -> (M3, V3) {
+    let TrigLanes {
+        c1,
+        s1,
+        c2,
+        s2,
+        c23,
+        s23,
+        c234,
+        s234,
+        c5,
+        s5,
+    } = *t;
+    let [d1, a1, a2, a3, a4, d5] = *dh;
+    let radial = a1 + a2 * c2 + a3 * c23 + a4 * c234 + d5 * s234;
+    let height = d1 + a2 * s2 + a3 * s23 + a4 * s234 - d5 * c234;
+    let r: M3 = [
+        [
+            c1 * c5 * c234 + s1 * s5,
+            s1 * c5 - c1 * s5 * c234,
+            c1 * s234,
+        ],
+        [
+            s1 * c5 * c234 - c1 * s5,
+            -(s1 * s5 * c234) - c1 * c5,
+            s1 * s234,
+        ],
+        [c5 * s234, -(s5 * s234), -c234],
+    ];
+    (r, [c1 * radial, s1 * radial, height])
+}
+
 /// The per-arm constants of the kernel.
 pub(super) struct FkKernel<'a> {
     arm: &'a Arm,
@@ -67,12 +123,11 @@ pub(super) struct FkKernel<'a> {
 impl<'a> FkKernel<'a> {
     /// The kernel of a closed-form arm (the caller sends arms with a file's chain elsewhere).
     pub(super) fn new(arm: &'a Arm) -> FkKernel<'a> {
-        let dh = arm.dh();
         FkKernel {
             arm,
             signs: arm.signs.map(f64x4::splat),
             offsets: arm.offsets.map(f64x4::splat),
-            dh: [dh.d1, dh.a1, dh.a2, dh.a3, dh.a4, dh.d5].map(f64x4::splat),
+            dh: dh_lanes(arm),
             mount: arm.mount_m.as_ref().map(Fixed::of),
             tool: arm.tool_m.as_ref().map(Fixed::of),
         }
@@ -120,25 +175,19 @@ impl<'a> FkKernel<'a> {
         let (s5, c5) = sin_cos_poly(th[4]);
         let c23 = c2 * c3 - s2 * s3;
         let s23 = s2 * c3 + c2 * s3;
-        let c234 = c23 * c4 - s23 * s4;
-        let s234 = s23 * c4 + c23 * s4;
-        let [d1, a1, a2, a3, a4, d5] = self.dh;
-        let radial = a1 + a2 * c2 + a3 * c23 + a4 * c234 + d5 * s234;
-        let height = d1 + a2 * s2 + a3 * s23 + a4 * s234 - d5 * c234;
-        let mut r: M3 = [
-            [
-                c1 * c5 * c234 + s1 * s5,
-                s1 * c5 - c1 * s5 * c234,
-                c1 * s234,
-            ],
-            [
-                s1 * c5 * c234 - c1 * s5,
-                -(s1 * s5 * c234) - c1 * c5,
-                s1 * s234,
-            ],
-            [c5 * s234, -(s5 * s234), -c234],
-        ];
-        let mut p: V3 = [c1 * radial, s1 * radial, height];
+        let trig = TrigLanes {
+            c1,
+            s1,
+            c2,
+            s2,
+            c23,
+            s23,
+            c234: c23 * c4 - s23 * s4,
+            s234: s23 * c4 + c23 * s4,
+            c5,
+            s5,
+        };
+        let (mut r, mut p) = flange_lanes(&self.dh, &trig);
         if let Some(m) = &self.mount {
             let mp = mat_vec(&m.r, &p);
             p = std::array::from_fn(|i| mp[i] + m.t[i]);
