@@ -9,8 +9,9 @@
 //! tolerance, θ5 undefined, the wrist point near the shoulder axis, an FK residual within
 //! a factor 4 of the tolerance, an exact candidate's joint within 1e-10 rad of a limit or
 //! outside a limit by less than 1e-5 rad (the refit at a limit), two solutions' displacements
-//! within 1e-12. Elsewhere the lanes make the same choice as the scalar path, with joints
-//! within a few ulps (their `atan2` is `wide`'s, not libm's).
+//! within 1e-12. Elsewhere the lanes make the same choice as the scalar path, with the same
+//! joints to the bit: the same operations in the same order, and the `atan2` of
+//! [`super::lanes`] that the scalar kernel uses too.
 //!
 //! Arms whose FK is a file's chain (refined by Levenberg–Marquardt/Gauss–Newton on it), arms
 //! with a symmetric tool (the half-turned roll) and calls that check collisions stay scalar.
@@ -20,6 +21,7 @@ use std::f64::consts::{FRAC_1_SQRT_2, PI, TAU};
 use nalgebra::{IsometryMatrix3, Matrix4};
 use wide::f64x4;
 
+use super::lanes::atan2_poly;
 use super::simd::{LANES, M3, TrigLanes, V3, dh_lanes, flange_lanes};
 use super::{JOINTS_LEN, POSE_LEN};
 use crate::ik::{POSITION_TOLERANCE, ROTATION_TOLERANCE, check_current};
@@ -242,7 +244,7 @@ impl<'a> IkKernel<'a> {
         let ph = len2(p[0], p[1]);
         let mut uncertain = ph.simd_lt(splat(2e-6 * scale));
         let (c1, s1) = (p[0] / ph, p[1] / ph);
-        let theta1 = s1.atan2(c1);
+        let theta1 = atan2_poly(s1, c1);
         // Off the plane: the scalar path turns the approach into it (or fails).
         let off_plane = ((a[1] * p[0] - a[0] * p[1]) / ph).abs();
         uncertain |= !off_plane.simd_le(splat(0.5 * ROTATION_TOLERANCE));
@@ -251,11 +253,11 @@ impl<'a> IkKernel<'a> {
         let h5 = len2(s5, c5);
         uncertain |= !h5.simd_gt(splat(1e-9));
         let (c5, s5) = (c5 / h5, s5 / h5);
-        let theta5 = s5.atan2(c5);
+        let theta5 = atan2_poly(s5, c5);
         let h234 = len2(a[0], a[1]);
         let norm234 = len2(h234, a[2]);
         let (c234, s234_abs) = (-a[2] / norm234, h234 / norm234);
-        let phi_abs = s234_abs.atan2(c234);
+        let phi_abs = atan2_poly(s234_abs, c234);
         let dh = self.arm.dh();
         let (l_sum, l_diff) = (splat(dh.a2 + dh.a3), splat((dh.a2 - dh.a3).abs()));
         let free_r = 1e-12 * scale;
@@ -293,7 +295,7 @@ impl<'a> IkKernel<'a> {
                 let (ra, rb) = (big_a.sqrt(), big_b.sqrt());
                 let c3 = (big_b - big_a) / sum;
                 let s3_abs = splat(2.0) * ra * rb / sum;
-                let th3_abs = splat(2.0) * ra.atan2(rb);
+                let th3_abs = splat(2.0) * atan2_poly(ra, rb);
                 for elbow in 0..2 {
                     let eps = splat(if elbow == 0 { -1.0 } else { 1.0 });
                     let s3 = eps * s3_abs;
@@ -304,7 +306,7 @@ impl<'a> IkKernel<'a> {
                     let (cb, sb) = (bx / hb, bz / hb);
                     let c2 = ca * cb + sa * sb;
                     let s2 = sa * cb - ca * sb;
-                    let th2 = s2.atan2(c2);
+                    let th2 = atan2_poly(s2, c2);
                     let th4 = phi - th2 - th3;
                     let trig = TrigLanes {
                         c1: c1k,

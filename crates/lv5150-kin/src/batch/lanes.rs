@@ -8,7 +8,7 @@
 //! [`MAX_ANGLE`] it is within an ulp or two of libm's; past it (and for NaN and infinities),
 //! the scalar call is libm's and a vector of lanes is sent to the scalar path by its caller.
 
-use std::ops::{Add, Mul, Neg, Sub};
+use std::ops::{Add, Div, Mul, Neg, Sub};
 
 use wide::f64x4;
 
@@ -18,7 +18,12 @@ pub(crate) const MAX_ANGLE: f64 = 1e5;
 
 /// A float or a vector of floats, with masks for comparisons.
 pub(crate) trait Lane:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
 {
     /// The result of a comparison.
     type Mask: Copy;
@@ -27,6 +32,8 @@ pub(crate) trait Lane:
     fn eq(self, other: Self) -> Self::Mask;
     fn lt(self, other: Self) -> Self::Mask;
     fn le(self, other: Self) -> Self::Mask;
+    fn sign_negative(self) -> Self::Mask;
+    fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     fn xor(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
@@ -53,6 +60,14 @@ impl Lane for f64 {
     #[inline]
     fn le(self, other: Self) -> bool {
         self <= other
+    }
+    #[inline]
+    fn sign_negative(self) -> bool {
+        self.is_sign_negative()
+    }
+    #[inline]
+    fn and(a: bool, b: bool) -> bool {
+        a & b
     }
     #[inline]
     fn or(a: bool, b: bool) -> bool {
@@ -89,6 +104,14 @@ impl Lane for f64x4 {
     #[inline]
     fn le(self, other: Self) -> f64x4 {
         self.simd_le(other)
+    }
+    #[inline]
+    fn sign_negative(self) -> f64x4 {
+        self.is_sign_negative()
+    }
+    #[inline]
+    fn and(a: f64x4, b: f64x4) -> f64x4 {
+        a & b
     }
     #[inline]
     fn or(a: f64x4, b: f64x4) -> f64x4 {
@@ -174,6 +197,67 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// `atan2(y, x)` for finite `y`, `x` (see the module documentation): Cephes' rational
+/// approximation of `atan` on [0, 1] after the swap to the first octant, with libm's values
+/// at zeros and signed zeros.
+#[inline]
+#[allow(clippy::excessive_precision)] // the constants as published, rounded by the compiler
+pub(crate) fn atan2_poly<L: Lane>(y: L, x: L) -> L {
+    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+    const MORE_BITS: f64 = 6.123_233_995_736_765_886_130E-17;
+    const P: [f64; 5] = [
+        -6.485_021_904_942_025_371_773E1,
+        -1.228_866_684_490_136_173_410E2,
+        -7.500_855_792_314_704_667_340E1,
+        -1.615_753_718_733_365_076_637E1,
+        -8.750_608_600_031_904_122_785E-1,
+    ];
+    const Q: [f64; 5] = [
+        1.945_506_571_482_613_964_425E2,
+        4.853_903_996_359_136_964_868E2,
+        4.328_810_604_912_902_668_951E2,
+        1.650_270_098_316_988_542_046E2,
+        2.485_846_490_142_306_297_962E1,
+    ];
+    let (xa, ya) = (x.abs(), y.abs());
+    let swap = xa.lt(ya);
+    let (num, den) = (L::select(swap, xa, ya), L::select(swap, ya, xa));
+    let zero = L::splat(0.0);
+    let both_zero = L::and(num.eq(zero), den.eq(zero));
+    // t in [0, 1]; 0/0 gives NaN, replaced below.
+    let t = num / den;
+    let medium = L::splat(0.66).le(t);
+    let one = L::splat(1.0);
+    let z = L::select(medium, (t - one) / (t + one), t);
+    let zz = z * z;
+    let mut px = L::splat(P[4]);
+    for &c in P[..4].iter().rev() {
+        px = px * zz + L::splat(c);
+    }
+    let mut qx = zz + L::splat(Q[4]);
+    for &c in Q[..4].iter().rev() {
+        qx = qx * zz + L::splat(c);
+    }
+    let offset = L::select(medium, L::splat(FRAC_PI_4 + 0.5 * MORE_BITS), zero);
+    let mut re = (px / qx) * (z * zz) + z;
+    re = re + offset;
+    re = L::select(swap, L::splat(FRAC_PI_2) - re, re);
+    re = L::select(both_zero, zero, re);
+    re = L::select(x.sign_negative(), L::splat(PI) - re, re);
+    L::select(y.sign_negative(), -re, re)
+}
+
+/// `atan2(y, x)`: the polynomial for finite values (the closed-form IK's, so that the SIMD
+/// lanes equal it), libm's for infinities and NaN.
+#[inline]
+pub(crate) fn atan2(y: f64, x: f64) -> f64 {
+    if y.is_finite() && x.is_finite() {
+        atan2_poly(y, x)
+    } else {
+        libm::atan2(y, x)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -206,5 +290,43 @@ mod tests {
         assert!(worst <= 2.5e-16, "{worst:e}");
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
         assert!(sin_cos(f64::NAN).0.is_nan());
+    }
+
+    #[test]
+    fn atan2_within_two_ulps_of_libm_and_lanes_equal_the_scalar() {
+        let n = 100_000_u32;
+        let mut worst: f64 = 0.0;
+        for i in 0..n {
+            let a = std::f64::consts::TAU * f64::from(i) / f64::from(n);
+            let r = [1.0, 1e-9, 3e4][(i % 3) as usize];
+            let (y, x) = (r * a.sin(), r * a.cos());
+            let got = atan2(y, x);
+            let want = libm::atan2(y, x);
+            // In ulps of the result.
+            worst =
+                worst.max((got - want).abs() / (f64::EPSILON * want.abs().max(f64::MIN_POSITIVE)));
+            let v = atan2_poly(f64x4::new([y, -y, x, y]), f64x4::new([x, x, -y, -x])).to_array();
+            for (l, (yy, xx)) in [(y, x), (-y, x), (x, -y), (y, -x)].into_iter().enumerate() {
+                assert_eq!(v[l].to_bits(), atan2(yy, xx).to_bits(), "{yy} {xx}");
+            }
+        }
+        assert!(worst <= 2.0, "{worst} ulps");
+        for (y, x) in [
+            (0.0, 1.0),
+            (-0.0, 1.0),
+            (0.0, -1.0),
+            (-0.0, -1.0),
+            (0.0, 0.0),
+            (-0.0, -0.0),
+            (1.0, 0.0),
+            (-1.0, -0.0),
+            (0.0, -0.0),
+        ] {
+            assert_eq!(
+                atan2(y, x).to_bits(),
+                libm::atan2(y, x).to_bits(),
+                "atan2({y}, {x})"
+            );
+        }
     }
 }

@@ -70,11 +70,11 @@ pub(super) fn rotation_angle(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
     }
 }
 
-/// `atan2(y, x)` from the pure-Rust libm (musl's, within 1 ulp): it inlines and skips the
-/// floating-point environment save and restore of the system libm, the solver's largest cost.
+/// `atan2(y, x)`: the branch-free rational approximation that the SIMD lanes of the batch
+/// kernel use too (within two ulps of libm's), so that `ik_batch` equals `ik` to the bit.
 #[inline]
 pub(super) fn atan2(y: f64, x: f64) -> f64 {
-    libm::atan2(y, x)
+    crate::batch::lanes::atan2(y, x)
 }
 
 /// `sqrt(x² + y²)` without `hypot`'s overflow care, which costs a libm call: every input here

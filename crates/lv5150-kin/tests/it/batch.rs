@@ -158,7 +158,7 @@ fn mixed_poses(arm: &Arm, n: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// `ik_batch` (the SIMD lanes where they are certain) against `ik_with` row by row: the same
-/// rows solved, the same joints within 1e-12 (so the same candidate). Returns the rows solved.
+/// rows solved, the same joints to the bit (so the same candidate). Returns the rows solved.
 fn ik_batch_against_scalar(arm: &Arm, n: usize, seed: u64) -> usize {
     let (targets, currents) = mixed_poses(arm, n, seed);
     let options = IkOptions::default();
@@ -179,7 +179,9 @@ fn ik_batch_against_scalar(arm: &Arm, n: usize, seed: u64) -> usize {
         let got = Joints::from_column_slice(&q[i * 5..i * 5 + 5]);
         match expected {
             Ok(s) => assert!(
-                (got - s.q).amax() <= 1e-12,
+                got.iter()
+                    .zip(s.q.iter())
+                    .all(|(a, b)| a.to_bits() == b.to_bits()),
                 "row {i} (kind {}): {got} vs {}",
                 i % 16,
                 s.q
