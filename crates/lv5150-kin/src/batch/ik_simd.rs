@@ -218,14 +218,24 @@ impl<'a> IkKernel<'a> {
     /// Solves a group of four poses.
     #[allow(clippy::too_many_lines)] // one pass over the closed form reads best unbroken
     fn group(&self, lanes: &[Option<Lane>; LANES]) -> [Found; LANES] {
-        let get = |f: &dyn Fn(&Lane) -> f64| {
-            V::new(std::array::from_fn(|l| lanes[l].as_ref().map_or(0.0, f)))
-        };
-        let r: M3 = std::array::from_fn(|i| {
-            std::array::from_fn(|j| get(&|x| x.flange.rotation.matrix()[(i, j)]))
-        });
-        let p: V3 = std::array::from_fn(|i| get(&|x| x.flange.translation.vector[i]));
-        let current: [V; 5] = std::array::from_fn(|j| get(&|x| x.current[j]));
+        let (mut rs, mut ps, mut cs) =
+            ([[[0.0; LANES]; 3]; 3], [[0.0; LANES]; 3], [[0.0; LANES]; 5]);
+        for (l, lane) in lanes.iter().enumerate() {
+            let Some(lane) = lane else { continue };
+            let m = lane.flange.rotation.matrix();
+            for i in 0..3 {
+                for j in 0..3 {
+                    rs[i][j][l] = m[(i, j)];
+                }
+                ps[i][l] = lane.flange.translation.vector[i];
+            }
+            for (c, &v) in cs.iter_mut().zip(lane.current.iter()) {
+                c[l] = v;
+            }
+        }
+        let r: M3 = rs.map(|row| row.map(V::new));
+        let p: V3 = ps.map(V::new);
+        let current: [V; 5] = cs.map(V::new);
         let (n, o, a) = (
             [r[0][0], r[1][0], r[2][0]],
             [r[0][1], r[1][1], r[2][1]],
@@ -276,15 +286,23 @@ impl<'a> IkKernel<'a> {
             let th5 = if shoulder == 0 { theta5 } else { back(theta5) };
             let radial = p[0] * c1k + p[1] * s1k - a1;
             let height = p[2] - d1;
+            // The sign of S234 that agrees with the approach, then the other one, which is
+            // spurious (never chosen, as in `Mode::Choose`) unless the approach is within the
+            // rotation tolerance of the arm's axis plane; the order of the candidates does
+            // not matter (near ties go to the scalar path).
+            let facing = splat(sigma) * s234_front;
+            let agreeing = facing.simd_ge(zero).select(splat(1.0), splat(-1.0));
             for wrist in 0..2 {
-                let omega = if wrist == 0 { -1.0 } else { 1.0 };
-                // The spurious sign of S234 is never chosen (as in `Mode::Choose`).
-                let live = !(splat(omega * sigma) * s234_front).simd_lt(splat(-ROTATION_TOLERANCE));
+                let (omega, live) = if wrist == 0 {
+                    (agreeing, splat(f64::from_bits(u64::MAX)))
+                } else {
+                    (-agreeing, facing.abs().simd_le(splat(ROTATION_TOLERANCE)))
+                };
                 if !live.any() {
                     continue;
                 }
-                let s234 = splat(omega) * s234_abs;
-                let phi = splat(omega) * phi_abs;
+                let s234 = omega * s234_abs;
+                let phi = omega * phi_abs;
                 let x = radial - d5 * s234 - a4 * c234;
                 let z = height + d5 * c234 - a4 * s234;
                 let rw = len2(x, z);

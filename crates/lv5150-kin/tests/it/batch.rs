@@ -84,7 +84,8 @@ impl Rng {
 
 /// Poses of `arm` of every kind the closed form meets, and a current configuration for each:
 /// random configurations within (and just past) the limits, each singular set (stretched and
-/// folded elbow, θ5 = ±90°, the tool point on the base axis, the wrist on the shoulder axis),
+/// folded elbow, θ5 = ±90°, the tool point on the base axis, the wrist on the shoulder axis,
+/// the approach straight down),
 /// joints exactly at and a hair past their limits, poses out of reach, approaches off the
 /// arm's plane by rounding and by far, and poses that are not rigid transforms.
 fn mixed_poses(arm: &Arm, n: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
@@ -115,6 +116,12 @@ fn mixed_poses(arm: &Arm, n: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
             4 => q[1] = bound(lo[1], -1.0), // at a limit
             5 => q[3] = bound(hi[3], 1.0) + 1e-9 * rng.next(), // a hair past one
             6 => q[2] = bound(lo[2], -1.0) - 2e-7, // past by rounding of a stretched pitch
+            14 => {
+                // The approach straight down (θ234 = π): both wrist signs agree with it.
+                let j = arm.joints();
+                let th23 = j[1].theta(q[1]) + j[2].theta(q[2]);
+                q[3] = j[3].q_of_theta(PI - th23);
+            }
             _ => {}
         }
         let mut m = arm.fk_matrix(&q);
