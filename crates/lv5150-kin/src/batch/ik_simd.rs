@@ -63,15 +63,26 @@ fn ceil_pos(w: V) -> V {
 #[inline]
 fn reduce(v: V, current: V, lo: f64, hi: f64) -> (V, V, V) {
     let period = splat(TAU);
+    let all = splat(f64::from_bits(u64::MAX));
     let d = current - v;
-    let k = d
-        .abs()
-        .simd_le(splat(PI))
-        .select(splat(0.0), round_away(d / period));
+    // Most values are within half a turn of `current` and within the limits: the other
+    // branches are computed only when a lane needs them (the same values either way).
+    let close = d.abs().simd_le(splat(PI));
+    let k = if close.all() {
+        splat(0.0)
+    } else {
+        close.select(splat(0.0), round_away(d / period))
+    };
     let nearest = v + k * period;
     let (lo_t, hi_t) = (splat(lo - LIMIT_TOLERANCE), splat(hi + LIMIT_TOLERANCE));
     let above = nearest.simd_gt(hi_t);
     let below = nearest.simd_lt(lo_t);
+    let band = splat(1e-10);
+    let near = |x: V, b: V| (x - b).abs().simd_lt(band);
+    let unsure = near(nearest, lo_t) | near(nearest, hi_t);
+    if !(above | below).any() {
+        return (nearest, all, unsure);
+    }
     let down = nearest - ceil_pos((nearest - hi_t) / period) * period;
     let up = nearest + ceil_pos((lo_t - nearest) / period) * period;
     let down_ok = down.simd_ge(lo_t);
@@ -80,14 +91,8 @@ fn reduce(v: V, current: V, lo: f64, hi: f64) -> (V, V, V) {
         down_ok.select(down.min(hi_t), nearest),
         below.select(up_ok.select(up.max(lo_t), nearest), nearest),
     );
-    let within = above.select(
-        down_ok,
-        below.select(up_ok, splat(f64::from_bits(u64::MAX))),
-    );
-    let band = splat(1e-10);
-    let near = |x: V, b: V| (x - b).abs().simd_lt(band);
-    let uncertain = near(nearest, lo_t)
-        | near(nearest, hi_t)
+    let within = above.select(down_ok, below.select(up_ok, all));
+    let uncertain = unsure
         | above.select(near(down, lo_t), splat(0.0))
         | below.select(near(up, hi_t), splat(0.0));
     (value, within, uncertain)
@@ -373,8 +378,11 @@ impl<'a> IkKernel<'a> {
                         let (x, within, unsure) =
                             reduce(v, current[j], self.lower[j], self.upper[j]);
                         uncertain |= live & exact & unsure;
-                        refit_near |= !within
-                            & to_limit(x, self.lower[j], self.upper[j]).simd_lt(splat(1e-5));
+                        let outside = !within;
+                        if outside.any() {
+                            let d = to_limit(x, self.lower[j], self.upper[j]);
+                            refit_near |= outside & d.simd_lt(splat(1e-5));
+                        }
                         within_all &= within;
                         q[j] = x;
                         d += splat(self.weights[j]) * (x - current[j]).abs();
