@@ -98,3 +98,28 @@ def test_broadcast_shapes_follow_numpy(lead_t, lead_c) -> None:
         return
     q, ok = arm.ik_batch(T, current=c)
     assert q.shape == (*shape, 5) and ok.shape == shape and ok.all()
+
+
+def test_ik_batch_and_fk_batch_equal_the_single_calls_to_the_bit(arm: lv5150.Arm) -> None:
+    # 2,051 rows: several parallel chunks of 512, SIMD groups of four and a remainder; poses
+    # from FK, moved out of reach, turned off the plane, and from far currents.
+    n = 2051
+    qs = random_configs(arm, n, seed=41)
+    currents = random_configs(arm, n, seed=42)
+    Ts = arm.fk(qs)
+    Ts[::5, :3, 3] *= 3.0  # out of reach
+    turn = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(0.1), -np.sin(0.1)], [0.0, np.sin(0.1), np.cos(0.1)]])
+    Ts[1::7, :3, :3] = Ts[1::7, :3, :3] @ turn  # off the arm's plane
+    q, ok = arm.ik_batch(Ts, current=currents)
+    assert 0 < ok.sum() < n
+    for i in range(n):
+        try:
+            expected = arm.ik(Ts[i], current=currents[i])
+        except lv5150.IkError:
+            assert not ok[i] and np.isnan(q[i]).all(), i
+            continue
+        assert ok[i], i
+        assert q[i].tobytes() == expected.tobytes(), (i, q[i], expected)
+    many = arm.fk(qs)
+    for i in range(0, n, 13):
+        assert many[i].tobytes() == arm.fk(qs[i]).tobytes(), i
