@@ -138,7 +138,10 @@ struct Lane {
 impl<'a> IkKernel<'a> {
     /// The kernel, or `None` when the arm or the options need the scalar path.
     pub(super) fn new(arm: &'a Arm, options: IkOptions) -> Option<IkKernel<'a>> {
+        #[cfg(feature = "collision")]
         let collisions = options.check_collisions && arm.collision().is_some();
+        #[cfg(not(feature = "collision"))]
+        let collisions = false;
         if arm.refined().is_some() || arm.spec().symmetric_tool || collisions {
             return None;
         }
@@ -153,7 +156,7 @@ impl<'a> IkKernel<'a> {
             lower: std::array::from_fn(|i| joints[i].lower),
             upper: std::array::from_fn(|i| joints[i].upper),
             tool: arm
-                .tool_m
+                .flange_from_tool
                 .map(|t| std::array::from_fn(|i| splat(t.translation.vector[i]))),
         })
     }

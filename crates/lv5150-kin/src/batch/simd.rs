@@ -128,8 +128,8 @@ impl<'a> FkKernel<'a> {
             signs: arm.signs.map(f64x4::splat),
             offsets: arm.offsets.map(f64x4::splat),
             dh: dh_lanes(arm),
-            mount: arm.mount_m.as_ref().map(Fixed::of),
-            tool: arm.tool_m.as_ref().map(Fixed::of),
+            mount: arm.root_from_base.as_ref().map(Fixed::of),
+            tool: arm.flange_from_tool.as_ref().map(Fixed::of),
         }
     }
 
