@@ -10,7 +10,10 @@
 
 use nalgebra::Matrix4;
 
-use crate::{Arm, IkOptions, Joints, ModelError};
+use crate::Joints;
+use crate::arm::Arm;
+use crate::error::ModelError;
+use crate::ik::IkOptions;
 
 mod ik_simd;
 pub(crate) mod lanes;
