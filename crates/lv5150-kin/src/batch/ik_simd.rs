@@ -24,9 +24,12 @@ use wide::f64x4;
 use super::lanes::atan2_poly;
 use super::simd::{LANES, M3, TrigLanes, V3, dh_lanes, flange_lanes};
 use super::{JOINTS_LEN, POSE_LEN};
-use crate::ik::{POSITION_TOLERANCE, ROTATION_TOLERANCE, check_current};
+use crate::Joints;
+use crate::arm::Arm;
+use crate::ik::{
+    IkOptions, LIMIT_TOLERANCE, POSITION_TOLERANCE, ROTATION_TOLERANCE, check_current,
+};
 use crate::pose::Target;
-use crate::{Arm, IkOptions, Joints, LIMIT_TOLERANCE};
 
 type V = f64x4;
 

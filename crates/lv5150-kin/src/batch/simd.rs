@@ -15,7 +15,7 @@ use wide::f64x4;
 
 use super::lanes::{MAX_ANGLE, sin_cos_poly};
 use super::{JOINTS_LEN, POSE_LEN};
-use crate::Arm;
+use crate::arm::Arm;
 
 /// Rows a vector holds.
 pub(super) const LANES: usize = 4;
