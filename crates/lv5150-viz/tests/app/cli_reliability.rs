@@ -279,6 +279,7 @@ fn render_reports_a_full_disk_and_writes_png_to_stdout() {
 fn sizes_and_gripper_openings_are_checked_with_their_range() {
     let dir = scratch("rel-values");
     let out = dir.join("v.png");
+    let _ = std::fs::remove_file(&out); // left by an earlier run that drew one
     let render = |extra: &[&str]| {
         let base = ["render", "--joints-deg", "0,90,-90,0,0", "--out", s(&out)];
         run(&[&base[..], extra].concat())
