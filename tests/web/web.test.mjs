@@ -372,3 +372,159 @@ for (const backend of BACKENDS) {
     await page.close();
   });
 }
+
+// Issue 14, the page: what a new user tried. Each test can fail on what it names.
+
+/** Dispatches DOM key events on the canvas, all in this task (one frame's input). */
+async function keysInOneFrame(page, keys) {
+  await page.evaluate((keys) => {
+    const canvas = document.getElementById('view');
+    for (const key of keys) {
+      for (const type of ['keydown', 'keyup']) {
+        canvas.dispatchEvent(new KeyboardEvent(type, { key, bubbles: true, cancelable: true }));
+      }
+    }
+  }, keys);
+}
+
+/** The same keys with a frame drawn after each. */
+async function keysOneAFrame(page, keys) {
+  for (const key of keys) {
+    await keysInOneFrame(page, [key]);
+    await page.evaluate(() => window.lv5150.nextFrame());
+  }
+}
+
+test('webgl2: typing does not depend on the frame rate ("260", Tab, "30" in one frame)', async (t) => {
+  const typed = [];
+  for (const burst of [false, true]) {
+    const { page, errors } = await open(context, '?backend=webgl&target=250,26,100,-60,15');
+    await page.evaluate(() => window.lv5150.nextFrame());
+    // Into the target's x field by keyboard: Tab from nothing focused walks the panel
+    // (FK, IK, the four Table 2 cases, home, then x).
+    await keysOneAFrame(page, Array(8).fill('Tab'));
+    const keys = ['2', '6', '0', 'Tab', '3', '0', 'Tab'];
+    if (burst) await keysInOneFrame(page, keys);
+    else await keysOneAFrame(page, keys);
+    const s = await page.evaluate(() => window.lv5150.nextFrame());
+    typed.push(s.target.xyz_mm);
+    assert.deepEqual(errors, [], 'no console errors');
+    await page.close();
+  }
+  t.diagnostic(`one key a frame: ${typed[0]}; in one frame: ${typed[1]}`);
+  assert.equal(typed[0][0], 260, `x typed one key a frame: ${typed[0]}`);
+  assert.deepEqual(typed[1], typed[0], 'the same keys in one frame give the same target');
+});
+
+test('webgl2: Ctrl +, Ctrl − and Ctrl 0 are left to the browser', async () => {
+  const { page, errors } = await open(context, '?backend=webgl');
+  const before = await page.evaluate(() => window.lv5150.nextFrame());
+  const prevented = await page.evaluate(() => {
+    const out = [];
+    window.addEventListener('keydown', (e) => out.push(e.defaultPrevented));
+    const canvas = document.getElementById('view');
+    for (const key of ['+', '=', '-', '0']) {
+      canvas.dispatchEvent(new KeyboardEvent('keydown', { key, ctrlKey: true, bubbles: true, cancelable: true }));
+      canvas.dispatchEvent(new KeyboardEvent('keyup', { key, ctrlKey: true, bubbles: true, cancelable: true }));
+    }
+    return out;
+  });
+  assert.deepEqual(prevented, [false, false, false, false], 'the page does not take the zoom keys');
+  const after = await page.evaluate(() => window.lv5150.nextFrame());
+  assert.equal(after.egui_zoom, 1, 'egui does not zoom itself');
+  assert.deepEqual(after.view_css, before.view_css);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('webgl2: out-of-range and missing values are named, never clamped or NaN', async () => {
+  const { page, errors } = await open(context, '?backend=webgl');
+  const out = await page.evaluate(() => {
+    const msg = (f) => { try { f(); return 'accepted'; } catch (e) { return String(e.message); } };
+    return {
+      joints: msg(() => window.lv5150.setJoints([400, 0, 0, 0, 0])),
+      target: msg(() => window.lv5150.setTarget(250, 40, 100)),
+      targetNaN: msg(() => window.lv5150.setTarget(250, 40, 100, 'x', 0)),
+      table2: msg(() => window.lv5150.table2(-1)),
+      table2half: msg(() => window.lv5150.table2(2.5)),
+      view: msg(() => window.lv5150.setView('sideways')),
+      state: window.lv5150.state(),
+    };
+  });
+  assert.match(out.joints, /q1 = 400° is outside its limits/);
+  assert.match(out.target, /five values: x, y, z \(mm\), pitch, roll \(deg\); got 3/);
+  assert.doesNotMatch(out.target, /NaN/);
+  assert.match(out.targetNaN, /pitch \(deg\) is NaN/);
+  assert.match(out.table2, /-1 is not a case/);
+  assert.doesNotMatch(out.table2, /4294967295/);
+  assert.match(out.table2half, /2\.5 is not a case/);
+  assert.doesNotMatch(out.view, /--view/);
+  assert.notEqual(out.state.joints_deg[0], 400);
+  await page.close();
+
+  const { page: p2 } = await open(context, '?backend=webgl&joints_deg=400,0,0,0,0&view=sideways');
+  const s = await p2.evaluate(() => window.lv5150.state());
+  assert.match(s.status, /joints_deg: q1 = 400° is outside its limits/);
+  assert.match(s.status, /view `sideways`/);
+  assert.doesNotMatch(s.status, /--view/);
+  assert.notEqual(s.joints_deg[0], 400, 'not applied');
+  assert.deepEqual(errors, []);
+  await p2.close();
+});
+
+test('a phone held upright: the panel below, the 3D view keeps the width', async () => {
+  const page = await context.newPage();
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.goto(new URL('index.html?backend=webgl&gripper_mm=0', BASE).href);
+  await page.waitForFunction(() => window.lv5150 && (window.lv5150.firstFrame || window.lv5150.error), null, { timeout: 90_000 });
+  const s = await page.evaluate(() => window.lv5150.nextFrame());
+  assert.ok(s.view_css.width > 380, `the view is ${s.view_css.width} px wide`);
+  assert.ok(s.view_css.height > 300 && s.view_css.height < 844 - 100, `the view is ${s.view_css.height} px high`);
+  const [x, y] = s.tool_tip_css;
+  assert.ok(x > 0 && x < 390 && y > 0 && y < s.view_css.height, `the tool point ${s.tool_tip_css} is in the view`);
+  const img = await shot(page);
+  assert.ok(gripperPixels(img, s.tool_tip_css, s.background_srgb8).length >= 3, 'the arm is drawn there');
+  const viewport = await page.locator('meta[name=viewport]').getAttribute('content');
+  assert.doesNotMatch(viewport, /user-scalable\s*=\s*no/, 'pinch-zoom of the page is allowed');
+  await page.close();
+});
+
+test('loading progress, the file picker by keyboard, live text, the adapter named', async () => {
+  const page = await context.newPage();
+  await page.addInitScript(() => {
+    window.__messages = [];
+    new MutationObserver(() => {
+      const t = document.getElementById('message-text');
+      if (t && window.__messages.at(-1) !== t.textContent) window.__messages.push(t.textContent);
+    }).observe(document, { subtree: true, childList: true, characterData: true });
+  });
+  await page.goto(new URL('index.html', BASE).href);
+  await page.waitForFunction(() => window.lv5150 && (window.lv5150.firstFrame || window.lv5150.error), null, { timeout: 90_000 });
+  const messages = await page.evaluate(() => window.__messages);
+  assert.ok(messages.some((m) => /Loading the viewer… [\d.]+ of [\d.]+ MB/.test(m)), `progress shown: ${messages.slice(0, 5)}`);
+
+  const s = await page.evaluate(() => window.lv5150.state());
+  assert.equal(s.backend, 'webgpu');
+  assert.match(s.adapter, /^\S/, `the WebGPU adapter has a name: "${s.adapter}"`);
+  assert.match(s.status, /drawn by \S/);
+
+  for (const how of ['Control+O', 'button']) {
+    const chooser = page.waitForEvent('filechooser', { timeout: 10_000 });
+    if (how === 'button') {
+      await page.focus('#open-urdf');
+      await page.keyboard.press('Enter');
+    } else {
+      await page.focus('#view');
+      await page.keyboard.press('Control+O');
+    }
+    assert.ok(await chooser, `the file picker opens by ${how}`);
+  }
+
+  await page.evaluate(() => window.lv5150.setJoints([45, 24, -128, 104, 0]));
+  await page.waitForFunction(() => /Tool at x [\d.-]+, y/.test(document.getElementById('live').textContent), null, { timeout: 10_000 });
+  const live = await page.locator('#live').textContent();
+  const tool = (await page.evaluate(() => window.lv5150.state())).tool_mm;
+  assert.ok(live.includes(`x ${tool[0].toFixed(1)}`), `live text follows the pose: ${live}`);
+  assert.equal(await page.locator('#live').getAttribute('aria-live'), 'polite');
+  await page.close();
+});

@@ -4,6 +4,10 @@
 import init, { WebViewer, urdf_file_references as urdfFileReferences } from './lv5150_viz.js';
 
 const messageBox = document.getElementById('message');
+const messageText = document.getElementById('message-text');
+const progressBar = document.getElementById('progress');
+const liveBox = document.getElementById('live');
+const filesBox = document.getElementById('files');
 const openButton = document.getElementById('open-urdf');
 const fileInput = document.getElementById('urdf-file');
 const folderInput = document.getElementById('robot-folder');
@@ -15,11 +19,11 @@ const frameWaiters = [];
 
 /** Shows a message over the page instead of the canvas (never a blank page). */
 function fatal(text) {
-  messageBox.textContent = text;
+  messageText.textContent = text;
+  progressBar.hidden = true;
   messageBox.classList.add('error');
   messageBox.hidden = false;
-  openButton.hidden = true;
-  openFolderButton.hidden = true;
+  filesBox.hidden = true;
   api.error = text;
   readyResolve({ error: text });
   for (const w of frameWaiters.splice(0)) w.reject(new Error(text));
@@ -56,12 +60,17 @@ const api = {
     }
     return act((v) => v.set_joints(Float64Array.from(deg, Number)));
   },
-  setTarget: (x, y, z, pitch, roll) =>
-    act((v) => v.set_target(Number(x), Number(y), Number(z), Number(pitch), Number(roll))),
+  setTarget(...values) {
+    if (values.length !== 5) {
+      throw new TypeError(`setTarget: expected five values: x, y, z (mm), pitch, roll (deg); got ${values.length}`);
+    }
+    const [x, y, z, pitch, roll] = values.map(Number);
+    return act((v) => v.set_target(x, y, z, pitch, roll));
+  },
   setGripper: (mm) => act((v) => v.set_gripper(Number(mm))),
   setMode: (mode) => act((v) => v.set_mode(String(mode))),
   setView: (view) => act((v) => v.set_view(String(view))),
-  table2: (n) => act((v) => v.table2(Math.trunc(Number(n)) >>> 0)),
+  table2: (n) => act((v) => v.table2(Number(n))),
   move: () => { const started = need().start_move(); kick(); return started; },
   loadUrdf(text, name = 'model.urdf') {
     const summary = need().load_urdf(String(name), String(text));
@@ -131,14 +140,16 @@ function tick(timeMs) {
   const copied = viewer.take_copied_text();
   if (copied !== undefined && navigator.clipboard) navigator.clipboard.writeText(copied).catch(() => {});
   if (viewer.take_screenshot_request()) saveScreenshot();
+  const urdfAsked = viewer.take_urdf_request();
+  if (urdfAsked !== undefined) openUrdfUrl(urdfAsked);
+  updateLive();
   const first = viewer.first_frame_s();
   if (first !== undefined) {
     if (!api.firstFrame) {
       api.firstFrame = true;
       api.firstFrameMs = first * 1000;
       messageBox.hidden = true;
-      openButton.hidden = false;
-      openFolderButton.hidden = false;
+      filesBox.hidden = false;
       readyResolve(api.state());
     }
     for (const w of frameWaiters.splice(0)) w.resolve(api.state());
@@ -146,6 +157,36 @@ function tick(timeMs) {
   clearTimeout(timer);
   if (delayMs === 0) kick();
   else if (delayMs < 1e7) timer = setTimeout(kick, delayMs);
+}
+
+// The live region a screen reader follows: the viewer's live text, when it changed, at
+// most every LIVE_MS while the arm moves (not a sentence a frame).
+const LIVE_MS = 1500;
+let liveText = '';
+let liveAt = 0;
+let liveTimer = null;
+function updateLive() {
+  if (!viewer) return;
+  const text = viewer.live_text();
+  if (text === liveText) return;
+  const now = performance.now();
+  clearTimeout(liveTimer);
+  if (now - liveAt < LIVE_MS) {
+    liveTimer = setTimeout(updateLive, LIVE_MS - (now - liveAt));
+    return;
+  }
+  liveText = text;
+  liveAt = now;
+  liveBox.textContent = text;
+}
+
+/** A URDF on this site by the path typed into the panel (relative to the page). */
+function openUrdfUrl(path) {
+  loadUrdfUrl(path).catch((e) => {
+    const text = String((e && e.message) || e);
+    console.warn(`lv5150: ${text}`);
+    say(`cannot open ${path}: ${text}`);
+  });
 }
 
 function saveScreenshot() {
@@ -226,11 +267,19 @@ function wireInput() {
     if (v) setTimeout(() => { try { v.free(); } catch { /* already gone */ } }, 0);
   });
   const onKey = (e) => {
-    if (!viewer || e.target === fileInput) return;
+    // Keys for the viewer while it (or nothing) has the focus; the page's buttons keep theirs.
+    if (!viewer || (e.target !== canvas && e.target !== document.body)) return;
+    const command = e.ctrlKey || e.metaKey;
+    if (command && e.type === 'keydown' && e.key.toLowerCase() === 'o') {
+      e.preventDefault();
+      fileInput.click();
+      return;
+    }
     modifiers(e);
     const used = viewer.key(e.key, e.type === 'keydown', e.repeat);
-    const shortcut = (e.ctrlKey || e.metaKey) && ['c', 'v', 'x'].includes(e.key.toLowerCase());
-    if ((used || e.key.length === 1) && !shortcut) e.preventDefault();
+    // Copy, cut, paste and the browser's zoom (Ctrl +, Ctrl −, Ctrl 0) stay the browser's.
+    const browsers = command && ['c', 'v', 'x', '+', '=', '-', '_', '0'].includes(e.key.toLowerCase());
+    if ((used || e.key.length === 1) && !browsers) e.preventDefault();
     kick();
   };
   window.addEventListener('keydown', onKey);
@@ -245,6 +294,8 @@ function wireInput() {
   new ResizeObserver(sizeCanvas).observe(canvas);
   window.addEventListener('resize', sizeCanvas);
 
+  openButton.addEventListener('click', () => fileInput.click());
+  openFolderButton.addEventListener('click', () => folderInput.click());
   // Another robot: the file picker (a URDF, a zip, or a URDF and its meshes), the folder
   // picker, or files and folders dropped on the page.
   fileInput.addEventListener('change', () => {
@@ -388,12 +439,45 @@ async function loadUrdfUrl(url) {
   return summary;
 }
 
+/** The module as a streaming response, the loading message counting its bytes. */
+async function fetchWithProgress(url) {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url.pathname}: HTTP ${response.status}`);
+  const total = Number(response.headers.get('Content-Length')) || 0;
+  if (!response.body || !total) return response;
+  let loaded = 0;
+  const mb = (n) => (n / 1e6).toFixed(1);
+  const counted = response.body.pipeThrough(new TransformStream({
+    transform(chunk, controller) {
+      loaded += chunk.byteLength;
+      progressBar.value = Math.min(1, loaded / total);
+      messageText.textContent = `Loading the viewer… ${mb(loaded)} of ${mb(total)} MB`;
+      controller.enqueue(chunk);
+    },
+  }));
+  return new Response(counted, { headers: { 'Content-Type': 'application/wasm' } });
+}
+
+/** The WebGPU adapter's name as the browser gives it to the page (wgpu leaves it blank). */
+async function webgpuAdapterName() {
+  try {
+    const adapter = navigator.gpu && await navigator.gpu.requestAdapter();
+    const info = adapter && (adapter.info || (adapter.requestAdapterInfo && await adapter.requestAdapterInfo()));
+    if (!info) return '';
+    return [info.vendor, info.architecture, info.device, info.description].filter(Boolean).join(' ');
+  } catch {
+    return '';
+  }
+}
+
 async function start() {
   const params = new URLSearchParams(location.search);
   const forceWebgl = ['webgl', 'webgl2', 'gl'].includes((params.get('backend') || '').toLowerCase());
   let font;
   try {
-    await init({ module_or_path: new URL('lv5150_viz_bg.wasm', import.meta.url) });
+    await init({ module_or_path: await fetchWithProgress(new URL('lv5150_viz_bg.wasm', import.meta.url)) });
+    messageText.textContent = 'Starting the viewer…';
+    progressBar.removeAttribute('value');
     const response = await fetch(new URL('assets/DejaVuSans.ttf', import.meta.url));
     if (!response.ok) throw new Error(`the UI font: HTTP ${response.status}`);
     font = new Uint8Array(await response.arrayBuffer());
@@ -428,6 +512,7 @@ async function start() {
     return;
   }
   api.backend = viewer.backend();
+  if (api.backend === 'webgpu') viewer.set_adapter_name(await webgpuAdapterName());
   document.documentElement.dataset.backend = api.backend;
   wireInput();
   sizeCanvas();

@@ -9,6 +9,7 @@ use lv5150_kin::{Arm, Joints, Xyzpr, joints_from_deg};
 use super::report::{FkReport, IkReport};
 pub use super::robot_args::RobotArgs;
 use super::state::{AppState, Mode, TargetInput};
+pub use super::window::ViewArgs;
 use super::{AppError, batch, parse_list, parse_size, parse_view};
 use crate::{RenderContext, Renderer};
 
@@ -36,21 +37,6 @@ pub enum Command {
     Torque(super::torque::TorqueArgs),
     /// Reachability map: where the gripper gets to, and at how many approach angles.
     Reach(super::reach::ReachArgs),
-}
-
-/// `lv5150 view`.
-#[derive(Debug, Default, Args)]
-pub struct ViewArgs {
-    /// The arm.
-    #[command(flatten)]
-    pub robot: RobotArgs,
-    /// Closes the window after this many frames (for tests and benchmarks).
-    #[arg(long, value_name = "N")]
-    pub exit_after_frames: Option<u64>,
-    /// Saves the 3D view to this PNG before closing (with --exit-after-frames: at the last
-    /// frame).
-    #[arg(long, value_name = "FILE")]
-    pub screenshot: Option<PathBuf>,
 }
 
 /// `lv5150 render`.
@@ -147,8 +133,8 @@ pub struct IkArgs {
 /// Any [`AppError`]; the caller prints it and exits non-zero.
 pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
     match cli.command {
-        None => super::window::run_viewer(&ViewArgs::default()),
-        Some(Command::View(args)) => super::window::run_viewer(&args),
+        None => super::window::run_viewer(&ViewArgs::default(), &mut std::io::stderr()),
+        Some(Command::View(args)) => super::window::run_viewer(&args, &mut std::io::stderr()),
         Some(Command::Render(args)) => {
             super::output::check_png_name(&args.out)?;
             let image = render_image(&args)?;

@@ -1,17 +1,31 @@
 //! The lv5150 viewer and command line (feature `app`; the window and CLI need `native`).
 //!
 //! - [`arm_scene`]: the arm's scene from its state, for any target (window, image, canvas).
+//! - [`mesh_source`]: where mesh files come from (files, nothing, the page's files).
+//! - [`urdf_visuals`]: a URDF model's visuals and collision geometry as the arm's scene parts.
 //! - [`state`]: the viewer's state and logic (FK/IK modes, candidates, moves), GUI-free.
-//! - [`ui`]: the egui panels over that state.
+//! - [`open`]: another robot from a URDF file or text, into the state.
+//! - [`ui`]: the egui panels over that state; [`layout`]: where the panel goes;
+//!   [`fonts`]: the UI font.
+//! - [`frame`]: one frame (UI, 3D view, egui, present), shared by the window and the page.
 //! - [`report`]: the FK/IK reports printed by the CLI and shown in the viewer.
 //! - `batch`, `cli`, `window` (native only): CSV batches, the `lv5150` commands, the window.
+//!
+//! The layers, lowest first: `error`, `arm_scene`, `mesh_source`, `urdf_visuals`, `state`, `report`, `open`,
+//! `layout`, `ui`, `fonts`, `frame`, then the front ends (`window`, `cli`; the page in `crate::web`).
+//! A module imports only from the ones below it.
 
 pub mod arm_scene;
 mod error;
 pub mod fonts;
+pub mod frame;
+pub mod layout;
+pub mod mesh_source;
+pub mod open;
 pub mod report;
 pub mod state;
 pub mod ui;
+pub mod urdf_visuals;
 
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod batch;
@@ -29,6 +43,7 @@ pub mod torque;
 pub mod window;
 
 pub use error::AppError;
+pub use open::{UrdfRequest, load_urdf, load_urdf_model, load_urdf_request, load_urdf_text};
 
 /// Parses `N` comma-separated numbers, e.g. `45,24,-128,104,0`.
 ///
@@ -128,97 +143,9 @@ pub fn parse_view(text: &str) -> Result<crate::ViewPreset, AppError> {
     }
 }
 
-/// How to read a robot description: the file, and the links of its chain.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct UrdfRequest {
-    /// The URDF file.
-    pub path: std::path::PathBuf,
-    /// The tool link (`None`: the loader's rule).
-    pub tool_link: Option<String>,
-    /// The base link (`None`: the root link).
-    pub base_link: Option<String>,
-}
-
-/// Loads a URDF file with the core's loader.
-///
-/// # Errors
-/// [`AppError::Urdf`] with the loader's reason.
-pub fn load_urdf_model(request: &UrdfRequest) -> Result<lv5150_kin::urdf::UrdfModel, AppError> {
-    let mut options = lv5150_kin::urdf::UrdfOptions::default();
-    options.tool_link.clone_from(&request.tool_link);
-    options.base_link.clone_from(&request.base_link);
-    // The loader bounds the file (size, depth, no entities) before parsing and resolves
-    // meshes next to the file only.
-    lv5150_kin::urdf::load_urdf(&request.path, &options).map_err(|e| AppError::Urdf {
-        path: request.path.clone(),
-        reason: e.to_string(),
-    })
-}
-
-/// Replaces the viewer's arm by the one a URDF file describes: its kinematics from the core's
-/// loader, its visuals (primitives and mesh files) on their DH frames, the camera fitted to
-/// it. The view options and the camera's direction stay.
-///
-/// # Errors
-/// [`AppError::Urdf`] with the loader's reason (not XML, not an arm of the family, a mesh
-/// outside the allowed folders, too large); the previous arm stays.
-pub fn load_urdf(state: &mut state::AppState, path: &std::path::Path) -> Result<(), AppError> {
-    load_urdf_request(
-        state,
-        &UrdfRequest {
-            path: path.to_path_buf(),
-            ..UrdfRequest::default()
-        },
-    )
-}
-
-/// As [`load_urdf`], with the chain's links named.
-///
-/// # Errors
-/// As [`load_urdf`].
-pub fn load_urdf_request(
-    state: &mut state::AppState,
-    request: &UrdfRequest,
-) -> Result<(), AppError> {
-    let model = load_urdf_model(request)?;
-    let path = &request.path;
-    let name = path.file_name().map_or_else(
-        || path.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    state.replace_with_model(&model, &name, &mut crate::web::urdf_visuals::FileMeshes)?;
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn a_urdf_file_replaces_the_arm_and_a_bad_one_keeps_it() {
-        let assets = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets");
-        let mut state = state::AppState::new(lv5150_kin::Arm::lab_volt_5150()).unwrap();
-        load_urdf(&mut state, &assets.join("youbot/youbot_arm.urdf")).unwrap();
-        assert!(
-            (state.arm.dh().a3 - 0.135).abs() < 1e-12,
-            "{:?}",
-            state.arm.dh()
-        );
-        assert!(!state.visuals.parts.is_empty());
-        assert!(state.model_source.contains("youbot_arm.urdf"));
-        let dir = std::env::temp_dir().join(format!("lv5150-app-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let bad = dir.join("bad.urdf");
-        std::fs::write(&bad, "<robot name='x'><link name='a'/>").unwrap();
-        let err = load_urdf(&mut state, &bad).unwrap_err();
-        assert!(err.to_string().contains("bad.urdf"), "{err}");
-        assert!(
-            (state.arm.dh().a3 - 0.135).abs() < 1e-12,
-            "the previous arm stays"
-        );
-        assert!(load_urdf(&mut state, &dir.join("missing.urdf")).is_err());
-        let _ = std::fs::remove_dir_all(&dir);
-    }
 
     #[test]
     fn lists_sizes_and_views_parse_or_explain() {

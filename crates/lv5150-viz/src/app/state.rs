@@ -624,9 +624,9 @@ impl AppState {
         &mut self,
         model: &lv5150_kin::urdf::UrdfModel,
         name: &str,
-        source: &mut dyn crate::web::urdf_visuals::MeshSource,
-    ) -> Result<crate::web::urdf_visuals::LoadSummary, VizError> {
-        use crate::web::urdf_visuals::{GeometrySet, LoadSummary, visuals_from_model};
+        source: &mut dyn super::mesh_source::MeshSource,
+    ) -> Result<super::urdf_visuals::LoadSummary, VizError> {
+        use super::urdf_visuals::{GeometrySet, LoadSummary, visuals_from_model};
         let (visuals, report) = visuals_from_model(model, GeometrySet::Visual, source)?;
         let (collision, _) = visuals_from_model(model, GeometrySet::Collision, source)?;
         let mut next = AppState::new(model.arm.clone())?;

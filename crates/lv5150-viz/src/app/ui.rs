@@ -181,14 +181,11 @@ pub fn show(
         ui_state.urdf_path = path.display().to_string();
         requests.open_urdf = Some(path);
     }
-    egui::Panel::left("controls")
-        .resizable(true)
-        .default_size(430.0)
-        .show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                controls(ui, state, ui_state, &mut requests);
-            });
+    super::layout::controls_panel(ui.max_rect()).show(ui, |ui| {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            controls(ui, state, ui_state, &mut requests);
         });
+    });
     egui::CentralPanel::no_frame().show(ui, |ui| {
         view_3d(ui, state, ui_state, view, &mut requests);
     });

@@ -1,27 +1,50 @@
-//! The desktop viewer: a winit window with a wgpu surface, egui on top, and the 3D view
-//! rendered by [`crate::Renderer`] into a texture that egui shows.
+//! The desktop viewer: a winit window with a wgpu surface; each frame is
+//! [`super::frame`]'s (egui on top, the 3D view rendered into a texture that egui shows).
+//! What is the window's own: winit's input and platform output, the title, a URDF typed or
+//! dropped, screenshots, `--exit-after-frames`.
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
+use clap::Args;
 use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::{Window, WindowId};
 
-use super::cli::ViewArgs;
+use super::error::AppError;
+use super::fonts;
+use super::frame::{FrameGpu, Presented, surface_config};
+use super::robot_args::RobotArgs;
 use super::state::AppState;
-use super::ui::{self, UiState, VIEW_FORMAT, ViewTexture};
-use super::{AppError, fonts};
-use crate::{RenderContext, Renderer};
+use super::ui::UiState;
+use crate::RenderContext;
 
-/// Opens the viewer and runs it until the window closes (or `--exit-after-frames`).
+/// `lv5150 view`.
+#[derive(Debug, Default, Args)]
+pub struct ViewArgs {
+    /// The arm.
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    /// Closes the window after this many frames (for tests and benchmarks).
+    #[arg(long, value_name = "N")]
+    pub exit_after_frames: Option<u64>,
+    /// Saves the 3D view to this PNG before closing (with --exit-after-frames: at the last
+    /// frame).
+    #[arg(long, value_name = "FILE")]
+    pub screenshot: Option<PathBuf>,
+}
+
+/// Opens the viewer and runs it until the window closes (or `--exit-after-frames`). Writes
+/// to `log` the adapter it draws with, when the first frame came and the screenshots saved
+/// (the command line passes its standard error).
 ///
 /// # Errors
 /// [`AppError::NoDisplay`] when no window can be opened (the message points to
 /// `lv5150 render`), [`AppError::Window`] / [`AppError::Viz`] when the GPU or surface fails.
-pub fn run_viewer(args: &ViewArgs) -> Result<(), AppError> {
+pub fn run_viewer(args: &ViewArgs, log: &mut dyn Write) -> Result<(), AppError> {
     #[cfg(all(unix, not(target_os = "macos")))]
     if std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none() {
         return Err(AppError::NoDisplay {
@@ -37,6 +60,7 @@ pub fn run_viewer(args: &ViewArgs) -> Result<(), AppError> {
         ui_state: UiState::default(),
         exit_after_frames: args.exit_after_frames,
         screenshot: args.screenshot.clone(),
+        log,
         gpu: None,
         error: None,
         frames: 0,
@@ -54,21 +78,16 @@ pub fn run_viewer(args: &ViewArgs) -> Result<(), AppError> {
 
 struct Gpu {
     window: Arc<Window>,
-    surface: wgpu::Surface<'static>,
-    config: wgpu::SurfaceConfiguration,
-    context: RenderContext,
-    renderer: Renderer,
-    egui_ctx: egui::Context,
+    frame: FrameGpu,
     egui_winit: egui_winit::State,
-    egui_renderer: egui_wgpu::Renderer,
-    view: Option<(wgpu::Texture, ViewTexture)>,
 }
 
-struct ViewerApp {
+struct ViewerApp<'a> {
     state: AppState,
     ui_state: UiState,
     exit_after_frames: Option<u64>,
     screenshot: Option<PathBuf>,
+    log: &'a mut dyn Write,
     gpu: Option<Gpu>,
     error: Option<AppError>,
     frames: u64,
@@ -76,10 +95,16 @@ struct ViewerApp {
     started: Instant,
 }
 
-impl ViewerApp {
+impl ViewerApp<'_> {
     fn fail(&mut self, event_loop: &ActiveEventLoop, error: AppError) {
         self.error = Some(error);
         event_loop.exit();
+    }
+
+    /// A line for the log (the command line's standard error). A log that cannot be
+    /// written is no reason to stop the viewer.
+    fn note(&mut self, line: &str) {
+        let _ = writeln!(self.log, "{line}");
     }
 
     fn create_gpu(event_loop: &ActiveEventLoop) -> Result<Gpu, AppError> {
@@ -106,46 +131,28 @@ impl ViewerApp {
                 })?;
         let context = pollster::block_on(RenderContext::new_async(instance, Some(&surface)))?;
         let size = window.inner_size();
-        let caps = surface.get_capabilities(context.adapter());
-        let format = caps
-            .formats
-            .iter()
-            .copied()
-            .find(|f| !f.is_srgb())
-            .or_else(|| caps.formats.first().copied())
-            .ok_or_else(|| AppError::NoDisplay {
-                reason: format!(
-                    "the adapter {} cannot present to this window",
-                    context.adapter_description()
-                ),
+        let config =
+            surface_config(&surface, &context, [size.width, size.height]).ok_or_else(|| {
+                AppError::NoDisplay {
+                    reason: format!(
+                        "the adapter {} cannot present to this window",
+                        context.adapter_description()
+                    ),
+                }
             })?;
-        let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            format,
-            color_space: wgpu::SurfaceColorSpace::Auto,
-            width: size.width.max(1),
-            height: size.height.max(1),
-            present_mode: wgpu::PresentMode::Fifo,
-            desired_maximum_frame_latency: 2,
-            alpha_mode: caps
-                .alpha_modes
-                .first()
-                .copied()
-                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
-            view_formats: vec![],
-        };
-        surface.configure(context.device(), &config);
-        let mut renderer = Renderer::new(&context);
-        if renderer.is_software() {
+        let mut frame = FrameGpu::new(
+            context,
+            surface,
+            config,
+            egui::FontData::from_static(fonts::DEJAVU_SANS),
+        );
+        if frame.renderer.is_software() {
             // Interactive frames on a software rasteriser: no MSAA (a quarter of the fill).
-            renderer.set_max_samples(1);
+            frame.renderer.set_max_samples(1);
         }
-        let egui_ctx = egui::Context::default();
-        fonts::install(&egui_ctx);
-        egui_ctx.set_visuals(egui::Visuals::light());
-        let max_side = usize::try_from(context.max_image_side_px()).ok();
+        let max_side = usize::try_from(frame.context.max_image_side_px()).ok();
         let egui_winit = egui_winit::State::new(
-            egui_ctx.clone(),
+            frame.egui_ctx.clone(),
             egui::ViewportId::ROOT,
             &window,
             #[allow(clippy::cast_possible_truncation, reason = "a scale factor is small")]
@@ -153,30 +160,15 @@ impl ViewerApp {
             None,
             max_side,
         );
-        let egui_renderer = egui_wgpu::Renderer::new(
-            context.device(),
-            format,
-            egui_wgpu::RendererOptions::default(),
-        );
-        eprintln!("lv5150 viewer on {}", context.adapter_description());
         Ok(Gpu {
             window,
-            surface,
-            config,
-            context,
-            renderer,
-            egui_ctx,
+            frame,
             egui_winit,
-            egui_renderer,
-            view: None,
         })
     }
 
-    /// One frame: UI, 3D view, egui, present. Returns whether to keep redrawing.
-    #[allow(
-        clippy::too_many_lines,
-        reason = "the steps of one frame, in order; splitting them would scatter the borrows"
-    )]
+    /// One frame (see [`FrameGpu::frame`]), then the window's own steps: its title, a URDF
+    /// to open, a screenshot. Returns whether to keep redrawing.
     fn frame(&mut self) -> Result<bool, AppError> {
         let Some(gpu) = self.gpu.as_mut() else {
             return Ok(false);
@@ -184,136 +176,87 @@ impl ViewerApp {
         let now = Instant::now();
         let dt = now.duration_since(self.last_frame).as_secs_f64();
         self.last_frame = now;
-        let moving = self.state.advance(dt);
-
         let raw_input = gpu.egui_winit.take_egui_input(&gpu.window);
-        let view = gpu.view.as_ref().map(|(_, v)| *v);
-        let state = &mut self.state;
-        let ui_state = &mut self.ui_state;
-        let mut requests = ui::UiRequests::default();
-        let mut full_output = gpu.egui_ctx.run_ui(raw_input, |ui| {
-            requests = ui::show(ui, state, ui_state, view);
-        });
-        let textures_to_free = ui::apply_texture_deltas(
-            &gpu.context,
-            &mut gpu.egui_renderer,
-            &mut full_output.textures_delta,
-        );
-        gpu.egui_winit
-            .handle_platform_output(&gpu.window, full_output.platform_output);
-
-        let title = format!("lv5150 — {}", self.state.robot_name);
-        if gpu.window.title() != title {
-            gpu.window.set_title(&title);
-        }
-        if let Some(path) = requests.open_urdf.take() {
-            match super::load_urdf(&mut self.state, &path) {
-                Ok(()) => self.state.status = format!("opened {}", path.display()),
-                Err(e) => self.state.status = e.to_string(),
-            }
-        }
-
-        // The 3D view texture, at the size the UI asked for.
-        let [w, h] = requests.view_size_px;
-        let max = gpu.context.max_image_side_px();
-        let (w, h) = (w.clamp(1, max), h.clamp(1, max));
-        ui::ensure_view_texture(
-            gpu.context.device(),
-            &mut gpu.egui_renderer,
-            &mut gpu.view,
-            [w, h],
-        );
-
-        let scene = self.state.scene();
-        let frame = match gpu.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(frame)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                gpu.surface.configure(gpu.context.device(), &gpu.config);
-                return Ok(true);
-            }
-            other => {
-                // Timeout, occluded, validation: skip this frame.
-                let _ = other;
-                return Ok(true);
-            }
-        };
-        let surface_view = frame
-            .texture
-            .create_view(&wgpu::TextureViewDescriptor::default());
-        let mut encoder =
-            gpu.context
-                .device()
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                    label: Some("viewer frame"),
-                });
-        if let Some((texture, view)) = &gpu.view {
-            let target = texture.create_view(&wgpu::TextureViewDescriptor::default());
-            gpu.renderer.encode(
-                &mut encoder,
-                &scene,
-                &self.state.camera,
-                &target,
-                VIEW_FORMAT,
-                view.size_px[0],
-                view.size_px[1],
-            )?;
-        }
-        let user_buffers = ui::encode_egui(
-            &gpu.context,
-            &gpu.egui_ctx,
-            &mut gpu.egui_renderer,
-            &mut encoder,
-            full_output.shapes,
-            full_output.pixels_per_point,
-            [gpu.config.width, gpu.config.height],
-            &surface_view,
-        );
-        gpu.context
-            .queue()
-            .submit(user_buffers.into_iter().chain([encoder.finish()]));
-        gpu.window.pre_present_notify();
-        gpu.context.queue().present(frame);
-        for id in &textures_to_free {
-            gpu.egui_renderer.free_texture(id);
+        let mut screenshot_asked = false;
+        let (window, egui_winit) = (&gpu.window, &mut gpu.egui_winit);
+        let outcome = gpu.frame.frame(
+            &mut self.state,
+            &mut self.ui_state,
+            dt,
+            raw_input,
+            |state, requests, platform_output| {
+                egui_winit.handle_platform_output(window, platform_output);
+                let title = format!("lv5150 — {}", state.robot_name);
+                if window.title() != title {
+                    window.set_title(&title);
+                }
+                if let Some(path) = requests.open_urdf.take() {
+                    state.status = match super::load_urdf(state, &path) {
+                        Ok(()) => format!("opened {}", path.display()),
+                        Err(e) => e.to_string(),
+                    };
+                }
+                screenshot_asked = requests.screenshot;
+            },
+            || window.pre_present_notify(),
+        )?;
+        if !matches!(outcome.presented, Presented::Shown { .. }) {
+            return Ok(true);
         }
         self.frames += 1;
         if self.frames == 1 {
-            eprintln!(
-                "first frame after {:.0} ms",
-                self.started.elapsed().as_secs_f64() * 1e3
-            );
+            let ms = self.started.elapsed().as_secs_f64() * 1e3;
+            self.note(&format!("first frame after {ms:.0} ms"));
         }
-
         let last_frame = self.exit_after_frames.is_some_and(|n| self.frames >= n);
-        if requests.screenshot || (last_frame && self.screenshot.is_some()) {
-            let path = self
-                .screenshot
-                .clone()
-                .unwrap_or_else(|| PathBuf::from(format!("lv5150-{}.png", self.frames)));
-            let [w, h] = gpu.view.as_ref().map_or([1280, 720], |(_, v)| v.size_px);
-            let image = gpu
-                .renderer
-                .render_to_image(&scene, &self.state.camera, w, h)?;
-            super::cli::save_png(&image, &path)?;
-            self.state.status = format!("saved {}", path.display());
-            eprintln!("saved screenshot {}", path.display());
+        if screenshot_asked || (last_frame && self.screenshot.is_some()) {
+            self.save_screenshot()?;
         }
-        let repaint_now = full_output
-            .viewport_output
-            .get(&egui::ViewportId::ROOT)
-            .is_some_and(|v| v.repaint_delay.is_zero());
-        Ok(moving || repaint_now || self.exit_after_frames.is_some())
+        Ok(outcome.moving || outcome.repaint_delay.is_zero() || self.exit_after_frames.is_some())
+    }
+
+    /// Renders the 3D view again at its size into a PNG (`--screenshot`, or numbered).
+    fn save_screenshot(&mut self) -> Result<(), AppError> {
+        let Some(gpu) = self.gpu.as_mut() else {
+            return Ok(());
+        };
+        let path = self
+            .screenshot
+            .clone()
+            .unwrap_or_else(|| PathBuf::from(format!("lv5150-{}.png", self.frames)));
+        let [w, h] = gpu
+            .frame
+            .view
+            .as_ref()
+            .map_or([1280, 720], |(_, v)| v.size_px);
+        let image =
+            gpu.frame
+                .renderer
+                .render_to_image(&self.state.scene(), &self.state.camera, w, h)?;
+        super::output::write_png(&image, &path, &mut std::io::stdout())?;
+        self.state.status = format!("saved {}", path.display());
+        let line = self.state.status.clone();
+        self.note(&line);
+        Ok(())
     }
 }
 
-impl ApplicationHandler for ViewerApp {
+impl ApplicationHandler for ViewerApp<'_> {
     fn resumed(&mut self, event_loop: &ActiveEventLoop) {
         if self.gpu.is_some() {
             return;
         }
         match Self::create_gpu(event_loop) {
             Ok(gpu) => {
+                if self.state.status.is_empty() {
+                    self.state.status =
+                        format!("drawn by {}", gpu.frame.context.adapter_description());
+                }
+                let line = format!(
+                    "lv5150 viewer on {}",
+                    gpu.frame.context.adapter_description()
+                );
+                self.note(&line);
                 gpu.window.request_redraw();
                 self.gpu = Some(gpu);
             }
@@ -334,9 +277,7 @@ impl ApplicationHandler for ViewerApp {
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => {
-                gpu.config.width = size.width.max(1);
-                gpu.config.height = size.height.max(1);
-                gpu.surface.configure(gpu.context.device(), &gpu.config);
+                gpu.frame.resize([size.width, size.height]);
                 gpu.window.request_redraw();
             }
             WindowEvent::RedrawRequested => match self.frame() {

@@ -91,9 +91,12 @@ impl WebConfig {
                         .push(format!("gripper_mm `{value}`: expected 0 to 50")),
                     Err(e) => config.problems.push(e.to_string()),
                 },
+                // Named as the link names it (the command line's option is `--view`).
                 "view" => match parse_view(&value) {
                     Ok(v) => config.view = Some(v),
-                    Err(e) => config.problems.push(e.to_string()),
+                    Err(_) => config
+                        .problems
+                        .push(format!("view `{value}`: expected front, side, top or iso")),
                 },
                 _ => {}
             }
@@ -166,6 +169,23 @@ mod tests {
         assert_eq!(WebConfig::from_query("?backend=vulkan").problems.len(), 1);
         let long = format!("?x={}é", "a".repeat(MAX_QUERY_BYTES));
         assert_eq!(WebConfig::from_query(&long).problems.len(), 1);
+    }
+
+    #[test]
+    fn problems_name_the_link_parameter_not_a_command_line_option() {
+        let c = WebConfig::from_query("?view=sideways&joints_deg=1,2");
+        assert_eq!(c.problems.len(), 2, "{:?}", c.problems);
+        assert!(
+            c.problems[0].starts_with("view `sideways`"),
+            "{:?}",
+            c.problems
+        );
+        assert!(c.problems[1].contains("joints_deg"), "{:?}", c.problems);
+        assert!(
+            c.problems.iter().all(|p| !p.contains("--")),
+            "{:?}",
+            c.problems
+        );
     }
 
     #[test]

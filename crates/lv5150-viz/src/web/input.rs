@@ -19,6 +19,11 @@ fn finite(v: f32) -> f32 {
     if v.is_finite() { v } else { 0.0 }
 }
 
+/// The keys that zoom the page with Ctrl or Cmd held (`=` is `+` without shift).
+pub(super) fn is_browser_zoom_key(name: &str) -> bool {
+    matches!(name, "+" | "=" | "-" | "_" | "0")
+}
+
 fn pos(x: f32, y: f32) -> Pos2 {
     Pos2::new(finite(x), finite(y))
 }
@@ -112,8 +117,12 @@ impl InputQueue {
     }
 
     /// A key by its DOM `key` name. Returns whether egui knows the key (the page then stops
-    /// the browser's default action for it).
+    /// the browser's default action for it). Ctrl (or Cmd) with `+`, `-` or `0` is the
+    /// browser's zoom: not the viewer's.
     pub fn key(&mut self, name: &str, pressed: bool, repeat: bool) -> bool {
+        if self.modifiers.command && is_browser_zoom_key(name) {
+            return false;
+        }
         let key = Key::from_name(name);
         if let Some(key) = key {
             self.push(Event::Key {

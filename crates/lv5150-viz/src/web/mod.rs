@@ -3,18 +3,25 @@
 //!
 //! - [`config`]: the configuration a link carries (`?joints_deg=…`, `?target=…`,
 //!   `?backend=webgl`), parsed without panicking on any input.
-//! - [`urdf_visuals`]: another arm and its visuals from a URDF text (a file picked or dropped
-//!   on the page, never a path).
-//! - On wasm32 only: the wasm-bindgen entry point (`WebViewer`, used by `web/main.js`) and
-//!   the translation of DOM input into egui's.
+//! - [`robot_files`]: a robot from a set of files (a folder or a zip picked or dropped on the
+//!   page, never a path).
+//! - On wasm32 only: the wasm-bindgen entry point (`entry`: `WebViewer`, used by
+//!   `web/main.js`, its start-up and frame), its script API (`api`: input, poses, targets,
+//!   views; `files`: robots from files), what the page reads back (`state_json`), and the
+//!   translation of DOM input into egui's (`input`).
 //!
 //! The two modules above are target-independent, so the native tests cover them.
 
 pub mod config;
 pub mod robot_files;
-pub mod urdf_visuals;
 
+#[cfg(target_arch = "wasm32")]
+mod api;
 #[cfg(target_arch = "wasm32")]
 mod entry;
 #[cfg(target_arch = "wasm32")]
+mod files;
+#[cfg(target_arch = "wasm32")]
 mod input;
+#[cfg(target_arch = "wasm32")]
+mod state_json;

@@ -20,9 +20,10 @@ use std::path::{Path, PathBuf};
 use lv5150_kin::urdf::{Collision, Geometry, Material, UrdfModel, UrdfOptions, Visual};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-use super::urdf_visuals::{LoadSummary, MAX_TEXTURE_BYTES, MeshSource};
 use crate::app::AppError;
+use crate::app::mesh_source::{MAX_TEXTURE_BYTES, MeshSource};
 use crate::app::state::AppState;
+use crate::app::urdf_visuals::LoadSummary;
 
 /// Most files in one robot's set.
 pub const MAX_FILES: usize = 4096;

@@ -2,141 +2,25 @@
 //! collision geometry) from the links' primitives and mesh files, each on the DH frame its
 //! link rides on, the file's gripper joints moving the fingers.
 //!
-//! Mesh files are read through a [`MeshSource`]: files next to the URDF on the desktop
-//! ([`FileMeshes`]), the files of a dropped folder or zip in the browser. A mesh that cannot
+//! Mesh files are read through a [`MeshSource`] ([`super::mesh_source`]): files next to the
+//! URDF on the desktop, the files of a dropped folder or zip in the browser. A mesh that cannot
 //! be read is drawn as nothing and listed; the rest of the robot shows. A model with no
 //! drawable visual at all keeps the primitive look-alike of [`ArmVisuals::primitives`] sized
 //! from its own DH lengths.
 
 use std::collections::HashMap;
-use std::path::Path;
 use std::sync::Arc;
 
 use lv5150_kin::mesh_file::{MeshData, MeshPart};
-use lv5150_kin::urdf::{Geometry, JointKind, UrdfModel, UrdfOptions, load_urdf_str};
+use lv5150_kin::urdf::{Geometry, JointKind, UrdfModel};
 use nalgebra::{Isometry3, Vector3};
 
-use crate::app::AppError;
-use crate::app::arm_scene::{ArmVisuals, FrameRef, GripperJoint, JointStep, PartKind, VisualPart};
-use crate::app::state::AppState;
+use super::arm_scene::{ArmVisuals, FrameRef, GripperJoint, JointStep, PartKind, VisualPart};
+use super::mesh_source::{MeshSource, package_roots, texture_color};
 use crate::{Mesh, Rgba, VizError};
 
 /// Most triangles drawn for one robot (all its meshes); meshes beyond are skipped and listed.
 pub const MAX_ROBOT_TRIANGLES: usize = 4_000_000;
-
-/// Where mesh files come from.
-pub trait MeshSource {
-    /// The triangles of the mesh a URDF geometry names (`path` resolved by the loader,
-    /// `reference` as written in the file), or why not.
-    ///
-    /// # Errors
-    /// A sentence saying why the mesh cannot be had.
-    fn mesh(&mut self, path: &Path, reference: &str) -> Result<MeshData, String>;
-
-    /// The bytes of a material's texture image (`path` resolved as the meshes of its
-    /// package are, `reference` as written), if it can be had; used for its mean colour.
-    fn texture(&mut self, path: &Path, reference: &str) -> Option<Vec<u8>> {
-        let _ = (path, reference);
-        None
-    }
-}
-
-/// Largest texture image read for a material's colour (bytes).
-pub const MAX_TEXTURE_BYTES: u64 = 16 << 20;
-
-/// Mesh files read from the file system, at the paths the loader resolved.
-#[derive(Debug, Default, Clone, Copy)]
-pub struct FileMeshes;
-
-impl MeshSource for FileMeshes {
-    fn mesh(&mut self, path: &Path, _reference: &str) -> Result<MeshData, String> {
-        lv5150_kin::mesh_file::read_mesh_file(path).map_err(|e| e.to_string())
-    }
-
-    fn texture(&mut self, path: &Path, _reference: &str) -> Option<Vec<u8>> {
-        if std::fs::metadata(path).ok()?.len() > MAX_TEXTURE_BYTES {
-            return None;
-        }
-        std::fs::read(path).ok()
-    }
-}
-
-/// The folder each `package://NAME` stands for, learnt from the meshes the loader resolved
-/// (a mesh `package://NAME/a/b.stl` found at `/x/NAME/a/b.stl` makes `/x/NAME` its root).
-fn package_roots(model: &UrdfModel) -> HashMap<String, std::path::PathBuf> {
-    let mut roots = HashMap::new();
-    let geometries = model.links.iter().flat_map(|l| {
-        l.visuals
-            .iter()
-            .map(|v| &v.geometry)
-            .chain(l.collisions.iter().map(|c| &c.geometry))
-    });
-    for g in geometries {
-        if let Geometry::Mesh {
-            path, reference, ..
-        } = g
-            && let Some((package, rel)) = reference
-                .strip_prefix("package://")
-                .and_then(|r| r.split_once('/'))
-            && let Some(root) = path.ancestors().nth(Path::new(rel).components().count())
-        {
-            roots
-                .entry(package.to_owned())
-                .or_insert_with(|| root.to_path_buf());
-        }
-    }
-    roots
-}
-
-/// The mean colour of a material's texture, when the texture is a `package://` image of a
-/// package whose folder is known, inside that folder, and decodes.
-fn texture_color(
-    reference: &str,
-    roots: &HashMap<String, std::path::PathBuf>,
-    source: &mut dyn MeshSource,
-) -> Option<Rgba> {
-    let (package, rel) = reference.strip_prefix("package://")?.split_once('/')?;
-    let rel_path = Path::new(rel);
-    if rel_path
-        .components()
-        .any(|c| !matches!(c, std::path::Component::Normal(_)))
-    {
-        return None;
-    }
-    let path = roots.get(package)?.join(rel_path);
-    let bytes = source.texture(&path, reference)?;
-    let image = image::load_from_memory(&bytes).ok()?.into_rgba8();
-    let n = f64::from(image.width()) * f64::from(image.height());
-    if n < 1.0 {
-        return None;
-    }
-    let mut sum = [0.0_f64; 3];
-    for p in image.pixels() {
-        for (s, c) in sum.iter_mut().zip(p.0) {
-            *s += f64::from(c);
-        }
-    }
-    #[allow(clippy::cast_possible_truncation, reason = "a colour channel in 0..=1")]
-    let channel = |s: f64| (s / n / 255.0) as f32;
-    Some(Rgba::new(
-        channel(sum[0]),
-        channel(sum[1]),
-        channel(sum[2]),
-        1.0,
-    ))
-}
-
-/// No mesh files at all (a URDF text without its folder).
-#[derive(Debug, Default, Clone, Copy)]
-pub struct NoMeshes;
-
-impl MeshSource for NoMeshes {
-    fn mesh(&mut self, _path: &Path, reference: &str) -> Result<MeshData, String> {
-        Err(format!(
-            "{reference}: no mesh files were given with the URDF"
-        ))
-    }
-}
 
 /// Which geometry of the links to draw.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -472,51 +356,13 @@ pub fn visuals_from_model(
     ))
 }
 
-/// Replaces the viewer's arm by the one `xml` describes (`name` is the file's name, for
-/// messages), with meshes from `source`, keeping the view options and the camera's
-/// direction. On error the state is unchanged.
-///
-/// # Errors
-/// [`AppError::Urdf`] with the loader's reason: malformed XML, not an arm of the family,
-/// too large.
-pub fn load_urdf_text(
-    state: &mut AppState,
-    name: &str,
-    xml: &str,
-    source: &mut dyn MeshSource,
-) -> Result<LoadSummary, AppError> {
-    let urdf_error = |reason: String| AppError::Urdf {
-        path: name.into(),
-        reason,
-    };
-    let options = UrdfOptions {
-        use_ros_package_path: false,
-        ..UrdfOptions::default()
-    };
-    let model = load_urdf_str(xml, &options).map_err(|e| urdf_error(e.to_string()))?;
-    let summary = state.replace_with_model(&model, name, source)?;
-    Ok(summary)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use lv5150_kin::Arm;
+    use crate::app::mesh_source::FileMeshes;
+    use lv5150_kin::urdf::UrdfOptions;
 
     const LV5150: &str = include_str!("../../../../assets/lv5150/lv5150.urdf");
-
-    #[test]
-    fn the_shipped_urdf_loads_with_its_primitives() {
-        let mut state = AppState::new(Arm::lab_volt_5150()).unwrap();
-        let summary = load_urdf_text(&mut state, "lv5150.urdf", LV5150, &mut NoMeshes).unwrap();
-        assert!(summary.visuals.primitives > 5, "{summary}");
-        assert!(state.model_source.contains("lv5150.urdf"));
-        let q = state.q();
-        let preset = Arm::lab_volt_5150();
-        let d = state.arm.fk(&q).translation.vector - preset.fk(&q).translation.vector;
-        assert!(d.norm() < 1e-9);
-        assert!(!state.scene().instances.is_empty());
-    }
 
     #[test]
     fn a_missing_or_broken_mesh_is_listed_and_the_rest_shows() {
@@ -579,15 +425,5 @@ mod tests {
         assert_eq!(part.scale, Vector3::new(0.001, 0.002, 0.001));
         let c = part.color.unwrap();
         assert!((c.r - 0.2).abs() < 1e-6 && (c.b - 0.6).abs() < 1e-6);
-    }
-
-    #[test]
-    fn a_bad_urdf_is_an_error_and_leaves_the_state() {
-        let mut state = AppState::new(Arm::lab_volt_5150()).unwrap();
-        let before = state.model_source.clone();
-        for text in ["", "<robot", "<robot name='x'/>", "\u{0}\u{ffff}"] {
-            assert!(load_urdf_text(&mut state, "bad.urdf", text, &mut NoMeshes).is_err());
-        }
-        assert_eq!(state.model_source, before);
     }
 }

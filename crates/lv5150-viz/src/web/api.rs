@@ -1,0 +1,270 @@
+//! The script API of [`WebViewer`] (`window.lv5150` in `web/main.js`): DOM input, poses,
+//! targets, modes and views, and the configuration a link carries. Every value is checked;
+//! a bad one is a JS `Error` naming the value and what was expected.
+
+use lv5150_kin::Arm;
+use wasm_bindgen::prelude::*;
+
+use super::config::WebConfig;
+use super::entry::{WebViewer, console_warn, js_error};
+use crate::ViewPreset;
+use crate::app::state::{AppState, Mode, TargetInput};
+
+/// Largest joint angle or target coordinate the JS API takes (deg, mm): beyond any arm.
+const MAX_API_MAGNITUDE: f64 = 1.0e5;
+
+/// The names of the five target values, as `setTarget` takes them.
+const TARGET_NAMES: [&str; 5] = ["x (mm)", "y (mm)", "z (mm)", "pitch (deg)", "roll (deg)"];
+
+/// Slack on a joint limit (deg): a value typed as the limit itself is within it.
+const LIMIT_SLACK_DEG: f64 = 1e-9;
+
+/// Why `joints_deg` cannot be the arm's configuration: a joint outside its limits, named as
+/// the panel names it (`q1` to `q5`) with the value and the limits.
+pub(super) fn joints_outside_limits(arm: &Arm, joints_deg: &[f64; 5]) -> Option<String> {
+    arm.joints()
+        .iter()
+        .zip(joints_deg)
+        .enumerate()
+        .find_map(|(i, (joint, &v))| {
+            let (lo, hi) = (joint.lower.to_degrees(), joint.upper.to_degrees());
+            (!(lo - LIMIT_SLACK_DEG..=hi + LIMIT_SLACK_DEG).contains(&v)).then(|| {
+                format!(
+                    "q{} = {v}° is outside its limits, {lo:.1}° to {hi:.1}°",
+                    i + 1
+                )
+            })
+        })
+}
+
+/// A view preset by name, with a message that names `what` (not a command-line option).
+pub(super) fn view_by_name(what: &str, name: &str) -> Result<ViewPreset, String> {
+    crate::app::parse_view(name)
+        .map_err(|_| format!("{what} `{name}`: expected front, side, top or iso"))
+}
+
+/// Puts what a link asked for into `state`; what cannot be used is named in the status line
+/// and on the console.
+pub(super) fn apply_config(state: &mut AppState, config: &WebConfig) {
+    let mut problems = config.problems.clone();
+    if let Some(view) = config.view {
+        state.camera.set_view(view);
+    }
+    if let Some(mm) = config.gripper_mm {
+        state.gripper_mm = mm;
+    }
+    if let Some(q) = config.joints_deg {
+        if let Some(why) = joints_outside_limits(&state.arm, &q) {
+            problems.push(format!("joints_deg: {why}"));
+        } else {
+            state.joints_deg = q;
+            state.mode = Mode::Fk;
+            state.solve();
+        }
+    }
+    if let Some([x, y, z, pitch, roll]) = config.target {
+        state.mode = Mode::Ik;
+        state.set_target(TargetInput {
+            xyz_mm: [x, y, z],
+            pitch_deg: pitch,
+            roll_deg: roll,
+        });
+    }
+    if !problems.is_empty() {
+        for problem in &problems {
+            console_warn(&format!("lv5150: ignored in the link: {problem}"));
+        }
+        state.status = format!("Ignored in the link: {}", problems.join("; "));
+    }
+}
+
+#[wasm_bindgen]
+impl WebViewer {
+    /// The pointer moved to (`x`, `y`) CSS pixels in the canvas.
+    pub fn pointer_move(&mut self, x: f32, y: f32) {
+        self.input.pointer_moved(x, y);
+    }
+
+    /// A button went down or up (`button` as in DOM events).
+    pub fn pointer_button(&mut self, x: f32, y: f32, button: u16, pressed: bool) {
+        self.input.pointer_button(x, y, button, pressed);
+    }
+
+    /// The pointer left the canvas.
+    pub fn pointer_leave(&mut self) {
+        self.input.pointer_gone();
+    }
+
+    /// A finger: `phase` 0 start, 1 move, 2 end, 3 cancel.
+    pub fn touch(&mut self, id: u32, phase: u8, x: f32, y: f32) {
+        self.input.touch(id, phase, x, y);
+    }
+
+    /// A wheel turn (`mode` as `WheelEvent.deltaMode`).
+    pub fn wheel(&mut self, dx: f32, dy: f32, mode: u32) {
+        self.input.wheel(dx, dy, mode);
+    }
+
+    /// The modifier keys now: 1 shift, 2 ctrl, 4 alt, 8 meta.
+    pub fn modifiers(&mut self, bits: u8) {
+        self.input.set_modifiers(bits);
+    }
+
+    /// A key by its DOM name; returns whether the viewer uses it (then the page prevents the
+    /// browser's default). The browser's zoom keys are never the viewer's.
+    pub fn key(&mut self, name: &str, pressed: bool, repeat: bool) -> bool {
+        self.input.key(name, pressed, repeat)
+    }
+
+    /// Text pasted from the clipboard.
+    pub fn paste(&mut self, text: &str) {
+        self.input.paste(text);
+    }
+
+    /// The page gained or lost the focus.
+    pub fn focus(&mut self, focused: bool) {
+        self.input.focus(focused);
+    }
+
+    /// FK mode at these five joint angles (deg).
+    ///
+    /// # Errors
+    /// Unless there are five finite angles, each within its joint's limits.
+    pub fn set_joints(&mut self, joints_deg: &[f64]) -> Result<(), JsValue> {
+        let q: [f64; 5] = joints_deg.try_into().map_err(|_| {
+            js_error(format!(
+                "setJoints: expected 5 angles (deg), got {}",
+                joints_deg.len()
+            ))
+        })?;
+        if let Some((i, bad)) = q
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !(v.is_finite() && v.abs() <= MAX_API_MAGNITUDE))
+        {
+            return Err(js_error(format!(
+                "setJoints: q{} = {bad} is not a usable angle (deg)",
+                i + 1
+            )));
+        }
+        if let Some(why) = joints_outside_limits(&self.state.arm, &q) {
+            return Err(js_error(format!("setJoints: {why}")));
+        }
+        self.state.animation = None;
+        self.state.mode = Mode::Fk;
+        self.state.joints_deg = q;
+        self.state.picked = None;
+        self.state.solve();
+        Ok(())
+    }
+
+    /// IK mode with this target: tool point (mm), pitch and roll (deg).
+    ///
+    /// # Errors
+    /// Unless all five are finite and within ±100 000; the message names the one that is
+    /// not (a missing one arrives as `NaN`).
+    pub fn set_target(
+        &mut self,
+        x_mm: f64,
+        y_mm: f64,
+        z_mm: f64,
+        pitch_deg: f64,
+        roll_deg: f64,
+    ) -> Result<(), JsValue> {
+        let values = [x_mm, y_mm, z_mm, pitch_deg, roll_deg];
+        if let Some((name, bad)) = TARGET_NAMES
+            .iter()
+            .zip(values)
+            .find(|(_, v)| !(v.is_finite() && v.abs() <= MAX_API_MAGNITUDE))
+        {
+            return Err(js_error(format!(
+                "setTarget: {name} is {bad}, not a usable value; expected five numbers: \
+                 x, y, z (mm), pitch, roll (deg)"
+            )));
+        }
+        self.state.animation = None;
+        self.state.mode = Mode::Ik;
+        self.state.set_target(TargetInput {
+            xyz_mm: [x_mm, y_mm, z_mm],
+            pitch_deg,
+            roll_deg,
+        });
+        Ok(())
+    }
+
+    /// The gripper opening (mm, 0 to 50).
+    ///
+    /// # Errors
+    /// Outside 0 to 50 or not a number.
+    pub fn set_gripper(&mut self, mm: f64) -> Result<(), JsValue> {
+        if !(0.0..=50.0).contains(&mm) {
+            return Err(js_error(format!(
+                "setGripper: {mm} mm is not within 0 to 50"
+            )));
+        }
+        self.state.gripper_mm = mm;
+        Ok(())
+    }
+
+    /// `fk` or `ik`.
+    ///
+    /// # Errors
+    /// For another name.
+    pub fn set_mode(&mut self, mode: &str) -> Result<(), JsValue> {
+        let mode = match mode.to_ascii_lowercase().as_str() {
+            "fk" => Mode::Fk,
+            "ik" => Mode::Ik,
+            other => return Err(js_error(format!("setMode: `{other}`: expected fk or ik"))),
+        };
+        self.state.animation = None;
+        self.state.mode = mode;
+        self.state.solve();
+        Ok(())
+    }
+
+    /// `front`, `side`, `top` or `iso`.
+    ///
+    /// # Errors
+    /// For another name.
+    pub fn set_view(&mut self, view: &str) -> Result<(), JsValue> {
+        let view = view_by_name("setView:", view).map_err(js_error)?;
+        self.state.camera.set_view(view);
+        self.state.fit_pending = true;
+        Ok(())
+    }
+
+    /// Frames the arm in the view (as the fit button and a double-click).
+    pub fn fit(&mut self) {
+        self.state.fit_pending = true;
+    }
+
+    /// Shows the collision geometry instead of the visuals (for an arm from a file).
+    pub fn set_collision(&mut self, on: bool) {
+        self.state.show_collision = on;
+    }
+
+    /// Loads the paper's Table 2 case 1 to 4.
+    ///
+    /// # Errors
+    /// For anything but a whole number from 1 to 4.
+    pub fn table2(&mut self, case: f64) -> Result<(), JsValue> {
+        let Some(case) = (1..=4_u8).find(|&c| (f64::from(c) - case).abs() < f64::EPSILON) else {
+            return Err(js_error(format!(
+                "table2: {case} is not a case of the paper's Table 2: expected 1, 2, 3 or 4"
+            )));
+        };
+        self.state.load_table2(usize::from(case));
+        Ok(())
+    }
+
+    /// Starts the move to the selected candidate (IK mode); returns whether it started.
+    pub fn start_move(&mut self) -> bool {
+        self.state.start_move();
+        self.state.animation.is_some()
+    }
+
+    /// Shows a message in the viewer's status line (the page's file errors).
+    pub fn set_status(&mut self, message: &str) {
+        self.state.status = message.chars().take(500).collect();
+    }
+}

@@ -1,0 +1,99 @@
+//! Robots from files for [`WebViewer`]: a URDF text, a set of files (a folder, or a URDF and
+//! the meshes the page fetched next to it), a zip. The arm stays when a robot cannot be
+//! opened; the status line and the JS `Error` say why.
+
+use wasm_bindgen::prelude::*;
+
+use super::entry::{WebViewer, js_error};
+use super::robot_files::{RobotFiles, file_references, load_robot_files};
+use crate::app::mesh_source::NoMeshes;
+use crate::app::open::load_urdf_text;
+
+/// The mesh and texture references of a URDF text, as a JSON array of strings (for the page
+/// to fetch them next to a URDF it loads by URL).
+#[wasm_bindgen]
+#[must_use]
+pub fn urdf_file_references(xml: &str) -> String {
+    serde_json::to_string(&file_references(xml)).unwrap_or_else(|_| "[]".into())
+}
+
+#[wasm_bindgen]
+impl WebViewer {
+    /// Replaces the arm by the one a URDF text describes (`name`: the file's name). Returns
+    /// a summary.
+    ///
+    /// # Errors
+    /// The loader's reason (malformed, not an arm of the family, meshes); the arm stays.
+    pub fn load_urdf(&mut self, name: &str, text: &str) -> Result<String, JsValue> {
+        match load_urdf_text(&mut self.state, name, text, &mut NoMeshes) {
+            Ok(summary) => {
+                self.state.status = format!("opened {name}: {summary}");
+                Ok(summary.to_string())
+            }
+            Err(e) => {
+                self.state.status = e.to_string();
+                Err(js_error(e.to_string()))
+            }
+        }
+    }
+
+    /// Starts a new set of robot files (a folder, or a URDF and the meshes fetched next to
+    /// it), dropping any set begun before.
+    pub fn begin_files(&mut self) {
+        self.pending_files = Some(RobotFiles::new());
+    }
+
+    /// Adds a file (`path` relative to the folder's root) to the set begun.
+    ///
+    /// # Errors
+    /// No set begun, or a bound of the set broken (too large, too many files).
+    pub fn add_file(&mut self, path: &str, bytes: Vec<u8>) -> Result<(), JsValue> {
+        let files = self
+            .pending_files
+            .as_mut()
+            .ok_or_else(|| js_error("add_file: call begin_files first"))?;
+        files.add(path, bytes).map_err(js_error)
+    }
+
+    /// Replaces the arm by the robot of the set begun (its `.urdf` and meshes). Returns a
+    /// summary: what was drawn, what could not be resolved.
+    ///
+    /// # Errors
+    /// No set begun, no URDF in it, or the loader's reason; the arm stays.
+    pub fn finish_files(&mut self) -> Result<String, JsValue> {
+        let files = self
+            .pending_files
+            .take()
+            .ok_or_else(|| js_error("finish_files: call begin_files first"))?;
+        self.open_files(&files)
+    }
+
+    /// Replaces the arm by the robot a `.zip` holds (its `.urdf` and meshes).
+    ///
+    /// # Errors
+    /// Not a readable zip, a bound broken, no URDF, or the loader's reason; the arm stays.
+    pub fn load_zip(&mut self, name: &str, bytes: &[u8]) -> Result<String, JsValue> {
+        match RobotFiles::from_zip(bytes) {
+            Ok(files) => self.open_files(&files),
+            Err(why) => {
+                self.state.status = format!("cannot open {name}: {why}");
+                Err(js_error(format!("{name}: {why}")))
+            }
+        }
+    }
+}
+
+impl WebViewer {
+    fn open_files(&mut self, files: &RobotFiles) -> Result<String, JsValue> {
+        match load_robot_files(&mut self.state, files) {
+            Ok(summary) => {
+                self.state.status = format!("opened {summary}");
+                Ok(summary.to_string())
+            }
+            Err(e) => {
+                self.state.status = e.to_string();
+                Err(js_error(e.to_string()))
+            }
+        }
+    }
+}
