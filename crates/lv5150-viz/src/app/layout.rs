@@ -1,5 +1,5 @@
-//! Where the panel goes: beside the 3D view on a wide screen, below it on a narrow one (a
-//! phone held upright), so the view keeps its size either way.
+//! Where the panel goes on a narrow screen (a phone held upright): below the 3D view, which
+//! keeps the full width (on a wide screen it is beside the view, see [`super::ui`]).
 
 /// Below this width (points, CSS pixels in the browser) the panel goes below the view.
 pub const NARROW_WIDTH_PT: f32 = 600.0;
@@ -13,21 +13,14 @@ pub fn is_narrow(width_pt: f32) -> bool {
     width_pt < NARROW_WIDTH_PT
 }
 
-/// The controls' panel for a screen `screen` (points): on the left, 430 points wide, on a
-/// wide screen; at the bottom, under half the height, on a narrow one. Both resizable.
-pub fn controls_panel(screen: egui::Rect) -> egui::Panel {
-    if is_narrow(screen.width()) {
-        let height = screen.height();
-        egui::Panel::bottom("controls below the view")
-            .resizable(true)
-            .default_size(height * NARROW_PANEL_SHARE)
-            .min_size(48.0)
-            .max_size((height - 120.0).max(48.0))
-    } else {
-        egui::Panel::left("controls")
-            .resizable(true)
-            .default_size(430.0)
-    }
+/// The controls' panel on a narrow screen `screen` (points): at the bottom, under half the
+/// height to start with, resizable and collapsible as the side panel of a wide screen.
+pub fn panel_below_view(screen: egui::Rect) -> egui::Panel {
+    let height = screen.height();
+    egui::Panel::bottom("controls below the view")
+        .resizable(true)
+        .default_size(height * NARROW_PANEL_SHARE)
+        .size_range(48.0..=(height - 120.0).max(48.0))
 }
 
 #[cfg(test)]

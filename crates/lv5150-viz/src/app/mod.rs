@@ -5,15 +5,17 @@
 //! - [`urdf_visuals`]: a URDF model's visuals and collision geometry as the arm's scene parts.
 //! - [`state`]: the viewer's state and logic (FK/IK modes, candidates, moves), GUI-free.
 //! - [`open`]: another robot from a URDF file or text, into the state.
-//! - [`ui`]: the egui panels over that state; [`layout`]: where the panel goes;
-//!   [`fonts`]: the UI font.
+//! - [`ui`]: the egui panels over that state; [`torque_view`]: its torque bars and plot;
+//!   [`layout`]: where the panel goes; [`fonts`]: the UI font.
+//! - [`wording`]: numbers and messages as a person reads them (joints `q1`…`q5`).
 //! - [`frame`]: one frame (UI, 3D view, egui, present), shared by the window and the page.
 //! - [`report`]: the FK/IK reports printed by the CLI and shown in the viewer.
 //! - `batch`, `cli`, `window` (native only): CSV batches, the `lv5150` commands, the window.
 //!
-//! The layers, lowest first: `error`, `arm_scene`, `mesh_source`, `urdf_visuals`, `state`, `report`, `open`,
-//! `layout`, `ui`, `fonts`, `frame`, then the front ends (`window`, `cli`; the page in `crate::web`).
-//! A module imports only from the ones below it.
+//! The layers, lowest first: `error`, `wording`, `arm_scene`, `mesh_source`, `urdf_visuals`,
+//! `state`, `report`, `open`, `layout`, `torque_view`, `ui`, `fonts`, `frame`, then the front
+//! ends (`window`, `cli`; the page in `crate::web`). A module imports only from the ones
+//! below it.
 
 pub mod arm_scene;
 mod error;
@@ -24,8 +26,10 @@ pub mod mesh_source;
 pub mod open;
 pub mod report;
 pub mod state;
+pub mod torque_view;
 pub mod ui;
 pub mod urdf_visuals;
+pub mod wording;
 
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod batch;
@@ -97,6 +101,22 @@ pub fn parse_gripper_mm(value: f64) -> Result<f64, AppError> {
             what: "--gripper-mm",
             value: value.to_string(),
             reason: format!("the opening must be from 0 to {MAX_GRIPPER_MM} mm"),
+        })
+    }
+}
+
+/// Checks the opening of a URDF arm's gripper joints: finite, from 0 (closed) to 1 (open).
+///
+/// # Errors
+/// [`AppError::InvalidArgument`] naming `--gripper-open` and the range otherwise.
+pub fn parse_gripper_open(value: f64) -> Result<f64, AppError> {
+    if value.is_finite() && (0.0..=1.0).contains(&value) {
+        Ok(value)
+    } else {
+        Err(AppError::InvalidArgument {
+            what: "--gripper-open",
+            value: value.to_string(),
+            reason: "the opening is a fraction from 0 (closed) to 1 (open)".into(),
         })
     }
 }

@@ -6,7 +6,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use clap::Args;
 use winit::application::ApplicationHandler;
@@ -66,6 +66,7 @@ pub fn run_viewer(args: &ViewArgs, log: &mut dyn Write) -> Result<(), AppError> 
         frames: 0,
         last_frame: Instant::now(),
         started: Instant::now(),
+        next_repaint: None,
     };
     event_loop.run_app(&mut app).map_err(|e| AppError::Window {
         reason: e.to_string(),
@@ -93,6 +94,19 @@ struct ViewerApp<'a> {
     frames: u64,
     last_frame: Instant,
     started: Instant,
+    /// When egui asked to be repainted after a delay (a tooltip about to show, an
+    /// animation): the event loop wakes up then.
+    next_repaint: Option<Instant>,
+}
+
+/// When to repaint for egui's `repaint_delay` requested at `now`: `None` for "at once"
+/// (zero) and for "never" (`Duration::MAX`, or any time beyond a day).
+#[must_use]
+pub fn repaint_deadline(now: Instant, delay: Duration) -> Option<Instant> {
+    if delay.is_zero() || delay > Duration::from_secs(86_400) {
+        return None;
+    }
+    now.checked_add(delay)
 }
 
 impl ViewerApp<'_> {
@@ -212,6 +226,7 @@ impl ViewerApp<'_> {
         if screenshot_asked || (last_frame && self.screenshot.is_some()) {
             self.save_screenshot()?;
         }
+        self.next_repaint = repaint_deadline(Instant::now(), outcome.repaint_delay);
         Ok(outcome.moving || outcome.repaint_delay.is_zero() || self.exit_after_frames.is_some())
     }
 
@@ -299,6 +314,30 @@ impl ApplicationHandler for ViewerApp<'_> {
     }
 
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
-        event_loop.set_control_flow(ControlFlow::Wait);
+        match self.next_repaint {
+            Some(at) if Instant::now() >= at => {
+                self.next_repaint = None;
+                if let Some(gpu) = self.gpu.as_ref() {
+                    gpu.window.request_redraw();
+                }
+                event_loop.set_control_flow(ControlFlow::Wait);
+            }
+            Some(at) => event_loop.set_control_flow(ControlFlow::WaitUntil(at)),
+            None => event_loop.set_control_flow(ControlFlow::Wait),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_delayed_repaint_is_scheduled_and_never_is_not() {
+        let now = Instant::now();
+        let later = repaint_deadline(now, Duration::from_millis(500));
+        assert_eq!(later, now.checked_add(Duration::from_millis(500)));
+        assert_eq!(repaint_deadline(now, Duration::ZERO), None);
+        assert_eq!(repaint_deadline(now, Duration::MAX), None);
     }
 }
