@@ -520,11 +520,13 @@ test('loading progress, the file picker by keyboard, live text, the adapter name
     assert.ok(await chooser, `the file picker opens by ${how}`);
   }
 
-  await page.evaluate(() => window.lv5150.setJoints([45, 24, -128, 104, 0]));
-  await page.waitForFunction(() => /Tool at x [\d.-]+, y/.test(document.getElementById('live').textContent), null, { timeout: 10_000 });
+  const tool = (await page.evaluate(() => window.lv5150.setJoints([45, 24, -128, 104, 0]))).tool_mm;
+  const expected = `Tool at x ${tool[0].toFixed(1)}, y ${tool[1].toFixed(1)}`;
+  // The live region follows within its throttle (1.5 s), not a sentence a frame.
+  await page.waitForFunction((t) => document.getElementById('live').textContent.includes(t), expected, { timeout: 10_000 })
+    .catch(() => {});
   const live = await page.locator('#live').textContent();
-  const tool = (await page.evaluate(() => window.lv5150.state())).tool_mm;
-  assert.ok(live.includes(`x ${tool[0].toFixed(1)}`), `live text follows the pose: ${live}`);
+  assert.ok(live.includes(expected), `live text follows the pose (${expected}): ${live}`);
   assert.equal(await page.locator('#live').getAttribute('aria-live'), 'polite');
   await page.close();
 });
