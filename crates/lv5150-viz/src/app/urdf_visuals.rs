@@ -213,6 +213,139 @@ struct Primitives {
     sphere: Arc<Mesh>,
 }
 
+/// The state of one pass over a model's elements: the unit primitives, the meshes read so
+/// far, the texture colours, the parts placed and the report.
+struct Builder<'a> {
+    unit: Primitives,
+    source: &'a mut dyn MeshSource,
+    roots: HashMap<String, std::path::PathBuf>,
+    textures: HashMap<String, Option<Rgba>>,
+    cache: HashMap<std::path::PathBuf, Result<Drawable, String>>,
+    parts: Vec<VisualPart>,
+    report: VisualsReport,
+}
+
+/// Where an element goes: its frame, its pose there, the arm's part it belongs to and the
+/// gripper joints it rides on.
+struct Placement<'a> {
+    link: &'a str,
+    frame: FrameRef,
+    frame_from_mesh: Isometry3<f64>,
+    kind: PartKind,
+    steps: &'a [JointStep],
+    color: Option<Rgba>,
+}
+
+impl Placement<'_> {
+    fn part(
+        &self,
+        mesh: Arc<Mesh>,
+        scale: Vector3<f64>,
+        color: Option<Rgba>,
+        symmetric: bool,
+    ) -> VisualPart {
+        VisualPart {
+            frame: self.frame,
+            frame_from_mesh: self.frame_from_mesh,
+            mesh,
+            scale,
+            kind: self.kind,
+            finger_side: None,
+            symmetric,
+            color,
+            joint_steps: self.steps.to_vec(),
+        }
+    }
+}
+
+impl Builder<'_> {
+    /// The colour of a visual's material: its RGBA, else its texture's mean colour.
+    fn material_color(&mut self, material: Option<&lv5150_kin::urdf::Material>) -> Option<Rgba> {
+        let material = material?;
+        if let Some(c) = material.rgba {
+            return Some(rgba(c));
+        }
+        let texture = material.texture.as_ref()?;
+        if let Some(known) = self.textures.get(texture) {
+            return *known;
+        }
+        let color = texture_color(texture, &self.roots, self.source);
+        self.textures.insert(texture.clone(), color);
+        color
+    }
+
+    /// Places one element: a primitive scaled from the unit ones, or a mesh file's parts
+    /// (read once per file; listed in the report when it cannot be read or is too large).
+    fn add(&mut self, at: &Placement<'_>, geometry: &Geometry) -> Result<(), VizError> {
+        let color = at.color;
+        let (mesh, scale, symmetric) = match geometry {
+            Geometry::Box { size } => (Arc::clone(&self.unit.cuboid), *size, true),
+            Geometry::Cylinder { radius, length } => (
+                Arc::clone(&self.unit.cylinder),
+                Vector3::new(2.0 * radius, 2.0 * radius, *length),
+                true,
+            ),
+            Geometry::Capsule { radius, length } => (
+                Arc::new(Mesh::capsule(*radius, *length, 24, 8)?),
+                Vector3::repeat(1.0),
+                false,
+            ),
+            Geometry::Sphere { radius } => (
+                Arc::clone(&self.unit.sphere),
+                Vector3::repeat(2.0 * radius),
+                true,
+            ),
+            Geometry::Mesh {
+                path,
+                reference,
+                scale,
+            } => {
+                self.add_mesh(at, path, reference, *scale);
+                return Ok(());
+            }
+        };
+        self.parts.push(at.part(mesh, scale, color, symmetric));
+        self.report.primitives += 1;
+        Ok(())
+    }
+
+    fn add_mesh(
+        &mut self,
+        at: &Placement<'_>,
+        path: &std::path::Path,
+        reference: &str,
+        scale: Vector3<f64>,
+    ) {
+        let source = &mut *self.source;
+        let loaded = self.cache.entry(path.to_path_buf()).or_insert_with(|| {
+            source
+                .mesh(path, reference)
+                .and_then(|data| to_meshes(&data).map_err(|e| e.to_string()))
+        });
+        let meshes = match loaded {
+            Ok(meshes) => meshes.clone(),
+            Err(why) => {
+                self.report.skipped.push(format!("{}: {why}", at.link));
+                return;
+            }
+        };
+        let triangles: usize = meshes.iter().map(|(m, _)| m.triangle_count()).sum();
+        if self.report.mesh_triangles + triangles > MAX_ROBOT_TRIANGLES {
+            self.report.skipped.push(format!(
+                "{}: {reference}: more than the {MAX_ROBOT_TRIANGLES} triangles drawn for one robot",
+                at.link
+            ));
+            return;
+        }
+        self.report.mesh_triangles += triangles;
+        self.report.meshes += 1;
+        for (mesh, own) in meshes {
+            self.parts
+                .push(at.part(mesh, scale, at.color.or(own), false));
+        }
+    }
+}
+
 /// The visuals (or collision geometry) of `model`'s links, each on its DH frame, coloured
 /// by its URDF material, else its mesh file's colour, else the part of the arm it belongs
 /// to; with what was drawn and what was left out.
@@ -220,23 +353,25 @@ struct Primitives {
 /// # Errors
 /// [`VizError::InvalidMesh`] for a primitive whose size the renderer refuses (the loader
 /// already rejects non-positive and huge sizes, so in practice never).
-#[allow(clippy::too_many_lines, reason = "one pass over the links' elements")]
 pub fn visuals_from_model(
     model: &UrdfModel,
     set: GeometrySet,
     source: &mut dyn MeshSource,
 ) -> Result<(ArmVisuals, VisualsReport), VizError> {
-    let unit = Primitives {
-        cuboid: Arc::new(Mesh::cuboid(&Vector3::repeat(0.5))?),
-        cylinder: Arc::new(Mesh::cylinder(0.5, 1.0, 32)?),
-        sphere: Arc::new(Mesh::sphere(0.5, 24, 12)?),
-    };
     let drivers = gripper_joints(model);
-    let roots = package_roots(model);
-    let mut textures: HashMap<String, Option<Rgba>> = HashMap::new();
-    let mut cache: HashMap<std::path::PathBuf, Result<Drawable, String>> = HashMap::new();
-    let mut parts = Vec::new();
-    let mut report = VisualsReport::default();
+    let mut builder = Builder {
+        unit: Primitives {
+            cuboid: Arc::new(Mesh::cuboid(&Vector3::repeat(0.5))?),
+            cylinder: Arc::new(Mesh::cylinder(0.5, 1.0, 32)?),
+            sphere: Arc::new(Mesh::sphere(0.5, 24, 12)?),
+        },
+        roots: package_roots(model),
+        source,
+        textures: HashMap::new(),
+        cache: HashMap::new(),
+        parts: Vec::new(),
+        report: VisualsReport::default(),
+    };
     for (li, link) in model.links.iter().enumerate() {
         let (rigid, steps) = joint_steps(model, li, &drivers);
         let (frame, kind) = frame_and_kind(model.links[rigid].dh_frame);
@@ -250,13 +385,7 @@ pub fn visuals_from_model(
                 .visuals
                 .iter()
                 .map(|v| {
-                    let material = v.material.as_ref();
-                    let color = material.and_then(|m| m.rgba).map(rgba).or_else(|| {
-                        let texture = material?.texture.as_ref()?;
-                        *textures
-                            .entry(texture.clone())
-                            .or_insert_with(|| texture_color(texture, &roots, source))
-                    });
+                    let color = builder.material_color(v.material.as_ref());
                     (v.link_from_geometry, &v.geometry, color)
                 })
                 .collect(),
@@ -267,73 +396,18 @@ pub fn visuals_from_model(
                 .collect(),
         };
         for (link_from_geometry, geometry, color) in elements {
-            let frame_from_mesh = frame_from_link * link_from_geometry;
-            let place =
-                |mesh: Arc<Mesh>, scale: Vector3<f64>, color: Option<Rgba>, symmetric| VisualPart {
-                    frame,
-                    frame_from_mesh,
-                    mesh,
-                    scale,
-                    kind,
-                    finger_side: None,
-                    symmetric,
-                    color,
-                    joint_steps: steps.clone(),
-                };
-            match geometry {
-                Geometry::Box { size } => {
-                    parts.push(place(Arc::clone(&unit.cuboid), *size, color, true));
-                    report.primitives += 1;
-                }
-                Geometry::Cylinder { radius, length } => {
-                    let scale = Vector3::new(2.0 * radius, 2.0 * radius, *length);
-                    parts.push(place(Arc::clone(&unit.cylinder), scale, color, true));
-                    report.primitives += 1;
-                }
-                Geometry::Capsule { radius, length } => {
-                    let mesh = Arc::new(Mesh::capsule(*radius, *length, 24, 8)?);
-                    parts.push(place(mesh, Vector3::repeat(1.0), color, false));
-                    report.primitives += 1;
-                }
-                Geometry::Sphere { radius } => {
-                    let scale = Vector3::repeat(2.0 * radius);
-                    parts.push(place(Arc::clone(&unit.sphere), scale, color, true));
-                    report.primitives += 1;
-                }
-                Geometry::Mesh {
-                    path,
-                    reference,
-                    scale,
-                } => {
-                    let loaded = cache.entry(path.clone()).or_insert_with(|| {
-                        source
-                            .mesh(path, reference)
-                            .and_then(|data| to_meshes(&data).map_err(|e| e.to_string()))
-                    });
-                    let meshes = match loaded {
-                        Ok(meshes) => meshes.clone(),
-                        Err(why) => {
-                            report.skipped.push(format!("{}: {why}", link.name));
-                            continue;
-                        }
-                    };
-                    let triangles: usize = meshes.iter().map(|(m, _)| m.triangle_count()).sum();
-                    if report.mesh_triangles + triangles > MAX_ROBOT_TRIANGLES {
-                        report.skipped.push(format!(
-                            "{}: {reference}: more than the {MAX_ROBOT_TRIANGLES} triangles drawn for one robot",
-                            link.name
-                        ));
-                        continue;
-                    }
-                    report.mesh_triangles += triangles;
-                    report.meshes += 1;
-                    for (mesh, own) in meshes {
-                        parts.push(place(mesh, *scale, color.or(own), false));
-                    }
-                }
-            }
+            let at = Placement {
+                link: &link.name,
+                frame,
+                frame_from_mesh: frame_from_link * link_from_geometry,
+                kind,
+                steps: &steps,
+                color,
+            };
+            builder.add(&at, geometry)?;
         }
     }
+    let mut report = builder.report;
     for missing in &model.missing_meshes {
         if missing.collision == (set == GeometrySet::Collision) {
             report.skipped.push(format!(
@@ -342,14 +416,14 @@ pub fn visuals_from_model(
             ));
         }
     }
-    let gripper_joints = drivers.iter().map(|&ji| gripper_joint(model, ji)).collect();
-    if parts.is_empty() {
+    if builder.parts.is_empty() {
         report.look_alike = true;
         return Ok((ArmVisuals::primitives(&model.arm)?, report));
     }
+    let gripper_joints = drivers.iter().map(|&ji| gripper_joint(model, ji)).collect();
     Ok((
         ArmVisuals {
-            parts,
+            parts: builder.parts,
             gripper_joints,
         },
         report,

@@ -1,5 +1,6 @@
-//! The viewer in a browser (`wasm32-unknown-unknown`, see `WEB.md`): the desktop app's state,
-//! scene and egui panels on a canvas, drawn by WebGPU or, where that is missing, WebGL2.
+//! The viewer in a browser (`wasm32-unknown-unknown`, see `docs/viewer.md`): the desktop
+//! app's state, scene, egui panels and frame on a canvas, drawn by WebGPU or, where that is
+//! missing, WebGL2.
 //!
 //! - [`config`]: the configuration a link carries (`?joints_deg=…`, `?target=…`,
 //!   `?backend=webgl`), parsed without panicking on any input.
