@@ -5,7 +5,8 @@ use nalgebra::{
     UnitQuaternion, Vector3,
 };
 
-use crate::{Arm, Joints};
+use crate::Joints;
+use crate::arm::Arm;
 
 /// Cosine and sine of the angles the closed form needs: θ1, θ2, θ2+θ3, θ2+θ3+θ4, θ5.
 #[derive(Debug, Clone, Copy)]
@@ -25,13 +26,14 @@ pub(crate) struct Trig {
 impl Trig {
     #[inline]
     pub(crate) fn from_thetas(t: &[f64; 5]) -> Trig {
-        // The pure-Rust libm's sincos inlines and skips the system libm's floating-point
-        // environment handling; it is within 1 ulp like the system one.
-        let (s1, c1) = libm::sincos(t[0]);
-        let (s2, c2) = libm::sincos(t[1]);
-        let (s3, c3) = libm::sincos(t[2]);
-        let (s4, c4) = libm::sincos(t[3]);
-        let (s5, c5) = libm::sincos(t[4]);
+        // The branch-free polynomial of the batch kernels (within two ulps of libm's), so
+        // that a batch row equals the one-pose FK to the bit.
+        let sc = crate::batch::lanes::sin_cos;
+        let (s1, c1) = sc(t[0]);
+        let (s2, c2) = sc(t[1]);
+        let (s3, c3) = sc(t[2]);
+        let (s4, c4) = sc(t[3]);
+        let (s5, c5) = sc(t[4]);
         let c23 = c2 * c3 - s2 * s3;
         let s23 = s2 * c3 + c2 * s3;
         Trig {
@@ -116,11 +118,10 @@ impl Arm {
     #[inline]
     pub(crate) fn flange_frame(&self, q: &Joints) -> IsometryMatrix3<f64> {
         let (r, p) = flange_from_trig(self, &Trig::from_thetas(&self.thetas(q)));
-        let f = IsometryMatrix3::from_parts(p.into(), Rotation3::from_matrix_unchecked(r));
-        match &self.mount_m {
-            Some(m) => m * f,
-            None => f,
-        }
+        self.in_root(IsometryMatrix3::from_parts(
+            p.into(),
+            Rotation3::from_matrix_unchecked(r),
+        ))
     }
 
     /// `base_from_tool` with a rotation matrix: the closed-form FK, before any conversion.
@@ -137,15 +138,12 @@ impl Arm {
     /// The closed-form FK of the DH model, also for an arm whose FK is a file's chain.
     #[inline]
     pub(crate) fn fk_dh_frame(&self, q: &Joints) -> IsometryMatrix3<f64> {
-        let f = self.flange_frame(q);
-        match &self.tool_m {
-            Some(t) => f * t,
-            None => f,
-        }
+        self.at_tool(self.flange_frame(q))
     }
 
     /// The closed-form FK of the DH model as an isometry (the file's chain may differ by the
     /// [fit](Arm::urdf_fit)).
+    #[cfg(feature = "urdf")]
     pub(crate) fn fk_dh(&self, q: &Joints) -> Isometry3<f64> {
         to_isometry(&self.fk_dh_frame(q))
     }
@@ -181,7 +179,7 @@ impl Arm {
     /// transforms (each frame is needed, so the closed form would not save work here).
     #[must_use]
     pub fn link_frames(&self, q: &Joints) -> LinkFrames {
-        let frames = self.link_frames_m(q);
+        let frames = self.root_from_links(q);
         LinkFrames {
             base: to_isometry(&frames[0]),
             links: std::array::from_fn(|i| to_isometry(&frames[i + 1])),
@@ -190,7 +188,7 @@ impl Arm {
     }
 
     /// Base, frames 1–5 and tool, with rotation matrices.
-    pub(crate) fn link_frames_m(&self, q: &Joints) -> [IsometryMatrix3<f64>; 7] {
+    pub(crate) fn root_from_links(&self, q: &Joints) -> [IsometryMatrix3<f64>; 7] {
         let th = self.thetas(q);
         let dh = self.dh();
         let rows = [
@@ -201,14 +199,13 @@ impl Arm {
             (th[4], dh.d5, 0.0, 1.0, 0.0),
         ];
         let mut out = [IsometryMatrix3::identity(); 7];
-        out[0] = self.mount_m.unwrap_or_else(IsometryMatrix3::identity);
+        out[0] = self
+            .root_from_base
+            .unwrap_or_else(IsometryMatrix3::identity);
         for (i, &(t, d, a, ca, sa)) in rows.iter().enumerate() {
             out[i + 1] = out[i] * dh_frame(t, d, a, ca, sa);
         }
-        out[6] = match &self.tool_m {
-            Some(t) => out[5] * t,
-            None => out[5],
-        };
+        out[6] = self.at_tool(out[5]);
         out
     }
 
@@ -229,7 +226,7 @@ impl Arm {
         if let Some(chain) = self.refined() {
             return chain.jacobian(q);
         }
-        let f = self.link_frames_m(q);
+        let f = self.root_from_links(q);
         let p = f[6].translation.vector;
         let mut j = Matrix6x5::zeros();
         for (i, frame) in f.iter().take(5).enumerate() {
@@ -257,7 +254,8 @@ impl Arm {
 pub mod reference {
     use nalgebra::Matrix4;
 
-    use crate::{Arm, Joints};
+    use crate::Joints;
+    use crate::arm::Arm;
 
     /// The standard DH matrix `Rz(θ)·Tz(d)·Tx(a)·Rx(α)`.
     #[must_use]

@@ -8,7 +8,9 @@ use std::f64::consts::{FRAC_1_SQRT_2, PI};
 use nalgebra::{IsometryMatrix3, Matrix3, Vector3};
 
 use super::{Candidates, LIMIT_TOLERANCE, PLANE_TOLERANCE, ROTATION_TOLERANCE};
-use crate::{Arm, IkError, JointSet, Joints, MAX_JOINT_MAGNITUDE};
+use crate::Joints;
+use crate::arm::{Arm, JointSet, MAX_JOINT_MAGNITUDE};
+use crate::error::IkError;
 
 /// How much of the candidate list a caller needs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -68,11 +70,11 @@ pub(super) fn rotation_angle(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
     }
 }
 
-/// `atan2(y, x)` from the pure-Rust libm (musl's, within 1 ulp): it inlines and skips the
-/// floating-point environment save and restore of the system libm, the solver's largest cost.
+/// `atan2(y, x)`: the branch-free rational approximation that the SIMD lanes of the batch
+/// kernel use too (within two ulps of libm's), so that `ik_batch` equals `ik` to the bit.
 #[inline]
 pub(super) fn atan2(y: f64, x: f64) -> f64 {
-    libm::atan2(y, x)
+    crate::batch::lanes::atan2(y, x)
 }
 
 /// `sqrt(x² + y²)` without `hypot`'s overflow care, which costs a libm call: every input here
@@ -106,11 +108,11 @@ impl Arm {
 
     /// The flange (DH frame 5) pose in the DH base frame for a tool pose in the root frame.
     pub(super) fn flange_in_base(&self, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
-        let mut f = match &self.mount_m {
+        let mut f = match &self.root_from_base {
             Some(m) => m.inverse() * target,
             None => *target,
         };
-        if let Some(t) = &self.tool_m {
+        if let Some(t) = &self.flange_from_tool {
             f *= t.inverse();
         }
         f

@@ -2,9 +2,11 @@
 
 use nalgebra::IsometryMatrix3;
 
-use super::{CandidateStatus, Candidates, IkOptions, Mode, Solution, check_current};
+use super::{Candidates, IkOptions, Mode, Solution, check_current};
+use crate::Joints;
+use crate::arm::Arm;
+use crate::error::IkError;
 use crate::pose::Target;
-use crate::{Arm, IkError, Joints};
 
 impl Arm {
     /// The paper's eight candidates for `target` (`base_from_tool`), each classified, with
@@ -42,7 +44,7 @@ impl Arm {
 
     /// [`Arm::ik_candidates`] with options: with a collision model attached and
     /// `check_collisions`, every solution is checked and those that collide get the status
-    /// [`CandidateStatus::Collision`].
+    /// [`CandidateStatus::Collision`](super::CandidateStatus::Collision).
     ///
     /// # Errors
     /// As [`Arm::ik_candidates`].
@@ -61,8 +63,14 @@ impl Arm {
         Ok(all)
     }
 
+    /// Without the `collision` feature there is no collision model: nothing to mark.
+    #[cfg(not(feature = "collision"))]
+    #[allow(clippy::unused_self)] // no collision model without the feature: nothing to mark
+    pub(crate) fn mark_collisions(&self, _all: &mut Candidates, _until_free: bool) {}
+
     /// Checks the solutions against the attached collision model, nearest first; with
     /// `until_free`, stops at the first that is free (enough for the choice).
+    #[cfg(feature = "collision")]
     pub(crate) fn mark_collisions(&self, all: &mut Candidates, until_free: bool) {
         let Some(model) = self.collision.as_deref() else {
             return;
@@ -80,7 +88,7 @@ impl Arm {
             };
             let report = model.check(self, &q);
             if report.is_colliding() {
-                all.candidates[index].status = CandidateStatus::Collision {
+                all.candidates[index].status = super::CandidateStatus::Collision {
                     pairs: report.colliding.len(),
                 };
                 all.collisions[index] = report.colliding;

@@ -15,8 +15,11 @@
 //! transform are derived from the joint origins and axes. A model that is not of the family
 //! gets a [`ModelError`] naming the joint and the condition, never an approximation.
 
+mod dh_fit;
+mod dynamics;
 mod family;
 mod inertial;
+mod joints;
 mod mesh;
 mod model;
 mod scan;
@@ -25,10 +28,11 @@ mod tree;
 
 use std::path::{Path, PathBuf};
 
+use crate::arm::Arm;
+use crate::error::ModelError;
 use crate::error::UrdfError;
-use crate::{Arm, ModelError};
 
-pub use inertial::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
+pub use crate::dynamics::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
 pub use model::{
     Collision, Geometry, JointKind, Material, Mimic, MissingMesh, UrdfJoint, UrdfLink, UrdfModel,
     UrdfOptions, Visual, dh_frame,
