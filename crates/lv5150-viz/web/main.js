@@ -1,13 +1,15 @@
 // The lv5150 web viewer's page: loads the wasm module, opens the viewer on the canvas
 // (WebGPU, else WebGL2), forwards DOM input, runs the frame loop, and publishes
 // `window.lv5150` for scripts and tests. All the logic is in Rust (src/web/entry.rs).
-import init, { WebViewer, urdf_file_references as urdfFileReferences } from './lv5150_viz.js';
+import init, { WebViewer } from './lv5150_viz.js';
+import { connect, loadUrdfUrl, openFiles, wireFiles } from './files.js';
 
 const messageBox = document.getElementById('message');
-const openButton = document.getElementById('open-urdf');
+const messageText = document.getElementById('message-text');
+const progressBar = document.getElementById('progress');
+const liveBox = document.getElementById('live');
+const filesBox = document.getElementById('files');
 const fileInput = document.getElementById('urdf-file');
-const folderInput = document.getElementById('robot-folder');
-const openFolderButton = document.getElementById('open-folder');
 
 let viewer = null;
 let readyResolve;
@@ -15,11 +17,11 @@ const frameWaiters = [];
 
 /** Shows a message over the page instead of the canvas (never a blank page). */
 function fatal(text) {
-  messageBox.textContent = text;
+  messageText.textContent = text;
+  progressBar.hidden = true;
   messageBox.classList.add('error');
   messageBox.hidden = false;
-  openButton.hidden = true;
-  openFolderButton.hidden = true;
+  filesBox.hidden = true;
   api.error = text;
   readyResolve({ error: text });
   for (const w of frameWaiters.splice(0)) w.reject(new Error(text));
@@ -56,12 +58,17 @@ const api = {
     }
     return act((v) => v.set_joints(Float64Array.from(deg, Number)));
   },
-  setTarget: (x, y, z, pitch, roll) =>
-    act((v) => v.set_target(Number(x), Number(y), Number(z), Number(pitch), Number(roll))),
+  setTarget(...values) {
+    if (values.length !== 5) {
+      throw new TypeError(`setTarget: expected five values: x, y, z (mm), pitch, roll (deg); got ${values.length}`);
+    }
+    const [x, y, z, pitch, roll] = values.map(Number);
+    return act((v) => v.set_target(x, y, z, pitch, roll));
+  },
   setGripper: (mm) => act((v) => v.set_gripper(Number(mm))),
   setMode: (mode) => act((v) => v.set_mode(String(mode))),
   setView: (view) => act((v) => v.set_view(String(view))),
-  table2: (n) => act((v) => v.table2(Math.trunc(Number(n)) >>> 0)),
+  table2: (n) => act((v) => v.table2(Number(n))),
   move: () => { const started = need().start_move(); kick(); return started; },
   loadUrdf(text, name = 'model.urdf') {
     const summary = need().load_urdf(String(name), String(text));
@@ -131,14 +138,16 @@ function tick(timeMs) {
   const copied = viewer.take_copied_text();
   if (copied !== undefined && navigator.clipboard) navigator.clipboard.writeText(copied).catch(() => {});
   if (viewer.take_screenshot_request()) saveScreenshot();
+  const urdfAsked = viewer.take_urdf_request();
+  if (urdfAsked !== undefined) openUrdfUrl(urdfAsked);
+  updateLive();
   const first = viewer.first_frame_s();
   if (first !== undefined) {
     if (!api.firstFrame) {
       api.firstFrame = true;
       api.firstFrameMs = first * 1000;
       messageBox.hidden = true;
-      openButton.hidden = false;
-      openFolderButton.hidden = false;
+      filesBox.hidden = false;
       readyResolve(api.state());
     }
     for (const w of frameWaiters.splice(0)) w.resolve(api.state());
@@ -146,6 +155,36 @@ function tick(timeMs) {
   clearTimeout(timer);
   if (delayMs === 0) kick();
   else if (delayMs < 1e7) timer = setTimeout(kick, delayMs);
+}
+
+// The live region a screen reader follows: the viewer's live text, when it changed, at
+// most every LIVE_MS while the arm moves (not a sentence a frame).
+const LIVE_MS = 1500;
+let liveText = '';
+let liveAt = 0;
+let liveTimer = null;
+function updateLive() {
+  if (!viewer) return;
+  const text = viewer.live_text();
+  if (text === liveText) return;
+  const now = performance.now();
+  clearTimeout(liveTimer);
+  if (now - liveAt < LIVE_MS) {
+    liveTimer = setTimeout(updateLive, LIVE_MS - (now - liveAt));
+    return;
+  }
+  liveText = text;
+  liveAt = now;
+  liveBox.textContent = text;
+}
+
+/** A URDF on this site by the path typed into the panel (relative to the page). */
+function openUrdfUrl(path) {
+  loadUrdfUrl(path).catch((e) => {
+    const text = String((e && e.message) || e);
+    console.warn(`lv5150: ${text}`);
+    say(`cannot open ${path}: ${text}`);
+  });
 }
 
 function saveScreenshot() {
@@ -226,11 +265,19 @@ function wireInput() {
     if (v) setTimeout(() => { try { v.free(); } catch { /* already gone */ } }, 0);
   });
   const onKey = (e) => {
-    if (!viewer || e.target === fileInput) return;
+    // Keys for the viewer while it (or nothing) has the focus; the page's buttons keep theirs.
+    if (!viewer || (e.target !== canvas && e.target !== document.body)) return;
+    const command = e.ctrlKey || e.metaKey;
+    if (command && e.type === 'keydown' && e.key.toLowerCase() === 'o') {
+      e.preventDefault();
+      fileInput.click();
+      return;
+    }
     modifiers(e);
     const used = viewer.key(e.key, e.type === 'keydown', e.repeat);
-    const shortcut = (e.ctrlKey || e.metaKey) && ['c', 'v', 'x'].includes(e.key.toLowerCase());
-    if ((used || e.key.length === 1) && !shortcut) e.preventDefault();
+    // Copy, cut, paste and the browser's zoom (Ctrl +, Ctrl −, Ctrl 0) stay the browser's.
+    const browsers = command && ['c', 'v', 'x', '+', '=', '-', '_', '0'].includes(e.key.toLowerCase());
+    if ((used || e.key.length === 1) && !browsers) e.preventDefault();
     kick();
   };
   window.addEventListener('keydown', onKey);
@@ -244,148 +291,49 @@ function wireInput() {
   window.addEventListener('blur', () => { if (viewer) { viewer.focus(false); kick(); } });
   new ResizeObserver(sizeCanvas).observe(canvas);
   window.addEventListener('resize', sizeCanvas);
-
-  // Another robot: the file picker (a URDF, a zip, or a URDF and its meshes), the folder
-  // picker, or files and folders dropped on the page.
-  fileInput.addEventListener('change', () => {
-    const files = fileInput.files ? Array.from(fileInput.files) : [];
-    if (files.length) openFiles(files.map((f) => ({ path: f.name, file: f })));
-    fileInput.value = '';
-  });
-  folderInput.addEventListener('change', () => {
-    const files = folderInput.files ? Array.from(folderInput.files) : [];
-    if (files.length) openFiles(files.map((f) => ({ path: f.webkitRelativePath || f.name, file: f })));
-    folderInput.value = '';
-  });
-  document.addEventListener('dragover', (e) => {
-    e.preventDefault();
-    document.body.classList.add('dragging');
-  });
-  document.addEventListener('dragleave', () => document.body.classList.remove('dragging'));
-  document.addEventListener('drop', async (e) => {
-    e.preventDefault();
-    document.body.classList.remove('dragging');
-    const entries = e.dataTransfer
-      ? Array.from(e.dataTransfer.items || []).map((i) => i.webkitGetAsEntry && i.webkitGetAsEntry()).filter(Boolean)
-      : [];
-    let files;
-    if (entries.length) {
-      files = [];
-      for (const entry of entries) await walkEntry(entry, files);
-    } else {
-      files = (e.dataTransfer ? Array.from(e.dataTransfer.files) : []).map((f) => ({ path: f.name, file: f }));
-    }
-    if (files.length) openFiles(files);
-  });
+  wireFiles();
 }
-
-/** Collects the files under a dropped entry as `{ path, file }`, paths from the drop's root. */
-async function walkEntry(entry, out) {
-  if (out.length > MAX_FILES) return;
-  if (entry.isFile) {
-    const file = await new Promise((resolve, reject) => entry.file(resolve, reject));
-    out.push({ path: entry.fullPath.replace(/^\//, ''), file });
-  } else if (entry.isDirectory) {
-    const reader = entry.createReader();
-    for (;;) {
-      const batch = await new Promise((resolve, reject) => reader.readEntries(resolve, reject));
-      if (!batch.length) break;
-      for (const child of batch) await walkEntry(child, out);
-    }
-  }
-}
-
-const MAX_URDF_BYTES = 8 * 1024 * 1024;
-const MAX_FILES = 4096;
-const MAX_FILE_BYTES = 64 * 1024 * 1024;
 
 function say(text) {
   if (viewer) { viewer.set_status(text); kick(); }
 }
 
-/** Opens what was picked or dropped: a lone URDF, a zip, or a folder's files. */
-async function openFiles(items) {
-  if (!viewer) return;
-  const urdfs = items.filter((i) => /\.urdf$/i.test(i.path));
-  const zips = items.filter((i) => /\.zip$/i.test(i.path));
-  const name = (urdfs[0] || zips[0] || items[0]).path;
-  try {
-    if (zips.length && !urdfs.length) {
-      const zip = zips[0].file;
-      if (zip.size > 8 * MAX_FILE_BYTES) throw new Error(`${zip.name} is larger than 512 MB`);
-      say(`unpacking ${zip.name}…`);
-      viewer.load_zip(zip.name, new Uint8Array(await zip.arrayBuffer()));
-    } else if (items.length === 1 && urdfs.length === 1) {
-      const urdf = urdfs[0].file;
-      if (urdf.size > MAX_URDF_BYTES) throw new Error(`${urdf.name} is larger than 8 MB`);
-      viewer.load_urdf(urdf.name, await urdf.text());
-    } else {
-      if (items.length > MAX_FILES) throw new Error(`more than ${MAX_FILES} files`);
-      viewer.begin_files();
-      let done = 0;
-      for (const item of items) {
-        done += 1;
-        if (item.file.size > MAX_FILE_BYTES) continue; // listed as unresolved if a mesh
-        say(`reading files ${done}/${items.length}…`);
-        viewer.add_file(item.path, new Uint8Array(await item.file.arrayBuffer()));
-      }
-      viewer.finish_files();
-    }
-  } catch (e) {
-    // The viewer's status line already says why; keep the console informed too.
-    console.warn(`lv5150: ${(e && e.message) || e}`);
-    say(`cannot open ${name}: ${(e && e.message) || e}`);
-  }
-  kick();
+connect({
+  current: () => viewer,
+  kick: () => kick(),
+  say: (text) => say(text),
+  stopped: () => api.error || 'the viewer stopped',
+});
+
+/** The module as a streaming response, the loading message counting its bytes. */
+async function fetchWithProgress(url) {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url.pathname}: HTTP ${response.status}`);
+  const total = Number(response.headers.get('Content-Length')) || 0;
+  if (!response.body || !total) return response;
+  let loaded = 0;
+  const mb = (n) => (n / 1e6).toFixed(1);
+  const counted = response.body.pipeThrough(new TransformStream({
+    transform(chunk, controller) {
+      loaded += chunk.byteLength;
+      progressBar.value = Math.min(1, loaded / total);
+      messageText.textContent = `Loading the viewer… ${mb(loaded)} of ${mb(total)} MB`;
+      controller.enqueue(chunk);
+    },
+  }));
+  return new Response(counted, { headers: { 'Content-Type': 'application/wasm' } });
 }
 
-/**
- * A URDF by URL (same origin only) and its meshes: relative references next to it,
- * `package://NAME/REST` as `NAME/REST` next to it, else as `/packages/NAME/REST`.
- */
-async function loadUrdfUrl(url) {
-  const v = need();
-  const urdfUrl = new URL(url, location.href);
-  if (urdfUrl.origin !== location.origin) throw new Error(`${url}: only URDFs from this site are loaded`);
-  say(`loading ${urdfUrl.pathname}…`);
-  const response = await fetch(urdfUrl);
-  if (!response.ok) throw new Error(`${urdfUrl.pathname}: HTTP ${response.status}`);
-  const text = await response.text();
-  if (text.length > MAX_URDF_BYTES) throw new Error(`${urdfUrl.pathname} is larger than 8 MB`);
-  const base = urdfUrl.pathname.split('/').pop() || 'robot.urdf';
-  const refs = JSON.parse(urdfFileReferences(text));
-  const fetched = [];
-  let done = 0;
-  for (const ref of refs) {
-    done += 1;
-    say(`loading meshes ${done}/${refs.length}…`);
-    let candidates = [];
-    let key;
-    const pkg = /^package:\/\/([^/]+)\/(.+)$/.exec(ref);
-    if (pkg) {
-      key = `${pkg[1]}/${pkg[2]}`;
-      candidates = [new URL(key, urdfUrl), new URL(`/packages/${key}`, location.origin)];
-    } else if (!ref.includes('://')) {
-      key = ref;
-      candidates = [new URL(ref, urdfUrl)];
-    }
-    for (const c of candidates) {
-      if (c.origin !== location.origin) continue;
-      try {
-        const r = await fetch(c);
-        if (r.ok) { fetched.push({ path: `robot/${key}`, bytes: new Uint8Array(await r.arrayBuffer()) }); break; }
-      } catch { /* tried the next; unresolved ones are listed by the viewer */ }
-    }
+/** The WebGPU adapter's name as the browser gives it to the page (wgpu leaves it blank). */
+async function webgpuAdapterName() {
+  try {
+    const adapter = navigator.gpu && await navigator.gpu.requestAdapter();
+    const info = adapter && (adapter.info || (adapter.requestAdapterInfo && await adapter.requestAdapterInfo()));
+    if (!info) return '';
+    return [info.vendor, info.architecture, info.device, info.description].filter(Boolean).join(' ');
+  } catch {
+    return '';
   }
-  if (!viewer) throw new Error(api.error || 'the viewer stopped');
-  v.begin_files();
-  v.add_file(`robot/${base}`, new TextEncoder().encode(text));
-  for (const f of fetched) {
-    try { v.add_file(f.path, f.bytes); } catch (e) { console.warn(`lv5150: ${(e && e.message) || e}`); }
-  }
-  const summary = v.finish_files();
-  kick();
-  return summary;
 }
 
 async function start() {
@@ -393,7 +341,9 @@ async function start() {
   const forceWebgl = ['webgl', 'webgl2', 'gl'].includes((params.get('backend') || '').toLowerCase());
   let font;
   try {
-    await init({ module_or_path: new URL('lv5150_viz_bg.wasm', import.meta.url) });
+    await init({ module_or_path: await fetchWithProgress(new URL('lv5150_viz_bg.wasm', import.meta.url)) });
+    messageText.textContent = 'Starting the viewer…';
+    progressBar.removeAttribute('value');
     const response = await fetch(new URL('assets/DejaVuSans.ttf', import.meta.url));
     if (!response.ok) throw new Error(`the UI font: HTTP ${response.status}`);
     font = new Uint8Array(await response.arrayBuffer());
@@ -428,6 +378,7 @@ async function start() {
     return;
   }
   api.backend = viewer.backend();
+  if (api.backend === 'webgpu') viewer.set_adapter_name(await webgpuAdapterName());
   document.documentElement.dataset.backend = api.backend;
   wireInput();
   sizeCanvas();

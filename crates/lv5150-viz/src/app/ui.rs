@@ -192,17 +192,22 @@ pub fn show(
         ui_state.urdf_path = path.display().to_string();
         requests.open_urdf = Some(path);
     }
-    let max_width = (ui.available_width() * PANEL_MAX_FRACTION).max(PANEL_MIN_WIDTH);
     let mut open = !ui_state.panel_hidden;
-    egui::Panel::left("controls")
-        .resizable(true)
-        .default_size(PANEL_DEFAULT_WIDTH.min(max_width))
-        .size_range(PANEL_MIN_WIDTH.min(max_width)..=max_width)
-        .show_collapsible(ui, &mut open, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                controls(ui, state, ui_state, &mut requests);
-            });
+    // A narrow screen (a phone upright) has the panel below the view, which keeps the width.
+    let panel = if super::layout::is_narrow(ui.available_width()) {
+        super::layout::panel_below_view(ui.max_rect())
+    } else {
+        let max_width = (ui.available_width() * PANEL_MAX_FRACTION).max(PANEL_MIN_WIDTH);
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(PANEL_DEFAULT_WIDTH.min(max_width))
+            .size_range(PANEL_MIN_WIDTH.min(max_width)..=max_width)
+    };
+    panel.show_collapsible(ui, &mut open, |ui| {
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            controls(ui, state, ui_state, &mut requests);
         });
+    });
     ui_state.panel_hidden = !open;
     egui::CentralPanel::no_frame().show(ui, |ui| {
         view_3d(ui, state, ui_state, view, &mut requests);

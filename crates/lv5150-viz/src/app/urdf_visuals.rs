@@ -2,141 +2,25 @@
 //! collision geometry) from the links' primitives and mesh files, each on the DH frame its
 //! link rides on, the file's gripper joints moving the fingers.
 //!
-//! Mesh files are read through a [`MeshSource`]: files next to the URDF on the desktop
-//! ([`FileMeshes`]), the files of a dropped folder or zip in the browser. A mesh that cannot
+//! Mesh files are read through a [`MeshSource`] ([`super::mesh_source`]): files next to the
+//! URDF on the desktop, the files of a dropped folder or zip in the browser. A mesh that cannot
 //! be read is drawn as nothing and listed; the rest of the robot shows. A model with no
 //! drawable visual at all keeps the primitive look-alike of [`ArmVisuals::primitives`] sized
 //! from its own DH lengths.
 
 use std::collections::HashMap;
-use std::path::Path;
 use std::sync::Arc;
 
 use lv5150_kin::mesh_file::{MeshData, MeshPart};
-use lv5150_kin::urdf::{Geometry, JointKind, UrdfModel, UrdfOptions, load_urdf_str};
+use lv5150_kin::urdf::{Geometry, JointKind, UrdfModel};
 use nalgebra::{Isometry3, Vector3};
 
-use crate::app::AppError;
-use crate::app::arm_scene::{ArmVisuals, FrameRef, GripperJoint, JointStep, PartKind, VisualPart};
-use crate::app::state::AppState;
+use super::arm_scene::{ArmVisuals, FrameRef, GripperJoint, JointStep, PartKind, VisualPart};
+use super::mesh_source::{MeshSource, package_roots, texture_color};
 use crate::{Mesh, Rgba, VizError};
 
 /// Most triangles drawn for one robot (all its meshes); meshes beyond are skipped and listed.
 pub const MAX_ROBOT_TRIANGLES: usize = 4_000_000;
-
-/// Where mesh files come from.
-pub trait MeshSource {
-    /// The triangles of the mesh a URDF geometry names (`path` resolved by the loader,
-    /// `reference` as written in the file), or why not.
-    ///
-    /// # Errors
-    /// A sentence saying why the mesh cannot be had.
-    fn mesh(&mut self, path: &Path, reference: &str) -> Result<MeshData, String>;
-
-    /// The bytes of a material's texture image (`path` resolved as the meshes of its
-    /// package are, `reference` as written), if it can be had; used for its mean colour.
-    fn texture(&mut self, path: &Path, reference: &str) -> Option<Vec<u8>> {
-        let _ = (path, reference);
-        None
-    }
-}
-
-/// Largest texture image read for a material's colour (bytes).
-pub const MAX_TEXTURE_BYTES: u64 = 16 << 20;
-
-/// Mesh files read from the file system, at the paths the loader resolved.
-#[derive(Debug, Default, Clone, Copy)]
-pub struct FileMeshes;
-
-impl MeshSource for FileMeshes {
-    fn mesh(&mut self, path: &Path, _reference: &str) -> Result<MeshData, String> {
-        lv5150_kin::mesh_file::read_mesh_file(path).map_err(|e| e.to_string())
-    }
-
-    fn texture(&mut self, path: &Path, _reference: &str) -> Option<Vec<u8>> {
-        if std::fs::metadata(path).ok()?.len() > MAX_TEXTURE_BYTES {
-            return None;
-        }
-        std::fs::read(path).ok()
-    }
-}
-
-/// The folder each `package://NAME` stands for, learnt from the meshes the loader resolved
-/// (a mesh `package://NAME/a/b.stl` found at `/x/NAME/a/b.stl` makes `/x/NAME` its root).
-fn package_roots(model: &UrdfModel) -> HashMap<String, std::path::PathBuf> {
-    let mut roots = HashMap::new();
-    let geometries = model.links.iter().flat_map(|l| {
-        l.visuals
-            .iter()
-            .map(|v| &v.geometry)
-            .chain(l.collisions.iter().map(|c| &c.geometry))
-    });
-    for g in geometries {
-        if let Geometry::Mesh {
-            path, reference, ..
-        } = g
-            && let Some((package, rel)) = reference
-                .strip_prefix("package://")
-                .and_then(|r| r.split_once('/'))
-            && let Some(root) = path.ancestors().nth(Path::new(rel).components().count())
-        {
-            roots
-                .entry(package.to_owned())
-                .or_insert_with(|| root.to_path_buf());
-        }
-    }
-    roots
-}
-
-/// The mean colour of a material's texture, when the texture is a `package://` image of a
-/// package whose folder is known, inside that folder, and decodes.
-fn texture_color(
-    reference: &str,
-    roots: &HashMap<String, std::path::PathBuf>,
-    source: &mut dyn MeshSource,
-) -> Option<Rgba> {
-    let (package, rel) = reference.strip_prefix("package://")?.split_once('/')?;
-    let rel_path = Path::new(rel);
-    if rel_path
-        .components()
-        .any(|c| !matches!(c, std::path::Component::Normal(_)))
-    {
-        return None;
-    }
-    let path = roots.get(package)?.join(rel_path);
-    let bytes = source.texture(&path, reference)?;
-    let image = image::load_from_memory(&bytes).ok()?.into_rgba8();
-    let n = f64::from(image.width()) * f64::from(image.height());
-    if n < 1.0 {
-        return None;
-    }
-    let mut sum = [0.0_f64; 3];
-    for p in image.pixels() {
-        for (s, c) in sum.iter_mut().zip(p.0) {
-            *s += f64::from(c);
-        }
-    }
-    #[allow(clippy::cast_possible_truncation, reason = "a colour channel in 0..=1")]
-    let channel = |s: f64| (s / n / 255.0) as f32;
-    Some(Rgba::new(
-        channel(sum[0]),
-        channel(sum[1]),
-        channel(sum[2]),
-        1.0,
-    ))
-}
-
-/// No mesh files at all (a URDF text without its folder).
-#[derive(Debug, Default, Clone, Copy)]
-pub struct NoMeshes;
-
-impl MeshSource for NoMeshes {
-    fn mesh(&mut self, _path: &Path, reference: &str) -> Result<MeshData, String> {
-        Err(format!(
-            "{reference}: no mesh files were given with the URDF"
-        ))
-    }
-}
 
 /// Which geometry of the links to draw.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -329,6 +213,139 @@ struct Primitives {
     sphere: Arc<Mesh>,
 }
 
+/// The state of one pass over a model's elements: the unit primitives, the meshes read so
+/// far, the texture colours, the parts placed and the report.
+struct Builder<'a> {
+    unit: Primitives,
+    source: &'a mut dyn MeshSource,
+    roots: HashMap<String, std::path::PathBuf>,
+    textures: HashMap<String, Option<Rgba>>,
+    cache: HashMap<std::path::PathBuf, Result<Drawable, String>>,
+    parts: Vec<VisualPart>,
+    report: VisualsReport,
+}
+
+/// Where an element goes: its frame, its pose there, the arm's part it belongs to and the
+/// gripper joints it rides on.
+struct Placement<'a> {
+    link: &'a str,
+    frame: FrameRef,
+    frame_from_mesh: Isometry3<f64>,
+    kind: PartKind,
+    steps: &'a [JointStep],
+    color: Option<Rgba>,
+}
+
+impl Placement<'_> {
+    fn part(
+        &self,
+        mesh: Arc<Mesh>,
+        scale: Vector3<f64>,
+        color: Option<Rgba>,
+        symmetric: bool,
+    ) -> VisualPart {
+        VisualPart {
+            frame: self.frame,
+            frame_from_mesh: self.frame_from_mesh,
+            mesh,
+            scale,
+            kind: self.kind,
+            finger_side: None,
+            symmetric,
+            color,
+            joint_steps: self.steps.to_vec(),
+        }
+    }
+}
+
+impl Builder<'_> {
+    /// The colour of a visual's material: its RGBA, else its texture's mean colour.
+    fn material_color(&mut self, material: Option<&lv5150_kin::urdf::Material>) -> Option<Rgba> {
+        let material = material?;
+        if let Some(c) = material.rgba {
+            return Some(rgba(c));
+        }
+        let texture = material.texture.as_ref()?;
+        if let Some(known) = self.textures.get(texture) {
+            return *known;
+        }
+        let color = texture_color(texture, &self.roots, self.source);
+        self.textures.insert(texture.clone(), color);
+        color
+    }
+
+    /// Places one element: a primitive scaled from the unit ones, or a mesh file's parts
+    /// (read once per file; listed in the report when it cannot be read or is too large).
+    fn add(&mut self, at: &Placement<'_>, geometry: &Geometry) -> Result<(), VizError> {
+        let color = at.color;
+        let (mesh, scale, symmetric) = match geometry {
+            Geometry::Box { size } => (Arc::clone(&self.unit.cuboid), *size, true),
+            Geometry::Cylinder { radius, length } => (
+                Arc::clone(&self.unit.cylinder),
+                Vector3::new(2.0 * radius, 2.0 * radius, *length),
+                true,
+            ),
+            Geometry::Capsule { radius, length } => (
+                Arc::new(Mesh::capsule(*radius, *length, 24, 8)?),
+                Vector3::repeat(1.0),
+                false,
+            ),
+            Geometry::Sphere { radius } => (
+                Arc::clone(&self.unit.sphere),
+                Vector3::repeat(2.0 * radius),
+                true,
+            ),
+            Geometry::Mesh {
+                path,
+                reference,
+                scale,
+            } => {
+                self.add_mesh(at, path, reference, *scale);
+                return Ok(());
+            }
+        };
+        self.parts.push(at.part(mesh, scale, color, symmetric));
+        self.report.primitives += 1;
+        Ok(())
+    }
+
+    fn add_mesh(
+        &mut self,
+        at: &Placement<'_>,
+        path: &std::path::Path,
+        reference: &str,
+        scale: Vector3<f64>,
+    ) {
+        let source = &mut *self.source;
+        let loaded = self.cache.entry(path.to_path_buf()).or_insert_with(|| {
+            source
+                .mesh(path, reference)
+                .and_then(|data| to_meshes(&data).map_err(|e| e.to_string()))
+        });
+        let meshes = match loaded {
+            Ok(meshes) => meshes.clone(),
+            Err(why) => {
+                self.report.skipped.push(format!("{}: {why}", at.link));
+                return;
+            }
+        };
+        let triangles: usize = meshes.iter().map(|(m, _)| m.triangle_count()).sum();
+        if self.report.mesh_triangles + triangles > MAX_ROBOT_TRIANGLES {
+            self.report.skipped.push(format!(
+                "{}: {reference}: more than the {MAX_ROBOT_TRIANGLES} triangles drawn for one robot",
+                at.link
+            ));
+            return;
+        }
+        self.report.mesh_triangles += triangles;
+        self.report.meshes += 1;
+        for (mesh, own) in meshes {
+            self.parts
+                .push(at.part(mesh, scale, at.color.or(own), false));
+        }
+    }
+}
+
 /// The visuals (or collision geometry) of `model`'s links, each on its DH frame, coloured
 /// by its URDF material, else its mesh file's colour, else the part of the arm it belongs
 /// to; with what was drawn and what was left out.
@@ -336,23 +353,25 @@ struct Primitives {
 /// # Errors
 /// [`VizError::InvalidMesh`] for a primitive whose size the renderer refuses (the loader
 /// already rejects non-positive and huge sizes, so in practice never).
-#[allow(clippy::too_many_lines, reason = "one pass over the links' elements")]
 pub fn visuals_from_model(
     model: &UrdfModel,
     set: GeometrySet,
     source: &mut dyn MeshSource,
 ) -> Result<(ArmVisuals, VisualsReport), VizError> {
-    let unit = Primitives {
-        cuboid: Arc::new(Mesh::cuboid(&Vector3::repeat(0.5))?),
-        cylinder: Arc::new(Mesh::cylinder(0.5, 1.0, 32)?),
-        sphere: Arc::new(Mesh::sphere(0.5, 24, 12)?),
-    };
     let drivers = gripper_joints(model);
-    let roots = package_roots(model);
-    let mut textures: HashMap<String, Option<Rgba>> = HashMap::new();
-    let mut cache: HashMap<std::path::PathBuf, Result<Drawable, String>> = HashMap::new();
-    let mut parts = Vec::new();
-    let mut report = VisualsReport::default();
+    let mut builder = Builder {
+        unit: Primitives {
+            cuboid: Arc::new(Mesh::cuboid(&Vector3::repeat(0.5))?),
+            cylinder: Arc::new(Mesh::cylinder(0.5, 1.0, 32)?),
+            sphere: Arc::new(Mesh::sphere(0.5, 24, 12)?),
+        },
+        roots: package_roots(model),
+        source,
+        textures: HashMap::new(),
+        cache: HashMap::new(),
+        parts: Vec::new(),
+        report: VisualsReport::default(),
+    };
     for (li, link) in model.links.iter().enumerate() {
         let (rigid, steps) = joint_steps(model, li, &drivers);
         let (frame, kind) = frame_and_kind(model.links[rigid].dh_frame);
@@ -366,13 +385,7 @@ pub fn visuals_from_model(
                 .visuals
                 .iter()
                 .map(|v| {
-                    let material = v.material.as_ref();
-                    let color = material.and_then(|m| m.rgba).map(rgba).or_else(|| {
-                        let texture = material?.texture.as_ref()?;
-                        *textures
-                            .entry(texture.clone())
-                            .or_insert_with(|| texture_color(texture, &roots, source))
-                    });
+                    let color = builder.material_color(v.material.as_ref());
                     (v.link_from_geometry, &v.geometry, color)
                 })
                 .collect(),
@@ -383,73 +396,18 @@ pub fn visuals_from_model(
                 .collect(),
         };
         for (link_from_geometry, geometry, color) in elements {
-            let frame_from_mesh = frame_from_link * link_from_geometry;
-            let place =
-                |mesh: Arc<Mesh>, scale: Vector3<f64>, color: Option<Rgba>, symmetric| VisualPart {
-                    frame,
-                    frame_from_mesh,
-                    mesh,
-                    scale,
-                    kind,
-                    finger_side: None,
-                    symmetric,
-                    color,
-                    joint_steps: steps.clone(),
-                };
-            match geometry {
-                Geometry::Box { size } => {
-                    parts.push(place(Arc::clone(&unit.cuboid), *size, color, true));
-                    report.primitives += 1;
-                }
-                Geometry::Cylinder { radius, length } => {
-                    let scale = Vector3::new(2.0 * radius, 2.0 * radius, *length);
-                    parts.push(place(Arc::clone(&unit.cylinder), scale, color, true));
-                    report.primitives += 1;
-                }
-                Geometry::Capsule { radius, length } => {
-                    let mesh = Arc::new(Mesh::capsule(*radius, *length, 24, 8)?);
-                    parts.push(place(mesh, Vector3::repeat(1.0), color, false));
-                    report.primitives += 1;
-                }
-                Geometry::Sphere { radius } => {
-                    let scale = Vector3::repeat(2.0 * radius);
-                    parts.push(place(Arc::clone(&unit.sphere), scale, color, true));
-                    report.primitives += 1;
-                }
-                Geometry::Mesh {
-                    path,
-                    reference,
-                    scale,
-                } => {
-                    let loaded = cache.entry(path.clone()).or_insert_with(|| {
-                        source
-                            .mesh(path, reference)
-                            .and_then(|data| to_meshes(&data).map_err(|e| e.to_string()))
-                    });
-                    let meshes = match loaded {
-                        Ok(meshes) => meshes.clone(),
-                        Err(why) => {
-                            report.skipped.push(format!("{}: {why}", link.name));
-                            continue;
-                        }
-                    };
-                    let triangles: usize = meshes.iter().map(|(m, _)| m.triangle_count()).sum();
-                    if report.mesh_triangles + triangles > MAX_ROBOT_TRIANGLES {
-                        report.skipped.push(format!(
-                            "{}: {reference}: more than the {MAX_ROBOT_TRIANGLES} triangles drawn for one robot",
-                            link.name
-                        ));
-                        continue;
-                    }
-                    report.mesh_triangles += triangles;
-                    report.meshes += 1;
-                    for (mesh, own) in meshes {
-                        parts.push(place(mesh, *scale, color.or(own), false));
-                    }
-                }
-            }
+            let at = Placement {
+                link: &link.name,
+                frame,
+                frame_from_mesh: frame_from_link * link_from_geometry,
+                kind,
+                steps: &steps,
+                color,
+            };
+            builder.add(&at, geometry)?;
         }
     }
+    let mut report = builder.report;
     for missing in &model.missing_meshes {
         if missing.collision == (set == GeometrySet::Collision) {
             report.skipped.push(format!(
@@ -458,65 +416,27 @@ pub fn visuals_from_model(
             ));
         }
     }
-    let gripper_joints = drivers.iter().map(|&ji| gripper_joint(model, ji)).collect();
-    if parts.is_empty() {
+    if builder.parts.is_empty() {
         report.look_alike = true;
         return Ok((ArmVisuals::primitives(&model.arm)?, report));
     }
+    let gripper_joints = drivers.iter().map(|&ji| gripper_joint(model, ji)).collect();
     Ok((
         ArmVisuals {
-            parts,
+            parts: builder.parts,
             gripper_joints,
         },
         report,
     ))
 }
 
-/// Replaces the viewer's arm by the one `xml` describes (`name` is the file's name, for
-/// messages), with meshes from `source`, keeping the view options and the camera's
-/// direction. On error the state is unchanged.
-///
-/// # Errors
-/// [`AppError::Urdf`] with the loader's reason: malformed XML, not an arm of the family,
-/// too large.
-pub fn load_urdf_text(
-    state: &mut AppState,
-    name: &str,
-    xml: &str,
-    source: &mut dyn MeshSource,
-) -> Result<LoadSummary, AppError> {
-    let urdf_error = |reason: String| AppError::Urdf {
-        path: name.into(),
-        reason,
-    };
-    let options = UrdfOptions {
-        use_ros_package_path: false,
-        ..UrdfOptions::default()
-    };
-    let model = load_urdf_str(xml, &options).map_err(|e| urdf_error(e.to_string()))?;
-    let summary = state.replace_with_model(&model, name, source)?;
-    Ok(summary)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use lv5150_kin::Arm;
+    use crate::app::mesh_source::FileMeshes;
+    use lv5150_kin::urdf::UrdfOptions;
 
     const LV5150: &str = include_str!("../../../../assets/lv5150/lv5150.urdf");
-
-    #[test]
-    fn the_shipped_urdf_loads_with_its_primitives() {
-        let mut state = AppState::new(Arm::lab_volt_5150()).unwrap();
-        let summary = load_urdf_text(&mut state, "lv5150.urdf", LV5150, &mut NoMeshes).unwrap();
-        assert!(summary.visuals.primitives > 5, "{summary}");
-        assert!(state.model_source.contains("lv5150.urdf"));
-        let q = state.q();
-        let preset = Arm::lab_volt_5150();
-        let d = state.arm.fk(&q).translation.vector - preset.fk(&q).translation.vector;
-        assert!(d.norm() < 1e-9);
-        assert!(!state.scene().instances.is_empty());
-    }
 
     #[test]
     fn a_missing_or_broken_mesh_is_listed_and_the_rest_shows() {
@@ -579,15 +499,5 @@ mod tests {
         assert_eq!(part.scale, Vector3::new(0.001, 0.002, 0.001));
         let c = part.color.unwrap();
         assert!((c.r - 0.2).abs() < 1e-6 && (c.b - 0.6).abs() < 1e-6);
-    }
-
-    #[test]
-    fn a_bad_urdf_is_an_error_and_leaves_the_state() {
-        let mut state = AppState::new(Arm::lab_volt_5150()).unwrap();
-        let before = state.model_source.clone();
-        for text in ["", "<robot", "<robot name='x'/>", "\u{0}\u{ffff}"] {
-            assert!(load_urdf_text(&mut state, "bad.urdf", text, &mut NoMeshes).is_err());
-        }
-        assert_eq!(state.model_source, before);
     }
 }
