@@ -1,4 +1,10 @@
 //! `lv5150.Arm`: the core `Arm`, with numpy arrays in and out.
+//!
+//! Why this file is long: pyo3 takes one `#[pymethods]` block per class (several need its
+//! `multiple-pymethods` feature and the `inventory` crate), and most of its lines are the
+//! methods' docstrings with their doctests. The work is elsewhere: conversion in
+//! `convert.rs`, batches in `batch.rs` and `parallel.rs`, dynamics in `dynamics.rs`, moves in
+//! `motion.rs`, maps in `reach.rs`, URDF loading in `urdf.rs`, errors in `error.rs`.
 
 // The doc comments of the #[pymethods] are the Python docstrings `help()` shows, written in
 // Python's conventions (names without backticks, doctest output such as ['a', 'b']).
