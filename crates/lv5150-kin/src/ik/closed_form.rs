@@ -37,6 +37,7 @@ struct Shared<'a> {
 
 impl Shared<'_> {
     /// FK residual of a candidate's angles against the target: position (m), rotation (rad).
+    #[inline]
     fn errors(&self, trig: &Trig) -> (f64, f64) {
         let (rc, pc) = flange_from_trig(self.arm, trig);
         let position_error = match self.tool {
@@ -51,6 +52,7 @@ impl Shared<'_> {
     }
 
     /// DH angles to joint values reduced to the limits nearest `current`.
+    #[inline]
     fn to_joints(&self, thetas: &[f64; 5]) -> Reduced {
         let joints = self.arm.joints();
         let q = Joints::from_fn(|i, _| joints[i].q_of_theta(thetas[i]));
@@ -153,6 +155,7 @@ struct WristPoint {
 }
 
 impl WristPoint {
+    #[inline]
     fn solve(dh: &DhParams, radial: f64, height: f64, pitch: Pitch) -> WristPoint {
         let Pitch { c234, s234, .. } = pitch;
         let x = radial - dh.d5 * s234 - dh.a4 * c234;
@@ -331,6 +334,7 @@ impl Shared<'_> {
     /// One candidate: θ3 of the elbow sign `eps`, θ2, θ4 = θ234 − θ2 − θ3; checked by FK,
     /// reduced to the limits, refitted when exact but outside them.
     #[allow(clippy::too_many_arguments)] // the branch's shared terms, each from its own equation
+    #[inline]
     fn candidate(
         &self,
         cand: &mut Candidate,
