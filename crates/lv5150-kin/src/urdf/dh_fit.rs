@@ -17,9 +17,8 @@
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use super::Tree;
-use super::family::motion_limits;
 use crate::Joints;
-use crate::arm::{Arm, ArmSpec, DhParams, Direction, Joint};
+use crate::arm::{Arm, ArmSpec, DhParams, Direction, Joint, MotionLimits};
 use crate::error::{ModelError, UrdfError};
 
 pub(super) fn not_family(joint: &str, condition: impl Into<String>, value: f64) -> ModelError {
@@ -341,4 +340,20 @@ pub(super) fn fit_family(
     let flange = Arm::new(spec.clone())?.link_frames(&Joints::zeros()).links[4];
     spec.tool = clean(flange.inverse() * tool0);
     Ok(spec)
+}
+
+/// The URDF's velocity and acceleration limits where given (finite, > 0), the defaults of
+/// [`MotionLimits`] elsewhere.
+fn motion_limits(tree: &Tree, arm_joints: &[usize; 5]) -> MotionLimits {
+    let mut m = MotionLimits::default();
+    for (k, &ji) in arm_joints.iter().enumerate() {
+        let j = &tree.joints[ji];
+        if j.velocity.is_finite() && j.velocity > 0.0 && j.velocity <= 1e6 {
+            m.velocity[k] = j.velocity;
+        }
+        if j.acceleration.is_finite() && j.acceleration > 0.0 && j.acceleration <= 1e6 {
+            m.acceleration[k] = j.acceleration;
+        }
+    }
+    m
 }

@@ -7,7 +7,7 @@ use nalgebra::Isometry3;
 use super::dh_fit::{clean, fit_family, not_family};
 use super::{JointKind, Tree, UrdfModel, UrdfOptions, dh_frame, select};
 use crate::Joints;
-use crate::arm::{Arm, MotionLimits};
+use crate::arm::Arm;
 use crate::chain::{ChainFit, SerialChain, UrdfFit};
 use crate::error::ModelError;
 
@@ -186,22 +186,6 @@ fn assign_links(
         link.moving_joints = moving;
     }
     Ok(())
-}
-
-/// The URDF's velocity and acceleration limits where given (finite, > 0), the defaults of
-/// [`MotionLimits`] elsewhere.
-pub(super) fn motion_limits(tree: &Tree, arm_joints: &[usize; 5]) -> MotionLimits {
-    let mut m = MotionLimits::default();
-    for (k, &ji) in arm_joints.iter().enumerate() {
-        let j = &tree.joints[ji];
-        if j.velocity.is_finite() && j.velocity > 0.0 && j.velocity <= 1e6 {
-            m.velocity[k] = j.velocity;
-        }
-        if j.acceleration.is_finite() && j.acceleration > 0.0 && j.acceleration <= 1e6 {
-            m.acceleration[k] = j.acceleration;
-        }
-    }
-    m
 }
 
 /// `root_from_link` for every link of the tree (links are parents first).

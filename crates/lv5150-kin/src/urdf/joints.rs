@@ -5,7 +5,7 @@ use std::collections::HashMap;
 
 use nalgebra::{Unit, Vector3};
 
-use super::tree::{bad, check_values, pose};
+use super::values::{bad, check_values, pose};
 use super::{JointKind, Mimic, UrdfJoint};
 use crate::arm::MAX_JOINT_MAGNITUDE;
 use crate::error::{ModelError, UrdfError};

@@ -25,6 +25,7 @@ mod model;
 mod scan;
 mod select;
 mod tree;
+mod values;
 
 use std::path::{Path, PathBuf};
 
@@ -38,7 +39,8 @@ pub use model::{
     UrdfOptions, Visual, dh_frame,
 };
 pub use scan::{MAX_BYTES, MAX_DEPTH, MAX_ELEMENTS};
-pub(crate) use tree::{Tree, pose};
+pub(crate) use tree::Tree;
+pub(crate) use values::pose;
 /// Loads a URDF file: the arm and every link's geometry.
 ///
 /// # Errors
