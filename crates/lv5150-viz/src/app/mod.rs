@@ -27,6 +27,7 @@ pub mod open;
 pub mod report;
 pub mod state;
 pub mod torque_view;
+pub mod torques;
 pub mod ui;
 pub mod urdf_visuals;
 pub mod wording;

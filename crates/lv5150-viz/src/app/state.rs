@@ -99,7 +99,7 @@ impl Animation {
     /// interpolation of 2 s if the planner refuses, e.g. a start outside the limits);
     /// `Err` explains a Cartesian line that cannot be followed. A move over the effort
     /// limits is planned (the viewer warns and shows where, see
-    /// [`super::torque_view::first_over_limit`]).
+    /// [`super::torques::first_over_limit`]).
     ///
     /// # Errors
     /// The planner's message when a straight line is asked for and cannot be planned.
@@ -597,8 +597,11 @@ impl AppState {
                     out.push(format!("Move cannot be planned: {why}"));
                 }
                 if let (Some(Ok(plan)), Some(d)) = (&self.plan, self.arm.dynamics())
-                    && let Some((k, t, torque, limit)) =
-                        super::torque_view::first_over_limit(plan, &d.effort_limits())
+                    && let Some((k, t, torque, limit)) = super::torques::first_over_limit(
+                        &plan.samples,
+                        &plan.tau,
+                        &d.effort_limits(),
+                    )
                 {
                     out.push(format!(
                         "The move exceeds an effort limit: at t = {t:.2} s {} needs {} N·m, \
@@ -616,11 +619,8 @@ impl AppState {
                 }
             }
         }
-        if let super::torque_view::TorqueBars::Gravity(bars) = self.torque_bars() {
-            for bar in bars
-                .iter()
-                .filter(|b| b.load == super::torque_view::Load::Over)
-            {
+        if let super::torques::TorqueBars::Gravity(bars) = self.torque_bars() {
+            for bar in bars.iter().filter(|b| b.load == super::torques::Load::Over) {
                 out.push(format!(
                     "{} needs {} N·m to hold this pose, over its effort limit of {} N·m",
                     bar.label,
@@ -809,6 +809,47 @@ impl AppState {
                 format!("outside limits ({})", list.join(", "))
             }
             other => other.name().replace('_', " "),
+        }
+    }
+}
+
+impl AppState {
+    /// The torque bars of what is shown: the move's torques at its current time while a
+    /// move plays, else the gravity torques of the shown pose.
+    #[must_use]
+    pub fn torque_bars(&self) -> super::torques::TorqueBars {
+        if let Some(why) = super::torques::no_masses_reason(&self.arm) {
+            return super::torques::TorqueBars::NoMasses(why);
+        }
+        if let Some(animation) = &self.animation
+            && let Some(tau) = animation.current_tau()
+            && let Some(bars) = super::torques::torque_bars(&self.arm, &tau)
+        {
+            return super::torques::TorqueBars::Move {
+                t_s: animation.plan_time_s(),
+                bars,
+            };
+        }
+        let g = self
+            .arm
+            .dynamics()
+            .map_or_else(Joints::zeros, |d| d.gravity_torques(&self.shown_q()));
+        match super::torques::torque_bars(&self.arm, &g) {
+            Some(bars) => super::torques::TorqueBars::Gravity(bars),
+            None => super::torques::TorqueBars::NoMasses("No torques.".into()),
+        }
+    }
+
+    /// The planned move whose torques the plot shows: the one playing, else the plan to the
+    /// selected candidate (IK mode).
+    #[must_use]
+    pub fn torque_plot_move(&self) -> Option<&Animation> {
+        if let Some(a) = &self.animation {
+            return Some(a);
+        }
+        match &self.plan {
+            Some(Ok(plan)) if self.mode == Mode::Ik => Some(plan),
+            _ => None,
         }
     }
 }

@@ -16,6 +16,7 @@ use web_sys::HtmlCanvasElement;
 
 use super::config::{Backend, WebConfig};
 use super::input::InputQueue;
+use super::js::{console_error, console_info, js_error};
 use super::robot_files::RobotFiles;
 use crate::RenderContext;
 use crate::app::fonts::looks_like_font;
@@ -23,25 +24,10 @@ use crate::app::frame::{FrameGpu, Presented, surface_config};
 use crate::app::state::AppState;
 use crate::app::ui::UiState;
 
-#[wasm_bindgen]
-extern "C" {
-    #[wasm_bindgen(js_namespace = console, js_name = error)]
-    pub(super) fn console_error(message: &str);
-    #[wasm_bindgen(js_namespace = console, js_name = warn)]
-    pub(super) fn console_warn(message: &str);
-    #[wasm_bindgen(js_namespace = console, js_name = info)]
-    fn console_info(message: &str);
-}
-
 /// Runs when the module is instantiated: panics go to the console with their message.
 #[wasm_bindgen(start)]
 pub fn on_load() {
     console_error_panic_hook::set_once();
-}
-
-/// A JS `Error` with `message`.
-pub(super) fn js_error(message: impl AsRef<str>) -> JsValue {
-    js_sys::Error::new(message.as_ref()).into()
 }
 
 /// The viewer on one canvas: the desktop app's state and egui panels, drawn by wgpu.
@@ -150,7 +136,7 @@ impl WebViewer {
         // Ctrl +, Ctrl − and Ctrl 0 are the browser's zoom, which the page follows.
         gpu.egui_ctx.options_mut(|o| o.zoom_with_keyboard = false);
         let mut state = AppState::new(Arm::lab_volt_5150()).map_err(|e| js_error(e.to_string()))?;
-        super::api::apply_config(&mut state, &config);
+        super::link::apply_config(&mut state, &config);
         if state.status.is_empty() {
             state.status = format!("drawn by {adapter} ({backend})");
         }

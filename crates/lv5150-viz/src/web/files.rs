@@ -4,7 +4,8 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::entry::{WebViewer, js_error};
+use super::entry::WebViewer;
+use super::js::js_error;
 use super::robot_files::{RobotFiles, file_references, load_robot_files};
 use crate::app::mesh_source::NoMeshes;
 use crate::app::open::load_urdf_text;

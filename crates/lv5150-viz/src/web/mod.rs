@@ -8,8 +8,9 @@
 //!   page, never a path).
 //! - On wasm32 only: the wasm-bindgen entry point (`entry`: `WebViewer`, used by
 //!   `web/main.js`, its start-up and frame), its script API (`api`: input, poses, targets,
-//!   views; `files`: robots from files), what the page reads back (`state_json`), and the
-//!   translation of DOM input into egui's (`input`).
+//!   views; `files`: robots from files), what a link asks for, applied (`link`), what the
+//!   page reads back (`state_json`), the console and JS errors (`js`), and the translation
+//!   of DOM input into egui's (`input`).
 //!
 //! The two modules above are target-independent, so the native tests cover them.
 
@@ -24,5 +25,9 @@ mod entry;
 mod files;
 #[cfg(target_arch = "wasm32")]
 mod input;
+#[cfg(target_arch = "wasm32")]
+mod js;
+#[cfg(target_arch = "wasm32")]
+mod link;
 #[cfg(target_arch = "wasm32")]
 mod state_json;
