@@ -132,6 +132,7 @@ fuzz_target!(|input: Input| {
         symmetric_tool: input.symmetric,
         home,
         motion,
+        chain: None,
     };
     let Ok(arm) = Arm::new(spec) else {
         return;

@@ -267,8 +267,24 @@ fn tolerances(arm: &Arm, target: &IsometryMatrix3<f64>) -> (f64, f64) {
     )
 }
 
-/// Every candidate marked `Solution` reproduces `target` (validated) within the tolerance.
+/// The pose the solver solves for `target`: itself, or, when its approach is off the arm's
+/// plane by more than the rotation tolerance but no more than `PLANE_TOLERANCE` (rounding at
+/// the door), the pose turned into the plane (the solver reports the angle).
+fn solved_target(arm: &Arm, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
+    match arm.nearest_reachable(target) {
+        Ok((reachable, angle))
+            if angle > lv5150_kin::ROTATION_TOLERANCE && angle <= lv5150_kin::PLANE_TOLERANCE =>
+        {
+            IsometryMatrix3::from_parts(reachable.translation, reachable.rotation.to_rotation_matrix())
+        }
+        _ => *target,
+    }
+}
+
+/// Every candidate marked `Solution` reproduces `target` (validated; turned into the arm's
+/// plane when rounding left it just off) within the tolerance.
 pub fn check_candidates(arm: &Arm, all: &Candidates, target: &IsometryMatrix3<f64>) {
+    let target = &solved_target(arm, target);
     let (tp, tr) = tolerances(arm, target);
     for c in &all.candidates {
         if c.status == CandidateStatus::Solution {
@@ -289,6 +305,7 @@ pub fn check_candidates(arm: &Arm, all: &Candidates, target: &IsometryMatrix3<f6
 
 /// The chosen solution reproduces `target`.
 pub fn check_solution(arm: &Arm, s: &Solution, target: &IsometryMatrix3<f64>) {
+    let target = &solved_target(arm, target);
     let (tp, tr) = tolerances(arm, target);
     let (dp, dr) = residual(arm, &s.q, &reached_target(target, s.roll_flipped));
     assert!(
