@@ -19,6 +19,7 @@ pub struct RigidBody {
 }
 
 /// `m (|d|² 1 − d dᵀ)`: the inertia a point mass `m` at `d` adds about the origin.
+#[inline]
 pub(crate) fn point_inertia(m: f64, d: &Vector3<f64>) -> Matrix3<f64> {
     m * (Matrix3::identity() * d.norm_squared() - d * d.transpose())
 }

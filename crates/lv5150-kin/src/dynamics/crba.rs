@@ -21,30 +21,25 @@ impl Dynamics {
             r *= l.rotation(k, q[k]);
             (world[k], origin[k]) = (r, o);
         }
-        let axis = |k: usize| world[k].column(2).into_owned();
+        let axis: [Vector3<f64>; 5] = std::array::from_fn(|k| world[k].column(2).into_owned());
+        // `z_j × o_j`: with it, the torque on joint j of a force F and a moment N_O about the
+        // root is `z_j·N_O − F·(z_j × o_j)`.
+        let arm_of: [Vector3<f64>; 5] = std::array::from_fn(|k| axis[k].cross(&origin[k]));
         let mut m = Matrix5::zeros();
-        // The composite of bodies i..=4 in the root frame: mass, centre, inertia about it.
-        let (mut mc, mut cc, mut ic) = (0.0, Vector3::zeros(), Matrix3::zeros());
+        // The composite of bodies i..=4 about the root: mass, first moment, inertia.
+        let (mut mc, mut h, mut io) = (0.0, Vector3::zeros(), Matrix3::zeros());
         for i in (0..5).rev() {
             let mass = l.mass[i];
             let c = origin[i] + world[i] * l.com[i];
-            let total = mc + mass;
-            let centre = if total > 0.0 {
-                (cc * mc + c * mass) / total
-            } else {
-                cc
-            };
-            ic += point_inertia(mc, &(cc - centre))
-                + world[i] * l.inertia[i] * world[i].transpose()
-                + point_inertia(mass, &(c - centre));
-            (mc, cc) = (total, centre);
-            // The force and moment (about the centre) of a unit acceleration of joint i.
-            let z = axis(i);
-            let f = z.cross(&(cc - origin[i])) * mc;
-            let n = ic * z;
+            io += world[i] * l.inertia[i] * world[i].transpose() + point_inertia(mass, &c);
+            mc += mass;
+            h += c * mass;
+            // The force and the moment about the root of a unit acceleration of joint i.
+            let z = axis[i];
+            let f = z.cross(&(h - origin[i] * mc));
+            let n = io * z - h.cross(&arm_of[i]);
             for j in 0..=i {
-                let nj = n + (cc - origin[j]).cross(&f);
-                m[(i, j)] = axis(j).dot(&nj);
+                m[(i, j)] = axis[j].dot(&n) - f.dot(&arm_of[j]);
                 m[(j, i)] = m[(i, j)];
             }
         }
