@@ -425,23 +425,26 @@ impl Arm {
 /// The solved samples timed by the law along the path, with velocities and accelerations by
 /// central finite differences; the path starts and ends at rest.
 fn timed_samples(solved: &[Solved], law: &TimeLaw, length: f64) -> Vec<Sample> {
-    let time = |s: &Solved| {
-        if length > 0.0 {
-            law.time_at(s.u / length)
-        } else {
-            0.0
-        }
-    };
+    let times: Vec<f64> = solved
+        .iter()
+        .map(|s| {
+            if length > 0.0 {
+                law.time_at(s.u / length)
+            } else {
+                0.0
+            }
+        })
+        .collect();
     let n = solved.len();
     let mut samples: Vec<Sample> = solved
         .iter()
         .enumerate()
         .map(|(i, s)| {
             let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
-            let dt = time(&solved[b]) - time(&solved[a]);
+            let dt = times[b] - times[a];
             let at_rest = i == 0 || i + 1 == n || dt <= 0.0;
             Sample {
-                t: time(s),
+                t: times[i],
                 q: s.q,
                 qd: if at_rest {
                     Joints::zeros()
