@@ -12,13 +12,26 @@ use lv5150_viz::app::batch::{OUTPUT_COLUMNS, solve_csv};
 fuzz_target!(|data: &[u8]| {
     let arm = Arm::lab_volt_5150();
     let mut output = Vec::new();
-    let Ok(summary) = solve_csv(&arm, data, &mut output, &arm.home(), Path::new("fuzz.csv"), |_, _| {}) else {
+    let Ok(summary) = solve_csv(
+        &arm,
+        data,
+        &mut output,
+        &arm.home(),
+        Path::new("fuzz.csv"),
+        |_, _| {},
+    ) else {
         return;
     };
-    assert_eq!(summary.solved + summary.unreachable + summary.invalid, summary.rows);
-    let mut reader = csv::ReaderBuilder::new().flexible(true).from_reader(output.as_slice());
+    assert_eq!(
+        summary.solved + summary.unreachable + summary.invalid,
+        summary.rows
+    );
+    let mut reader = csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_reader(output.as_slice());
     let header = reader.headers().expect("the output has a header").clone();
     assert!(header.iter().eq(OUTPUT_COLUMNS), "{header:?}");
-    let rows = reader.records().map(|r| r.expect("the output is CSV")).count();
+    let records: Result<Vec<_>, _> = reader.records().collect();
+    let rows = records.expect("the output is CSV").len();
     assert_eq!(rows, summary.rows);
 });

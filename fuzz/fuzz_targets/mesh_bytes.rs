@@ -11,7 +11,9 @@ fuzz_target!(|data: &[u8]| {
             let n = mesh.triangle_count();
             assert!(n <= lv5150_kin::MAX_MESH_TRIANGLES);
             // Hull points of whatever was read stay bounded too.
-            let points: Vec<_> = mesh.scaled_points(&nalgebra::Vector3::new(1.0, 1.0, 1.0)).collect();
+            let points: Vec<_> = mesh
+                .scaled_points(&nalgebra::Vector3::new(1.0, 1.0, 1.0))
+                .collect();
             let hull = lv5150_kin::hull_support_points(&points);
             assert!(hull.len() <= points.len());
             if points.len() > lv5150_kin::HULL_POINT_BUDGET {

@@ -35,7 +35,7 @@ pub const NICE: [f64; 28] = [
     1e-300,
     5e-324,
     1e3,
-    1000.000_000_000_1,
+    1_000.000_000_000_1,
     1e4,
     1e6,
     f64::NAN,
@@ -275,7 +275,10 @@ fn solved_target(arm: &Arm, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f6
         Ok((reachable, angle))
             if angle > lv5150_kin::ROTATION_TOLERANCE && angle <= lv5150_kin::PLANE_TOLERANCE =>
         {
-            IsometryMatrix3::from_parts(reachable.translation, reachable.rotation.to_rotation_matrix())
+            IsometryMatrix3::from_parts(
+                reachable.translation,
+                reachable.rotation.to_rotation_matrix(),
+            )
         }
         _ => *target,
     }
