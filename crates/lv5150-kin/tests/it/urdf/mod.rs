@@ -4,6 +4,7 @@ mod allowed;
 mod assets;
 mod corpus;
 mod hostile;
+mod packages;
 mod properties;
 mod real;
 mod writer;
