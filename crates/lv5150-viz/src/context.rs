@@ -137,7 +137,7 @@ impl RenderContext {
     /// format and the depth buffer, else 1.
     #[must_use]
     pub fn sample_count_for(&self, color_format: wgpu::TextureFormat) -> u32 {
-        crate::renderer::sample_count_for(&self.adapter, color_format)
+        crate::renderer::pipelines::sample_count_for(&self.adapter, color_format)
     }
 
     /// GPU errors that happened outside the renderer's error scopes since the last call

@@ -3,7 +3,9 @@
 use std::sync::{Arc, Mutex, PoisonError};
 
 use super::{OFFSCREEN_FORMAT, Renderer};
-use crate::{OrbitCamera, Scene, VizError};
+use crate::camera::OrbitCamera;
+use crate::error::VizError;
+use crate::scene::Scene;
 
 pub(super) struct Offscreen {
     width: u32,
