@@ -164,34 +164,13 @@ impl FrameGpu {
             .get(&egui::ViewportId::ROOT)
             .map_or(Duration::MAX, |v| v.repaint_delay);
 
-        // The 3D view's texture, at the size the UI asked for.
-        let max = self.context.max_image_side_px();
-        let [w, h] = requests.view_size_px;
-        let size = [w.clamp(1, max), h.clamp(1, max)];
-        let resized = self.view.as_ref().is_none_or(|(_, v)| v.size_px != size);
-        ui::ensure_view_texture(
-            self.context.device(),
-            &mut self.egui_renderer,
-            &mut self.view,
-            size,
-        );
-
-        let frame = match self.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(frame)
-            | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => frame,
-            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
-                self.surface.configure(self.context.device(), &self.config);
+        let resized = self.ensure_view_size(requests.view_size_px);
+        let frame = match self.acquire_frame() {
+            Ok(frame) => frame,
+            Err(presented) => {
                 return Ok(FrameOutcome {
                     moving,
-                    presented: Presented::Reconfigured,
-                    repaint_delay,
-                });
-            }
-            // Timeout, occluded, validation: skip this frame.
-            _ => {
-                return Ok(FrameOutcome {
-                    moving,
-                    presented: Presented::Skipped,
+                    presented,
                     repaint_delay,
                 });
             }
@@ -206,22 +185,7 @@ impl FrameGpu {
                     label: Some("viewer frame"),
                 });
         // Only a texture the UI showed is worth drawing into.
-        let view_shown = if let (Some((texture, v)), Some(_)) = (&self.view, view) {
-            let target = texture.create_view(&wgpu::TextureViewDescriptor::default());
-            let scene = state.scene();
-            self.renderer.encode(
-                &mut encoder,
-                &scene,
-                &state.camera,
-                &target,
-                VIEW_FORMAT,
-                v.size_px[0],
-                v.size_px[1],
-            )?;
-            !resized
-        } else {
-            false
-        };
+        let view_shown = view.is_some() && self.encode_view(&mut encoder, state)? && !resized;
         let user_buffers = ui::encode_egui(
             &self.context,
             &self.egui_ctx,
@@ -245,6 +209,61 @@ impl FrameGpu {
             presented: Presented::Shown { view_shown },
             repaint_delay,
         })
+    }
+
+    /// Makes the 3D view's texture the size the UI asked for (each side clamped to 1 and the
+    /// device's largest); returns whether it was made anew (its first image is not yet drawn).
+    fn ensure_view_size(&mut self, requested_px: [u32; 2]) -> bool {
+        let max = self.context.max_image_side_px();
+        let [w, h] = requested_px;
+        let size = [w.clamp(1, max), h.clamp(1, max)];
+        let resized = self.view.as_ref().is_none_or(|(_, v)| v.size_px != size);
+        ui::ensure_view_texture(
+            self.context.device(),
+            &mut self.egui_renderer,
+            &mut self.view,
+            size,
+        );
+        resized
+    }
+
+    /// The surface's next texture, or what became of the frame without one: the surface
+    /// reconfigured (outdated or lost), or the frame skipped (timeout, occluded, validation).
+    fn acquire_frame(&mut self) -> Result<wgpu::SurfaceTexture, Presented> {
+        match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(frame)
+            | wgpu::CurrentSurfaceTexture::Suboptimal(frame) => Ok(frame),
+            wgpu::CurrentSurfaceTexture::Outdated | wgpu::CurrentSurfaceTexture::Lost => {
+                self.surface.configure(self.context.device(), &self.config);
+                Err(Presented::Reconfigured)
+            }
+            // Timeout, occluded, validation: skip this frame.
+            _ => Err(Presented::Skipped),
+        }
+    }
+
+    /// Records the draw of the state's scene into the 3D view's texture; `false` when there
+    /// is no texture yet.
+    fn encode_view(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        state: &AppState,
+    ) -> Result<bool, VizError> {
+        let Some((texture, v)) = &self.view else {
+            return Ok(false);
+        };
+        let target = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let scene = state.scene();
+        self.renderer.encode(
+            encoder,
+            &scene,
+            &state.camera,
+            &target,
+            VIEW_FORMAT,
+            v.size_px[0],
+            v.size_px[1],
+        )?;
+        Ok(true)
     }
 
     /// The egui passes of one frame: one per run of events between focus changes, the
