@@ -183,29 +183,7 @@ fn plot(ui: &mut egui::Ui, animation: &Animation, limits: &[f64; 5], cursor_s: O
             Stroke::new(1.5, Color32::from_gray(40)),
         );
     }
-    let font = egui::FontId::proportional(11.0);
-    let grey = Color32::from_gray(90);
-    painter.text(
-        rect.left_top() + egui::vec2(3.0, 2.0),
-        egui::Align2::LEFT_TOP,
-        format!("+{} N·m", fixed(half, 2)),
-        font.clone(),
-        grey,
-    );
-    painter.text(
-        rect.left_bottom() + egui::vec2(3.0, -2.0),
-        egui::Align2::LEFT_BOTTOM,
-        format!("−{} N·m", fixed(half, 2)),
-        font.clone(),
-        grey,
-    );
-    painter.text(
-        rect.right_bottom() + egui::vec2(-3.0, -2.0),
-        egui::Align2::RIGHT_BOTTOM,
-        format!("{duration:.2} s"),
-        font,
-        grey,
-    );
+    axis_labels(&painter, rect, half, duration);
     let hover = response.hover_pos().map(|p| {
         let t = f64::from((p.x - rect.left()) / rect.width()) * duration;
         painter.vline(
@@ -220,6 +198,34 @@ fn plot(ui: &mut egui::Ui, animation: &Animation, limits: &[f64; 5], cursor_s: O
         hover.unwrap_or_default()
     ));
     legend(ui, animation, limits, half);
+}
+
+/// The plot's scale: the half-range at the top (+) and bottom (−) left, the duration at the
+/// bottom right.
+fn axis_labels(painter: &egui::Painter, rect: egui::Rect, half_nm: f64, duration_s: f64) {
+    let font = egui::FontId::proportional(11.0);
+    let grey = Color32::from_gray(90);
+    painter.text(
+        rect.left_top() + egui::vec2(3.0, 2.0),
+        egui::Align2::LEFT_TOP,
+        format!("+{} N·m", fixed(half_nm, 2)),
+        font.clone(),
+        grey,
+    );
+    painter.text(
+        rect.left_bottom() + egui::vec2(3.0, -2.0),
+        egui::Align2::LEFT_BOTTOM,
+        format!("−{} N·m", fixed(half_nm, 2)),
+        font.clone(),
+        grey,
+    );
+    painter.text(
+        rect.right_bottom() + egui::vec2(-3.0, -2.0),
+        egui::Align2::RIGHT_BOTTOM,
+        format!("{duration_s:.2} s"),
+        font,
+        grey,
+    );
 }
 
 /// The torques of the plan at time `t_s` (the sample at or before it), one line per joint.
