@@ -36,70 +36,9 @@ pub struct ReachArgs {
 /// [`AppError::InvalidArgument`] for a resolution or an output name that will not do,
 /// [`AppError::Urdf`] for a file that does not load, [`AppError::Io`] when writing fails.
 pub fn run_reach(args: &ReachArgs, out: &mut dyn Write) -> Result<(), AppError> {
-    let invalid = |what: &'static str, value: String, reason: String| AppError::InvalidArgument {
-        what,
-        value,
-        reason,
-    };
-    let ext = args
-        .out
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let ply = match ext.as_deref() {
-        Some("npz") => false,
-        Some("ply") => true,
-        _ => {
-            return Err(invalid(
-                "--out",
-                args.out.display().to_string(),
-                "the name must end in .npz or .ply".into(),
-            ));
-        }
-    };
-    let arm = match &args.urdf {
-        Some(path) => {
-            lv5150_kin::urdf::load_urdf(path, &lv5150_kin::urdf::UrdfOptions::default())
-                .map_err(|e| AppError::Urdf {
-                    path: path.clone(),
-                    reason: e.to_string(),
-                })?
-                .arm
-        }
-        None => Arm::lab_volt_5150(),
-    };
-    let (lower, upper) = arm.reach_bounds();
-    let grid = ReachGrid::new(lower, upper, args.resolution_mm * 1e-3, args.pitches, false)
-        .map_err(|e| {
-            invalid(
-                "--resolution-mm",
-                args.resolution_mm.to_string(),
-                e.to_string(),
-            )
-        })?;
-    let bar = indicatif::ProgressBar::new(grid.len() as u64);
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} voxels, {per_sec}, eta {eta}")
-    {
-        bar.set_style(style);
-    }
-    let fractions = arm
-        .reachability_block(&grid, [0; 3], grid.shape, &|n| bar.inc(n as u64))
-        .map_err(|e| {
-            invalid(
-                "--resolution-mm",
-                args.resolution_mm.to_string(),
-                e.to_string(),
-            )
-        })?;
-    bar.finish_and_clear();
-    let map = ReachabilityMap {
-        fractions,
-        shape: grid.shape,
-        origin: grid.origin,
-        resolution: grid.resolution,
-        pitches: grid.pitches,
-    };
+    let ply = writes_ply(&args.out)?;
+    let arm = load_arm(args.urdf.as_deref())?;
+    let map = compute_map(&arm, args)?;
     let bytes = if ply {
         ply_bytes(&map)
     } else {
@@ -127,6 +66,78 @@ pub fn run_reach(args: &ReachArgs, out: &mut dyn Write) -> Result<(), AppError> 
         action: "write",
         path: PathBuf::from("<stdout>"),
         source,
+    })
+}
+
+/// Whether the map goes out as a PLY point cloud (`.ply`) rather than numpy's `.npz`.
+///
+/// # Errors
+/// [`AppError::InvalidArgument`] naming `--out` for another extension.
+fn writes_ply(out: &Path) -> Result<bool, AppError> {
+    let ext = out
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("npz") => Ok(false),
+        Some("ply") => Ok(true),
+        _ => Err(AppError::InvalidArgument {
+            what: "--out",
+            value: out.display().to_string(),
+            reason: "the name must end in .npz or .ply".into(),
+        }),
+    }
+}
+
+/// The arm of `urdf`, else the built-in Lab-Volt.
+///
+/// # Errors
+/// [`AppError::Urdf`] for a file that does not load.
+fn load_arm(urdf: Option<&Path>) -> Result<Arm, AppError> {
+    match urdf {
+        Some(path) => Ok(lv5150_kin::urdf::load_urdf(
+            path,
+            &lv5150_kin::urdf::UrdfOptions::default(),
+        )
+        .map_err(|e| AppError::Urdf {
+            path: path.to_path_buf(),
+            reason: e.to_string(),
+        })?
+        .arm),
+        None => Ok(Arm::lab_volt_5150()),
+    }
+}
+
+/// The reachability map of `arm` on the grid `args` asks for, with a progress bar on the
+/// terminal while it is computed.
+///
+/// # Errors
+/// [`AppError::InvalidArgument`] naming `--resolution-mm` when the grid will not do.
+fn compute_map(arm: &Arm, args: &ReachArgs) -> Result<ReachabilityMap, AppError> {
+    let invalid_resolution = |reason: String| AppError::InvalidArgument {
+        what: "--resolution-mm",
+        value: args.resolution_mm.to_string(),
+        reason,
+    };
+    let (lower, upper) = arm.reach_bounds();
+    let grid = ReachGrid::new(lower, upper, args.resolution_mm * 1e-3, args.pitches, false)
+        .map_err(|e| invalid_resolution(e.to_string()))?;
+    let bar = indicatif::ProgressBar::new(grid.len() as u64);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} voxels, {per_sec}, eta {eta}")
+    {
+        bar.set_style(style);
+    }
+    let fractions = arm
+        .reachability_block(&grid, [0; 3], grid.shape, &|n| bar.inc(n as u64))
+        .map_err(|e| invalid_resolution(e.to_string()))?;
+    bar.finish_and_clear();
+    Ok(ReachabilityMap {
+        fractions,
+        shape: grid.shape,
+        origin: grid.origin,
+        resolution: grid.resolution,
+        pitches: grid.pitches,
     })
 }
 
