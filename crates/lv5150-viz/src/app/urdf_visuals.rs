@@ -8,16 +8,24 @@
 //! drawable visual at all keeps the primitive look-alike of [`ArmVisuals::primitives`] sized
 //! from its own DH lengths.
 
+mod gripper;
+
+pub use gripper::gripper_joints;
+
+use gripper::{gripper_joint, joint_steps};
+
 use std::collections::HashMap;
 use std::sync::Arc;
 
 use lv5150_kin::mesh_file::{MeshData, MeshPart};
-use lv5150_kin::urdf::{Geometry, JointKind, UrdfModel};
+use lv5150_kin::urdf::{Geometry, UrdfModel};
 use nalgebra::{Isometry3, Vector3};
 
-use super::arm_scene::{ArmVisuals, FrameRef, GripperJoint, JointStep, PartKind, VisualPart};
+use super::arm_scene::{ArmVisuals, FrameRef, JointStep, PartKind, VisualPart};
 use super::mesh_source::{MeshSource, package_roots, texture_color};
-use crate::{Mesh, Rgba, VizError};
+use crate::color::Rgba;
+use crate::error::VizError;
+use crate::mesh::Mesh;
 
 /// Most triangles drawn for one robot (all its meshes); meshes beyond are skipped and listed.
 pub const MAX_ROBOT_TRIANGLES: usize = 4_000_000;
@@ -95,72 +103,6 @@ fn frame_and_kind(k: usize) -> (FrameRef, PartKind) {
         5 => (FrameRef::Link(4), PartKind::Gripper),
         _ => (FrameRef::Tool, PartKind::Gripper),
     }
-}
-
-/// The joints the gripper control drives: the loader's gripper joints (driven joints below
-/// the arm's fifth joint; mimic joints follow them).
-#[must_use]
-pub fn gripper_joints(model: &UrdfModel) -> Vec<usize> {
-    model.gripper_joints.clone()
-}
-
-fn gripper_joint(model: &UrdfModel, ji: usize) -> GripperJoint {
-    let j = &model.joints[ji];
-    let prismatic = j.kind == JointKind::Prismatic;
-    let (lower, upper) = if j.lower.is_finite() && j.upper.is_finite() {
-        (j.lower, j.upper)
-    } else {
-        (-std::f64::consts::PI, std::f64::consts::PI)
-    };
-    let (closed, open) = if lower.abs() <= upper.abs() {
-        (lower, upper)
-    } else {
-        (upper, lower)
-    };
-    GripperJoint {
-        name: j.name.clone(),
-        closed,
-        open,
-        prismatic,
-    }
-}
-
-/// The link's chain of joints (gripper joints and any fixed joints between them) from its
-/// rigid ancestor, top down, and that ancestor. Fixed joints are steps that never move.
-fn joint_steps(model: &UrdfModel, link: usize, drivers: &[usize]) -> (usize, Vec<JointStep>) {
-    let mut steps = Vec::new();
-    let mut l = link;
-    while !model.links[l].moving_joints.is_empty() && steps.len() <= model.joints.len() {
-        let Some(ji) = model.links[l].parent_joint else {
-            break;
-        };
-        let j = &model.joints[ji];
-        let (driver, multiplier, offset) = match (&j.mimic, j.kind.is_single_dof()) {
-            (_, false) => (usize::MAX, 0.0, 0.0),
-            (Some(m), true) => match drivers.iter().position(|&d| d == m.joint) {
-                Some(d) => (d, m.multiplier, m.offset),
-                None => (usize::MAX, 0.0, m.offset),
-            },
-            (None, true) => match drivers.iter().position(|&d| d == ji) {
-                Some(d) => (d, 1.0, 0.0),
-                None => (usize::MAX, 0.0, 0.0),
-            },
-        };
-        steps.push(JointStep {
-            before: j.parent_from_joint,
-            axis: j.axis,
-            prismatic: j.kind == JointKind::Prismatic,
-            driver,
-            multiplier,
-            offset,
-        });
-        l = j.parent;
-    }
-    steps.reverse();
-    if let Some(first) = steps.first_mut() {
-        first.before = model.links[l].dh_frame_from_link * first.before;
-    }
-    (l, steps)
 }
 
 #[allow(clippy::cast_possible_truncation, reason = "colour channels in 0..=1")]
