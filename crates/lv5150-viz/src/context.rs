@@ -1,8 +1,13 @@
-//! The GPU connection: instance, adapter, device and queue.
+//! The GPU connection: instance, adapter, device and queue; the depth format and the MSAA
+//! sample count the adapter allows with it.
 
 use std::sync::{Arc, Mutex, PoisonError};
 
-use crate::VizError;
+use crate::error::VizError;
+
+/// Depth buffer format of every draw (the renderer's, and what the MSAA count is checked
+/// against).
+pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// How many uncaptured GPU error messages are kept for [`RenderContext::take_gpu_errors`].
 const MAX_KEPT_ERRORS: usize = 16;
@@ -137,7 +142,7 @@ impl RenderContext {
     /// format and the depth buffer, else 1.
     #[must_use]
     pub fn sample_count_for(&self, color_format: wgpu::TextureFormat) -> u32 {
-        crate::renderer::pipelines::sample_count_for(&self.adapter, color_format)
+        sample_count_for(&self.adapter, color_format)
     }
 
     /// GPU errors that happened outside the renderer's error scopes since the last call
@@ -155,4 +160,19 @@ impl RenderContext {
 
 fn describe(info: &wgpu::AdapterInfo) -> String {
     format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
+}
+
+/// 4 if the adapter can multisample `color_format` and the depth format 4×, else 1.
+pub(crate) fn sample_count_for(adapter: &wgpu::Adapter, color_format: wgpu::TextureFormat) -> u32 {
+    let supports_4x = |format| {
+        adapter
+            .get_texture_format_features(format)
+            .flags
+            .sample_count_supported(4)
+    };
+    if supports_4x(color_format) && supports_4x(DEPTH_FORMAT) {
+        4
+    } else {
+        1
+    }
 }

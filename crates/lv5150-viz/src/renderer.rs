@@ -4,14 +4,13 @@
 //! This file holds [`Renderer`], its frame targets and the draw ([`Renderer::encode`]); the
 //! parts:
 //!
-//! - `pipelines`: the opaque, translucent and line pipelines of a colour format, and the
-//!   MSAA sample count;
+//! - `pipelines`: the opaque, translucent and line pipelines of a colour format;
 //! - `uploads`: what a frame writes to the GPU (uniforms, meshes, instances, lines);
 //! - `offscreen` (native only): the offscreen image and its read-back.
 
 #[cfg(not(target_arch = "wasm32"))]
 mod offscreen;
-pub(crate) mod pipelines;
+mod pipelines;
 mod uploads;
 
 use std::collections::HashMap;
@@ -21,13 +20,10 @@ use uploads::{Batch, GpuMesh, MESH_EVICTION_FRAMES};
 
 use crate::camera::OrbitCamera;
 use crate::color::Rgba;
-use crate::context::RenderContext;
+use crate::context::{DEPTH_FORMAT, RenderContext, sample_count_for};
 use crate::error::VizError;
 use crate::scene::Scene;
 use crate::shaders::{self, FRAME_UNIFORM_BYTES};
-
-/// Depth buffer format.
-pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// Colour format of [`Renderer::render_to_image`]'s target (8-bit sRGB, like the PNG).
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -154,7 +150,7 @@ impl Renderer {
     /// The MSAA sample count used for a colour format (4 if supported, else 1).
     #[must_use]
     pub fn sample_count_for(&self, color_format: wgpu::TextureFormat) -> u32 {
-        pipelines::sample_count_for(&self.adapter, color_format).min(self.max_samples)
+        sample_count_for(&self.adapter, color_format).min(self.max_samples)
     }
 
     /// Caps multisampling: `1` turns MSAA off (what an interactive view on a software

@@ -1,8 +1,8 @@
 //! The render pipelines of one colour target (format and sample count): opaque meshes,
-//! translucent ghosts (blended, no depth writes) and lines; and the MSAA sample count an
-//! adapter allows.
+//! translucent ghosts (blended, no depth writes) and lines.
 
-use super::{DEPTH_FORMAT, Renderer};
+use super::Renderer;
+use crate::context::DEPTH_FORMAT;
 use crate::shaders::{INSTANCE_BYTES, LINE_VERTEX_BYTES, MESH_VERTEX_BYTES};
 
 /// Alpha blending that keeps the target's alpha at 1 over an opaque background.
@@ -156,20 +156,5 @@ impl PipelineTarget<'_> {
                 multiview_mask: None,
                 cache: None,
             })
-    }
-}
-
-/// 4 if the adapter can multisample `color_format` and the depth format 4×, else 1.
-pub(crate) fn sample_count_for(adapter: &wgpu::Adapter, color_format: wgpu::TextureFormat) -> u32 {
-    let supports_4x = |format| {
-        adapter
-            .get_texture_format_features(format)
-            .flags
-            .sample_count_supported(4)
-    };
-    if supports_4x(color_format) && supports_4x(DEPTH_FORMAT) {
-        4
-    } else {
-        1
     }
 }
