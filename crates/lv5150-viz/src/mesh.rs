@@ -5,8 +5,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use nalgebra::Vector3;
 
-use crate::VizError;
 use crate::convert::to_f32;
+use crate::error::VizError;
 
 static NEXT_MESH_ID: AtomicU64 = AtomicU64::new(1);
 

@@ -4,7 +4,8 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Matrix3, Matrix4, Point3, Unit, Vector3};
 
-use crate::{Mesh, Rgba};
+use crate::color::Rgba;
+use crate::mesh::Mesh;
 
 /// One placed copy of a mesh.
 ///

@@ -11,7 +11,8 @@ pub use super::robot_args::RobotArgs;
 use super::state::{AppState, Mode, TargetInput};
 pub use super::window::ViewArgs;
 use super::{AppError, batch, parse_list, parse_size, parse_view};
-use crate::{RenderContext, Renderer};
+use crate::context::RenderContext;
+use crate::renderer::Renderer;
 
 /// Kinematics of the Lab-Volt 5150: a 3D viewer, offscreen renders, FK and IK.
 #[derive(Debug, Parser)]

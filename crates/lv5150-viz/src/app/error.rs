@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use crate::VizError;
+use crate::error::VizError;
 
 /// Everything that can go wrong in the viewer and the command line.
 ///

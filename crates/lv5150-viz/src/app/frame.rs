@@ -8,7 +8,9 @@ use std::time::Duration;
 
 use super::state::AppState;
 use super::ui::{self, UiRequests, UiState, VIEW_FORMAT, ViewTexture};
-use crate::{RenderContext, Renderer, VizError};
+use crate::context::RenderContext;
+use crate::error::VizError;
+use crate::renderer::Renderer;
 
 /// The GPU side of the viewer: the surface it presents to, the 3D renderer, egui and the
 /// 3D view's texture.

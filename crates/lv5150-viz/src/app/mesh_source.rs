@@ -9,7 +9,7 @@ use std::path::Path;
 use lv5150_kin::mesh_file::MeshData;
 use lv5150_kin::urdf::{Geometry, UrdfModel};
 
-use crate::Rgba;
+use crate::color::Rgba;
 
 /// Where mesh files come from.
 pub trait MeshSource {

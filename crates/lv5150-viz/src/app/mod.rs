@@ -13,9 +13,10 @@
 //! - `batch`, `cli`, `window` (native only): CSV batches, the `lv5150` commands, the window.
 //!
 //! The layers, lowest first: `error`, `wording`, `arm_scene`, `mesh_source`, `urdf_visuals`,
-//! `state`, `report`, `open`, `layout`, `torque_view`, `ui`, `fonts`, `frame`, then the front
-//! ends (`window`, `cli`; the page in `crate::web`). A module imports only from the ones
-//! below it.
+//! `torques`, `state`, `report`, `open`, `layout`, `torque_view`, `ui`, `fonts`, `frame`,
+//! then the front ends (`window`, `cli`; the page in `crate::web`). A module imports only
+//! from the ones below it (and a module's parts, in the folder of its name, from their
+//! parent).
 
 pub mod arm_scene;
 mod error;
@@ -150,12 +151,12 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), AppError> {
 ///
 /// # Errors
 /// [`AppError::InvalidArgument`] for another name.
-pub fn parse_view(text: &str) -> Result<crate::ViewPreset, AppError> {
+pub fn parse_view(text: &str) -> Result<crate::camera::ViewPreset, AppError> {
     match text.to_ascii_lowercase().as_str() {
-        "front" => Ok(crate::ViewPreset::Front),
-        "side" => Ok(crate::ViewPreset::Side),
-        "top" => Ok(crate::ViewPreset::Top),
-        "iso" => Ok(crate::ViewPreset::Iso),
+        "front" => Ok(crate::camera::ViewPreset::Front),
+        "side" => Ok(crate::camera::ViewPreset::Side),
+        "top" => Ok(crate::camera::ViewPreset::Top),
+        "iso" => Ok(crate::camera::ViewPreset::Iso),
         _ => Err(AppError::InvalidArgument {
             what: "--view",
             value: text.to_string(),

@@ -20,7 +20,7 @@ use super::frame::{FrameGpu, Presented, surface_config};
 use super::robot_args::RobotArgs;
 use super::state::AppState;
 use super::ui::UiState;
-use crate::RenderContext;
+use crate::context::RenderContext;
 
 /// `lv5150 view`.
 #[derive(Debug, Default, Args)]

@@ -13,8 +13,8 @@
 //! assert_eq!(bad.problems.len(), 2);
 //! ```
 
-use crate::ViewPreset;
 use crate::app::{parse_list, parse_view};
+use crate::camera::ViewPreset;
 
 /// Which graphics API the page asks for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]

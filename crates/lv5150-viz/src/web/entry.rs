@@ -18,11 +18,11 @@ use super::config::{Backend, WebConfig};
 use super::input::InputQueue;
 use super::js::{console_error, console_info, js_error};
 use super::robot_files::RobotFiles;
-use crate::RenderContext;
 use crate::app::fonts::looks_like_font;
 use crate::app::frame::{FrameGpu, Presented, surface_config};
 use crate::app::state::AppState;
 use crate::app::ui::UiState;
+use crate::context::RenderContext;
 
 /// Runs when the module is instantiated: panics go to the console with their message.
 #[wasm_bindgen(start)]

@@ -5,8 +5,8 @@ use lv5150_kin::Arm;
 
 use super::config::WebConfig;
 use super::js::console_warn;
-use crate::ViewPreset;
 use crate::app::state::{AppState, Mode, TargetInput};
+use crate::camera::ViewPreset;
 
 /// Slack on a joint limit (deg): a value typed as the limit itself is within it.
 const LIMIT_SLACK_DEG: f64 = 1e-9;

@@ -45,7 +45,7 @@ impl WebViewer {
                     .collect()
             })
             .unwrap_or_default();
-        let background = crate::Scene::new().background;
+        let background = crate::scene::Scene::new().background;
         let srgb8 = |v: f32| (f64::from(v).clamp(0.0, 1.0) * 255.0).round();
         json!({
             "backend": self.backend,
