@@ -18,6 +18,7 @@ mod panel_harness;
 mod panels;
 mod pixels;
 mod robots;
+mod robots_cli;
 mod torque_panel;
 mod ui_image;
 mod viewer;
