@@ -15,9 +15,9 @@ use crate::arm::Arm;
 use crate::error::ModelError;
 use crate::ik::IkOptions;
 
-mod ik_simd;
+pub(crate) mod ik_simd;
 pub(crate) mod lanes;
-mod simd;
+pub(crate) mod simd;
 
 /// Values of a joint row in the batch buffers.
 pub const JOINTS_LEN: usize = 5;

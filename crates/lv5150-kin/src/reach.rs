@@ -13,10 +13,12 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::Vector3;
+use nalgebra::{IsometryMatrix3, Vector3};
 
 use crate::Joints;
 use crate::arm::Arm;
+use crate::batch::ik_simd::{IkKernel, Lane};
+use crate::batch::simd::LANES;
 use crate::error::ModelError;
 use crate::ik::IkOptions;
 use crate::ik::Mode;
@@ -193,9 +195,36 @@ impl Arm {
         check_collisions: bool,
         bounds: Option<(Vector3<f64>, Vector3<f64>)>,
     ) -> Result<ReachabilityMap, ModelError> {
+        self.map_with(resolution, pitches, check_collisions, bounds, true)
+    }
+
+    /// [`Arm::reachability_map`] without the collision check, every pitch of every voxel by
+    /// the scalar path one at a time (no SIMD lanes): the reference the lanes are tested
+    /// against, and the benchmarks' in-run baseline. Not part of the stable API.
+    ///
+    /// # Errors
+    /// As [`ReachGrid::new`].
+    #[doc(hidden)]
+    pub fn reachability_map_scalar(
+        &self,
+        resolution: f64,
+        pitches: usize,
+        bounds: Option<(Vector3<f64>, Vector3<f64>)>,
+    ) -> Result<ReachabilityMap, ModelError> {
+        self.map_with(resolution, pitches, false, bounds, false)
+    }
+
+    fn map_with(
+        &self,
+        resolution: f64,
+        pitches: usize,
+        check_collisions: bool,
+        bounds: Option<(Vector3<f64>, Vector3<f64>)>,
+        lanes: bool,
+    ) -> Result<ReachabilityMap, ModelError> {
         let (lower, upper) = bounds.unwrap_or_else(|| self.reach_bounds());
         let grid = ReachGrid::new(lower, upper, resolution, pitches, check_collisions)?;
-        let fractions = self.reachability_block(&grid, [0; 3], grid.shape, &|_| {})?;
+        let fractions = self.block_with(&grid, [0; 3], grid.shape, &|_| {}, lanes)?;
         Ok(ReachabilityMap {
             fractions,
             shape: grid.shape,
@@ -218,6 +247,18 @@ impl Arm {
         start: [usize; 3],
         size: [usize; 3],
         progress: &(dyn Fn(usize) + Sync),
+    ) -> Result<Vec<f32>, ModelError> {
+        self.block_with(grid, start, size, progress, true)
+    }
+
+    /// [`Arm::reachability_block`], on the IK lanes where they apply when `lanes`.
+    fn block_with(
+        &self,
+        grid: &ReachGrid,
+        start: [usize; 3],
+        size: [usize; 3],
+        progress: &(dyn Fn(usize) + Sync),
+        lanes: bool,
     ) -> Result<Vec<f32>, ModelError> {
         let upper = grid.origin + Vector3::from_fn(|a, _| grid.shape[a] as f64 * grid.resolution);
         let checked = ReachGrid::new(
@@ -247,10 +288,28 @@ impl Arm {
             return Ok(out);
         }
         let home = self.home();
+        // Without the collision check, a closed-form arm's pitches go four at a time through
+        // the IK lanes (a lane the lanes cannot decide for certain goes to the scalar path).
+        let kernel = if grid.check_collisions || !lanes {
+            None
+        } else {
+            IkKernel::new(
+                self,
+                IkOptions {
+                    check_collisions: false,
+                },
+            )
+        };
         let column = |c: usize, col: &mut [f32]| {
             let (i, j) = (start[0] + c / sy, start[1] + c % sy);
-            for (k, f) in col.iter_mut().enumerate() {
-                *f = self.voxel_fraction(grid, grid.centre([i, j, start[2] + k]), &home);
+            let centre = |k: usize| grid.centre([i, j, start[2] + k]);
+            match &kernel {
+                Some(kernel) => self.column_on_lanes(grid, kernel, centre, &home, col),
+                None => {
+                    for (k, f) in col.iter_mut().enumerate() {
+                        *f = self.voxel_fraction(grid, centre(k), &home);
+                    }
+                }
             }
             progress(col.len());
         };
@@ -310,9 +369,65 @@ impl Arm {
                 self.xyzpr_solves(&x, home, grid.check_collisions)
             })
             .count();
-        #[allow(clippy::cast_possible_truncation)] // a fraction from 0 to 1
-        {
-            (solved as f64 / grid.pitches as f64) as f32
+        fraction(solved, grid.pitches)
+    }
+
+    /// The fractions of a column of voxels (`centre(k)` for `k` in `0..col.len()`), as
+    /// [`Arm::voxel_fraction`] of each without the collision check, for a closed-form arm:
+    /// the pitches the shortcuts leave, of all the column's voxels, four at a time on the IK
+    /// lanes; a lane the lanes leave undecided goes to the scalar [`Arm::xyzpr_solves`].
+    fn column_on_lanes(
+        &self,
+        grid: &ReachGrid,
+        kernel: &IkKernel<'_>,
+        centre: impl Fn(usize) -> Vector3<f64>,
+        home: &Joints,
+        col: &mut [f32],
+    ) {
+        let mut solved = vec![0usize; col.len()];
+        // The voxel, the task pose and its flange in the DH base frame, of each pending lane.
+        let mut pending: Vec<(usize, Xyzpr, IsometryMatrix3<f64>)> = Vec::with_capacity(LANES);
+        let flush = |pending: &mut Vec<(usize, Xyzpr, IsometryMatrix3<f64>)>,
+                     solved: &mut [usize]| {
+            let Some(last) = pending.len().checked_sub(1) else {
+                return;
+            };
+            let lanes: [Option<Lane>; LANES] = std::array::from_fn(|l| {
+                Some(Lane {
+                    flange: pending[l.min(last)].2,
+                    current: *home,
+                })
+            });
+            let found = kernel.solvable(&lanes);
+            for (l, (k, x, _)) in pending.drain(..).enumerate() {
+                let ok = found[l].unwrap_or_else(|| self.xyzpr_solves(&x, home, false));
+                solved[k] += usize::from(ok);
+            }
+        };
+        for k in 0..col.len() {
+            let c = centre(k);
+            let Some(plane) = self.reach_plane(&c) else {
+                continue;
+            };
+            for p in 0..grid.pitches {
+                let pitch = grid.pitch(p);
+                if plane.surely_out_of_reach(self, pitch) {
+                    continue;
+                }
+                let x = Xyzpr::new(c, pitch, 0.0);
+                // As `xyzpr_solves`: a pose that cannot be built does not solve.
+                let Ok(t) = self.frame_from_xyzpr(&x, home) else {
+                    continue;
+                };
+                pending.push((k, x, self.flange_in_base_frame(&t)));
+                if pending.len() == LANES {
+                    flush(&mut pending, &mut solved);
+                }
+            }
+        }
+        flush(&mut pending, &mut solved);
+        for (f, &n) in col.iter_mut().zip(&solved) {
+            *f = fraction(n, grid.pitches);
         }
     }
 
@@ -345,6 +460,14 @@ impl Arm {
         let out = nearest.hypot(plane.h) - wrist > l_sum + plane.margin
             || farthest.hypot(plane.h) + wrist < l_diff - plane.margin;
         (!out).then_some(plane)
+    }
+}
+
+/// `solved / pitches` as the map stores it.
+fn fraction(solved: usize, pitches: usize) -> f32 {
+    #[allow(clippy::cast_possible_truncation)] // a fraction from 0 to 1
+    {
+        (solved as f64 / pitches as f64) as f32
     }
 }
 

@@ -109,7 +109,7 @@ fn to_limit(x: V, lo: f64, hi: f64) -> V {
 }
 
 /// The per-arm constants of the kernel.
-pub(super) struct IkKernel<'a> {
+pub(crate) struct IkKernel<'a> {
     arm: &'a Arm,
     options: IkOptions,
     dh: [V; 6],
@@ -133,14 +133,16 @@ enum Found {
 }
 
 /// One pose of a group, as the lanes take it: the flange in the DH base frame and `current`.
-struct Lane {
-    flange: IsometryMatrix3<f64>,
-    current: Joints,
+pub(crate) struct Lane {
+    /// The flange (DH frame 5) in the DH base frame.
+    pub(crate) flange: IsometryMatrix3<f64>,
+    /// The configuration the choice starts from (valid).
+    pub(crate) current: Joints,
 }
 
 impl<'a> IkKernel<'a> {
     /// The kernel, or `None` when the arm or the options need the scalar path.
-    pub(super) fn new(arm: &'a Arm, options: IkOptions) -> Option<IkKernel<'a>> {
+    pub(crate) fn new(arm: &'a Arm, options: IkOptions) -> Option<IkKernel<'a>> {
         #[cfg(feature = "collision")]
         let collisions = options.check_collisions && arm.collision().is_some();
         #[cfg(not(feature = "collision"))]
@@ -196,7 +198,7 @@ impl<'a> IkKernel<'a> {
                     current,
                 })
             });
-            let solved = self.group(&lanes);
+            let solved = self.group(&lanes, false);
             let out = &mut q_out[rows.start * JOINTS_LEN..rows.end * JOINTS_LEN];
             for (l, (o, flag)) in out
                 .chunks_exact_mut(JOINTS_LEN)
@@ -226,9 +228,20 @@ impl<'a> IkKernel<'a> {
         }
     }
 
-    /// Solves a group of four poses.
+    /// Whether each pose of a group has a solution (`Some`), as `candidates_mode(.., Choose)`
+    /// has one, or `None` where the scalar path must decide (an uncertain lane, or no pose).
+    pub(crate) fn solvable(&self, lanes: &[Option<Lane>; LANES]) -> [Option<bool>; LANES] {
+        self.group(lanes, true).map(|f| match f {
+            Found::Solved(_) => Some(true),
+            Found::NoSolution => Some(false),
+            Found::Scalar => None,
+        })
+    }
+
+    /// Solves a group of four poses; with `any`, only whether a solution exists matters (a
+    /// near tie between two solutions does not make a lane uncertain).
     #[allow(clippy::too_many_lines)] // one pass over the closed form reads best unbroken
-    fn group(&self, lanes: &[Option<Lane>; LANES]) -> [Found; LANES] {
+    fn group(&self, lanes: &[Option<Lane>; LANES], any: bool) -> [Found; LANES] {
         let (mut rs, mut ps, mut cs) =
             ([[[0.0; LANES]; 3]; 3], [[0.0; LANES]; 3], [[0.0; LANES]; 5]);
         for (l, lane) in lanes.iter().enumerate() {
@@ -288,7 +301,13 @@ impl<'a> IkKernel<'a> {
 
         let mut best_d = splat(f64::INFINITY);
         let mut best_q = [splat(f64::NAN); 5];
+        // With `any`: the lanes with a solution no uncertainty touches (so a solution of the
+        // scalar path too); once every lane has one, the other candidates cannot change it.
+        let mut sure = zero;
         for shoulder in 0..2 {
+            if any && sure.all() {
+                break;
+            }
             let sigma = if shoulder == 0 { 1.0 } else { -1.0 };
             let (c1k, s1k) = (splat(sigma) * c1, splat(sigma) * s1);
             let back = |t: V| t.simd_gt(zero).select(t - pi, t + pi);
@@ -326,6 +345,9 @@ impl<'a> IkKernel<'a> {
                 let s3_abs = splat(2.0) * ra * rb / sum;
                 let th3_abs = splat(2.0) * atan2_poly(ra, rb);
                 for elbow in 0..2 {
+                    if any && sure.all() {
+                        break;
+                    }
                     let eps = splat(if elbow == 0 { -1.0 } else { 1.0 });
                     let s3 = eps * s3_abs;
                     let th3 = eps * th3_abs;
@@ -395,7 +417,11 @@ impl<'a> IkKernel<'a> {
                     }
                     uncertain |= live & exact & refit_near;
                     let solution = live & exact & within_all;
-                    uncertain |= solution & (d - best_d).abs().simd_lt(splat(1e-12));
+                    if any {
+                        sure |= solution & !uncertain;
+                    } else {
+                        uncertain |= solution & (d - best_d).abs().simd_lt(splat(1e-12));
+                    }
                     let better = solution & d.simd_lt(best_d);
                     best_d = better.select(d, best_d);
                     for j in 0..5 {
@@ -405,10 +431,16 @@ impl<'a> IkKernel<'a> {
             }
         }
         let unsure = uncertain.to_array();
+        let sure = sure.to_array();
         let found = best_d.simd_lt(splat(f64::INFINITY)).to_array();
         let q = best_q.map(V::to_array);
         std::array::from_fn(|l| {
-            if lanes[l].is_none() || unsure[l].to_bits() != 0 {
+            if lanes[l].is_none() {
+                Found::Scalar
+            } else if sure[l].to_bits() != 0 {
+                // Only with `any`: a solution exists (not necessarily the one chosen).
+                Found::Solved(std::array::from_fn(|j| q[j][l]))
+            } else if unsure[l].to_bits() != 0 {
                 Found::Scalar
             } else if found[l].to_bits() != 0 {
                 Found::Solved(std::array::from_fn(|j| q[j][l]))

@@ -18,7 +18,7 @@ use super::{JOINTS_LEN, POSE_LEN};
 use crate::arm::Arm;
 
 /// Rows a vector holds.
-pub(super) const LANES: usize = 4;
+pub(crate) const LANES: usize = 4;
 
 /// `[d1, a1, a2, a3, a4, d5]` of an arm, splatted.
 pub(super) fn dh_lanes(arm: &Arm) -> [f64x4; 6] {

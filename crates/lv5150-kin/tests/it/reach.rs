@@ -65,6 +65,31 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+    /// The map's pitches on the IK lanes (four at a time, across the voxels of a column)
+    /// give the fractions of the scalar per-pitch path, to the bit.
+    #[test]
+    fn map_on_lanes_is_the_scalar_map_on_family_members(arm in family_member(), cells in 4.0..9.0f64, pitches in 1usize..40) {
+        let (lo, hi) = arm.reach_bounds();
+        let res = (hi.x - lo.x) / cells;
+        let map = arm.reachability_map(res, pitches, false, None).unwrap();
+        let scalar = arm.reachability_map_scalar(res, pitches, None).unwrap();
+        assert_eq!(map.shape, scalar.shape);
+        assert_same(&map, &scalar.fractions);
+    }
+}
+
+#[test]
+fn lab_volt_map_on_lanes_is_the_scalar_map_at_36_pitches() {
+    let arm = Arm::lab_volt_5150();
+    let map = arm.reachability_map(0.04, 36, false, None).unwrap();
+    let scalar = arm.reachability_map_scalar(0.04, 36, None).unwrap();
+    assert_same(&map, &scalar.fractions);
+    let partial = map.fractions.iter().filter(|&&f| f > 0.0 && f < 1.0).count();
+    assert!(partial > map.fractions.len() / 10, "{partial}");
+}
+
 #[test]
 fn lab_volt_map_is_ik_xyzpr_with_limits_and_collisions() {
     let path = crate::urdf::workspace().join("assets/lv5150/lv5150.urdf");
