@@ -86,7 +86,11 @@ fn lab_volt_map_on_lanes_is_the_scalar_map_at_36_pitches() {
     let map = arm.reachability_map(0.04, 36, false, None).unwrap();
     let scalar = arm.reachability_map_scalar(0.04, 36, None).unwrap();
     assert_same(&map, &scalar.fractions);
-    let partial = map.fractions.iter().filter(|&&f| f > 0.0 && f < 1.0).count();
+    let partial = map
+        .fractions
+        .iter()
+        .filter(|&&f| f > 0.0 && f < 1.0)
+        .count();
     assert!(partial > map.fractions.len() / 10, "{partial}");
 }
 
