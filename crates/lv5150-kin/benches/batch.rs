@@ -1,5 +1,7 @@
-//! Batch IK against a loop of `ik` (the in-run baseline), on 1 and 2 threads, and the
-//! Lab-Volt's reachability map at 10 mm × 36 pitches.
+//! Batch FK and IK against a loop of `fk_matrix` / `ik` (the in-run baseline), on 1 and 2
+//! threads, each on the baseline SIMD build (`sse2`) and on the one detected at run time
+//! (`avx2` on a CPU with AVX2 and FMA), and the Lab-Volt's reachability map at 10 mm × 36
+//! pitches against the scalar per-pitch path.
 
 #![allow(
     clippy::unwrap_used,
@@ -9,7 +11,16 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use lv5150_kin::{Arm, IkOptions, Joints, POSE_LEN};
+use lv5150_kin::{Arm, IkOptions, Joints, POSE_LEN, SimdLevel, force_baseline_simd, simd_level};
+
+/// The SIMD builds to compare: the baseline, and the detected one when it differs.
+fn levels() -> Vec<(&'static str, bool)> {
+    let mut v = vec![("sse2", true)];
+    if simd_level() == SimdLevel::Avx2Fma {
+        v.push(("avx2", false));
+    }
+    v
+}
 
 /// Deterministic configurations spread over the joint limits (splitmix64).
 fn configurations(arm: &Arm, n: usize) -> Vec<Joints> {
@@ -62,10 +73,14 @@ fn batch(c: &mut Criterion) {
     });
     for threads in [1, 2] {
         let p = pool(threads);
-        g.bench_function(format!("fk_batch_simd_{threads}_threads"), |b| {
-            b.iter(|| p.install(|| arm.fk_batch(black_box(&q), &mut poses)));
-        });
+        for (level, baseline) in levels() {
+            force_baseline_simd(baseline);
+            g.bench_function(format!("fk_batch_{level}_{threads}_threads"), |b| {
+                b.iter(|| p.install(|| arm.fk_batch(black_box(&q), &mut poses)));
+            });
+        }
     }
+    force_baseline_simd(false);
     g.finish();
 
     let mut g = c.benchmark_group("batch_10k");
@@ -80,30 +95,47 @@ fn batch(c: &mut Criterion) {
     });
     for threads in [1, 2] {
         let p = pool(threads);
-        g.bench_function(format!("ik_batch_{threads}_threads"), |b| {
-            b.iter(|| {
-                p.install(|| {
-                    arm.ik_batch(
-                        black_box(&targets),
-                        home.as_slice(),
-                        IkOptions::default(),
-                        &mut out,
-                        &mut ok,
-                    )
-                })
+        for (level, baseline) in levels() {
+            force_baseline_simd(baseline);
+            g.bench_function(format!("ik_batch_{level}_{threads}_threads"), |b| {
+                b.iter(|| {
+                    p.install(|| {
+                        arm.ik_batch(
+                            black_box(&targets),
+                            home.as_slice(),
+                            IkOptions::default(),
+                            &mut out,
+                            &mut ok,
+                        )
+                    })
+                });
             });
-        });
+        }
     }
+    force_baseline_simd(false);
     g.finish();
 
     let mut g = c.benchmark_group("reach_lab_volt");
     g.sample_size(10);
     for threads in [1, 2] {
         let p = pool(threads);
-        g.bench_function(format!("map_10mm_36_pitches_{threads}_threads"), |b| {
-            b.iter(|| p.install(|| arm.reachability_map(0.01, 36, false, None)));
-        });
+        g.bench_function(
+            format!("scalar_per_pitch_10mm_36_pitches_{threads}_threads"),
+            |b| {
+                b.iter(|| p.install(|| arm.reachability_map_scalar(0.01, 36, None)));
+            },
+        );
+        for (level, baseline) in levels() {
+            force_baseline_simd(baseline);
+            g.bench_function(
+                format!("map_{level}_10mm_36_pitches_{threads}_threads"),
+                |b| {
+                    b.iter(|| p.install(|| arm.reachability_map(0.01, 36, false, None)));
+                },
+            );
+        }
     }
+    force_baseline_simd(false);
     g.finish();
 }
 

@@ -6,7 +6,8 @@
 //! With the default cargo feature `parallel` the rows are computed on rayon's current pool
 //! (the caller's, inside [`rayon::ThreadPool::install`]) in chunks of [`BATCH_CHUNK`] rows.
 //! A buffer of the wrong length is an error ([`ModelError::BufferLength`]), never a panic.
-//! FK of closed-form arms runs on SIMD lanes across rows (`batch/simd.rs`).
+//! FK and IK of closed-form arms run on SIMD lanes across rows (`batch/simd.rs`,
+//! `batch/ik_simd.rs`), compiled twice on x86-64 and chosen at run time (`batch/dispatch.rs`).
 
 use nalgebra::Matrix4;
 
@@ -15,6 +16,10 @@ use crate::arm::Arm;
 use crate::error::ModelError;
 use crate::ik::IkOptions;
 
+pub use dispatch::{SimdLevel, force_baseline_simd, simd_level};
+
+mod dispatch;
+mod f64x4;
 pub(crate) mod ik_simd;
 pub(crate) mod lanes;
 pub(crate) mod simd;
@@ -144,9 +149,10 @@ impl Arm {
     /// `base_from_tool` matrices): [`Arm::fk_matrix`] of every row, and NaN everywhere for a
     /// row with a value that is not finite.
     ///
-    /// The closed form runs four rows at a time on SIMD lanes (`wide::f64x4`; the same
-    /// formulas, so each value within a few ulps of [`Arm::fk_matrix`]'s); an arm whose FK is a
-    /// file's chain (a fitted URDF) runs row by row.
+    /// The closed form runs four rows at a time on SIMD lanes (256-bit AVX2 when the CPU has
+    /// it, see [`simd_level`]; the same formulas and the same `sin_cos`, so every value equals
+    /// [`Arm::fk_matrix`]'s to the bit); an arm whose FK is a file's chain (a fitted URDF) runs
+    /// row by row.
     ///
     /// ```
     /// use lv5150_kin::Arm;

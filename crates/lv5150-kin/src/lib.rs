@@ -23,7 +23,7 @@ pub use arm::{
     Arm, ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH,
     MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
 };
-pub use batch::{BATCH_CHUNK, JOINTS_LEN, POSE_LEN};
+pub use batch::{BATCH_CHUNK, JOINTS_LEN, POSE_LEN, SimdLevel, force_baseline_simd, simd_level};
 pub use chain::{ChainFit, SerialChain, UrdfFit};
 #[cfg(feature = "collision")]
 pub use collision::{

@@ -1,6 +1,6 @@
 //! IK across poses, four at a time: the closed form of `ik::kernel` (eqs. 28–40, the eight
 //! branches, the FK residual of each, the joints reduced to the limits nearest `current`,
-//! the least weighted displacement) on lanes of `f64x4`.
+//! the least weighted displacement) on lanes of `F64x4`.
 //!
 //! The lanes follow the common case only. A lane goes to the scalar [`Arm::ik_with`] when
 //! its pose or current configuration is not valid, or when the scalar path could take a
@@ -16,11 +16,17 @@
 //! Arms whose FK is a file's chain (refined by Levenberg–Marquardt/Gauss–Newton on it), arms
 //! with a symmetric tool (the half-turned roll) and calls that check collisions stay scalar.
 
+#![allow(
+    clippy::inline_always,
+    reason = "the lanes are compiled into the AVX2 wrapper of `dispatch` only when inlined"
+)]
+
 use std::f64::consts::{FRAC_1_SQRT_2, PI, TAU};
 
+use super::f64x4::F64x4;
 use nalgebra::{IsometryMatrix3, Matrix4};
-use wide::f64x4;
 
+use super::dispatch::{self, Kernel};
 use super::lanes::atan2_poly;
 use super::simd::{LANES, M3, TrigLanes, V3, dh_lanes, flange_lanes};
 use super::{JOINTS_LEN, POSE_LEN};
@@ -31,20 +37,20 @@ use crate::ik::{
 };
 use crate::pose::Target;
 
-type V = f64x4;
+type V = F64x4;
 
-#[inline]
+#[inline(always)]
 fn splat(v: f64) -> V {
     V::splat(v)
 }
 
-#[inline]
+#[inline(always)]
 fn len2(x: V, y: V) -> V {
     (x * x + y * y).sqrt()
 }
 
 /// Round half away from zero (as `f64::round`) for |z| < 2^51.
-#[inline]
+#[inline(always)]
 fn round_away(z: V) -> V {
     let magic = splat(6_755_399_441_055_744.0);
     let w = z.abs() + splat(0.5);
@@ -54,7 +60,7 @@ fn round_away(z: V) -> V {
 }
 
 /// Ceiling for 0 ≤ w < 2^51.
-#[inline]
+#[inline(always)]
 fn ceil_pos(w: V) -> V {
     let magic = splat(6_755_399_441_055_744.0);
     let r = (w + magic) - magic;
@@ -63,7 +69,7 @@ fn ceil_pos(w: V) -> V {
 
 /// `ik::kernel::reduce` on lanes (period 2π): the value, whether it is within the limits,
 /// and whether a bound is within the rounding band (the lane is uncertain).
-#[inline]
+#[inline(always)]
 fn reduce(v: V, current: V, lo: f64, hi: f64) -> (V, V, V) {
     let period = splat(TAU);
     let all = splat(f64::from_bits(u64::MAX));
@@ -102,7 +108,7 @@ fn reduce(v: V, current: V, lo: f64, hi: f64) -> (V, V, V) {
 }
 
 /// The distance from `x` to the nearest bound of `[lo, hi]`, modulo whole turns.
-#[inline]
+#[inline(always)]
 fn to_limit(x: V, lo: f64, hi: f64) -> V {
     let wrap = |d: V| d - splat(TAU) * round_away(d / splat(TAU));
     wrap(splat(lo) - x).abs().min(wrap(splat(hi) - x).abs())
@@ -167,8 +173,28 @@ impl<'a> IkKernel<'a> {
     }
 
     /// IK of the pose rows of `targets` from `current` (one row for all when `shared`) into
-    /// `q_out` and `ok`, as [`super::ik_row`] row by row.
+    /// `q_out` and `ok`, as [`super::ik_row`] row by row, on the instructions
+    /// [`dispatch::simd_level`] chooses.
     pub(super) fn rows(
+        &self,
+        targets: &[f64],
+        current: &[f64],
+        shared: bool,
+        q_out: &mut [f64],
+        ok: &mut [bool],
+    ) {
+        dispatch::run(IkRows {
+            kernel: self,
+            targets,
+            current,
+            shared,
+            q_out,
+            ok,
+        });
+    }
+
+    #[inline(always)]
+    fn rows_on_lanes(
         &self,
         targets: &[f64],
         current: &[f64],
@@ -231,7 +257,12 @@ impl<'a> IkKernel<'a> {
     /// Whether each pose of a group has a solution (`Some`), as `candidates_mode(.., Choose)`
     /// has one, or `None` where the scalar path must decide (an uncertain lane, or no pose).
     pub(crate) fn solvable(&self, lanes: &[Option<Lane>; LANES]) -> [Option<bool>; LANES] {
-        self.group(lanes, true).map(|f| match f {
+        dispatch::run(Group {
+            kernel: self,
+            lanes,
+            any: true,
+        })
+        .map(|f| match f {
             Found::Solved(_) => Some(true),
             Found::NoSolution => Some(false),
             Found::Scalar => None,
@@ -241,6 +272,7 @@ impl<'a> IkKernel<'a> {
     /// Solves a group of four poses; with `any`, only whether a solution exists matters (a
     /// near tie between two solutions does not make a lane uncertain).
     #[allow(clippy::too_many_lines)] // one pass over the closed form reads best unbroken
+    #[inline(always)]
     fn group(&self, lanes: &[Option<Lane>; LANES], any: bool) -> [Found; LANES] {
         let (mut rs, mut ps, mut cs) =
             ([[[0.0; LANES]; 3]; 3], [[0.0; LANES]; 3], [[0.0; LANES]; 5]);
@@ -448,5 +480,39 @@ impl<'a> IkKernel<'a> {
                 Found::NoSolution
             }
         })
+    }
+}
+
+/// A call of [`IkKernel::rows`], for [`dispatch::run`].
+struct IkRows<'k, 'a> {
+    kernel: &'k IkKernel<'a>,
+    targets: &'k [f64],
+    current: &'k [f64],
+    shared: bool,
+    q_out: &'k mut [f64],
+    ok: &'k mut [bool],
+}
+
+impl Kernel for IkRows<'_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let k = self.kernel;
+        k.rows_on_lanes(self.targets, self.current, self.shared, self.q_out, self.ok);
+    }
+}
+
+/// A call of [`IkKernel::group`], for [`dispatch::run`].
+struct Group<'k, 'a> {
+    kernel: &'k IkKernel<'a>,
+    lanes: &'k [Option<Lane>; LANES],
+    any: bool,
+}
+
+impl Kernel for Group<'_, '_> {
+    type Output = [Found; LANES];
+    #[inline(always)]
+    fn run(self) -> [Found; LANES] {
+        self.kernel.group(self.lanes, self.any)
     }
 }

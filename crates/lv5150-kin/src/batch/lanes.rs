@@ -1,4 +1,4 @@
-//! `sin_cos` written once for a scalar `f64` and for a vector of lanes (`wide::f64x4`), with
+//! `sin_cos` written once for a scalar `f64` and for a vector of lanes ([`F64x4`]), with
 //! the same operations in the same order and no fused multiply-add, so that a lane gives
 //! the bits the scalar call gives: the batch kernels equal the one-pose calls to the bit.
 //!
@@ -8,9 +8,14 @@
 //! [`MAX_ANGLE`] it is within an ulp or two of libm's; past it (and for NaN and infinities),
 //! the scalar call is libm's and a vector of lanes is sent to the scalar path by its caller.
 
+#![allow(
+    clippy::inline_always,
+    reason = "the lanes are compiled into the AVX2 wrapper of `dispatch` only when inlined"
+)]
+
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use wide::f64x4;
+use super::f64x4::F64x4;
 
 /// The largest |angle| (rad) the polynomial path takes: the reduction's product of the
 /// quadrant by the first part of π/2 (24 significant bits) stays exact far beyond it.
@@ -83,60 +88,60 @@ impl Lane for f64 {
     }
 }
 
-impl Lane for f64x4 {
-    type Mask = f64x4;
-    #[inline]
+impl Lane for F64x4 {
+    type Mask = F64x4;
+    #[inline(always)]
     fn splat(v: f64) -> Self {
-        f64x4::splat(v)
+        F64x4::splat(v)
     }
-    #[inline]
+    #[inline(always)]
     fn abs(self) -> Self {
-        f64x4::abs(self)
+        F64x4::abs(self)
     }
-    #[inline]
-    fn eq(self, other: Self) -> f64x4 {
+    #[inline(always)]
+    fn eq(self, other: Self) -> F64x4 {
         self.simd_eq(other)
     }
-    #[inline]
-    fn lt(self, other: Self) -> f64x4 {
+    #[inline(always)]
+    fn lt(self, other: Self) -> F64x4 {
         self.simd_lt(other)
     }
-    #[inline]
-    fn le(self, other: Self) -> f64x4 {
+    #[inline(always)]
+    fn le(self, other: Self) -> F64x4 {
         self.simd_le(other)
     }
-    #[inline]
-    fn sign_negative(self) -> f64x4 {
+    #[inline(always)]
+    fn sign_negative(self) -> F64x4 {
         self.is_sign_negative()
     }
-    #[inline]
-    fn and(a: f64x4, b: f64x4) -> f64x4 {
+    #[inline(always)]
+    fn and(a: F64x4, b: F64x4) -> F64x4 {
         a & b
     }
-    #[inline]
-    fn or(a: f64x4, b: f64x4) -> f64x4 {
+    #[inline(always)]
+    fn or(a: F64x4, b: F64x4) -> F64x4 {
         a | b
     }
-    #[inline]
-    fn xor(a: f64x4, b: f64x4) -> f64x4 {
+    #[inline(always)]
+    fn xor(a: F64x4, b: F64x4) -> F64x4 {
         a ^ b
     }
-    #[inline]
-    fn select(mask: f64x4, yes: Self, no: Self) -> Self {
+    #[inline(always)]
+    fn select(mask: F64x4, yes: Self, no: Self) -> Self {
         mask.select(yes, no)
     }
 }
 
 /// Rounds a value in `[0, 2^51)` to the nearest integer (ties to even) by the magic-number
 /// addition: exact, and two plain additions on every target.
-#[inline]
+#[inline(always)]
 fn round_small<L: Lane>(z: L) -> L {
     let magic = L::splat(6_755_399_441_055_744.0); // 1.5 · 2^52
     (z + magic) - magic
 }
 
 /// `(sin x, cos x)` for |x| ≤ [`MAX_ANGLE`] (see the module documentation).
-#[inline]
+#[inline(always)]
 #[allow(clippy::excessive_precision)] // the constants as published, rounded by the compiler
 pub(crate) fn sin_cos_poly<L: Lane>(x: L) -> (L, L) {
     // π/2 in three parts: the first two with trailing zero bits, so y·part is exact.
@@ -200,7 +205,7 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
 /// `atan2(y, x)` for finite `y`, `x` (see the module documentation): Cephes' rational
 /// approximation of `atan` on [0, 1] after the swap to the first octant, with libm's values
 /// at zeros and signed zeros.
-#[inline]
+#[inline(always)]
 #[allow(clippy::excessive_precision)] // the constants as published, rounded by the compiler
 pub(crate) fn atan2_poly<L: Lane>(y: L, x: L) -> L {
     use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
@@ -278,7 +283,7 @@ mod tests {
                 let (s, c) = sin_cos(x);
                 let (ls, lc) = libm::sincos(x);
                 worst = worst.max((s - ls).abs()).max((c - lc).abs());
-                let (vs, vc) = sin_cos_poly(f64x4::new([x, -x, 0.5 * x, x + 1.0]));
+                let (vs, vc) = sin_cos_poly(F64x4::new([x, -x, 0.5 * x, x + 1.0]));
                 let v = [x, -x, 0.5 * x, x + 1.0];
                 for (l, &x) in v.iter().enumerate() {
                     let (es, ec) = sin_cos(x);
@@ -305,7 +310,7 @@ mod tests {
             // In ulps of the result.
             worst =
                 worst.max((got - want).abs() / (f64::EPSILON * want.abs().max(f64::MIN_POSITIVE)));
-            let v = atan2_poly(f64x4::new([y, -y, x, y]), f64x4::new([x, x, -y, -x])).to_array();
+            let v = atan2_poly(F64x4::new([y, -y, x, y]), F64x4::new([x, x, -y, -x])).to_array();
             for (l, (yy, xx)) in [(y, x), (-y, x), (x, -y), (y, -x)].into_iter().enumerate() {
                 assert_eq!(v[l].to_bits(), atan2(yy, xx).to_bits(), "{yy} {xx}");
             }

@@ -1,18 +1,23 @@
-//! FK across poses, four at a time: the closed form of [`crate::fk`] on lanes of `f64x4`
+//! FK across poses, four at a time: the closed form of [`crate::fk`] on lanes of `F64x4`
 //! (structure of arrays), with the `sin_cos` of [`super::lanes`] that the scalar FK uses too,
 //! so that every row equals [`Arm::fk_matrix`] to the bit.
 //!
-//! `wide` picks its instructions when the crate is compiled: AVX (one 256-bit register a
-//! vector) when the build enables it (`-C target-cpu=native` or `target-feature=+avx`),
-//! otherwise pairs of SSE2 registers on x86-64, NEON on aarch64, simd128 on wasm32 when
-//! enabled, and plain scalar code anywhere else. Every group of four rows whose angles are
+//! The lanes are [`F64x4`]: one 256-bit AVX register a vector in the AVX2 build that
+//! [`super::dispatch`] runs on a CPU with AVX2 and FMA, otherwise pairs of SSE2 registers on
+//! x86-64, NEON on aarch64, simd128 on wasm32 when enabled. Every group of four rows whose angles are
 //! not all finite and moderate (|θ| ≤ [`MAX_ANGLE`]) goes through the scalar
 //! [`Arm::fk_matrix`] instead, as do the last rows of a buffer that do not fill a group, and
 //! every arm whose FK is a file's chain (see [`Arm::fk_batch`]).
 
-use nalgebra::Matrix3;
-use wide::f64x4;
+#![allow(
+    clippy::inline_always,
+    reason = "the lanes are compiled into the AVX2 wrapper of `dispatch` only when inlined"
+)]
 
+use super::f64x4::F64x4;
+use nalgebra::Matrix3;
+
+use super::dispatch::{self, Kernel};
 use super::lanes::{MAX_ANGLE, sin_cos_poly};
 use super::{JOINTS_LEN, POSE_LEN};
 use crate::arm::Arm;
@@ -21,15 +26,15 @@ use crate::arm::Arm;
 pub(crate) const LANES: usize = 4;
 
 /// `[d1, a1, a2, a3, a4, d5]` of an arm, splatted.
-pub(super) fn dh_lanes(arm: &Arm) -> [f64x4; 6] {
+pub(super) fn dh_lanes(arm: &Arm) -> [F64x4; 6] {
     let dh = arm.dh();
-    [dh.d1, dh.a1, dh.a2, dh.a3, dh.a4, dh.d5].map(f64x4::splat)
+    [dh.d1, dh.a1, dh.a2, dh.a3, dh.a4, dh.d5].map(F64x4::splat)
 }
 
 /// A 3 × 3 matrix of lanes, row-major.
-pub(super) type M3 = [[f64x4; 3]; 3];
+pub(super) type M3 = [[F64x4; 3]; 3];
 /// A 3-vector of lanes.
-pub(super) type V3 = [f64x4; 3];
+pub(super) type V3 = [F64x4; 3];
 
 /// The constant rotation and translation of a mount or a tool, splatted.
 #[derive(Clone, Copy)]
@@ -42,20 +47,20 @@ impl Fixed {
     fn of(m: &nalgebra::IsometryMatrix3<f64>) -> Fixed {
         let r: &Matrix3<f64> = m.rotation.matrix();
         Fixed {
-            r: std::array::from_fn(|i| std::array::from_fn(|j| f64x4::splat(r[(i, j)]))),
-            t: std::array::from_fn(|i| f64x4::splat(m.translation.vector[i])),
+            r: std::array::from_fn(|i| std::array::from_fn(|j| F64x4::splat(r[(i, j)]))),
+            t: std::array::from_fn(|i| F64x4::splat(m.translation.vector[i])),
         }
     }
 }
 
-#[inline]
+#[inline(always)]
 fn mat_mul(a: &M3, b: &M3) -> M3 {
     std::array::from_fn(|i| {
         std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j])
     })
 }
 
-#[inline]
+#[inline(always)]
 fn mat_vec(a: &M3, v: &V3) -> V3 {
     std::array::from_fn(|i| a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2])
 }
@@ -63,22 +68,22 @@ fn mat_vec(a: &M3, v: &V3) -> V3 {
 /// [`crate::fk::Trig`] on lanes.
 #[derive(Clone, Copy)]
 pub(super) struct TrigLanes {
-    pub c1: f64x4,
-    pub s1: f64x4,
-    pub c2: f64x4,
-    pub s2: f64x4,
-    pub c23: f64x4,
-    pub s23: f64x4,
-    pub c234: f64x4,
-    pub s234: f64x4,
-    pub c5: f64x4,
-    pub s5: f64x4,
+    pub c1: F64x4,
+    pub s1: F64x4,
+    pub c2: F64x4,
+    pub s2: F64x4,
+    pub c23: F64x4,
+    pub s23: F64x4,
+    pub c234: F64x4,
+    pub s234: F64x4,
+    pub c5: F64x4,
+    pub s5: F64x4,
 }
 
 /// `crate::fk::flange_from_trig` on lanes, the same operations in the same order; `dh` is
 /// `[d1, a1, a2, a3, a4, d5]` splatted.
-#[inline]
-pub(super) fn flange_lanes(dh: &[f64x4; 6], t: &TrigLanes) -> (M3, V3) {
+#[inline(always)]
+pub(super) fn flange_lanes(dh: &[F64x4; 6], t: &TrigLanes) -> (M3, V3) {
     let TrigLanes {
         c1,
         s1,
@@ -113,9 +118,9 @@ pub(super) fn flange_lanes(dh: &[f64x4; 6], t: &TrigLanes) -> (M3, V3) {
 /// The per-arm constants of the kernel.
 pub(super) struct FkKernel<'a> {
     arm: &'a Arm,
-    signs: [f64x4; 5],
-    offsets: [f64x4; 5],
-    dh: [f64x4; 6],
+    signs: [F64x4; 5],
+    offsets: [F64x4; 5],
+    dh: [F64x4; 6],
     mount: Option<Fixed>,
     tool: Option<Fixed>,
 }
@@ -125,16 +130,26 @@ impl<'a> FkKernel<'a> {
     pub(super) fn new(arm: &'a Arm) -> FkKernel<'a> {
         FkKernel {
             arm,
-            signs: arm.signs.map(f64x4::splat),
-            offsets: arm.offsets.map(f64x4::splat),
+            signs: arm.signs.map(F64x4::splat),
+            offsets: arm.offsets.map(F64x4::splat),
             dh: dh_lanes(arm),
             mount: arm.root_from_base.as_ref().map(Fixed::of),
             tool: arm.flange_from_tool.as_ref().map(Fixed::of),
         }
     }
 
-    /// FK of the joint rows of `q` into the pose rows of `out` (as many rows in each).
+    /// FK of the joint rows of `q` into the pose rows of `out` (as many rows in each), on the
+    /// instructions [`dispatch::simd_level`] chooses.
     pub(super) fn rows(&self, q: &[f64], out: &mut [f64]) {
+        dispatch::run(FkRows {
+            kernel: self,
+            q,
+            out,
+        });
+    }
+
+    #[inline(always)]
+    fn rows_on_lanes(&self, q: &[f64], out: &mut [f64]) {
         let mut groups = q.chunks_exact(LANES * JOINTS_LEN);
         let mut outs = out.chunks_exact_mut(LANES * POSE_LEN);
         for (qg, og) in (&mut groups).zip(&mut outs) {
@@ -157,13 +172,13 @@ impl<'a> FkKernel<'a> {
     }
 
     /// Four rows at once; `false` (nothing written) when a lane's angle is not moderate.
-    #[inline]
+    #[inline(always)]
     fn group(&self, q: &[f64], out: &mut [f64]) -> bool {
-        let th: [f64x4; 5] = std::array::from_fn(|j| {
-            let v = f64x4::new(std::array::from_fn(|l| q[l * JOINTS_LEN + j]));
+        let th: [F64x4; 5] = std::array::from_fn(|j| {
+            let v = F64x4::new(std::array::from_fn(|l| q[l * JOINTS_LEN + j]));
             self.signs[j] * v + self.offsets[j]
         });
-        let limit = f64x4::splat(MAX_ANGLE);
+        let limit = F64x4::splat(MAX_ANGLE);
         // NaN compares false, so it fails too.
         if !th.iter().all(|t| t.abs().simd_le(limit).all()) {
             return false;
@@ -198,8 +213,8 @@ impl<'a> FkKernel<'a> {
             p = std::array::from_fn(|i| p[i] + rt[i]);
             r = mat_mul(&r, &t.r);
         }
-        let r = r.map(|row| row.map(f64x4::to_array));
-        let p = p.map(f64x4::to_array);
+        let r = r.map(|row| row.map(F64x4::to_array));
+        let p = p.map(F64x4::to_array);
         for (l, o) in out.chunks_exact_mut(POSE_LEN).enumerate() {
             o.copy_from_slice(&[
                 r[0][0][l], r[0][1][l], r[0][2][l], p[0][l], //
@@ -209,5 +224,20 @@ impl<'a> FkKernel<'a> {
             ]);
         }
         true
+    }
+}
+
+/// A call of [`FkKernel::rows`], for [`dispatch::run`].
+struct FkRows<'k, 'a> {
+    kernel: &'k FkKernel<'a>,
+    q: &'k [f64],
+    out: &'k mut [f64],
+}
+
+impl Kernel for FkRows<'_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        self.kernel.rows_on_lanes(self.q, self.out);
     }
 }

@@ -224,3 +224,38 @@ proptest! {
         ik_batch_against_scalar(&arm, 2_001, seed);
     }
 }
+
+/// The baseline SIMD build and the one detected at run time (AVX2 + FMA where the CPU has
+/// them) give the same bits, and both those of the scalar calls: FK, IK and the map.
+#[test]
+fn both_simd_builds_give_the_same_bits() {
+    use lv5150_kin::{SimdLevel, force_baseline_simd, simd_level};
+    let arm = Arm::lab_volt_5150();
+    let q = rows(4_003, 4.0 * PI, 3);
+    let (targets, currents) = mixed_poses(&arm, 20_003, 5);
+    let run = |baseline: bool| {
+        force_baseline_simd(baseline);
+        let mut poses = vec![0.0; q.len() / 5 * POSE_LEN];
+        arm.fk_batch(&q, &mut poses).unwrap();
+        let n = targets.len() / POSE_LEN;
+        let (mut out, mut ok) = (vec![0.0; n * 5], vec![false; n]);
+        arm.ik_batch(&targets, &currents, IkOptions::default(), &mut out, &mut ok)
+            .unwrap();
+        let map = arm.reachability_map(0.05, 20, false, None).unwrap();
+        assert_eq!(fk_batch_against_scalar(&arm, &q), 0);
+        ik_batch_against_scalar(&arm, 2_001, 9);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        (bits(&poses), bits(&out), ok, map.fractions)
+    };
+    let baseline = run(true);
+    force_baseline_simd(false);
+    if simd_level() == SimdLevel::Avx2Fma {
+        assert!(
+            run(false) == baseline,
+            "the AVX2 build differs from the baseline"
+        );
+    } else {
+        eprintln!("no AVX2 + FMA on this CPU: the baseline build only");
+    }
+    force_baseline_simd(false);
+}
