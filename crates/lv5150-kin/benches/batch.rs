@@ -114,7 +114,10 @@ fn batch(c: &mut Criterion) {
     }
     force_baseline_simd(false);
     g.finish();
+}
 
+fn reach(c: &mut Criterion) {
+    let arm = Arm::lab_volt_5150();
     let mut g = c.benchmark_group("reach_lab_volt");
     g.sample_size(10);
     for threads in [1, 2] {
@@ -139,5 +142,5 @@ fn batch(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, batch);
+criterion_group!(benches, batch, reach);
 criterion_main!(benches);

@@ -21,21 +21,27 @@
     reason = "the lanes are compiled into the AVX2 wrapper of `dispatch` only when inlined"
 )]
 
-use std::f64::consts::{FRAC_1_SQRT_2, PI, TAU};
+use std::f64::consts::FRAC_1_SQRT_2;
 
-use super::f64x4::F64x4;
 use nalgebra::{IsometryMatrix3, Matrix4};
 
+use super::f64x4::F64x4;
+
 use super::dispatch::{self, Kernel};
-use super::lanes::atan2_poly;
-use super::simd::{LANES, M3, TrigLanes, V3, dh_lanes, flange_lanes};
+use super::simd::{LANES, TrigLanes, V3, dh_lanes, flange_lanes};
 use super::{JOINTS_LEN, POSE_LEN};
 use crate::Joints;
 use crate::arm::Arm;
-use crate::ik::{
-    IkOptions, LIMIT_TOLERANCE, POSITION_TOLERANCE, ROTATION_TOLERANCE, check_current,
-};
+use crate::ik::{IkOptions, POSITION_TOLERANCE, ROTATION_TOLERANCE, check_current};
 use crate::pose::Target;
+
+mod closed_form;
+mod group;
+mod reduce;
+
+use closed_form::{PitchLanes, ShoulderLanes, WristLanes, approach_pitch, column};
+use group::{BranchLanes, Choice, Poses};
+use reduce::{reduce, to_limit};
 
 type V = F64x4;
 
@@ -49,71 +55,6 @@ fn len2(x: V, y: V) -> V {
     (x * x + y * y).sqrt()
 }
 
-/// Round half away from zero (as `f64::round`) for |z| < 2^51.
-#[inline(always)]
-fn round_away(z: V) -> V {
-    let magic = splat(6_755_399_441_055_744.0);
-    let w = z.abs() + splat(0.5);
-    let r = (w + magic) - magic;
-    let f = r - r.simd_gt(w).select(splat(1.0), splat(0.0));
-    z.simd_lt(splat(0.0)).select(-f, f)
-}
-
-/// Ceiling for 0 ≤ w < 2^51.
-#[inline(always)]
-fn ceil_pos(w: V) -> V {
-    let magic = splat(6_755_399_441_055_744.0);
-    let r = (w + magic) - magic;
-    r + r.simd_lt(w).select(splat(1.0), splat(0.0))
-}
-
-/// `ik::kernel::reduce` on lanes (period 2π): the value, whether it is within the limits,
-/// and whether a bound is within the rounding band (the lane is uncertain).
-#[inline(always)]
-fn reduce(v: V, current: V, lo: f64, hi: f64) -> (V, V, V) {
-    let period = splat(TAU);
-    let all = splat(f64::from_bits(u64::MAX));
-    let d = current - v;
-    // Most values are within half a turn of `current` and within the limits: the other
-    // branches are computed only when a lane needs them (the same values either way).
-    let close = d.abs().simd_le(splat(PI));
-    let k = if close.all() {
-        splat(0.0)
-    } else {
-        close.select(splat(0.0), round_away(d / period))
-    };
-    let nearest = v + k * period;
-    let (lo_t, hi_t) = (splat(lo - LIMIT_TOLERANCE), splat(hi + LIMIT_TOLERANCE));
-    let above = nearest.simd_gt(hi_t);
-    let below = nearest.simd_lt(lo_t);
-    let band = splat(1e-10);
-    let near = |x: V, b: V| (x - b).abs().simd_lt(band);
-    let unsure = near(nearest, lo_t) | near(nearest, hi_t);
-    if !(above | below).any() {
-        return (nearest, all, unsure);
-    }
-    let down = nearest - ceil_pos((nearest - hi_t) / period) * period;
-    let up = nearest + ceil_pos((lo_t - nearest) / period) * period;
-    let down_ok = down.simd_ge(lo_t);
-    let up_ok = up.simd_le(hi_t);
-    let value = above.select(
-        down_ok.select(down.min(hi_t), nearest),
-        below.select(up_ok.select(up.max(lo_t), nearest), nearest),
-    );
-    let within = above.select(down_ok, below.select(up_ok, all));
-    let uncertain = unsure
-        | above.select(near(down, lo_t), splat(0.0))
-        | below.select(near(up, hi_t), splat(0.0));
-    (value, within, uncertain)
-}
-
-/// The distance from `x` to the nearest bound of `[lo, hi]`, modulo whole turns.
-#[inline(always)]
-fn to_limit(x: V, lo: f64, hi: f64) -> V {
-    let wrap = |d: V| d - splat(TAU) * round_away(d / splat(TAU));
-    wrap(splat(lo) - x).abs().min(wrap(splat(hi) - x).abs())
-}
-
 /// The per-arm constants of the kernel.
 pub(crate) struct IkKernel<'a> {
     arm: &'a Arm,
@@ -125,6 +66,8 @@ pub(crate) struct IkKernel<'a> {
     lower: [f64; 5],
     upper: [f64; 5],
     tool: Option<V3>,
+    /// `(a2 + a3, |a2 − a3|)`, the reach of the upper arm and forearm.
+    l: (V, V),
 }
 
 /// What the lanes found for a pose.
@@ -156,7 +99,7 @@ impl<'a> IkKernel<'a> {
         if arm.refined().is_some() || arm.spec().symmetric_tool || collisions {
             return None;
         }
-        let joints = arm.joints();
+        let (joints, dh) = (arm.joints(), arm.dh());
         Some(IkKernel {
             arm,
             options,
@@ -169,6 +112,7 @@ impl<'a> IkKernel<'a> {
             tool: arm
                 .flange_from_tool
                 .map(|t| std::array::from_fn(|i| splat(t.translation.vector[i]))),
+            l: (splat(dh.a2 + dh.a3), splat((dh.a2 - dh.a3).abs())),
         })
     }
 
@@ -270,216 +214,161 @@ impl<'a> IkKernel<'a> {
     }
 
     /// Solves a group of four poses; with `any`, only whether a solution exists matters (a
-    /// near tie between two solutions does not make a lane uncertain).
-    #[allow(clippy::too_many_lines)] // one pass over the closed form reads best unbroken
+    /// near tie between two solutions does not make a lane uncertain, and a lane stops at a
+    /// sure solution).
     #[inline(always)]
     fn group(&self, lanes: &[Option<Lane>; LANES], any: bool) -> [Found; LANES] {
-        let (mut rs, mut ps, mut cs) =
-            ([[[0.0; LANES]; 3]; 3], [[0.0; LANES]; 3], [[0.0; LANES]; 5]);
-        for (l, lane) in lanes.iter().enumerate() {
-            let Some(lane) = lane else { continue };
-            let m = lane.flange.rotation.matrix();
-            for i in 0..3 {
-                for j in 0..3 {
-                    rs[i][j][l] = m[(i, j)];
-                }
-                ps[i][l] = lane.flange.translation.vector[i];
-            }
-            for (c, &v) in cs.iter_mut().zip(lane.current.iter()) {
-                c[l] = v;
-            }
-        }
-        let r: M3 = rs.map(|row| row.map(V::new));
-        let p: V3 = ps.map(V::new);
-        let current: [V; 5] = cs.map(V::new);
-        let (n, o, a) = (
-            [r[0][0], r[1][0], r[2][0]],
-            [r[0][1], r[1][1], r[2][1]],
-            [r[0][2], r[1][2], r[2][2]],
-        );
-        let p_tool = self.tool.map(|t| {
-            std::array::from_fn::<V, 3, _>(|i| {
-                p[i] + (r[i][0] * t[0] + r[i][1] * t[1] + r[i][2] * t[2])
-            })
-        });
-        let [_, a1, a2, a3, a4, d5] = self.dh;
-        let d1 = self.dh[0];
+        let poses = Poses::gather(lanes, self.tool.as_ref());
+        let mut choice = Choice::new();
         let scale = self.arm.scale();
-
-        // Facing: from the tool point, clear of the base axis (else uncertain).
-        let ph = len2(p[0], p[1]);
-        let mut uncertain = ph.simd_lt(splat(2e-6 * scale));
-        let (c1, s1) = (p[0] / ph, p[1] / ph);
-        let theta1 = atan2_poly(s1, c1);
-        // Off the plane: the scalar path turns the approach into it (or fails).
-        let off_plane = ((a[1] * p[0] - a[0] * p[1]) / ph).abs();
-        uncertain |= !off_plane.simd_le(splat(0.5 * ROTATION_TOLERANCE));
-        let s5 = n[0] * s1 - n[1] * c1;
-        let c5 = o[0] * s1 - o[1] * c1;
-        let h5 = len2(s5, c5);
-        uncertain |= !h5.simd_gt(splat(1e-9));
-        let (c5, s5) = (c5 / h5, s5 / h5);
-        let theta5 = atan2_poly(s5, c5);
-        let h234 = len2(a[0], a[1]);
-        let norm234 = len2(h234, a[2]);
-        let (c234, s234_abs) = (-a[2] / norm234, h234 / norm234);
-        let phi_abs = atan2_poly(s234_abs, c234);
-        let dh = self.arm.dh();
-        let (l_sum, l_diff) = (splat(dh.a2 + dh.a3), splat((dh.a2 - dh.a3).abs()));
+        // Below it, the wrist is on the shoulder axis (θ2 free): the scalar path's.
         let free_r = 1e-12 * scale;
-        let s234_front = a[0] * c1 + a[1] * s1;
-        let zero = splat(0.0);
-        let pi = splat(PI);
-
-        let mut best_d = splat(f64::INFINITY);
-        let mut best_q = [splat(f64::NAN); 5];
-        // With `any`: the lanes with a solution no uncertainty touches (so a solution of the
-        // scalar path too); once every lane has one, the other candidates cannot change it.
-        let mut sure = zero;
+        let front = ShoulderLanes::front(&poses.r, &poses.p, scale, &mut choice.uncertain);
+        let a = column(&poses.r, 2);
+        let (c234, s234_abs, phi_abs) = approach_pitch(&a);
+        // S234 of the approach in the front shoulder's plane.
+        let s234_front = a[0] * front.c1 + a[1] * front.s1;
+        let [d1, a1, ..] = self.dh;
+        let (zero, all) = (splat(0.0), splat(f64::from_bits(u64::MAX)));
         for shoulder in 0..2 {
-            if any && sure.all() {
+            if any && choice.sure.all() {
                 break;
             }
-            let sigma = if shoulder == 0 { 1.0 } else { -1.0 };
-            let (c1k, s1k) = (splat(sigma) * c1, splat(sigma) * s1);
-            let back = |t: V| t.simd_gt(zero).select(t - pi, t + pi);
-            let th1 = if shoulder == 0 { theta1 } else { back(theta1) };
-            let (c5k, s5k) = (splat(sigma) * c5, splat(sigma) * s5);
-            let th5 = if shoulder == 0 { theta5 } else { back(theta5) };
-            let radial = p[0] * c1k + p[1] * s1k - a1;
-            let height = p[2] - d1;
+            let sh = front.of(shoulder);
+            let radial = poses.p[0] * sh.c1 + poses.p[1] * sh.s1 - a1;
+            let height = poses.p[2] - d1;
             // The sign of S234 that agrees with the approach, then the other one, which is
             // spurious (never chosen, as in `Mode::Choose`) unless the approach is within the
             // rotation tolerance of the arm's axis plane; the order of the candidates does
             // not matter (near ties go to the scalar path).
-            let facing = splat(sigma) * s234_front;
+            let facing = splat(if shoulder == 0 { 1.0 } else { -1.0 }) * s234_front;
             let agreeing = facing.simd_ge(zero).select(splat(1.0), splat(-1.0));
             for wrist in 0..2 {
                 let (omega, live) = if wrist == 0 {
-                    (agreeing, splat(f64::from_bits(u64::MAX)))
+                    (agreeing, all)
                 } else {
                     (-agreeing, facing.abs().simd_le(splat(ROTATION_TOLERANCE)))
                 };
                 if !live.any() {
                     continue;
                 }
-                let s234 = omega * s234_abs;
-                let phi = omega * phi_abs;
-                let x = radial - d5 * s234 - a4 * c234;
-                let z = height + d5 * c234 - a4 * s234;
-                let rw = len2(x, z);
-                uncertain |= live & rw.simd_lt(splat(2.0 * free_r));
-                let big_a = ((l_sum - rw) * (l_sum + rw)).max(zero);
-                let big_b = ((rw - l_diff) * (rw + l_diff)).max(zero);
-                let sum = big_a + big_b;
-                let (ra, rb) = (big_a.sqrt(), big_b.sqrt());
-                let c3 = (big_b - big_a) / sum;
-                let s3_abs = splat(2.0) * ra * rb / sum;
-                let th3_abs = splat(2.0) * atan2_poly(ra, rb);
+                let pitch = PitchLanes {
+                    c234,
+                    s234: omega * s234_abs,
+                    phi: omega * phi_abs,
+                };
+                let wp = WristLanes::solve(&self.dh, self.l, radial, height, &pitch);
+                choice.uncertain |= live & wp.rw.simd_lt(splat(2.0 * free_r));
+                let branch = BranchLanes {
+                    shoulder: sh,
+                    pitch,
+                    wrist: wp,
+                    live,
+                };
                 for elbow in 0..2 {
-                    if any && sure.all() {
+                    if any && choice.sure.all() {
                         break;
                     }
                     let eps = splat(if elbow == 0 { -1.0 } else { 1.0 });
-                    let s3 = eps * s3_abs;
-                    let th3 = eps * th3_abs;
-                    let (bx, bz) = (a2 + a3 * c3, a3 * s3);
-                    let hb = len2(bx, bz);
-                    let (ca, sa) = (x / rw, z / rw);
-                    let (cb, sb) = (bx / hb, bz / hb);
-                    let c2 = ca * cb + sa * sb;
-                    let s2 = sa * cb - ca * sb;
-                    let th2 = atan2_poly(s2, c2);
-                    let th4 = phi - th2 - th3;
-                    let trig = TrigLanes {
-                        c1: c1k,
-                        s1: s1k,
-                        c2,
-                        s2,
-                        c23: c2 * c3 - s2 * s3,
-                        s23: s2 * c3 + c2 * s3,
-                        c234,
-                        s234,
-                        c5: c5k,
-                        s5: s5k,
-                    };
-                    let (rc, pc) = flange_lanes(&self.dh, &trig);
-                    let dp: V3 = match (&self.tool, &p_tool) {
-                        (Some(t), Some(pt)) => std::array::from_fn(|i| {
-                            pc[i] + (rc[i][0] * t[0] + rc[i][1] * t[1] + rc[i][2] * t[2]) - pt[i]
-                        }),
-                        _ => std::array::from_fn(|i| pc[i] - p[i]),
-                    };
-                    let pe = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]).sqrt();
-                    let mut fro = zero;
-                    for i in 0..3 {
-                        for j in 0..3 {
-                            let d = rc[i][j] - r[i][j];
-                            fro += d * d;
-                        }
-                    }
-                    let xr = fro.sqrt() * splat(0.5 * FRAC_1_SQRT_2);
-                    let re = splat(2.0) * xr + xr * xr * xr / splat(3.0);
-                    let exact = pe.simd_le(splat(POSITION_TOLERANCE))
-                        & xr.simd_lt(splat(1e-3))
-                        & re.simd_le(splat(ROTATION_TOLERANCE));
-                    let band =
-                        |e: V, tol: f64| e.simd_gt(splat(0.25 * tol)) & e.simd_lt(splat(4.0 * tol));
-                    uncertain |= live
-                        & (band(pe, POSITION_TOLERANCE)
-                            | (xr.simd_lt(splat(1e-3)) & band(re, ROTATION_TOLERANCE)));
-                    let thetas = [th1, th2, th3, th4, th5];
-                    let mut q = [zero; 5];
-                    let mut within_all = splat(f64::from_bits(u64::MAX));
-                    let mut refit_near = zero;
-                    let mut d = zero;
-                    for j in 0..5 {
-                        let v = splat(self.signs[j]) * (thetas[j] - splat(self.offsets[j]));
-                        let (x, within, unsure) =
-                            reduce(v, current[j], self.lower[j], self.upper[j]);
-                        uncertain |= live & exact & unsure;
-                        let outside = !within;
-                        if outside.any() {
-                            let d = to_limit(x, self.lower[j], self.upper[j]);
-                            refit_near |= outside & d.simd_lt(splat(1e-5));
-                        }
-                        within_all &= within;
-                        q[j] = x;
-                        d += splat(self.weights[j]) * (x - current[j]).abs();
-                    }
-                    uncertain |= live & exact & refit_near;
-                    let solution = live & exact & within_all;
-                    if any {
-                        sure |= solution & !uncertain;
-                    } else {
-                        uncertain |= solution & (d - best_d).abs().simd_lt(splat(1e-12));
-                    }
-                    let better = solution & d.simd_lt(best_d);
-                    best_d = better.select(d, best_d);
-                    for j in 0..5 {
-                        best_q[j] = better.select(q[j], best_q[j]);
-                    }
+                    self.candidate(&poses, &branch, eps, &mut choice, any);
                 }
             }
         }
-        let unsure = uncertain.to_array();
-        let sure = sure.to_array();
-        let found = best_d.simd_lt(splat(f64::INFINITY)).to_array();
-        let q = best_q.map(V::to_array);
-        std::array::from_fn(|l| {
-            if lanes[l].is_none() {
-                Found::Scalar
-            } else if sure[l].to_bits() != 0 {
-                // Only with `any`: a solution exists (not necessarily the one chosen).
-                Found::Solved(std::array::from_fn(|j| q[j][l]))
-            } else if unsure[l].to_bits() != 0 {
-                Found::Scalar
-            } else if found[l].to_bits() != 0 {
-                Found::Solved(std::array::from_fn(|j| q[j][l]))
-            } else {
-                Found::NoSolution
+        choice.found(lanes)
+    }
+
+    /// One candidate (eqs. 39–40 for the elbow sign `eps`): θ2, θ4 = θ234 − θ2 − θ3, checked
+    /// by FK, its joints reduced to the limits nearest `current`, offered to the choice.
+    #[inline(always)]
+    fn candidate(
+        &self,
+        poses: &Poses,
+        branch: &BranchLanes,
+        eps: V,
+        choice: &mut Choice,
+        any: bool,
+    ) {
+        let (sh, wp, live) = (&branch.shoulder, &branch.wrist, branch.live);
+        let (s3, th3) = (eps * wp.s3_abs, eps * wp.theta3_abs);
+        let [_, _, a2, a3, _, _] = self.dh;
+        let (c2, s2, th2) = wp.shoulder(a2, a3, s3);
+        let th4 = branch.pitch.phi - th2 - th3;
+        let c3 = wp.c3;
+        let trig = TrigLanes {
+            c1: sh.c1,
+            s1: sh.s1,
+            c2,
+            s2,
+            c23: c2 * c3 - s2 * s3,
+            s23: s2 * c3 + c2 * s3,
+            c234: branch.pitch.c234,
+            s234: branch.pitch.s234,
+            c5: sh.c5,
+            s5: sh.s5,
+        };
+        let (exact, band) = self.residual(poses, &trig);
+        choice.uncertain |= live & band;
+        let thetas = [sh.theta1, th2, th3, th4, sh.theta5];
+        let (q, d, within_all, unsure) = self.joints(&thetas, &poses.current);
+        choice.uncertain |= live & exact & unsure;
+        choice.offer(live & exact & within_all, q, d, any);
+    }
+
+    /// The FK residual of a candidate against the pose: whether it is exact (within the
+    /// position and rotation tolerances), and whether it is within a factor 4 of either (a
+    /// rounding band: uncertain).
+    #[inline(always)]
+    fn residual(&self, poses: &Poses, trig: &TrigLanes) -> (V, V) {
+        let (rc, pc) = flange_lanes(&self.dh, trig);
+        let (r, p) = (&poses.r, &poses.p);
+        let dp: V3 = match (&self.tool, &poses.p_tool) {
+            (Some(t), Some(pt)) => std::array::from_fn(|i| {
+                pc[i] + (rc[i][0] * t[0] + rc[i][1] * t[1] + rc[i][2] * t[2]) - pt[i]
+            }),
+            _ => std::array::from_fn(|i| pc[i] - p[i]),
+        };
+        let pe = (dp[0] * dp[0] + dp[1] * dp[1] + dp[2] * dp[2]).sqrt();
+        let mut fro = splat(0.0);
+        for i in 0..3 {
+            for j in 0..3 {
+                let d = rc[i][j] - r[i][j];
+                fro += d * d;
             }
-        })
+        }
+        let xr = fro.sqrt() * splat(0.5 * FRAC_1_SQRT_2);
+        let re = splat(2.0) * xr + xr * xr * xr / splat(3.0);
+        let exact = pe.simd_le(splat(POSITION_TOLERANCE))
+            & xr.simd_lt(splat(1e-3))
+            & re.simd_le(splat(ROTATION_TOLERANCE));
+        let band = |e: V, tol: f64| e.simd_gt(splat(0.25 * tol)) & e.simd_lt(splat(4.0 * tol));
+        let unsure =
+            band(pe, POSITION_TOLERANCE) | (xr.simd_lt(splat(1e-3)) & band(re, ROTATION_TOLERANCE));
+        (exact, unsure)
+    }
+
+    /// The joints of DH angles `thetas`, each reduced to the limits nearest `current`: the
+    /// joints, the weighted displacement, whether all are within their limits, and whether a
+    /// reduction is unsure (a bound within the rounding band, or a joint outside a limit by
+    /// less than 1e-5 rad, where the scalar path refits at the limit).
+    #[inline(always)]
+    fn joints(&self, thetas: &[V; 5], current: &[V; 5]) -> ([V; 5], V, V, V) {
+        let mut q = [splat(0.0); 5];
+        let mut within_all = splat(f64::from_bits(u64::MAX));
+        let (mut unsure_any, mut d) = (splat(0.0), splat(0.0));
+        for j in 0..5 {
+            let v = splat(self.signs[j]) * (thetas[j] - splat(self.offsets[j]));
+            let (x, within, unsure) = reduce(v, current[j], self.lower[j], self.upper[j]);
+            unsure_any |= unsure;
+            let outside = !within;
+            if outside.any() {
+                let d = to_limit(x, self.lower[j], self.upper[j]);
+                unsure_any |= outside & d.simd_lt(splat(1e-5));
+            }
+            within_all &= within;
+            q[j] = x;
+            d += splat(self.weights[j]) * (x - current[j]).abs();
+        }
+        (q, d, within_all, unsure_any)
     }
 }
 
