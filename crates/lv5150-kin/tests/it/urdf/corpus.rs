@@ -339,6 +339,10 @@ fn missing_file_is_an_io_error() {
 /// search path; what does not resolve (or a symbolic link out of the package) is left out
 /// and listed, and the arm still loads.
 #[test]
+#[allow(
+    clippy::too_many_lines,
+    reason = "one fixture tree and its cases read best together; over the 80-line bar since clippy.toml lowered it"
+)]
 fn package_meshes_resolve_inside_their_roots() {
     let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("urdf_mesh_roots");
     let _ = std::fs::remove_dir_all(&root);
