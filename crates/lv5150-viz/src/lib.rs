@@ -21,7 +21,7 @@ pub use context::RenderContext;
 pub use error::VizError;
 pub use mesh::Mesh;
 pub use renderer::{OFFSCREEN_FORMAT, Renderer};
-pub use scene::{Instance, Lighting, LineSegment, Scene};
+pub use scene::{Instance, Lighting, LineSegment, Scene, Square};
 
 /// The wgpu version this crate is built on, re-exported so apps use the same one.
 pub use wgpu;

@@ -14,6 +14,7 @@ use crate::{Mesh, OrbitCamera, RenderContext, Rgba, Scene, VizError};
 
 #[cfg(not(target_arch = "wasm32"))]
 mod offscreen;
+mod squares;
 
 /// Depth buffer format.
 pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -98,6 +99,8 @@ pub struct Renderer {
     frame_counter: u64,
     /// Upper bound on the MSAA sample count (4 or 1).
     max_samples: u32,
+    /// The unlit squares' pipelines and instances (`renderer/squares.rs`).
+    squares: squares::SquarePass,
 }
 
 impl std::fmt::Debug for Renderer {
@@ -155,7 +158,9 @@ impl Renderer {
                 resource: frame_buffer.as_entire_binding(),
             }],
         });
+        let squares = squares::SquarePass::new(&device);
         Self {
+            squares,
             queue: context.queue().clone(),
             adapter: context.adapter().clone(),
             device,
@@ -265,6 +270,9 @@ impl Renderer {
         self.upload_meshes(scene);
         let (opaque_batches, translucent_batches) = self.write_instances(scene, camera);
         let line_vertex_count = self.write_lines(scene);
+        let (device, queue, layout) = (&self.device, &self.queue, &self.pipeline_layout);
+        self.squares
+            .prepare(device, queue, layout, scene, format, sample_count);
 
         let (Some(pipelines), Some(targets)) = (
             self.pipelines.get(&(format, sample_count)),
@@ -316,6 +324,7 @@ impl Renderer {
             pass.set_pipeline(&pipelines.opaque);
             draw_batches(&mut pass, &opaque_batches);
         }
+        self.squares.draw(&mut pass);
         if let (Some(lines), true) = (&self.line_buffer, line_vertex_count > 0) {
             pass.set_pipeline(&pipelines.lines);
             pass.set_vertex_buffer(0, lines.slice(..));

@@ -82,6 +82,20 @@ pub struct LineSegment {
     pub color: Rgba,
 }
 
+/// A flat square drawn unlit in exactly its colour (a reachability map's voxel): the
+/// parallelogram `centre ± half_u ± half_v`, both sides visible, depth-tested with the rest.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Square {
+    /// Its centre, world frame, metres.
+    pub centre_in_world_m: Point3<f64>,
+    /// Half of one edge, world frame, metres.
+    pub half_u_in_world_m: Vector3<f64>,
+    /// Half of the other edge, world frame, metres.
+    pub half_v_in_world_m: Vector3<f64>,
+    /// Colour; alpha below 1 blends over what is drawn before it.
+    pub color: Rgba,
+}
+
 /// One directional light (like the sun), plus the scene's ambient term.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Lighting {
@@ -132,6 +146,8 @@ pub struct Scene {
     pub instances: Vec<Instance>,
     /// Line segments (grid, axes, trails, markers).
     pub lines: Vec<LineSegment>,
+    /// Unlit squares (drawn after the opaque meshes, before the lines).
+    pub squares: Vec<Square>,
     /// The light.
     pub lighting: Lighting,
     /// The colour behind everything.
@@ -143,6 +159,7 @@ impl Default for Scene {
         Self {
             instances: Vec::new(),
             lines: Vec::new(),
+            squares: Vec::new(),
             lighting: Lighting::default(),
             background: Rgba::opaque(0.92, 0.93, 0.95),
         }
@@ -181,6 +198,7 @@ impl Scene {
     pub fn clear(&mut self) {
         self.instances.clear();
         self.lines.clear();
+        self.squares.clear();
     }
 
     /// Adds a mesh instance.

@@ -21,8 +21,14 @@ pub const LINE: ShaderSource = ShaderSource {
     wgsl: include_str!("../shaders/line.wgsl"),
 };
 
+/// Unlit flat squares (a reachability map's voxels).
+pub const SQUARE: ShaderSource = ShaderSource {
+    file_name: "square.wgsl",
+    wgsl: include_str!("../shaders/square.wgsl"),
+};
+
 /// Every shader the renderer uses; the validation test checks that this matches the folder.
-pub const ALL: [ShaderSource; 2] = [MESH, LINE];
+pub const ALL: [ShaderSource; 3] = [MESH, LINE, SQUARE];
 
 /// Size in bytes of the per-frame uniform (`struct Frame`) every shader declares.
 pub const FRAME_UNIFORM_BYTES: u64 = 64 + 3 * 16;
@@ -35,3 +41,6 @@ pub const INSTANCE_BYTES: u64 = (4 + 3 + 1) * 16;
 
 /// Bytes per line vertex: position (3 `f32`) and colour (4 `f32`).
 pub const LINE_VERTEX_BYTES: u64 = 7 * 4;
+
+/// Bytes per square instance: centre, two half edges (each a `vec4`) and colour.
+pub const SQUARE_BYTES: u64 = 4 * 16;

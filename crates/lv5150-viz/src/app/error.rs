@@ -95,6 +95,15 @@ pub enum AppError {
         /// What is wrong.
         reason: String,
     },
+
+    /// A reachability map file (`.npz`) could not be read.
+    #[error("cannot read the reachability map `{}`: {reason}", path.display())]
+    ReachMap {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
 }
 
 /// `reason` without a leading `path: `, which the core's messages start with (the path is

@@ -147,6 +147,7 @@ impl FrameGpu {
         before_present: impl FnOnce(),
     ) -> Result<FrameOutcome, VizError> {
         let moving = state.advance(dt_s);
+        let computing = state.reach.tick(&state.arm); // the reachability map's next block
         let view = self.view.as_ref().map(|(_, v)| *v);
         let (mut requests, mut output) = self.run_ui(state, ui_state, view, raw_input);
         let textures_to_free = ui::apply_texture_deltas(
@@ -162,7 +163,8 @@ impl FrameGpu {
         let repaint_delay = output
             .viewport_output
             .get(&egui::ViewportId::ROOT)
-            .map_or(Duration::MAX, |v| v.repaint_delay);
+            .map_or(Duration::MAX, |v| v.repaint_delay)
+            .min(computing.unwrap_or(Duration::MAX));
 
         // The 3D view's texture, at the size the UI asked for.
         let max = self.context.max_image_side_px();

@@ -313,6 +313,8 @@ pub struct AppState {
     pub camera: OrbitCamera,
     /// A message for the person (errors of file loading, screenshots).
     pub status: String,
+    /// The reachability overlay (`app/reach_overlay.rs`); a new arm starts without a map.
+    pub reach: super::reach_overlay::ReachOverlay,
     manipulability_home: f64,
 }
 
@@ -360,6 +362,7 @@ impl AppState {
             options: SceneOptions::default(),
             camera,
             status: String::new(),
+            reach: super::reach_overlay::ReachOverlay::new(&arm),
             manipulability_home,
             arm,
         };
@@ -689,7 +692,9 @@ impl AppState {
                 pitch_rad,
             }),
         };
-        arm_scene::build_scene(&input, &self.options)
+        let mut scene = arm_scene::build_scene(&input, &self.options);
+        self.reach.add_to_scene(&mut scene, &self.camera); // the reachability overlay
+        scene
     }
 
     /// Zooms the camera by `factor` (above 1: farther), at most ×1.5 or ÷1.5 a call (one

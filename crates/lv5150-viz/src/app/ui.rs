@@ -259,6 +259,8 @@ fn controls(
         .default_open(true)
         .show(ui, |ui| super::torque_view::show(ui, state));
     ui.separator();
+    super::reach_view::section(ui, state); // the reachability overlay's panel
+    ui.separator();
     warnings(ui, state);
     ui.separator();
     view_controls(ui, state, ui_state, requests);
@@ -732,6 +734,7 @@ fn view_3d(
             state.zoom_view(1.0 / f64::from(zoom));
         }
     }
+    super::reach_view::hover(ui, &response, rect, ppp, [w, h], state); // reachability value
     panel_toggle(ui, rect, ui_state);
     if state.mode == Mode::Ik {
         ui.painter().text(

@@ -35,6 +35,9 @@ pub struct ViewArgs {
     /// frame).
     #[arg(long, value_name = "FILE")]
     pub screenshot: Option<PathBuf>,
+    /// A reachability map to overlay, as `lv5150 reach --out MAP.npz` writes it.
+    #[arg(long, value_name = "MAP.npz")]
+    pub reach: Option<PathBuf>,
 }
 
 /// Opens the viewer and runs it until the window closes (or `--exit-after-frames`). Writes
@@ -54,7 +57,11 @@ pub fn run_viewer(args: &ViewArgs, log: &mut dyn Write) -> Result<(), AppError> 
     let event_loop = EventLoop::new().map_err(|e| AppError::NoDisplay {
         reason: format!("the window system is not available ({e})"),
     })?;
-    let state = args.robot.state()?;
+    let mut state = args.robot.state()?;
+    if let Some(path) = &args.reach {
+        let map = super::reach_npz::load_npz(path)?; // the reachability overlay
+        state.reach.set_map(map, path.display().to_string());
+    }
     let mut app = ViewerApp {
         state,
         ui_state: UiState::default(),
