@@ -158,7 +158,7 @@ impl Renderer {
                 resource: frame_buffer.as_entire_binding(),
             }],
         });
-        let squares = squares::SquarePass::new(&device);
+        let squares = squares::SquarePass::new(&device, context.queue(), &pipeline_layout);
         Self {
             squares,
             queue: context.queue().clone(),
@@ -270,9 +270,6 @@ impl Renderer {
         self.upload_meshes(scene);
         let (opaque_batches, translucent_batches) = self.write_instances(scene, camera);
         let line_vertex_count = self.write_lines(scene);
-        let (device, queue, layout) = (&self.device, &self.queue, &self.pipeline_layout);
-        self.squares
-            .prepare(device, queue, layout, scene, format, sample_count);
 
         let (Some(pipelines), Some(targets)) = (
             self.pipelines.get(&(format, sample_count)),
@@ -324,7 +321,7 @@ impl Renderer {
             pass.set_pipeline(&pipelines.opaque);
             draw_batches(&mut pass, &opaque_batches);
         }
-        self.squares.draw(&mut pass);
+        self.squares.draw(&mut pass, scene, format, sample_count);
         if let (Some(lines), true) = (&self.line_buffer, line_vertex_count > 0) {
             pass.set_pipeline(&pipelines.lines);
             pass.set_vertex_buffer(0, lines.slice(..));

@@ -24,6 +24,7 @@ pub mod frame;
 pub mod layout;
 pub mod mesh_source;
 pub mod open;
+pub mod reach_compute;
 pub mod reach_npz;
 pub mod reach_overlay;
 pub mod reach_slice;

@@ -154,8 +154,7 @@ pub fn map_from_npz_bytes(bytes: &[u8]) -> Result<ReachabilityMap, String> {
     else {
         return Err("origin must hold 3 values, resolution and pitches one each".into());
     };
-    if !(resolution.is_finite() && resolution > 0.0) || ![ox, oy, oz].iter().all(|v| v.is_finite())
-    {
+    if !(resolution.is_finite() && resolution > 0.0 && [ox, oy, oz].iter().all(|v| v.is_finite())) {
         return Err(format!(
             "resolution {resolution} m or origin {origin:?} is not usable"
         ));

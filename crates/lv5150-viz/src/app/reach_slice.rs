@@ -218,7 +218,7 @@ mod tests {
         assert_eq!(fraction_color(0.0), None);
         assert_eq!(fraction_color(-1.0), None);
         assert_eq!(fraction_color(f32::NAN), None);
-        let srgb8 = |f| fraction_color(f).map(|c| c.to_srgba8());
+        let srgb8 = |f| fraction_color(f).map(Rgba::to_srgba8);
         assert_eq!(srgb8(1e-6), Some([255, 236, 170, 255]));
         assert_eq!(srgb8(0.5), Some([244, 140, 40, 255]));
         assert_eq!(srgb8(1.0), Some([160, 20, 60, 255]));

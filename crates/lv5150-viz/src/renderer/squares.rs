@@ -12,69 +12,52 @@ use super::{GHOST_BLEND, PipelineKind, PipelineTarget, grow_buffer};
 
 /// The squares' shader, pipelines and instances.
 pub(super) struct SquarePass {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    layout: wgpu::PipelineLayout,
     module: wgpu::ShaderModule,
     pipelines: HashMap<(wgpu::TextureFormat, u32), wgpu::RenderPipeline>,
     buffer: Option<wgpu::Buffer>,
-    count: u32,
-    key: Option<(wgpu::TextureFormat, u32)>,
 }
 
 impl SquarePass {
-    /// The shader module on `device`; pipelines come with the first frame of a format.
-    pub(super) fn new(device: &wgpu::Device) -> Self {
+    /// The shader module on `device`, drawing with the renderer's pipeline `layout` (its
+    /// frame uniform); pipelines come with the first frame of a format.
+    pub(super) fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layout: &wgpu::PipelineLayout,
+    ) -> Self {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(shaders::SQUARE.file_name),
             source: wgpu::ShaderSource::Wgsl(shaders::SQUARE.wgsl.into()),
         });
         Self {
+            device: device.clone(),
+            queue: queue.clone(),
+            layout: layout.clone(),
             module,
             pipelines: HashMap::new(),
             buffer: None,
-            count: 0,
-            key: None,
         }
     }
 
-    /// Makes the pipeline for the target and uploads the scene's squares (through `queue`,
-    /// effective at the next submit).
-    pub(super) fn prepare(
+    /// Draws the scene's squares into `pass` (the frame's bind group set): makes the
+    /// pipeline of the target on first use and uploads the instances through the queue
+    /// (effective at the submit that runs the pass).
+    pub(super) fn draw(
         &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        layout: &wgpu::PipelineLayout,
+        pass: &mut wgpu::RenderPass<'_>,
         scene: &Scene,
         format: wgpu::TextureFormat,
         sample_count: u32,
     ) {
-        let key = (format, sample_count);
-        self.key = Some(key);
-        self.count = 0;
         if scene.squares.is_empty() {
             return;
         }
+        let key = (format, sample_count);
         if !self.pipelines.contains_key(&key) {
-            let buffers = [Some(wgpu::VertexBufferLayout {
-                array_stride: SQUARE_BYTES,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![
-                    0 => Float32x4, 1 => Float32x4, 2 => Float32x4, 3 => Float32x4
-                ],
-            })];
-            let target = PipelineTarget {
-                device,
-                layout,
-                format,
-                sample_count,
-            };
-            let pipeline = target.create(&PipelineKind {
-                label: "squares",
-                module: &self.module,
-                buffers: &buffers,
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                cull_mode: None,
-                blend: Some(GHOST_BLEND),
-                depth_write: true,
-            });
+            let pipeline = self.pipeline(format, sample_count);
             self.pipelines.insert(key, pipeline);
         }
         let mut bytes = Vec::with_capacity(scene.squares.len() * 64);
@@ -87,25 +70,43 @@ impl SquarePass {
             push_f32s(&mut bytes, &s.color.to_linear());
         }
         let buffer = grow_buffer(
-            device,
+            &self.device,
             &mut self.buffer,
             bytes.len() as u64,
             wgpu::BufferUsages::VERTEX,
             "squares",
         );
-        queue.write_buffer(buffer, 0, &bytes);
-        self.count = u32::try_from(scene.squares.len()).unwrap_or(u32::MAX);
-    }
-
-    /// Draws the squares [`SquarePass::prepare`] uploaded (the frame's bind group is set).
-    pub(super) fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
-        let (Some(buffer), Some(key), true) = (&self.buffer, self.key, self.count > 0) else {
-            return;
-        };
+        self.queue.write_buffer(buffer, 0, &bytes);
         if let Some(pipeline) = self.pipelines.get(&key) {
             pass.set_pipeline(pipeline);
             pass.set_vertex_buffer(0, buffer.slice(..));
-            pass.draw(0..6, 0..self.count);
+            let count = u32::try_from(scene.squares.len()).unwrap_or(u32::MAX);
+            pass.draw(0..6, 0..count);
         }
+    }
+
+    fn pipeline(&self, format: wgpu::TextureFormat, sample_count: u32) -> wgpu::RenderPipeline {
+        let buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: SQUARE_BYTES,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &wgpu::vertex_attr_array![
+                0 => Float32x4, 1 => Float32x4, 2 => Float32x4, 3 => Float32x4
+            ],
+        })];
+        let target = PipelineTarget {
+            device: &self.device,
+            layout: &self.layout,
+            format,
+            sample_count,
+        };
+        target.create(&PipelineKind {
+            label: "squares",
+            module: &self.module,
+            buffers: &buffers,
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            cull_mode: None,
+            blend: Some(GHOST_BLEND),
+            depth_write: true,
+        })
     }
 }
