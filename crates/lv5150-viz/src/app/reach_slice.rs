@@ -7,9 +7,10 @@ use nalgebra::{Point3, Unit, Vector3};
 
 use crate::{Rgba, Square, ViewBasis};
 
-/// The ramp's stops (8-bit sRGB): a pale yellow for a voxel reached at few approach angles
-/// (faint on the light background), orange at half, a dark crimson at every angle (strong).
-pub const RAMP_SRGB8: [[u8; 3]; 3] = [[255, 236, 170], [244, 140, 40], [160, 20, 60]];
+/// The ramp's stops (8-bit sRGB), one hue that no part of the arms uses: a pale pink for a
+/// voxel reached at few approach angles (faint on the light background), red at half, a dark
+/// crimson at every angle (strong).
+pub const RAMP_SRGB8: [[u8; 3]; 3] = [[252, 205, 185], [239, 90, 70], [140, 10, 35]];
 
 /// A slice's edge as a fraction of the voxel edge: the squares keep a small gap so that a
 /// voxel reads as one.
@@ -219,11 +220,15 @@ mod tests {
         assert_eq!(fraction_color(-1.0), None);
         assert_eq!(fraction_color(f32::NAN), None);
         let srgb8 = |f| fraction_color(f).map(Rgba::to_srgba8);
-        assert_eq!(srgb8(1e-6), Some([255, 236, 170, 255]));
-        assert_eq!(srgb8(0.5), Some([244, 140, 40, 255]));
-        assert_eq!(srgb8(1.0), Some([160, 20, 60, 255]));
+        assert_eq!(srgb8(1e-6), Some([252, 205, 185, 255]));
+        assert_eq!(srgb8(0.5), Some([239, 90, 70, 255]));
+        assert_eq!(srgb8(1.0), Some([140, 10, 35, 255]));
         assert_eq!(srgb8(7.0), srgb8(1.0));
-        assert_eq!(srgb8(0.25), Some([250, 188, 105, 255]));
+        // A quarter is half way between the first two stops.
+        let quarter = srgb8(0.25).unwrap_or([0; 4]);
+        for (c, mid) in quarter.iter().zip([245.5, 147.5, 127.5]) {
+            assert!((f64::from(*c) - mid).abs() <= 0.5, "{quarter:?}");
+        }
         // Darker (stronger against the light background) as the fraction grows.
         let luma = |f| {
             let [r, g, b, _] = srgb8(f).unwrap_or([0; 4]);

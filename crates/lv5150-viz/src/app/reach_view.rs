@@ -46,8 +46,8 @@ fn legend(ui: &mut egui::Ui, pitches: usize) {
         }
     }
     ui.label(format!(
-        "pale: a few of the {pitches} approach angles reach the voxel; dark: all of them; \
-         not drawn: none"
+        "pale pink: a few of the {pitches} approach angles reach the voxel; dark crimson: \
+         all of them; not drawn: none"
     ));
 }
 

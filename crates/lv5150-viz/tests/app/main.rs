@@ -16,6 +16,7 @@ mod cli_words;
 mod common;
 mod panels;
 mod pixels;
+mod reach_overlay;
 mod robots;
 mod ui_image;
 mod viewer;

@@ -5,7 +5,7 @@ use std::process::{Child, Command, Stdio};
 
 use crate::common::{bin, scratch};
 
-struct Xvfb(Child);
+pub struct Xvfb(Child);
 
 impl Drop for Xvfb {
     fn drop(&mut self) {
@@ -24,7 +24,7 @@ impl Drop for Xvfb {
 
 /// Starts Xvfb on a display it picks itself (`-displayfd`: the server skips displays in use,
 /// reclaims stale ones and writes the number once it accepts connections).
-fn start_xvfb() -> Option<(Xvfb, String)> {
+pub fn start_xvfb() -> Option<(Xvfb, String)> {
     let mut child = Command::new("Xvfb")
         .args([
             "-displayfd",

@@ -14,4 +14,5 @@ mod common;
 mod geometry;
 mod golden;
 mod shader_validation;
+mod squares;
 mod targets;
