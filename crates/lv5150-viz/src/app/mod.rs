@@ -8,12 +8,16 @@
 //! - [`ui`]: the egui panels over that state; [`torque_view`]: its torque bars and plot;
 //!   [`layout`]: where the panel goes; [`fonts`]: the UI font.
 //! - [`wording`]: numbers and messages as a person reads them (joints `q1`…`q5`).
+//! - [`reach_overlay`]: the reachability map overlay's state ([`reach_compute`]: computed
+//!   block by block; [`reach_slice`]: its slice, colours and picking; [`reach_npz`]: `.npz`
+//!   files; [`reach_view`]: its panel section and the value under the cursor).
 //! - [`frame`]: one frame (UI, 3D view, egui, present), shared by the window and the page.
 //! - [`report`]: the FK/IK reports printed by the CLI and shown in the viewer.
 //! - `batch`, `cli`, `window` (native only): CSV batches, the `lv5150` commands, the window.
 //!
 //! The layers, lowest first: `error`, `wording`, `arm_scene`, `mesh_source`, `urdf_visuals`,
-//! `state`, `report`, `open`, `layout`, `torque_view`, `ui`, `fonts`, `frame`, then the front
+//! `reach_slice`, `reach_compute`, `reach_npz`, `reach_overlay`, `state`, `report`, `open`,
+//! `layout`, `torque_view`, `reach_view`, `ui`, `fonts`, `frame`, then the front
 //! ends (`window`, `cli`; the page in `crate::web`). A module imports only from the ones
 //! below it.
 

@@ -25,8 +25,10 @@ pub const DEFAULT_RESOLUTION_MM: f64 = 20.0;
 pub const DEFAULT_RESOLUTION_MM: f64 = 25.0;
 /// The approach angles offered first.
 pub const DEFAULT_PITCHES: usize = 12;
-/// IK solves (voxels × pitches) a frame computes on the page, a few tens of milliseconds.
-pub const SOLVES_PER_FRAME: usize = 24_000;
+/// IK solves (voxels × pitches) a frame computes on the page: at most 17 ms natively on one
+/// loaded core for the Lab-Volt (its slowest rows), so that the page keeps drawing while it
+/// computes.
+pub const SOLVES_PER_FRAME: usize = 12_000;
 
 /// A map being computed.
 #[derive(Clone, Debug)]
