@@ -69,21 +69,18 @@ fn the_slice_shows_each_voxels_colour_where_the_view_was_empty() {
                 continue; // off the image, or the arm, the grid or a line is there
             }
             let got = with.get_pixel(x, y).0;
-            match fraction_color(f) {
-                Some(c) => {
-                    assert!(
-                        shows(got, c, 2),
-                        "voxel {index:?} ({f}): {got:?}, not {c:?}"
-                    );
-                    coloured += 1;
-                }
-                None => {
-                    assert!(
-                        shows(got, background, 1),
-                        "voxel {index:?} unreached: {got:?}"
-                    );
-                    empty += 1;
-                }
+            if let Some(c) = fraction_color(f) {
+                assert!(
+                    shows(got, c, 2),
+                    "voxel {index:?} ({f}): {got:?}, not {c:?}"
+                );
+                coloured += 1;
+            } else {
+                assert!(
+                    shows(got, background, 1),
+                    "voxel {index:?} unreached: {got:?}"
+                );
+                empty += 1;
             }
         }
     }
@@ -154,8 +151,7 @@ impl Panels {
         let rect = shown
             .iter()
             .find(|(t, _)| t == label)
-            .map(|(_, r)| *r)
-            .unwrap_or_else(|| panic!("no `{label}` on screen"));
+            .map_or_else(|| panic!("no `{label}` on screen"), |(_, r)| *r);
         let at = rect.center();
         let button = |pressed| egui::Event::PointerButton {
             pos: at,
@@ -293,10 +289,14 @@ fn the_viewer_loads_a_map_from_the_command_line() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    // Crimson (the ramp's strong end) and its neighbours; nothing else in the scene is.
-    let crimson = |p: &image::Rgba<u8>| {
-        let [r, g, b, _] = p.0;
-        (110..=170).contains(&r) && g < 50 && (20..=70).contains(&b)
+    // A colour of the ramp (unlit, so exact on screen); nothing else in the scene is one.
+    let ramp: Vec<[u8; 4]> = (1..=100)
+        .filter_map(|f| fraction_color(f as f32 / 100.0))
+        .map(lv5150_viz::Rgba::to_srgba8)
+        .collect();
+    let on_ramp = |p: &image::Rgba<u8>| {
+        ramp.iter()
+            .any(|&c| shows(p.0, lv5150_viz::Rgba::from_srgba8(c), 3))
     };
     let mut counts = Vec::new();
     for reach in [true, false] {
@@ -320,7 +320,7 @@ fn the_viewer_loads_a_map_from_the_command_line() {
             String::from_utf8_lossy(&out.stderr)
         );
         let image = image::open(&shot).unwrap().to_rgba8();
-        counts.push(image.pixels().filter(|p| crimson(p)).count());
+        counts.push(image.pixels().filter(|p| on_ramp(p)).count());
     }
     assert!(
         counts[0] > 300 && counts[1] < 20,
