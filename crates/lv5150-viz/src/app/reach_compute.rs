@@ -44,6 +44,12 @@ impl Incremental {
         Ok(self.next_row >= nx * ny)
     }
 
+    /// The grid computed.
+    #[must_use]
+    pub fn grid(&self) -> &ReachGrid {
+        &self.grid
+    }
+
     /// The voxels done and the grid's total.
     #[must_use]
     pub fn progress(&self) -> (usize, usize) {

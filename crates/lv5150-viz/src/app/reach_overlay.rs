@@ -10,7 +10,6 @@ use std::time::Duration;
 use lv5150_kin::{Arm, ReachGrid, ReachabilityMap};
 use nalgebra::{Point2, Point3, Vector3};
 
-#[cfg(target_arch = "wasm32")]
 use super::reach_compute::Incremental;
 #[cfg(not(target_arch = "wasm32"))]
 use super::reach_compute::job;
@@ -36,8 +35,7 @@ enum Computing {
     /// On a thread (the desktop); shared so that the state stays cheap to clone.
     #[cfg(not(target_arch = "wasm32"))]
     Thread(Arc<job::Job>),
-    /// A block a frame (the page).
-    #[cfg(target_arch = "wasm32")]
+    /// A block a frame (the page; anywhere through [`ReachOverlay::start_in_frames`]).
     Frames(Box<Incremental>),
 }
 
@@ -102,27 +100,33 @@ impl ReachOverlay {
     }
 
     /// Starts computing the map of `arm` over [`Arm::reach_bounds`] at the settings
-    /// (replacing a computation under way); a grid refused is kept in [`ReachOverlay::error`].
+    /// (replacing a computation under way): on a thread on the desktop, a block a frame on
+    /// the page. A grid refused is kept in [`ReachOverlay::error`].
     pub fn start(&mut self, arm: &Arm) {
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(grid) = self.grid(arm) {
+            let job = job::Job::start(arm.clone(), grid);
+            self.computing = Some(Computing::Thread(Arc::new(job)));
+        }
+        #[cfg(target_arch = "wasm32")]
+        self.start_in_frames(arm);
+    }
+
+    /// Starts computing as the page does, [`SOLVES_PER_FRAME`] a [`ReachOverlay::tick`].
+    pub fn start_in_frames(&mut self, arm: &Arm) {
+        if let Some(grid) = self.grid(arm) {
+            self.computing = Some(Computing::Frames(Box::new(Incremental::new(grid))));
+        }
+    }
+
+    /// The grid of the settings (a computation under way stopped), or `None` with the reason
+    /// in [`ReachOverlay::error`].
+    fn grid(&mut self, arm: &Arm) -> Option<ReachGrid> {
         self.computing = None;
         let (lower, upper) = arm.reach_bounds();
-        match ReachGrid::new(lower, upper, self.resolution_mm * 1e-3, self.pitches, false) {
-            Ok(grid) => {
-                self.error = None;
-                #[cfg(not(target_arch = "wasm32"))]
-                {
-                    self.computing = Some(Computing::Thread(Arc::new(job::Job::start(
-                        arm.clone(),
-                        grid,
-                    ))));
-                }
-                #[cfg(target_arch = "wasm32")]
-                {
-                    self.computing = Some(Computing::Frames(Box::new(Incremental::new(grid))));
-                }
-            }
-            Err(e) => self.error = Some(e.to_string()),
-        }
+        let grid = ReachGrid::new(lower, upper, self.resolution_mm * 1e-3, self.pitches, false);
+        self.error = grid.as_ref().err().map(ToString::to_string);
+        grid.ok()
     }
 
     /// Stops a computation under way (its voxels are lost).
@@ -136,7 +140,6 @@ impl ReachOverlay {
         match self.computing.as_ref()? {
             #[cfg(not(target_arch = "wasm32"))]
             Computing::Thread(job) => Some(job.progress()),
-            #[cfg(target_arch = "wasm32")]
             Computing::Frames(run) => Some(run.progress()),
         }
     }
@@ -167,9 +170,8 @@ impl ReachOverlay {
                 None => return Some(Duration::from_millis(100)),
                 Some(outcome) => outcome,
             },
-            #[cfg(target_arch = "wasm32")]
             Computing::Frames(run) => {
-                let budget = SOLVES_PER_FRAME / self.pitches.max(1);
+                let budget = SOLVES_PER_FRAME / run.grid().pitches.max(1);
                 match run.step(arm, budget) {
                     Ok(false) => return Some(Duration::ZERO),
                     Ok(true) => match self.computing.take() {
@@ -180,7 +182,6 @@ impl ReachOverlay {
                 }
             }
         };
-        let _ = arm;
         match finished {
             Ok(map) => self.set_map(map, "computed".into()),
             Err(e) => {
@@ -297,6 +298,36 @@ mod tests {
             &OrbitCamera::preset(crate::ViewPreset::Iso, Point3::origin(), 1.0),
         );
         assert!(hidden.squares.is_empty() && hidden.lines.is_empty());
+    }
+
+    /// The page's way, natively: a block a tick, the next frame asked for at once, the same
+    /// map as the whole at the end.
+    #[test]
+    fn a_block_a_frame_gives_the_whole_map() {
+        let arm = Arm::lab_volt_5150();
+        let mut overlay = ReachOverlay::new(&arm);
+        overlay.resolution_mm = 60.0;
+        overlay.pitches = 6;
+        overlay.start_in_frames(&arm);
+        let total = overlay.progress().map(|p| p.1);
+        let mut frames = 0;
+        let mut done = 0;
+        while let Some(delay) = overlay.tick(&arm) {
+            assert_eq!(delay, Duration::ZERO);
+            let (now, _) = overlay.progress().unwrap();
+            assert!(now > done, "every frame computes something");
+            // A frame's block: whole rows, at most SOLVES_PER_FRAME / pitches voxels.
+            assert!(now - done <= SOLVES_PER_FRAME / 6 + 20, "{}", now - done);
+            done = now;
+            frames += 1;
+        }
+        assert_eq!(overlay.progress(), None);
+        let map = overlay.map.clone().unwrap();
+        // 17 x layers of 17 × 17 voxels: a layer a frame (within the budget of 2000).
+        assert_eq!(total, Some(map.fractions.len()));
+        assert_eq!((frames, map.shape), (16, [17; 3]));
+        assert_eq!(*map, arm.reachability_map(0.06, 6, false, None).unwrap());
+        assert_eq!(overlay.source, "computed");
     }
 
     #[test]
