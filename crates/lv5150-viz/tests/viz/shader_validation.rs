@@ -91,3 +91,47 @@ fn validation_catches_a_broken_shader() {
     assert!(validate("broken mesh.wgsl", &broken).is_err());
     assert!(validate("garbage.wgsl", "fn main( {").is_err());
 }
+
+/// Each entry point translates to GLSL ES 3.00, what the page's WebGL2 fallback runs (a
+/// construct WebGL2 lacks would fail here rather than on the page).
+#[test]
+fn every_shader_translates_for_webgl2() {
+    for shader in shaders::ALL {
+        let module = validate(shader.file_name, shader.wgsl).unwrap_or_else(|e| panic!("{e}"));
+        let info = naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::empty(),
+        )
+        .validate(&module)
+        .unwrap();
+        for (stage, entry) in [
+            (naga::ShaderStage::Vertex, "vs_main"),
+            (naga::ShaderStage::Fragment, "fs_main"),
+        ] {
+            let options = naga::back::glsl::Options {
+                version: naga::back::glsl::Version::Embedded {
+                    version: 300,
+                    is_webgl: true,
+                },
+                ..naga::back::glsl::Options::default()
+            };
+            let pipeline = naga::back::glsl::PipelineOptions {
+                shader_stage: stage,
+                entry_point: entry.into(),
+                multiview: None,
+            };
+            let mut glsl = String::new();
+            naga::back::glsl::Writer::new(
+                &mut glsl,
+                &module,
+                &info,
+                &options,
+                &pipeline,
+                naga::proc::BoundsCheckPolicies::default(),
+            )
+            .and_then(|mut w| w.write())
+            .unwrap_or_else(|e| panic!("{} {entry}: {e}", shader.file_name));
+            assert!(glsl.starts_with("#version 300 es"), "{}", shader.file_name);
+        }
+    }
+}
