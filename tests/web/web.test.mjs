@@ -530,3 +530,58 @@ test('loading progress, the file picker by keyboard, live text, the adapter name
   assert.equal(await page.locator('#live').getAttribute('aria-live'), 'polite');
   await page.close();
 });
+
+// The reachability overlay (issue 16): the map computed in the page a block a frame (it has
+// one thread), its slice drawn in the ramp's colours. The squares are unlit, so their
+// colours are exact on screen; no ramp colour is on screen before the map.
+const RAMP = [[252, 205, 185], [239, 90, 70], [140, 10, 35]];
+const RAMP_COLOURS = Array.from({ length: 100 }, (_, i) => {
+  const f = (i + 1) / 100;
+  const [a, b, t] = f < 0.5 ? [RAMP[0], RAMP[1], f * 2] : [RAMP[1], RAMP[2], f * 2 - 1];
+  return a.map((v, c) => v + (b[c] - v) * t);
+});
+
+function rampPixels(img, view) {
+  let n = 0;
+  for (let y = Math.round(view.y); y < Math.round(view.y + view.height); y += 2) {
+    for (let x = Math.round(view.x); x < Math.round(view.x + view.width); x += 2) {
+      const p = img.pixel(x, y);
+      if (RAMP_COLOURS.some((c) => Math.max(...c.map((v, k) => Math.abs(v - p[k]))) <= 3)) n++;
+    }
+  }
+  return n;
+}
+
+for (const backend of BACKENDS) {
+  test(`${backend.name}: the reachability map is computed a block a frame and its slice drawn`, async (t) => {
+    const { page, errors } = await open(context, backend.query);
+    await page.evaluate(() => window.lv5150.setView('side'));
+    const s0 = await page.evaluate(() => window.lv5150.nextFrame());
+    const before = rampPixels(await shot(page), s0.view_css);
+    const bad = await page.evaluate(() => {
+      try { window.lv5150.reach(0, 6); return 'accepted'; } catch (e) { return String(e.message); }
+    });
+    assert.match(bad, /voxel edge 0 mm/);
+    const started = Date.now();
+    await page.evaluate(() => window.lv5150.reach(50, 6));
+    const frames0 = s0.frames;
+    const progress = [];
+    for (;;) {
+      const [done, total, shown] = await page.evaluate(async () => {
+        await window.lv5150.nextFrame();
+        return window.lv5150.reachProgress();
+      });
+      if (shown > 0) break;
+      progress.push(done / total);
+      assert.ok(Date.now() - started < 60_000, `no map after a minute: ${done} of ${total} voxels`);
+    }
+    const s1 = await page.evaluate(() => window.lv5150.nextFrame());
+    t.diagnostic(`${backend.name}: the map in ${Date.now() - started} ms, ${s1.frames - frames0} frames`);
+    assert.ok(progress.length >= 2, `computed over several frames (${progress.length})`);
+    assert.ok(progress.every((p, i) => i === 0 || p >= progress[i - 1]), 'the progress only grows');
+    const after = rampPixels(await shot(page), s1.view_css);
+    assert.ok(before < 10 && after > 1000, `ramp pixels before ${before}, after ${after}`);
+    assert.deepEqual(errors, [], 'no console errors');
+    await page.close();
+  });
+}

@@ -94,6 +94,10 @@ const api = {
   loadUrl: (url) => loadUrdfUrl(String(url)),
   setCollision: (on) => act((v) => v.set_collision(Boolean(on))),
   fit: () => act((v) => v.fit()),
+  /** Computes the arm's reachability map (voxel edge in mm, approach angles), a block a frame. */
+  reach: (mm, pitches) => act((v) => v.reach(Number(mm), Number(pitches))),
+  /** `[voxels done, voxels in all, voxels of the map shown]`. */
+  reachProgress: () => Array.from(need().reach_progress()),
   /** Resolves when the robot of `?urdf=` is loaded (to its summary, or `{ error }`). */
   robotReady: null,
   /** Resolves after the next frame that drew the 3D view. */

@@ -8,7 +8,7 @@
 //!   page, never a path).
 //! - On wasm32 only: the wasm-bindgen entry point (`entry`: `WebViewer`, used by
 //!   `web/main.js`, its start-up and frame), its script API (`api`: input, poses, targets,
-//!   views; `files`: robots from files), what a link asks for, applied (`link`), what the
+//!   views; `files`: robots from files; `reach_api`: the reachability map), what a link asks for, applied (`link`), what the
 //!   page reads back (`state_json`), the console and JS errors (`js`), and the translation
 //!   of DOM input into egui's (`input`).
 //!
@@ -29,5 +29,7 @@ mod input;
 mod js;
 #[cfg(target_arch = "wasm32")]
 mod link;
+#[cfg(target_arch = "wasm32")]
+mod reach_api;
 #[cfg(target_arch = "wasm32")]
 mod state_json;
