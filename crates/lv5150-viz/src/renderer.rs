@@ -6,11 +6,13 @@
 //!
 //! - `pipelines`: the opaque, translucent and line pipelines of a colour format;
 //! - `uploads`: what a frame writes to the GPU (uniforms, meshes, instances, lines);
+//! - `squares`: the unlit squares of the reachability overlay, their pipelines and instances;
 //! - `offscreen` (native only): the offscreen image and its read-back.
 
 #[cfg(not(target_arch = "wasm32"))]
 mod offscreen;
 mod pipelines;
+mod squares;
 mod uploads;
 
 use std::collections::HashMap;
@@ -69,6 +71,8 @@ pub struct Renderer {
     frame_counter: u64,
     /// Upper bound on the MSAA sample count (4 or 1).
     max_samples: u32,
+    /// The unlit squares' pipelines and instances (`renderer/squares.rs`).
+    squares: squares::SquarePass,
 }
 
 impl std::fmt::Debug for Renderer {
@@ -126,7 +130,9 @@ impl Renderer {
                 resource: frame_buffer.as_entire_binding(),
             }],
         });
+        let squares = squares::SquarePass::new(&device, context.queue(), &pipeline_layout);
         Self {
+            squares,
             queue: context.queue().clone(),
             adapter: context.adapter().clone(),
             device,
@@ -287,6 +293,7 @@ impl Renderer {
             pass.set_pipeline(&pipelines.opaque);
             draw_batches(&mut pass, &opaque_batches);
         }
+        self.squares.draw(&mut pass, scene, format, sample_count);
         if let (Some(lines), true) = (&self.line_buffer, line_vertex_count > 0) {
             pass.set_pipeline(&pipelines.lines);
             pass.set_vertex_buffer(0, lines.slice(..));

@@ -8,15 +8,18 @@
 //! - [`ui`]: the egui panels over that state; [`torque_view`]: its torque bars and plot;
 //!   [`layout`]: where the panel goes; [`fonts`]: the UI font.
 //! - [`wording`]: numbers and messages as a person reads them (joints `q1`…`q5`).
+//! - [`reach_overlay`]: the reachability map overlay's state ([`reach_compute`]: computed
+//!   block by block; [`reach_slice`]: its slice, colours and picking; [`reach_npz`]: `.npz`
+//!   files; [`reach_view`]: its panel section and the value under the cursor).
 //! - [`frame`]: one frame (UI, 3D view, egui, present), shared by the window and the page.
 //! - [`report`]: the FK/IK reports printed by the CLI and shown in the viewer.
 //! - `batch`, `cli`, `window` (native only): CSV batches, the `lv5150` commands, the window.
 //!
 //! The layers, lowest first: `error`, `wording`, `arm_scene`, `mesh_source`, `urdf_visuals`,
-//! `torques`, `state`, `report`, `open`, `layout`, `torque_view`, `ui`, `fonts`, `frame`,
-//! then the front ends (`window`, `cli`; the page in `crate::web`). A module imports only
-//! from the ones below it (and a module's parts, in the folder of its name, from their
-//! parent).
+//! `torques`, `reach_slice`, `reach_compute`, `reach_npz`, `reach_overlay`, `state`, `report`,
+//! `open`, `layout`, `torque_view`, `reach_view`, `ui`, `fonts`, `frame`, then the front ends
+//! (`window`, `cli`; the page in `crate::web`). A module imports only from the ones below it
+//! (and a module's parts, in the folder of its name, from their parent).
 
 pub mod arm_scene;
 mod error;
@@ -25,6 +28,11 @@ pub mod frame;
 pub mod layout;
 pub mod mesh_source;
 pub mod open;
+pub mod reach_compute;
+pub mod reach_npz;
+pub mod reach_overlay;
+pub mod reach_slice;
+pub mod reach_view;
 pub mod report;
 pub mod state;
 pub mod torque_view;

@@ -22,6 +22,7 @@ use nalgebra::Isometry3;
 
 use super::arm_scene::{ArmVisuals, SceneOptions, default_camera_distance, default_camera_target};
 use super::mesh_source::MeshSource;
+use super::reach_overlay::ReachOverlay;
 use super::urdf_visuals::{GeometrySet, LoadSummary, visuals_from_model};
 use crate::camera::{OrbitCamera, ViewPreset};
 use crate::error::VizError;
@@ -113,6 +114,8 @@ pub struct AppState {
     pub camera: OrbitCamera,
     /// A message for the person (errors of file loading, screenshots).
     pub status: String,
+    /// The reachability overlay (`app/reach_overlay.rs`); a new arm starts without a map.
+    pub reach: ReachOverlay,
     manipulability_home: f64,
 }
 
@@ -160,6 +163,7 @@ impl AppState {
             options: SceneOptions::default(),
             camera,
             status: String::new(),
+            reach: ReachOverlay::new(&arm),
             manipulability_home,
             arm,
         };

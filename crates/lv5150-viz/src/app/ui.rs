@@ -22,6 +22,7 @@ use egui::{Color32, RichText};
 use lv5150_kin::{joints_to_deg, paper};
 
 use super::layout;
+use super::reach_view;
 use super::state::{AppState, Mode};
 use super::torque_view;
 
@@ -142,6 +143,8 @@ fn controls(
     egui::CollapsingHeader::new(RichText::new("Joint torques").strong())
         .default_open(true)
         .show(ui, |ui| torque_view::show(ui, state));
+    ui.separator();
+    reach_view::section(ui, state); // the reachability overlay's panel
     ui.separator();
     warnings(ui, state);
     ui.separator();

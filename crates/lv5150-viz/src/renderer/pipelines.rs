@@ -6,7 +6,7 @@ use crate::context::DEPTH_FORMAT;
 use crate::shaders::{INSTANCE_BYTES, LINE_VERTEX_BYTES, MESH_VERTEX_BYTES};
 
 /// Alpha blending that keeps the target's alpha at 1 over an opaque background.
-const GHOST_BLEND: wgpu::BlendState = wgpu::BlendState {
+pub(super) const GHOST_BLEND: wgpu::BlendState = wgpu::BlendState {
     color: wgpu::BlendComponent {
         src_factor: wgpu::BlendFactor::SrcAlpha,
         dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
@@ -92,26 +92,26 @@ impl Renderer {
 }
 
 /// What every pipeline of one colour target shares.
-struct PipelineTarget<'a> {
-    device: &'a wgpu::Device,
-    layout: &'a wgpu::PipelineLayout,
-    format: wgpu::TextureFormat,
-    sample_count: u32,
+pub(super) struct PipelineTarget<'a> {
+    pub(super) device: &'a wgpu::Device,
+    pub(super) layout: &'a wgpu::PipelineLayout,
+    pub(super) format: wgpu::TextureFormat,
+    pub(super) sample_count: u32,
 }
 
 /// What differs between the opaque, translucent and line pipelines.
-struct PipelineKind<'a> {
-    label: &'a str,
-    module: &'a wgpu::ShaderModule,
-    buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
-    topology: wgpu::PrimitiveTopology,
-    cull_mode: Option<wgpu::Face>,
-    blend: Option<wgpu::BlendState>,
-    depth_write: bool,
+pub(super) struct PipelineKind<'a> {
+    pub(super) label: &'a str,
+    pub(super) module: &'a wgpu::ShaderModule,
+    pub(super) buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+    pub(super) topology: wgpu::PrimitiveTopology,
+    pub(super) cull_mode: Option<wgpu::Face>,
+    pub(super) blend: Option<wgpu::BlendState>,
+    pub(super) depth_write: bool,
 }
 
 impl PipelineTarget<'_> {
-    fn create(&self, kind: &PipelineKind<'_>) -> wgpu::RenderPipeline {
+    pub(super) fn create(&self, kind: &PipelineKind<'_>) -> wgpu::RenderPipeline {
         self.device
             .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(kind.label),

@@ -220,7 +220,7 @@ fn push_instance(bytes: &mut Vec<u8>, instance: &Instance) {
 
 /// The buffer in `slot`, replaced by a larger one (a power of two, at least 4 KiB) if it holds
 /// fewer than `needed_bytes`.
-fn grow_buffer<'a>(
+pub(super) fn grow_buffer<'a>(
     device: &wgpu::Device,
     slot: &'a mut Option<wgpu::Buffer>,
     needed_bytes: u64,

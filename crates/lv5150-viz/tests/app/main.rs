@@ -17,6 +17,7 @@ mod common;
 mod panel_harness;
 mod panels;
 mod pixels;
+mod reach_overlay;
 mod robots;
 mod robots_cli;
 mod torque_panel;

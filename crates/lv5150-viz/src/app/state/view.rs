@@ -60,7 +60,9 @@ impl AppState {
                 pitch_rad,
             }),
         };
-        arm_scene::build_scene(&input, &self.options)
+        let mut scene = arm_scene::build_scene(&input, &self.options);
+        self.reach.add_to_scene(&mut scene, &self.camera); // the reachability overlay
+        scene
     }
 
     /// The visuals drawn now: the collision geometry's when asked for and known.

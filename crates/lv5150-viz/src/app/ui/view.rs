@@ -8,6 +8,7 @@ use nalgebra::Point2;
 use super::gpu::ViewTexture;
 use super::{UiRequests, UiState};
 use crate::app::arm_scene::ShownCandidates;
+use crate::app::reach_view;
 use crate::app::state::{AppState, Mode};
 use crate::camera::ViewPreset;
 
@@ -126,6 +127,8 @@ pub(super) fn view_3d(
         requests.fit = true;
     }
     follow_gestures(ui, state, ui_state, &response, &pixels);
+    // The reachability value under the cursor.
+    reach_view::hover(ui, &response, rect, ppp, pixels.size_px, state);
     panel_toggle(ui, rect, ui_state);
     if state.mode == Mode::Ik {
         ui.painter().text(

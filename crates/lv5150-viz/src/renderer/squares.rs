@@ -1,0 +1,113 @@
+//! The draw of [`Scene::squares`]: unlit flat squares (`shaders/square.wgsl`), one instance a
+//! square and six vertices made in the shader. Kept beside the renderer's own pipelines, with
+//! its pipelines per colour format and sample count, and its instance buffer.
+
+use std::collections::HashMap;
+
+use crate::Scene;
+use crate::convert::{push_f32s, to_f32};
+use crate::shaders::{self, SQUARE_BYTES};
+
+use super::pipelines::{GHOST_BLEND, PipelineKind, PipelineTarget};
+use super::uploads::grow_buffer;
+
+/// The squares' shader, pipelines and instances.
+pub(super) struct SquarePass {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    layout: wgpu::PipelineLayout,
+    module: wgpu::ShaderModule,
+    pipelines: HashMap<(wgpu::TextureFormat, u32), wgpu::RenderPipeline>,
+    buffer: Option<wgpu::Buffer>,
+}
+
+impl SquarePass {
+    /// The shader module on `device`, drawing with the renderer's pipeline `layout` (its
+    /// frame uniform); pipelines come with the first frame of a format.
+    pub(super) fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layout: &wgpu::PipelineLayout,
+    ) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(shaders::SQUARE.file_name),
+            source: wgpu::ShaderSource::Wgsl(shaders::SQUARE.wgsl.into()),
+        });
+        Self {
+            device: device.clone(),
+            queue: queue.clone(),
+            layout: layout.clone(),
+            module,
+            pipelines: HashMap::new(),
+            buffer: None,
+        }
+    }
+
+    /// Draws the scene's squares into `pass` (the frame's bind group set): makes the
+    /// pipeline of the target on first use and uploads the instances through the queue
+    /// (effective at the submit that runs the pass).
+    pub(super) fn draw(
+        &mut self,
+        pass: &mut wgpu::RenderPass<'_>,
+        scene: &Scene,
+        format: wgpu::TextureFormat,
+        sample_count: u32,
+    ) {
+        if scene.squares.is_empty() {
+            return;
+        }
+        let key = (format, sample_count);
+        if !self.pipelines.contains_key(&key) {
+            let pipeline = self.pipeline(format, sample_count);
+            self.pipelines.insert(key, pipeline);
+        }
+        let mut bytes = Vec::with_capacity(scene.squares.len() * 64);
+        for s in &scene.squares {
+            let c = s.centre_in_world_m;
+            let (u, v) = (s.half_u_in_world_m, s.half_v_in_world_m);
+            push_f32s(&mut bytes, &[to_f32(c.x), to_f32(c.y), to_f32(c.z), 1.0]);
+            push_f32s(&mut bytes, &[to_f32(u.x), to_f32(u.y), to_f32(u.z), 0.0]);
+            push_f32s(&mut bytes, &[to_f32(v.x), to_f32(v.y), to_f32(v.z), 0.0]);
+            push_f32s(&mut bytes, &s.color.to_linear());
+        }
+        let buffer = grow_buffer(
+            &self.device,
+            &mut self.buffer,
+            bytes.len() as u64,
+            wgpu::BufferUsages::VERTEX,
+            "squares",
+        );
+        self.queue.write_buffer(buffer, 0, &bytes);
+        if let Some(pipeline) = self.pipelines.get(&key) {
+            pass.set_pipeline(pipeline);
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            let count = u32::try_from(scene.squares.len()).unwrap_or(u32::MAX);
+            pass.draw(0..6, 0..count);
+        }
+    }
+
+    fn pipeline(&self, format: wgpu::TextureFormat, sample_count: u32) -> wgpu::RenderPipeline {
+        let buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: SQUARE_BYTES,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &wgpu::vertex_attr_array![
+                0 => Float32x4, 1 => Float32x4, 2 => Float32x4, 3 => Float32x4
+            ],
+        })];
+        let target = PipelineTarget {
+            device: &self.device,
+            layout: &self.layout,
+            format,
+            sample_count,
+        };
+        target.create(&PipelineKind {
+            label: "squares",
+            module: &self.module,
+            buffers: &buffers,
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            cull_mode: None,
+            blend: Some(GHOST_BLEND),
+            depth_write: true,
+        })
+    }
+}
