@@ -1,17 +1,7 @@
 // Lit mesh instances: Lambert + ambient + a small Blinn-Phong highlight, lit on both sides.
 // Used by the opaque pipeline and, with blending and no depth writes, by the ghost pipeline.
 
-// Per-frame data. Keep in sync with line.wgsl and `FrameUniform` in src/renderer.rs.
-struct Frame {
-    clip_from_world: mat4x4<f32>,
-    eye_in_world: vec4<f32>,
-    // xyz: unit direction towards the light, world frame; w: directional intensity.
-    towards_light_in_world: vec4<f32>,
-    // x: ambient, y: specular intensity, z: shininess, w: 1 to sRGB-encode the output.
-    shading: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> frame: Frame;
+// `struct Frame`, `frame`, `encode_srgb` and `target_color` are in common/frame.wgsl.
 
 struct VertexIn {
     @location(0) position_in_mesh: vec3<f32>,
@@ -59,13 +49,6 @@ fn vs_main(vertex: VertexIn, instance: InstanceIn) -> VertexOut {
     return out;
 }
 
-fn encode_srgb(linear: vec3<f32>) -> vec3<f32> {
-    let c = clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0));
-    let low = c * 12.92;
-    let high = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
-    return select(high, low, c <= vec3<f32>(0.0031308));
-}
-
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let to_eye = normalize(frame.eye_in_world.xyz - in.position_in_world);
@@ -80,9 +63,6 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let half_way = normalize(to_light + to_eye);
     let lit = select(0.0, 1.0, n_dot_l > 0.0);
     let specular = lit * frame.shading.y * pow(max(dot(n, half_way), 0.0), frame.shading.z);
-    var rgb = in.color.rgb * (frame.shading.x + diffuse) + vec3<f32>(specular);
-    if frame.shading.w > 0.5 {
-        rgb = encode_srgb(rgb);
-    }
-    return vec4<f32>(rgb, in.color.a);
+    let rgb = in.color.rgb * (frame.shading.x + diffuse) + vec3<f32>(specular);
+    return target_color(rgb, in.color.a);
 }

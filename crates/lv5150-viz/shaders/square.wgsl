@@ -2,16 +2,7 @@
 // (two triangles) made from the vertex index: no vertex buffer. The colour is exactly the
 // instance's, whatever the light, so that a legend can name it.
 
-// Per-frame data. Keep in sync with mesh.wgsl and `FrameUniform` in src/renderer.rs.
-struct Frame {
-    clip_from_world: mat4x4<f32>,
-    eye_in_world: vec4<f32>,
-    towards_light_in_world: vec4<f32>,
-    // w: 1 to sRGB-encode the output.
-    shading: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> frame: Frame;
+// `struct Frame`, `frame`, `encode_srgb` and `target_color` are in common/frame.wgsl.
 
 struct InstanceIn {
     // xyz: the square's centre, world frame (m).
@@ -49,18 +40,7 @@ fn vs_main(@builtin(vertex_index) vertex: u32, instance: InstanceIn) -> VertexOu
     return out;
 }
 
-fn encode_srgb(linear: vec3<f32>) -> vec3<f32> {
-    let c = clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0));
-    let low = c * 12.92;
-    let high = 1.055 * pow(c, vec3<f32>(1.0 / 2.4)) - 0.055;
-    return select(high, low, c <= vec3<f32>(0.0031308));
-}
-
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    var rgb = in.color.rgb;
-    if frame.shading.w > 0.5 {
-        rgb = encode_srgb(rgb);
-    }
-    return vec4<f32>(rgb, in.color.a);
+    return target_color(in.color.rgb, in.color.a);
 }

@@ -1,30 +1,44 @@
-//! The WGSL sources, embedded from `shaders/*.wgsl`.
+//! The WGSL sources, embedded from `shaders/*.wgsl`, each after the prelude every shader
+//! shares, `shaders/common/frame.wgsl` (the per-frame uniform and the colour written to the
+//! target): WGSL has no includes, so the text is joined here, once, at compile time.
 
 /// A named WGSL shader source.
 #[derive(Clone, Copy, Debug)]
 pub struct ShaderSource {
     /// File name under the crate's `shaders/` folder.
     pub file_name: &'static str,
-    /// The WGSL text.
+    /// The WGSL text: [`PRELUDE`], then the file's.
     pub wgsl: &'static str,
 }
+
+/// What every shader starts with: `shaders/common/frame.wgsl`.
+pub const PRELUDE: &str = include_str!("../shaders/common/frame.wgsl");
 
 /// Lit mesh instances (opaque and translucent pipelines).
 pub const MESH: ShaderSource = ShaderSource {
     file_name: "mesh.wgsl",
-    wgsl: include_str!("../shaders/mesh.wgsl"),
+    wgsl: concat!(
+        include_str!("../shaders/common/frame.wgsl"),
+        include_str!("../shaders/mesh.wgsl")
+    ),
 };
 
 /// Unlit line segments.
 pub const LINE: ShaderSource = ShaderSource {
     file_name: "line.wgsl",
-    wgsl: include_str!("../shaders/line.wgsl"),
+    wgsl: concat!(
+        include_str!("../shaders/common/frame.wgsl"),
+        include_str!("../shaders/line.wgsl")
+    ),
 };
 
 /// Unlit flat squares (a reachability map's voxels).
 pub const SQUARE: ShaderSource = ShaderSource {
     file_name: "square.wgsl",
-    wgsl: include_str!("../shaders/square.wgsl"),
+    wgsl: concat!(
+        include_str!("../shaders/common/frame.wgsl"),
+        include_str!("../shaders/square.wgsl")
+    ),
 };
 
 /// Every shader the renderer uses; the validation test checks that this matches the folder.

@@ -35,8 +35,15 @@ fn every_shader_file_is_embedded() {
         .collect();
     assert_eq!(on_disk, embedded, "shaders/ and shaders::ALL disagree");
     for shader in shaders::ALL {
+        let prelude = std::fs::read_to_string(dir.join("common/frame.wgsl")).unwrap();
+        assert_eq!(prelude, shaders::PRELUDE, "common/frame.wgsl is stale");
         let text = std::fs::read_to_string(dir.join(shader.file_name)).unwrap();
-        assert_eq!(text, shader.wgsl, "{} is stale", shader.file_name);
+        assert_eq!(
+            prelude + &text,
+            shader.wgsl,
+            "{} is stale",
+            shader.file_name
+        );
     }
 }
 
@@ -86,7 +93,7 @@ fn validation_catches_a_broken_shader() {
     // The check above is only worth something if it can fail.
     let broken = shaders::MESH
         .wgsl
-        .replace("return vec4<f32>(rgb, in.color.a);", "return rgb;");
+        .replace("return target_color(rgb, in.color.a);", "return rgb;");
     assert_ne!(broken, shaders::MESH.wgsl);
     assert!(validate("broken mesh.wgsl", &broken).is_err());
     assert!(validate("garbage.wgsl", "fn main( {").is_err());
