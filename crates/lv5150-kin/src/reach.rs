@@ -132,6 +132,19 @@ impl ReachGrid {
     pub fn pitch(&self, k: usize) -> f64 {
         -PI + (k as f64 + 0.5) * (2.0 * PI / self.pitches as f64)
     }
+
+    /// The map of this grid with `fractions` (C order, `z` fastest; as many as voxels, as
+    /// [`Arm::reachability_block`] of the whole grid gives them).
+    #[must_use]
+    pub fn with_fractions(&self, fractions: Vec<f32>) -> ReachabilityMap {
+        ReachabilityMap {
+            fractions,
+            shape: self.shape,
+            origin: self.origin,
+            resolution: self.resolution,
+            pitches: self.pitches,
+        }
+    }
 }
 
 /// The fractions of a grid's voxels, C order (`z` fastest).
@@ -225,13 +238,7 @@ impl Arm {
         let (lower, upper) = bounds.unwrap_or_else(|| self.reach_bounds());
         let grid = ReachGrid::new(lower, upper, resolution, pitches, check_collisions)?;
         let fractions = self.block_with(&grid, [0; 3], grid.shape, &|_| {}, lanes)?;
-        Ok(ReachabilityMap {
-            fractions,
-            shape: grid.shape,
-            origin: grid.origin,
-            resolution: grid.resolution,
-            pitches: grid.pitches,
-        })
+        Ok(grid.with_fractions(fractions))
     }
 
     /// The fractions of the block of `size` voxels from voxel `start` of `grid`, C order

@@ -132,13 +132,7 @@ fn compute_map(arm: &Arm, args: &ReachArgs) -> Result<ReachabilityMap, AppError>
         .reachability_block(&grid, [0; 3], grid.shape, &|n| bar.inc(n as u64))
         .map_err(|e| invalid_resolution(e.to_string()))?;
     bar.finish_and_clear();
-    Ok(ReachabilityMap {
-        fractions,
-        shape: grid.shape,
-        origin: grid.origin,
-        resolution: grid.resolution,
-        pitches: grid.pitches,
-    })
+    Ok(grid.with_fractions(fractions))
 }
 
 /// The colour of a fraction: dark blue (few angles) through teal to yellow (all), as

@@ -60,13 +60,7 @@ impl Incremental {
     #[must_use]
     pub fn finish(mut self) -> ReachabilityMap {
         self.fractions.resize(self.grid.len(), 0.0);
-        ReachabilityMap {
-            fractions: self.fractions,
-            shape: self.grid.shape,
-            origin: self.grid.origin,
-            resolution: self.grid.resolution,
-            pitches: self.grid.pitches,
-        }
+        self.grid.with_fractions(self.fractions)
     }
 }
 
