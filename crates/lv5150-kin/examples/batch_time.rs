@@ -1,7 +1,6 @@
 //! A fixed amount of batch work on one thread, for `perf stat -e cycles:u` (cycles of this
 //! process only, so that two builds compare on a loaded machine): `fk` or `ik` batches of
-//! 10,000 Lab-Volt poses, `reps` times, on the `sse2` (baseline) or the detected SIMD build;
-//! `fkscalar`: `fk_matrix` of the same 10,000 configurations one at a time.
+//! 10,000 Lab-Volt poses, `reps` times, on the `sse2` (baseline) or the detected SIMD build.
 //! `cargo run --release -p lv5150-kin --example batch_time -- ik avx2 50`
 
 #![allow(
@@ -47,11 +46,7 @@ fn main() {
     let start = Instant::now();
     pool.install(|| {
         for _ in 0..reps {
-            if phase == "fkscalar" {
-                for r in q.chunks_exact(5) {
-                    black_box(arm.fk_matrix(&Joints::from_column_slice(black_box(r))));
-                }
-            } else if phase == "fk" {
+            if phase == "fk" {
                 arm.fk_batch(black_box(&q), &mut poses).unwrap();
             } else {
                 let home = arm.home();

@@ -7,47 +7,20 @@ use nalgebra::{
 
 use crate::Joints;
 use crate::arm::Arm;
-use crate::batch::lanes::Lane;
 
-/// Cosine and sine of the angles the closed form needs: θ1, θ2, θ2+θ3, θ2+θ3+θ4, θ5; of one
-/// configuration (`f64`) or of four on SIMD lanes (the batch kernels).
+/// Cosine and sine of the angles the closed form needs: θ1, θ2, θ2+θ3, θ2+θ3+θ4, θ5.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Trig<L = f64> {
-    pub c1: L,
-    pub s1: L,
-    pub c2: L,
-    pub s2: L,
-    pub c23: L,
-    pub s23: L,
-    pub c234: L,
-    pub s234: L,
-    pub c5: L,
-    pub s5: L,
-}
-
-impl<L: Lane> Trig<L> {
-    /// From the sines and cosines of θ1 … θ5 (the sums by the angle-addition formulas).
-    #[allow(
-        clippy::inline_always,
-        reason = "inlined into the batch kernels' AVX2 build"
-    )]
-    #[inline(always)]
-    pub(crate) fn from_sin_cos(s: [L; 5], c: [L; 5]) -> Trig<L> {
-        let c23 = c[1] * c[2] - s[1] * s[2];
-        let s23 = s[1] * c[2] + c[1] * s[2];
-        Trig {
-            c1: c[0],
-            s1: s[0],
-            c2: c[1],
-            s2: s[1],
-            c23,
-            s23,
-            c234: c23 * c[3] - s23 * s[3],
-            s234: s23 * c[3] + c23 * s[3],
-            c5: c[4],
-            s5: s[4],
-        }
-    }
+pub(crate) struct Trig {
+    pub c1: f64,
+    pub s1: f64,
+    pub c2: f64,
+    pub s2: f64,
+    pub c23: f64,
+    pub s23: f64,
+    pub c234: f64,
+    pub s234: f64,
+    pub c5: f64,
+    pub s5: f64,
 }
 
 impl Trig {
@@ -55,20 +28,34 @@ impl Trig {
     pub(crate) fn from_thetas(t: &[f64; 5]) -> Trig {
         // The branch-free polynomial of the batch kernels (within two ulps of libm's), so
         // that a batch row equals the one-pose FK to the bit.
-        let sc = t.map(crate::batch::lanes::sin_cos);
-        Trig::from_sin_cos(sc.map(|v| v.0), sc.map(|v| v.1))
+        let sc = crate::batch::lanes::sin_cos;
+        let (s1, c1) = sc(t[0]);
+        let (s2, c2) = sc(t[1]);
+        let (s3, c3) = sc(t[2]);
+        let (s4, c4) = sc(t[3]);
+        let (s5, c5) = sc(t[4]);
+        let c23 = c2 * c3 - s2 * s3;
+        let s23 = s2 * c3 + c2 * s3;
+        Trig {
+            c1,
+            s1,
+            c2,
+            s2,
+            c23,
+            s23,
+            c234: c23 * c4 - s23 * s4,
+            s234: s23 * c4 + c23 * s4,
+            c5,
+            s5,
+        }
     }
 }
 
-/// Rotation (rows; columns n, o, a) and tool point of DH frame 5 in the DH base frame, for
-/// `dh = [d1, a1, a2, a3, a4, d5]`: equations (8)–(18) of the paper, extended by `d1`, `a1`
-/// and `a4`. One formula for the scalar FK and the batch kernels' lanes.
-#[allow(
-    clippy::inline_always,
-    reason = "inlined into the batch kernels' AVX2 build"
-)]
-#[inline(always)]
-pub(crate) fn flange_terms<L: Lane>(dh: &[L; 6], t: &Trig<L>) -> ([[L; 3]; 3], [L; 3]) {
+/// Rotation matrix (columns n, o, a) and tool point of DH frame 5 in the DH base frame:
+/// equations (8)–(18) of the paper, extended by `d1`, `a1` and `a4`.
+#[inline]
+pub(crate) fn flange_from_trig(arm: &Arm, t: &Trig) -> (Matrix3<f64>, Vector3<f64>) {
+    let dh = arm.dh();
     let Trig {
         c1,
         s1,
@@ -81,31 +68,15 @@ pub(crate) fn flange_terms<L: Lane>(dh: &[L; 6], t: &Trig<L>) -> ([[L; 3]; 3], [
         c5,
         s5,
     } = *t;
-    let [d1, a1, a2, a3, a4, d5] = *dh;
-    let radial = a1 + a2 * c2 + a3 * c23 + a4 * c234 + d5 * s234;
-    let height = d1 + a2 * s2 + a3 * s23 + a4 * s234 - d5 * c234;
-    let r = [
-        [
-            c1 * c5 * c234 + s1 * s5,
-            s1 * c5 - c1 * s5 * c234,
-            c1 * s234,
-        ],
-        [
-            s1 * c5 * c234 - c1 * s5,
-            -(s1 * s5 * c234) - c1 * c5,
-            s1 * s234,
-        ],
-        [c5 * s234, -(s5 * s234), -c234],
-    ];
-    (r, [c1 * radial, s1 * radial, height])
-}
-
-/// [`flange_terms`] of one configuration as nalgebra types.
-#[inline]
-pub(crate) fn flange_from_trig(arm: &Arm, t: &Trig) -> (Matrix3<f64>, Vector3<f64>) {
-    let dh = arm.dh();
-    let (r, p) = flange_terms(&[dh.d1, dh.a1, dh.a2, dh.a3, dh.a4, dh.d5], t);
-    (Matrix3::from_fn(|i, j| r[i][j]), Vector3::from(p))
+    let radial = dh.a1 + dh.a2 * c2 + dh.a3 * c23 + dh.a4 * c234 + dh.d5 * s234;
+    let height = dh.d1 + dh.a2 * s2 + dh.a3 * s23 + dh.a4 * s234 - dh.d5 * c234;
+    #[rustfmt::skip]
+    let r = Matrix3::new(
+        c1 * c5 * c234 + s1 * s5, s1 * c5 - c1 * s5 * c234, c1 * s234,
+        s1 * c5 * c234 - c1 * s5, -s1 * s5 * c234 - c1 * c5, s1 * s234,
+        c5 * s234,                -s5 * s234,                -c234,
+    );
+    (r, Vector3::new(c1 * radial, s1 * radial, height))
 }
 
 /// The DH transform `Rz(θ)·Tz(d)·Tx(a)·Rx(α)` with `cos α`, `sin α` given.

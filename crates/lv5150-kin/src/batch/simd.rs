@@ -21,7 +21,6 @@ use super::dispatch::{self, Kernel};
 use super::lanes::{MAX_ANGLE, sin_cos_poly};
 use super::{JOINTS_LEN, POSE_LEN};
 use crate::arm::Arm;
-use crate::fk::{Trig, flange_terms};
 
 /// Rows a vector holds.
 pub(crate) const LANES: usize = 4;
@@ -67,12 +66,53 @@ fn mat_vec(a: &M3, v: &V3) -> V3 {
 }
 
 /// [`crate::fk::Trig`] on lanes.
-pub(super) type TrigLanes = Trig<F64x4>;
+#[derive(Clone, Copy)]
+pub(super) struct TrigLanes {
+    pub c1: F64x4,
+    pub s1: F64x4,
+    pub c2: F64x4,
+    pub s2: F64x4,
+    pub c23: F64x4,
+    pub s23: F64x4,
+    pub c234: F64x4,
+    pub s234: F64x4,
+    pub c5: F64x4,
+    pub s5: F64x4,
+}
 
-/// `crate::fk::flange_terms` on lanes; `dh` is `[d1, a1, a2, a3, a4, d5]` splatted.
+/// `crate::fk::flange_from_trig` on lanes, the same operations in the same order; `dh` is
+/// `[d1, a1, a2, a3, a4, d5]` splatted.
 #[inline(always)]
 pub(super) fn flange_lanes(dh: &[F64x4; 6], t: &TrigLanes) -> (M3, V3) {
-    flange_terms(dh, t)
+    let TrigLanes {
+        c1,
+        s1,
+        c2,
+        s2,
+        c23,
+        s23,
+        c234,
+        s234,
+        c5,
+        s5,
+    } = *t;
+    let [d1, a1, a2, a3, a4, d5] = *dh;
+    let radial = a1 + a2 * c2 + a3 * c23 + a4 * c234 + d5 * s234;
+    let height = d1 + a2 * s2 + a3 * s23 + a4 * s234 - d5 * c234;
+    let r: M3 = [
+        [
+            c1 * c5 * c234 + s1 * s5,
+            s1 * c5 - c1 * s5 * c234,
+            c1 * s234,
+        ],
+        [
+            s1 * c5 * c234 - c1 * s5,
+            -(s1 * s5 * c234) - c1 * c5,
+            s1 * s234,
+        ],
+        [c5 * s234, -(s5 * s234), -c234],
+    ];
+    (r, [c1 * radial, s1 * radial, height])
 }
 
 /// The per-arm constants of the kernel.
@@ -143,8 +183,25 @@ impl<'a> FkKernel<'a> {
         if !th.iter().all(|t| t.abs().simd_le(limit).all()) {
             return false;
         }
-        let sc = th.map(sin_cos_poly);
-        let trig = Trig::from_sin_cos(sc.map(|v| v.0), sc.map(|v| v.1));
+        let (s1, c1) = sin_cos_poly(th[0]);
+        let (s2, c2) = sin_cos_poly(th[1]);
+        let (s3, c3) = sin_cos_poly(th[2]);
+        let (s4, c4) = sin_cos_poly(th[3]);
+        let (s5, c5) = sin_cos_poly(th[4]);
+        let c23 = c2 * c3 - s2 * s3;
+        let s23 = s2 * c3 + c2 * s3;
+        let trig = TrigLanes {
+            c1,
+            s1,
+            c2,
+            s2,
+            c23,
+            s23,
+            c234: c23 * c4 - s23 * s4,
+            s234: s23 * c4 + c23 * s4,
+            c5,
+            s5,
+        };
         let (mut r, mut p) = flange_lanes(&self.dh, &trig);
         if let Some(m) = &self.mount {
             let mp = mat_vec(&m.r, &p);
