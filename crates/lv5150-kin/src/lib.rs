@@ -15,6 +15,7 @@ pub mod mesh_file;
 pub mod paper;
 mod pose;
 mod reach;
+mod tracker;
 mod trajectory;
 #[cfg(feature = "urdf")]
 pub mod urdf;
@@ -41,6 +42,7 @@ pub use ik::{
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use reach::{MAX_PITCHES, MAX_VOXELS, ReachGrid, ReachabilityMap};
+pub use tracker::{HoldReason, TrackState, TrackStatus, TrackStep, Tracker, TrackerOptions};
 pub use trajectory::{
     COLLISION_STEP_RAD, CartesianOptions, MAX_SAMPLES, Profile, Sample, Trajectory,
 };

@@ -30,7 +30,7 @@ pub trait Target {
     fn to_frame(&self) -> Result<IsometryMatrix3<f64>, IkError>;
 }
 
-fn check_position(p: &Vector3<f64>) -> Result<(), IkError> {
+pub(crate) fn check_position(p: &Vector3<f64>) -> Result<(), IkError> {
     for (i, v) in p.iter().enumerate() {
         if !v.is_finite() || v.abs() > MAX_COORDINATE {
             return Err(IkError::InvalidPose {

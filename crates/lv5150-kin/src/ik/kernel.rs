@@ -60,7 +60,7 @@ pub(super) fn reduce(v: f64, period: f64, current: f64, lo: f64, hi: f64) -> (f6
 /// Angle of the rotation between two rotation matrices, precise for small angles:
 /// `‖R1 − R2‖_F = 2√2·sin(θ/2)`.
 #[inline]
-pub(super) fn rotation_angle(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
+pub(crate) fn rotation_angle(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
     let x = (a - b).norm() * (0.5 * FRAC_1_SQRT_2);
     if x < 1e-3 {
         // 2·asin(x) = 2x + x³/3 + O(x⁵): relative error below 1e-13 here, and no libm call.
@@ -123,7 +123,7 @@ impl Arm {
     /// From the tool point when it is clear of the base axis; otherwise from whichever of the
     /// wrist point and the approach vector is the better conditioned; when all lie on the
     /// axis θ1 is free and the current θ1 is kept (the flag says so).
-    pub(super) fn facing(
+    pub(crate) fn facing(
         &self,
         r: &Matrix3<f64>,
         p: &Vector3<f64>,

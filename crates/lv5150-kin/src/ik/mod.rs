@@ -20,7 +20,7 @@ pub use candidate::{
     Branch, Candidate, CandidateStatus, Candidates, CollidingPair, Elbow, IkOptions, Shoulder,
     Sign, Solution,
 };
-pub(crate) use kernel::{Mode, check_current};
+pub(crate) use kernel::{Mode, check_current, rotation_angle};
 
 /// A candidate is a solution when FK of its joints reproduces the target position within this
 /// distance (m).

@@ -24,5 +24,6 @@ mod reach;
 mod regressions;
 mod rounded_targets;
 mod singular;
+mod tracker;
 mod trajectory;
 mod urdf;
