@@ -238,8 +238,9 @@ impl Tracker {
         Some((mine, false))
     }
 
-    /// The last command again, at rest.
-    fn hold(&mut self, arm: &Arm, reason: HoldReason) -> TrackStep {
+    /// A tick without a usable target (a dropped packet, a bad row of a file): the last
+    /// command again, at rest, with the reason in the status.
+    pub fn hold(&mut self, arm: &Arm, reason: HoldReason) -> TrackStep {
         self.velocity = Joints::zeros();
         TrackStep {
             q: self.q,

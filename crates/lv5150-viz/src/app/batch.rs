@@ -63,7 +63,7 @@ pub struct BatchSummary {
     pub invalid: usize,
 }
 
-mod bounded;
+pub(crate) mod bounded;
 
 use bounded::{BoundedReader, RecordTooLong, too_long};
 

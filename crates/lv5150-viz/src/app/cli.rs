@@ -49,6 +49,9 @@ pub enum Command {
     Torque(super::torque::TorqueArgs),
     /// Reachability map: where the gripper gets to, and at how many approach angles.
     Reach(super::reach::ReachArgs),
+    /// Teleoperation: a stream of targets (CSV, one a tick) through the tracker, one joint
+    /// command a row within the joint speeds, never jumping.
+    Track(super::track::TrackArgs),
 }
 
 /// `lv5150 render`.
@@ -180,6 +183,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
         Some(Command::Ik(args)) => run_ik(&args, out),
         Some(Command::Torque(args)) => super::torque::run(&args, out),
         Some(Command::Reach(args)) => super::reach::run_reach(&args, out),
+        Some(Command::Track(args)) => super::track::run_track(&args, out),
     }
 }
 

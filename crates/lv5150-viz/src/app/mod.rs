@@ -54,6 +54,8 @@ pub mod robot_args;
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod torque;
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
+pub mod track;
+#[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod window;
 
 pub use error::AppError;

@@ -21,5 +21,6 @@ mod reach_overlay;
 mod robots;
 mod robots_cli;
 mod torque_panel;
+mod track_cli;
 mod ui_image;
 mod viewer;

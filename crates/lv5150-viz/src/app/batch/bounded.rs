@@ -6,7 +6,7 @@ use super::{MAX_RECORD_BYTES, READ_BUFFER_BYTES};
 
 /// Why the reader stopped: a record beyond [`MAX_RECORD_BYTES`].
 #[derive(Debug)]
-pub(super) struct RecordTooLong;
+pub(crate) struct RecordTooLong;
 
 impl std::fmt::Display for RecordTooLong {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -19,17 +19,17 @@ impl std::error::Error for RecordTooLong {}
 /// The input under the CSV reader: counts the bytes it delivers, refuses to deliver more than
 /// a record's bound past the start of the record being read, and keeps the last chunk so
 /// the byte ending a record can be looked at (for its line number).
-pub(super) struct BoundedReader<R> {
+pub(crate) struct BoundedReader<R> {
     inner: R,
     delivered: u64,
-    pub(super) record_start: u64,
+    pub(crate) record_start: u64,
     chunk: Vec<u8>,
     chunk_start: u64,
     before_chunk: Option<u8>,
 }
 
 impl<R: Read> BoundedReader<R> {
-    pub(super) fn new(inner: R) -> Self {
+    pub(crate) fn new(inner: R) -> Self {
         Self {
             inner,
             delivered: 0,
