@@ -36,7 +36,6 @@ use self::offer::{Context, Offer, clamp_to_limits, continuous, same_arm};
 use crate::Joints;
 use crate::arm::{Arm, JointSet};
 use crate::error::{IkError, ModelError};
-use crate::fk::to_isometry;
 use crate::ik::{
     Branch, Mode, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, check_current,
     rotation_angle,
@@ -170,6 +169,9 @@ impl Tracker {
         let dt = dt.min(self.options.max_dt);
         let context = Context {
             arm,
+            original: target,
+            turned: angle,
+            position_only,
             prev: &self.q,
             branch: self.branch,
             transition: self.transition,
@@ -179,7 +181,6 @@ impl Tracker {
         else {
             return self.hold(arm, HoldReason::NoSolution);
         };
-        let offer = refine_on_chain(arm, target, offer, &self.q, position_only);
         let (q, velocity, rate_limited) =
             rate::step_towards(arm, &self.options, &self.q, &self.velocity, &offer.q, dt);
         if changed {
@@ -213,21 +214,25 @@ impl Tracker {
         position_only: bool,
     ) -> Option<(Offer, bool)> {
         let (mine, nearest) = match (mine, nearest) {
-            (Some(m), Some(n)) if !self.transition => (m, n),
-            (Some(m), _) => {
+            (Some(m), Some(n)) => (m, n),
+            (Some(m), None) => {
                 self.pending = 0;
                 return Some((m, false));
             }
             (None, n) => return n.map(|n| (n, !same_arm(n.branch, self.branch))),
         };
-        let exact = mine.clamped == 0.0 && mine.at_limits.is_empty();
-        if exact {
+        // Staying needs far more motion than an exact solution elsewhere (not while on the
+        // way to a branch just chosen, which would undo it).
+        if !self.transition && mine.displacement > nearest.displacement + self.options.switch_margin
+        {
             self.pending = 0;
-            let far = mine.displacement > nearest.displacement + self.options.switch_margin;
-            return Some(if far { (nearest, true) } else { (mine, false) });
+            return Some((nearest, true));
         }
-        let reached = arm.fk_dh_frame(&mine.q);
-        let (dp, dr) = errors(arm, target, &reached);
+        if mine.clamped == 0.0 && mine.at_limits.is_empty() {
+            self.pending = 0;
+            return Some((mine, false));
+        }
+        let (dp, dr) = errors(arm, target, &arm.fk_frame(&mine.q));
         let misses =
             dp > self.options.switch_distance || (!position_only && dr > self.options.switch_angle);
         self.pending = if misses { self.pending + 1 } else { 0 };
@@ -303,45 +308,6 @@ fn branch_of(arm: &Arm, q: &Joints) -> Branch {
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .map_or(Branch::of_index(0), |(_, b)| b)
-}
-
-/// For an arm whose FK is a file's chain: the family's goal made exact on the chain when the
-/// chain reaches the target (else its position, with the nearest orientation).
-fn refine_on_chain(
-    arm: &Arm,
-    target: &IsometryMatrix3<f64>,
-    offer: Offer,
-    prev: &Joints,
-    position_only: bool,
-) -> Offer {
-    let Some(chain) = arm.refined() else {
-        return offer;
-    };
-    if offer.clamped > 0.0 || !offer.at_limits.is_empty() {
-        return offer;
-    }
-    let goal = to_isometry(target);
-    let (q, dp, dr) = if position_only {
-        chain.refine_position_first(&goal, &offer.q)
-    } else {
-        match chain.refine(&goal, &offer.q) {
-            (q, dp, dr) if dp <= REFINED_TOLERANCE && dr <= REFINED_TOLERANCE => (q, dp, dr),
-            _ => chain.refine_position_first(&goal, &offer.q),
-        }
-    };
-    if dp > REFINED_TOLERANCE {
-        return offer;
-    }
-    let _ = dr;
-    let q = continuous(arm, &q, prev);
-    let (clamped, at_limits) = clamp_to_limits(arm, &q);
-    if !at_limits.is_empty() {
-        return offer;
-    }
-    Offer {
-        q: clamped,
-        ..offer
-    }
 }
 
 /// The status of a goal: its errors by the arm's FK, and its state.

@@ -7,7 +7,11 @@ use nalgebra::{IsometryMatrix3, Matrix5, Translation3, Vector3, Vector6};
 
 use crate::Joints;
 use crate::arm::{Arm, JointSet};
-use crate::ik::{Branch, Candidate, CandidateStatus, Candidates, Mode, Shoulder};
+use crate::fk::to_isometry;
+use crate::ik::{
+    Branch, Candidate, CandidateStatus, Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE,
+    Shoulder,
+};
 
 /// Damped least-squares steps that bring the free joints as close as they can get when others
 /// are held at a limit: a fixed number, so that a tick's work does not depend on the target.
@@ -40,6 +44,12 @@ pub(super) fn same_arm(a: Branch, b: Branch) -> bool {
 /// What the offers of one tick are computed from.
 pub(super) struct Context<'a> {
     pub arm: &'a Arm,
+    /// The target as given (for a refined arm's chain).
+    pub original: &'a IsometryMatrix3<f64>,
+    /// The angle the target's orientation was turned by into the family's plane (rad).
+    pub turned: f64,
+    /// The orientation is free: only the position counts.
+    pub position_only: bool,
     /// The last command.
     pub prev: &'a Joints,
     /// The branch the tracker is on.
@@ -60,29 +70,54 @@ impl Context<'_> {
             .filter(|c| c.status == CandidateStatus::Solution)
             .filter_map(|c| self.offer_of(c, 0.0))
             .min_by(|a, b| a.displacement.total_cmp(&b.displacement));
-        let mine = match self.usable(&all) {
-            Some(c) => self.follow(c, target, 0.0),
+        let mine = match self.usable(&all).and_then(|c| self.follow(c, target, 0.0)) {
+            Some(offer) => Some(offer),
             None if self.out_of_reach(&all) => self.clamped(target),
             None => None,
         };
         (mine, nearest)
     }
 
+    /// The closed form of the family model; for a refined arm, candidates just out of its
+    /// reach keep the joints of the nearest pose, as seeds for the file's chain.
     fn candidates(&self, target: &IsometryMatrix3<f64>, theta1: Option<f64>) -> Candidates {
+        let seeds = self.arm.refined().is_some();
         self.arm
-            .closed_form(target, self.prev, Mode::Choose, false, theta1)
+            .closed_form(target, self.prev, Mode::Choose, seeds, theta1)
     }
 
-    /// The current branch's candidate with joints: exact, within the limits or not.
+    /// The current branch's candidate with joints: exact, within the limits or not; for a
+    /// refined arm also one out of the family's reach by no more than twice the fit.
     fn usable<'c>(&self, all: &'c Candidates) -> Option<&'c Candidate> {
+        let fit = self.arm.urdf_fit().map_or(0.0, |f| f.position_m);
         all.candidates.iter().find(|c| {
             same_arm(c.branch, self.branch)
                 && c.q.is_some()
-                && matches!(
-                    c.status,
-                    CandidateStatus::Solution | CandidateStatus::OutsideLimits { .. }
-                )
+                && match c.status {
+                    CandidateStatus::Solution | CandidateStatus::OutsideLimits { .. } => true,
+                    CandidateStatus::OutOfReach { distance } => {
+                        self.arm.refined().is_some() && distance <= 2.0 * fit + 1e-9
+                    }
+                    _ => false,
+                }
         })
+    }
+
+    /// For a refined arm, `q` made exact on the file's chain: the target itself, or (when
+    /// the chain cannot take its orientation, or it is free) its position with the nearest
+    /// orientation. `None` when the chain does not reach it from `q`.
+    fn on_chain(&self, q: &Joints) -> Option<Joints> {
+        let chain = self.arm.refined()?;
+        let goal = to_isometry(self.original);
+        let (q, dp, _) = if self.position_only || self.turned > PLANE_TOLERANCE {
+            chain.refine_position_first(&goal, q)
+        } else {
+            match chain.refine(&goal, q) {
+                (q, dp, dr) if dp <= REFINED_TOLERANCE && dr <= REFINED_TOLERANCE => (q, dp, dr),
+                _ => chain.refine_position_first(&goal, q),
+            }
+        };
+        (dp <= REFINED_TOLERANCE).then(|| continuous(self.arm, &q, self.prev))
     }
 
     fn out_of_reach(&self, all: &Candidates) -> bool {
@@ -122,6 +157,16 @@ impl Context<'_> {
             q
         } else {
             continuous(self.arm, &q, self.prev)
+        };
+        // A refined arm's chain from the family's joints; where it does not converge, the
+        // family's joints (a fit away) serve, unless they were only a seed out of its reach.
+        let q = match (self.arm.refined(), clamped > 0.0) {
+            (Some(_), false) => match self.on_chain(&q) {
+                Some(exact) => exact,
+                None if matches!(c.status, CandidateStatus::OutOfReach { .. }) => return None,
+                None => q,
+            },
+            _ => q,
         };
         let outside = self.arm.limit_violations(&q);
         let (q, at_limits) = if outside.is_empty() {

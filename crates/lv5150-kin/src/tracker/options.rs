@@ -33,7 +33,7 @@ pub struct TrackerOptions {
     /// tracker moves to another branch (a one-tick glitch never changes branch). Default 3.
     pub branch_patience: u32,
     /// The current branch "fails to serve" when its best command misses the target by more
-    /// than this distance (m)... Default 0.05 m.
+    /// than this distance (m)... Default 0.01 m.
     pub switch_distance: f64,
     /// ... or by more than this angle (rad). Default 0.35 rad (20°).
     pub switch_angle: f64,
@@ -53,7 +53,7 @@ impl TrackerOptions {
             max_acceleration: None,
             max_dt: 0.1,
             branch_patience: 3,
-            switch_distance: 0.05,
+            switch_distance: 0.01,
             switch_angle: 0.35,
             switch_margin: 1.0,
         }

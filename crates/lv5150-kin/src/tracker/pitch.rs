@@ -25,25 +25,34 @@ pub(super) fn position_target(
         Some(m) => m.inverse_transform_point(&(*position).into()).coords,
         None => *position,
     };
-    let ph = p_tool.xy().norm();
-    let (mut c1, mut s1) = if ph > 1e-9 * arm.scale() {
-        (p_tool.x / ph, p_tool.y / ph)
-    } else {
-        (th[0].cos(), th[0].sin())
+    let dh = arm.dh();
+    // The branch's facing direction (θ1): at the point, or behind it for the back shoulder;
+    // on the base axis the last command's.
+    let facing = |p: &Vector3<f64>| {
+        let ph = p.xy().norm();
+        if ph <= 1e-9 * arm.scale() {
+            return (th[0].cos(), th[0].sin());
+        }
+        match shoulder {
+            Shoulder::Front => (p.x / ph, p.y / ph),
+            Shoulder::Back => (-p.x / ph, -p.y / ph),
+        }
     };
-    if shoulder == Shoulder::Back {
-        (c1, s1) = (-c1, -s1);
-    }
     let tool = arm
         .flange_from_tool
         .map_or_else(Vector3::zeros, |t| t.translation.vector);
-    let dh = arm.dh();
     let mut phi = th[1] + th[2] + th[3];
-    // The flange point depends on the pitch through the tool offset: two passes.
-    for _ in 0..2 {
-        let p = p_tool - rotation(arm, c1, s1, phi, th[4]) * tool;
+    // The plane is the flange point's, and with a tool offset the flange point depends on
+    // the facing and the pitch: a few fixed-point passes (the offset is small against the
+    // reach), as `Arm::pose_from_xyzpr` does.
+    let passes = if tool == Vector3::zeros() { 1 } else { 4 };
+    let mut p = p_tool;
+    for _ in 0..passes {
+        let (c1, s1) = facing(&p);
         phi = reachable_pitch(arm, (p.x * c1 + p.y * s1 - dh.a1, p.z - dh.d1), phi);
+        p = p_tool - rotation(arm, c1, s1, phi, th[4]) * tool;
     }
+    let (c1, s1) = facing(&p);
     let r = rotation(arm, c1, s1, phi, th[4]);
     let flange = IsometryMatrix3::from_parts(
         Translation3::from(p_tool - r * tool),
