@@ -14,6 +14,7 @@ mod interrupt;
 mod motion;
 mod parallel;
 mod reach;
+mod tracker;
 mod urdf;
 
 use pyo3::prelude::*;
@@ -26,6 +27,7 @@ fn lv5150_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<arm::PyArm>()?;
     dynamics::register(m)?;
     m.add_class::<candidate::PyCandidate>()?;
+    tracker::register(m)?;
     m.add("IkError", py.get_type::<error::IkError>())?;
     m.add("UnreachableError", py.get_type::<error::UnreachableError>())?;
     m.add("JointLimitError", py.get_type::<error::JointLimitError>())?;

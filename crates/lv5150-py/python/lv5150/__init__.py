@@ -3,8 +3,10 @@
 Forward kinematics, the paper's eight-candidate inverse kinematics with the choice of the
 feasible solution nearest the current configuration, and numpy batch versions that run on all
 cores. Metres and radians throughout; poses are 4x4 homogeneous ``base_from_tool`` matrices.
-``help(lv5150.Arm)`` is the reference; ``lv5150.lerobot.RobotKinematics`` is a drop-in for
-LeRobot's kinematics class (degrees, the gripper passed through, exact solutions).
+``help(lv5150.Arm)`` is the reference; ``lv5150.Tracker`` is the streaming solver of a
+teleoperation loop (bounded steps, any target); ``lv5150.lerobot.RobotKinematics`` is a drop-in
+for LeRobot's kinematics class on it (degrees, the gripper passed through), and
+``lv5150.calibration`` reads LeRobot's calibration files.
 
 >>> import lv5150, numpy as np
 >>> arm = lv5150.Arm.lab_volt_5150()
@@ -21,6 +23,8 @@ from ._lv5150 import (
     JointLimitError,
     ModelError,
     PlanError,
+    Tracker,
+    TrackStatus,
     UnreachableError,
     __version__,
 )
@@ -33,6 +37,8 @@ __all__ = [
     "JointLimitError",
     "ModelError",
     "PlanError",
+    "Tracker",
+    "TrackStatus",
     "UnreachableError",
     "__version__",
 ]

@@ -128,6 +128,34 @@ impl PyArm {
             .map_err(|e| model_error(&e))
     }
 
+    /// The same arm with other joint limits (rad): limits (5, 2) of (lower, upper) rows, one
+    /// per joint (infinite for unlimited). The URDF information and the collision model stay.
+    ///
+    /// Raises:
+    ///     lv5150.ModelError: a row with lower >= upper or NaN, or limits that leave the arm's
+    ///         home outside (the message names the joint). ValueError: a wrong shape.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> wider = arm.with_limits(arm.limits + [[-0.1, 0.1]] * 5)
+    /// >>> bool(np.allclose(wider.limits[1], arm.limits[1] + [-0.1, 0.1])), wider == arm
+    /// (True, False)
+    fn with_limits(&self, limits: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let pairs = limit_pairs(Some(limits))?;
+        let mut arm = self.arm.clone();
+        for (i, (lower, upper)) in pairs.into_iter().enumerate() {
+            arm = arm
+                .with_limits(i, lower, upper)
+                .map_err(|e| model_error(&e))?;
+        }
+        if let Some(model) = self.arm.collision() {
+            arm = arm.with_collision(model.clone());
+        }
+        Ok(PyArm {
+            arm,
+            urdf: self.urdf.clone(),
+        })
+    }
+
     /// The arm described by a URDF file: a chain of the family (base yaw, three parallel
     /// pitch joints, roll), whatever its link lengths, offsets, directions and limits.
     ///
