@@ -1,4 +1,5 @@
-"""The examples of every docstring (the package, `Arm`, `Candidate`, `lv5150.lerobot`) run as
+"""The examples of every docstring (the package, `Arm`, `Candidate`, `Tracker`, `TrackStatus`,
+`lv5150.lerobot`, `lv5150.calibration`) run as
 doctests, so that what `help(lv5150.Arm)` shows is what the code does."""
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import numpy as np
 import pytest
 
 import lv5150
+import lv5150.calibration
 import lv5150.lerobot
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -22,13 +24,35 @@ GLOBS = {
     "LAB_VOLT_URDF": str(ROOT / "assets" / "lv5150" / "lv5150.urdf"),
     "SO101_URDF": str(SO101),
     "RobotKinematics": lv5150.lerobot.RobotKinematics,
+    # lv5150.calibration's names, as its own docstrings use them.
+    **{name: getattr(lv5150.calibration, name) for name in lv5150.calibration.__all__},
 }
+
+
+CLASSES = (
+    lv5150.Arm,
+    lv5150.Candidate,
+    lv5150.Tracker,
+    lv5150.TrackStatus,
+    lv5150.lerobot.RobotKinematics,
+    lv5150.calibration.Calibration,
+    lv5150.calibration.MotorCalibration,
+)
 
 
 def documented() -> Iterator[Tuple[str, object]]:
     yield "lv5150", lv5150
     yield "lv5150.lerobot", lv5150.lerobot
-    for cls in (lv5150.Arm, lv5150.Candidate, lv5150.lerobot.RobotKinematics):
+    yield "lv5150.calibration", lv5150.calibration
+    for fn in (
+        lv5150.calibration.read_calibration,
+        lv5150.calibration.write_calibration,
+        lv5150.calibration.calibration_from_dict,
+        lv5150.calibration.normalize,
+        lv5150.calibration.unnormalize,
+    ):
+        yield f"lv5150.calibration.{fn.__name__}", fn
+    for cls in CLASSES:
         yield cls.__name__, cls
         for name, member in vars(cls).items():
             if not name.startswith("_") and getattr(member, "__doc__", None):
@@ -53,7 +77,7 @@ def test_docstring_examples(name: str, obj: object) -> None:
     assert runner.failures == 0, f"in {name}'s docstring:\n" + "".join(report)
 
 
-@pytest.mark.parametrize("cls", [lv5150.Arm, lv5150.Candidate, lv5150.lerobot.RobotKinematics])
+@pytest.mark.parametrize("cls", CLASSES)
 def test_every_public_member_has_a_docstring_with_an_example(cls: type) -> None:
     missing = []
     for name in public_members(cls):

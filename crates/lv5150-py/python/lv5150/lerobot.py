@@ -1,4 +1,4 @@
-"""A drop-in for LeRobot's ``lerobot.model.kinematics.RobotKinematics``, on lv5150's exact IK.
+"""A drop-in for LeRobot's ``lerobot.model.kinematics.RobotKinematics``, on lv5150's tracker.
 
 Change one import line::
 
@@ -7,37 +7,43 @@ Change one import line::
 
 The constructor and the methods keep LeRobot's names, argument order and conventions: joint
 values in **degrees**, poses as 4x4 homogeneous matrices in **metres** in the URDF's root frame
-(``world_from_tool``), values past the arm's joints (the gripper) passed through. What differs
-is what a call does: one ``inverse_kinematics`` call is the exact solution nearest the current
-configuration (a closed form, a few microseconds), not one step of an iterative solver, so a
-teleoperation loop reaches the target on every tick.
+(``world_from_tool``), values past the arm's joints (the gripper) passed through.
 
-Semantics of :meth:`RobotKinematics.inverse_kinematics`:
+What differs is what ``inverse_kinematics`` is: one tick of a :class:`lv5150.Tracker`, the
+core's streaming solver, one per instance. A teleoperation loop calls it once a tick with the
+controller's target; each call returns the next joint command:
 
-* a pose the arm can take: the exact solution nearest ``current_joint_pos``;
-* an orientation a 5-DOF arm cannot take: replaced by the nearest one it can (the approach
-  turned into the arm's vertical plane, ``Arm.ik_nearest``); the position is kept. Where the
-  core's nearest reachable pose needs a branch outside the joint limits, the orientations
-  of the core's other candidates and of the current configuration are searched from, and the
-  result nearest the target's orientation is chosen;
-* ``orientation_weight=0``: position only; the tool keeps the current orientation where the
-  arm can, else the current pitch and roll (``Arm.fk_xyzpr``, in the arm's plane), else the
-  pitch nearest the current one that reaches the position (bisected to about 1e-6 rad) with
-  the roll nearest the current one on a 90-degree grid;
-* a position out of reach (or reachable only outside the joint limits) never raises: the tool
-  goes as far as it can along the straight line from where it is towards the target (to
-  1/4096 of its length, on a 20-degree pitch grid), and the class says so once, through
-  :mod:`warnings` (``RuntimeWarning``) and, on every such call, the ``lv5150.lerobot``
-  logger (INFO).
+* a target the arm can take, moving slowly: the exact solution (the tool on the target to
+  1e-10 by the file's FK), on the branch the arm is on;
+* an orientation a 5-DOF arm cannot take: projected onto the nearest one it can take at that
+  position (closed form); a position out of reach: the nearest reachable point; joint limits
+  held. Never an exception for a finite target; a NaN target holds the last command;
+* every joint moves at most ``max_velocity * dt`` a call (the URDF's ``<limit velocity>``
+  unless given), so a one-tick glitch of the target moves the arm by one bounded step, and a
+  change of branch happens at joint speed, never as a jump;
+* fixed work a call: a few microseconds in the core, about 10 in all from Python.
 
-``position_weight`` is accepted for compatibility and has no effect (the solution is exact);
-``orientation_weight`` only matters as zero (position only) or not.
+``current_joint_pos`` seeds the tracker on the first call, and again whenever it jumps from the
+previous call's by more than ``resync_deg`` on a joint (the arm was moved, or the class is used
+for one-off solves); otherwise the tracker continues from its own last command, so a servo that
+lags behind its commands (LeRobot's ``InverseKinematicsEEToJoints`` passes the measured joints
+by default) neither slows the command down nor makes it jump. For a one-off exact solve use
+``kin.arm.ik``.
+
+The time step of a call is ``dt`` (or ``1 / fps``) when given to the constructor; else the time
+measured since the previous call, clamped to [1 ms, 100 ms] (the first call: 1/30 s).
+
+Logging: the ``lv5150.lerobot`` logger says when the state changes (INFO: "out of reach:
+clamped by 12.3 mm", "at a joint limit: elbow_flex", "in reach again", a change of branch;
+WARNING: a target refused, the last command held), not once a tick. ``kin.status`` is the last
+call's :class:`lv5150.TrackStatus`.
+
+``position_weight`` is accepted for compatibility and has no effect; ``orientation_weight=0``
+means position only (the orientation free), any other value the full pose.
 
 No dependency on lerobot or placo: only lv5150 and numpy. Every kinematic computation is the
-core's (``Arm.ik``, ``Arm.ik_nearest``, ``Arm.ik_candidates(_batch)``, ``Arm.fk``,
-``Arm.fk_xyzpr``, ``Arm.pose_from_xyzpr``, ``Arm.jacobian``); this module converts units and
-chooses among the core's results. The searches of the fallbacks cost milliseconds where the
-exact solve costs microseconds.
+core's (``Tracker.step``, ``Tracker.step_position``, ``Arm.fk``, ``Arm.jacobian``); this module
+converts units.
 """
 
 from __future__ import annotations
@@ -45,44 +51,30 @@ from __future__ import annotations
 import logging
 import math
 import os
-import warnings
-from typing import Callable, Dict, Iterator, List, Optional, Sequence, Tuple, Union
+import time
+from typing import TYPE_CHECKING, Dict, List, Optional, Sequence, Union
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ._lv5150 import Arm, IkError, UnreachableError
+from ._lv5150 import Arm, Tracker, TrackStatus
 
-_OUT_OF_REACH = Arm.CANDIDATE_STATUSES.index("out_of_reach")
+if TYPE_CHECKING:
+    from .calibration import Calibration
 
 __all__ = ["RobotKinematics"]
 
 _LOG = logging.getLogger("lv5150.lerobot")
 
-# Below this FK position error (m) a configuration reaches the target position.
-_POSITION_TOLERANCE = 1e-9
-# Refinements of the orientation for a tool frame off the roll axis (each shrinks the error
-# by the ratio of the offset to the reach, a few per cent).
-_REFINEMENTS = 12
-# The pitch search of position-only IK: grid step and extent (rad), then bisection steps.
-_PITCH_STEP = math.radians(10.0)
-_PITCH_SPAN = math.pi
-# Out of reach by more than this (m, well above a URDF fit error): no search there.
-_REACH_MARGIN = 2e-3
-# Grid points a batch call of the core tests at once.
-_CHUNK = 16
-_ROLL_STEP = math.pi / 2
-_BISECTIONS = 24
-# Bisection steps along the line to an unreachable target (1/4096 of its length).
-_SEGMENT_BISECTIONS = 12
-# The coarser pitch grid of those steps (with the current roll and its half turn only).
-_COARSE_PITCH_STEP = math.radians(20.0)
-
-_Solver = Callable[[NDArray[np.float64], NDArray[np.float64]], Optional[NDArray[np.float64]]]
+# The clamp of a measured time step (s), and the first call's step.
+_MIN_DT = 1e-3
+_MAX_DT = 0.1
+_FIRST_DT = 1.0 / 30.0
 
 
 class RobotKinematics:
-    """Forward and inverse kinematics of a 5-DOF arm from its URDF, with LeRobot's interface.
+    """Forward kinematics and a streaming inverse of a 5-DOF arm from its URDF, with LeRobot's
+    interface.
 
     Args:
         urdf_path: the URDF file (``str`` or path-like); relative mesh paths resolve against
@@ -93,28 +85,43 @@ class RobotKinematics:
             five joints base to roll (``arm.joint_names``). A list must name each of the
             five and may name other driven joints of the file (``arm.gripper_joints``), whose
             values are passed through.
+        dt: keyword-only, the time step of every ``inverse_kinematics`` call (s); or
+        fps: keyword-only, the loop's rate (``dt = 1 / fps``). Neither: measured, see above.
+        max_velocity: keyword-only, joint speed limits (rad/s), one number or five; default
+            the URDF's ``<limit velocity>``.
+        max_acceleration: keyword-only, joint acceleration limits (rad/s^2), one number or
+            five; default none.
+        resync_deg: keyword-only, the jump of ``current_joint_pos`` between two calls (degrees,
+            on any joint) that reseeds the tracker from it (default 30).
+        calibration: keyword-only, a :class:`lv5150.calibration.Calibration` of the arm: its
+            calibrated ranges become the joint limits, and joint vectors are LeRobot's
+            normalised bus values (``robot.get_observation()``'s) converted by it, instead of
+            the URDF's degrees.
 
     Raises:
         lv5150.ModelError: the file cannot be read or is not an arm of the family, or
-            ``target_frame_name`` is not one of its links.
+            ``target_frame_name`` is not one of its links, or a limit is refused.
         ValueError: ``joint_names`` misses one of the arm's joints, repeats one, or names a
-            joint the arm does not drive.
+            joint the arm does not drive; both ``dt`` and ``fps``, or a value that is not > 0.
 
     Attributes:
         arm (lv5150.Arm): the arm loaded from the file (radians, metres), for everything this
-            class does not wrap.
-        urdf_path (str), target_frame_name (str), joint_names (list of str).
+            class does not wrap (``arm.ik`` for one-off exact solves).
+        tracker (lv5150.Tracker): the streaming solver of ``inverse_kinematics``.
+        urdf_path (str), target_frame_name (str), joint_names (list of str), dt (float or None).
 
     Example:
 
         >>> from lv5150.lerobot import RobotKinematics
-        >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool")
+        >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool", fps=30)
         >>> kin.joint_names
         ['waist', 'shoulder', 'elbow', 'wrist_pitch', 'wrist_roll']
-        >>> T = kin.forward_kinematics([30.0, 60.0, -80.0, 20.0, 10.0, 55.0])  # + gripper
-        >>> q = kin.inverse_kinematics([0.0, 90.0, -90.0, 0.0, 0.0, 55.0], T)
-        >>> np.round(q, 6).tolist()
-        [30.0, 60.0, -80.0, 20.0, 10.0, 55.0]
+        >>> q = [30.0, 60.0, -80.0, 20.0, 10.0, 55.0]  # + the gripper
+        >>> T = kin.forward_kinematics(q)
+        >>> T[:3, 3] += [0.0, 0.0, 0.005]  # 5 mm up
+        >>> q = kin.inverse_kinematics(q, T)
+        >>> bool(np.allclose(kin.forward_kinematics(q), T, atol=1e-9)), float(q[5]), kin.status.state
+        (True, 55.0, 'exact')
     """
 
     def __init__(
@@ -122,10 +129,21 @@ class RobotKinematics:
         urdf_path: Union[str, "os.PathLike[str]"],
         target_frame_name: str = "gripper_frame_link",
         joint_names: Optional[List[str]] = None,
+        *,
+        dt: Optional[float] = None,
+        fps: Optional[float] = None,
+        max_velocity: Optional[ArrayLike] = None,
+        max_acceleration: Optional[ArrayLike] = None,
+        resync_deg: float = 30.0,
+        calibration: Optional["Calibration"] = None,
     ) -> None:
         self.urdf_path = os.fspath(urdf_path)
         self.target_frame_name = target_frame_name
-        self.arm = Arm.from_urdf(self.urdf_path, tool_link=target_frame_name)
+        arm = Arm.from_urdf(self.urdf_path, tool_link=target_frame_name)
+        self.calibration = calibration
+        if calibration is not None:
+            arm = calibration.apply(arm)
+        self.arm = arm
         chain = self.arm.joint_names
         names = list(chain) if joint_names is None else [str(n) for n in joint_names]
         _check_names(names, chain, list(getattr(self.arm, "gripper_joints", [])))
@@ -137,7 +155,15 @@ class RobotKinematics:
             slice(0, 5) if columns == list(range(5)) else np.array(columns, dtype=np.intp)
         )
         self._frames: Dict[str, Arm] = {target_frame_name: self.arm}
-        self._warned = False
+        self.dt: Optional[float] = _fixed_dt(dt, fps)
+        if not (math.isfinite(resync_deg) and resync_deg > 0.0):
+            raise ValueError(f"resync_deg must be a finite number > 0, got {resync_deg}")
+        self._resync = math.radians(resync_deg)
+        self.tracker = Tracker(self.arm, max_velocity=max_velocity, max_acceleration=max_acceleration)
+        self._previous: Optional[NDArray[np.float64]] = None  # the last call's current (rad)
+        self._last_call: Optional[float] = None  # perf_counter of the last call
+        self._state: Optional[str] = None
+        self._status: Optional[TrackStatus] = None
 
     def __repr__(self) -> str:
         return (
@@ -147,16 +173,32 @@ class RobotKinematics:
 
     # -- conversions ----------------------------------------------------------------------
 
-    def _arm_q(self, joint_pos_deg: ArrayLike, what: str) -> NDArray[np.float64]:
-        """The arm's five joint values (rad) from a joint vector in degrees."""
-        values = np.asarray(joint_pos_deg, dtype=np.float64)
+    def _values(self, joint_pos: ArrayLike, what: str) -> NDArray[np.float64]:
+        """A joint vector as float64, refusing complex values and short vectors."""
+        values = np.asarray(joint_pos)
+        if values.dtype.kind not in "fiu":
+            raise TypeError(f"{what} must be real numbers, got an array of dtype {values.dtype}")
+        values = values.astype(np.float64, copy=False)
         n = len(self.joint_names)
         if values.ndim != 1 or values.shape[0] < n:
             raise ValueError(
                 f"{what} must have shape ({n},) or longer (the values of {self.joint_names}, "
                 f"in degrees, then any others), got {values.shape}"
             )
-        return np.radians(values[self._columns])  # the core refuses values that are not finite
+        return values
+
+    def _to_rad(self, values: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The arm's five joint values (rad) of a joint vector."""
+        arm_values = values[self._columns]
+        if self.calibration is None:
+            return np.radians(arm_values)
+        return self.calibration.joints_from_normalized(arm_values)
+
+    def _from_rad(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.degrees(q) if self.calibration is None else self.calibration.normalized_from_joints(q)
+
+    def _arm_q(self, joint_pos: ArrayLike, what: str) -> NDArray[np.float64]:
+        return self._to_rad(self._values(joint_pos, what))
 
     # -- the LeRobot interface ------------------------------------------------------------
 
@@ -172,6 +214,7 @@ class RobotKinematics:
 
         Raises:
             ValueError: fewer than ``len(joint_names)`` values, or a value that is not finite.
+            TypeError: complex values.
 
         Example:
 
@@ -188,53 +231,141 @@ class RobotKinematics:
         position_weight: float = 1.0,
         orientation_weight: float = 0.01,
     ) -> NDArray[np.float64]:
-        """Joint values (degrees) that put the end effector at ``desired_ee_pose``.
+        """The next joint command (degrees) towards ``desired_ee_pose``: one tracker tick.
 
-        The exact solution nearest ``current_joint_pos`` within the joint limits, not one
-        solver step. An orientation the arm cannot take is replaced by the nearest one it can
-        (position kept). ``orientation_weight=0`` means position only: the pitch and roll
-        nearest the current ones that reach the position. A position out of reach does not
-        raise: the result is the configuration that gets closest along the straight line from
-        the current tool position, and a ``RuntimeWarning`` (once per instance) and a log
-        record say so.
+        The exact solution nearest the arm's branch when the target is reachable and the step
+        within the speed limits; otherwise the bounded step towards the nearest configuration
+        the arm can take (the orientation projected, the position clamped to the workspace,
+        the joints held at their limits). See the module's documentation.
 
         Args:
-            current_joint_pos: (n,) or longer, degrees, as ``forward_kinematics`` reads it.
-            desired_ee_pose: (4, 4) homogeneous ``world_from_tool`` target, metres; its
-                rotation must be orthonormal (within 1e-6).
+            current_joint_pos: (n,) or longer, degrees, as ``forward_kinematics`` reads it: the
+                arm's joints (seed the tracker on the first call or after a jump of more than
+                ``resync_deg``), then values passed through (the gripper).
+            desired_ee_pose: (4, 4) homogeneous ``world_from_tool`` target, metres. A target
+                with NaN or a rotation that is not one holds the last command (``kin.status``
+                says why).
             position_weight: accepted for compatibility; no effect.
-            orientation_weight: 0 for position only; any other value keeps the orientation.
+            orientation_weight: 0 for position only (orientation free); any other value
+                tracks the full pose.
 
         Returns:
             float64 array of the same length as ``current_joint_pos``, degrees: the arm's
-            joints solved, every other value (the gripper) copied from ``current_joint_pos``.
+            joints commanded, every other value (the gripper) copied from ``current_joint_pos``.
 
         Raises:
-            ValueError: wrong shapes, values that are not finite, a rotation that is not one.
+            ValueError: wrong shapes, or a ``current_joint_pos`` that is not finite where the
+                tracker is seeded from it. TypeError: complex values.
 
         Example:
 
-            >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool")
-            >>> T = kin.forward_kinematics([10.0, 70.0, -60.0, -30.0, 5.0])
-            >>> T[:3, 3] += [0.0, 0.0, 0.02]  # 2 cm up, same orientation
-            >>> q = kin.inverse_kinematics([10.0, 70.0, -60.0, -30.0, 5.0, 12.0], T)
-            >>> bool(np.allclose(kin.forward_kinematics(q), T, atol=1e-9)), float(q[5])
-            (True, 12.0)
+            >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool", dt=0.02)
+            >>> q = np.array([10.0, 70.0, -60.0, -30.0, 5.0, 12.0])
+            >>> far = kin.forward_kinematics(q)
+            >>> far[:3, 3] += [2.0, 0.0, 0.0]  # 2 m away: out of reach
+            >>> q = kin.inverse_kinematics(q, far)
+            >>> kin.status.state, kin.status.clamped_m > 1.0, float(q[5])
+            ('clamped', True, 12.0)
         """
-        del position_weight  # exact solutions: nothing to weigh
-        current = np.asarray(current_joint_pos, dtype=np.float64)
-        q0 = self._arm_q(current, "current_joint_pos")
-        target = np.asarray(desired_ee_pose, dtype=np.float64)
+        del position_weight  # exact where it can be: nothing to weigh
+        current = self._values(current_joint_pos, "current_joint_pos")
+        target = np.asarray(desired_ee_pose)
+        if target.dtype.kind not in "fiu":
+            raise TypeError(f"desired_ee_pose must be real numbers, got an array of dtype {target.dtype}")
         if target.shape != (4, 4):
             raise ValueError(f"desired_ee_pose must have shape (4, 4), got {target.shape}")
-        position_only = float(orientation_weight) == 0.0
-        solve = self._position_only if position_only else self._pose
-        q = solve(target, q0)
-        if q is None:
-            q = self._closest(target, q0, solve)
+        q0 = self._to_rad(current)
+        self._sync(q0)
+        dt = self._tick()
+        if float(orientation_weight) == 0.0:
+            q = self.tracker.step_position(target[:3, 3], dt)
+        else:
+            q = self.tracker.step(target, dt)
+        self._report(self.tracker.status)
         out = current.copy()
-        out[self._columns] = np.degrees(q)
+        out[self._columns] = self._from_rad(q)
         return out
+
+    @property
+    def status(self) -> Optional[TrackStatus]:
+        """What the last ``inverse_kinematics`` call did (``lv5150.TrackStatus``), None before
+        the first.
+
+        Example:
+
+            >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool", fps=50)
+            >>> q = [0.0, 90.0, -90.0, 0.0, 0.0]
+            >>> T = kin.forward_kinematics(q)
+            >>> T[:3, 3] = np.nan  # a dropped controller frame
+            >>> kin.inverse_kinematics(q, T).tolist(), kin.status.state
+            ([0.0, 90.0, -90.0, 0.0, 0.0], 'held')
+        """
+        return self._status
+
+    def reset(self, joint_pos_deg: ArrayLike) -> None:
+        """Seeds the tracker at ``joint_pos_deg`` (as ``forward_kinematics`` reads it): the
+        next command starts from there, and the next time step is the first call's.
+
+        Example:
+
+            >>> kin = RobotKinematics(LAB_VOLT_URDF, target_frame_name="tool", fps=50)
+            >>> kin.reset([0.0, 90.0, -90.0, 0.0, 0.0])
+            >>> np.degrees(kin.tracker.command).round(6).tolist()
+            [0.0, 90.0, -90.0, 0.0, 0.0]
+        """
+        q = self._arm_q(joint_pos_deg, "joint_pos_deg")
+        self.tracker.reset(q)
+        self._previous = q
+        self._last_call = None
+        self._state = None
+
+    def _sync(self, q0: NDArray[np.float64]) -> None:
+        """Reseeds the tracker from the caller's joints on the first call and after a jump."""
+        previous = self._previous
+        if previous is not None:
+            jump = np.abs(q0 - previous)
+            if not np.any(jump > self._resync):  # NaN (a dropped reading) is no jump
+                if np.all(np.isfinite(q0)):
+                    self._previous = q0
+                return
+            _LOG.info(
+                "current_joint_pos jumped by %.1f deg since the last call: tracking from it",
+                math.degrees(float(np.nanmax(jump))),
+            )
+        self.tracker.reset(q0)  # ValueError for values that are not finite
+        self._previous = q0
+        self._last_call = None
+
+    def _tick(self) -> float:
+        """This call's time step (s): the fixed one, or the time since the last call."""
+        if self.dt is not None:
+            return self.dt
+        now = time.perf_counter()
+        last, self._last_call = self._last_call, now
+        if last is None:
+            return _FIRST_DT
+        return min(max(now - last, _MIN_DT), _MAX_DT)
+
+    def _report(self, status: TrackStatus) -> None:
+        """One log record when the state changes (and on a change of branch), none a tick."""
+        self._status = status
+        state, previous = status.state, self._state
+        self._state = state
+        if status.branch_changed:
+            _LOG.info("branch changed (now %s)", status.branch)
+        if state == previous:
+            return
+        if state == "held":
+            _LOG.warning("holding the last command: %s", status.held)
+        elif state == "clamped":
+            _LOG.info("out of reach: clamped by %.1f mm", status.clamped_m * 1e3)
+        elif state == "at_limit":
+            names = ", ".join(self.arm.joint_names[i] for i in status.at_limits)
+            _LOG.info("at a joint limit: %s", names)
+        elif previous in ("clamped", "at_limit", "held"):
+            _LOG.info("in reach again (%s)", status)
+        else:  # exact <-> projected: the orientation reachable or not, no news for a console
+            _LOG.debug("%s", status)
 
     def compute_frame_jacobian(
         self,
@@ -282,8 +413,6 @@ class RobotKinematics:
                 out[:, k] = full[:, chain.index(name)]
         return out
 
-    # -- choosing among the core's results ------------------------------------------------
-
     def _frame_arm(self, frame_name: str) -> Arm:
         arm = self._frames.get(frame_name)
         if arm is None:
@@ -291,216 +420,18 @@ class RobotKinematics:
             self._frames[frame_name] = arm
         return arm
 
-    def _pose(self, target: NDArray[np.float64], q0: NDArray[np.float64]) -> Optional[NDArray[np.float64]]:
-        """The exact solution of the pose nearest q0, else of the nearest reachable pose."""
-        try:
-            return self.arm.ik(target, current=q0)
-        except IkError:
-            pass
-        try:
-            q = self._reach_once(target[:3, :3], target[:3, 3], q0)
-        except IkError:  # turning the orientation can move the wrist out of reach or limits
-            q = None
-        if q is not None:
-            return q
-        # The core's nearest reachable orientation needs a branch outside the limits: the
-        # orientation nearest the target's that one within them takes, from the core's
-        # candidates (nearest the target first) as references of a position-only search.
-        # The current configuration's orientation is a reference too; the result reached
-        # nearest the target's orientation is chosen.
-        # When no orientation from the current one reaches the position, none does (the
-        # search covers every pitch): the position is out of reach.
-        from_current = self._position_only(target, q0)
-        if from_current is None:
-            return None
-        found = [from_current]
-        for c in self.arm.ik_candidates(target, current=q0):
-            if c.q is not None:
-                q = self._position_only(target, q0, reference=c.q)
-                if q is not None:
-                    found.append(q)
-        return min(found, key=lambda q: _angle_between(self.arm.fk(q)[:3, :3], target[:3, :3]))
 
-    def _reach(
-        self, rotation: NDArray[np.float64], position: NDArray[np.float64], q0: NDArray[np.float64]
-    ) -> Optional[NDArray[np.float64]]:
-        """A solution at ``position`` with the reachable orientation nearest ``rotation``
-        (``Arm.ik_nearest``). When the core's nearest reachable pose is one only a branch
-        outside the limits takes, the orientations of the core's other candidates are tried,
-        nearest the target's first; None when none reaches the position."""
-        try:
-            return self._reach_once(rotation, position, q0)
-        except UnreachableError:
-            return None  # the position is out of reach: no orientation helps
-        except IkError:
-            pass
-        target = np.eye(4)
-        target[:3, :3] = rotation
-        target[:3, 3] = position
-        skip = ("outside_limits", "out_of_reach")
-        seeds = [c for c in self.arm.ik_candidates(target, current=q0) if c.status not in skip]
-        for c in sorted(seeds, key=lambda c: (c.rotation_error, c.displacement)):
-            if c.q is None:
-                continue
-            try:
-                q = self._reach_once(self.arm.fk(c.q)[:3, :3], position, q0)
-            except IkError:
-                continue
-            if q is not None:
-                return q
-        return None
-
-    def _hopeful(
-        self,
-        grid: List[Tuple[int, float, float]],
-        pitch0: float,
-        pitch_step: float,
-        position: NDArray[np.float64],
-        q0: NDArray[np.float64],
-    ) -> Iterator[Tuple[Tuple[int, float, float], NDArray[np.float64]]]:
-        """The grid's (pitch step, sign, roll) with their poses at ``position``, in order, less
-        those whose every candidate the core finds out of reach (``ik_candidates_batch`` on
-        chunks of _CHUNK, so that a search that stops early pays for little)."""
-        for start in range(0, len(grid), _CHUNK):
-            chunk = grid[start : start + _CHUNK]
-            poses = np.array(
-                [self.arm.pose_from_xyzpr(position, pitch0 + sign * k * pitch_step, roll, current=q0) for k, sign, roll in chunk]
-            )
-            poses[:, :3, 3] = position
-            _, status = self.arm.ik_candidates_batch(poses, current=q0)
-            for point, pose, hopeless in zip(chunk, poses, (status == _OUT_OF_REACH).all(axis=1)):
-                if not hopeless:
-                    yield point, pose
-
-    def _clearly_out_of_reach(
-        self, rotation: NDArray[np.float64], position: NDArray[np.float64], q0: NDArray[np.float64]
-    ) -> bool:
-        """Whether every one of the core's candidates for the pose is out of reach by more than
-        _REACH_MARGIN: a test costing a few microseconds where ``Arm.ik_nearest`` spends a
-        hundred on an arm refined on its file (the orientation is one in the arm's plane)."""
-        target = np.eye(4)
-        target[:3, :3] = rotation
-        target[:3, 3] = position
-        return all(
-            c.status == "out_of_reach" and (c.reach_gap or 0.0) > _REACH_MARGIN
-            for c in self.arm.ik_candidates(target, current=q0)
-        )
-
-    def _reach_once(
-        self, rotation: NDArray[np.float64], position: NDArray[np.float64], q0: NDArray[np.float64]
-    ) -> Optional[NDArray[np.float64]]:
-        """``Arm.ik_nearest`` of (rotation, position), repeated from the orientation reached
-        while a tool frame off the roll axis moves the tool point; None when that does not
-        settle. Raises the core's ``IkError`` when it finds no solution."""
-        current = q0
-        for _ in range(_REFINEMENTS):
-            target = np.eye(4)
-            target[:3, :3] = rotation
-            target[:3, 3] = position
-            q = self.arm.ik_nearest(target, current=current)[0]
-            reached = self.arm.fk(q)
-            if np.linalg.norm(reached[:3, 3] - position) <= _POSITION_TOLERANCE:
-                return q
-            rotation, current = reached[:3, :3], q
-        return None
-
-    def _position_only(
-        self,
-        target: NDArray[np.float64],
-        q0: NDArray[np.float64],
-        reference: Optional[NDArray[np.float64]] = None,
-        coarse: bool = False,
-    ) -> Optional[NDArray[np.float64]]:
-        """Position only: the current orientation if the arm can keep it at the position (the
-        approach turned into the arm's plane there), else the current pitch and roll
-        (``Arm.fk_xyzpr``, measured in the arm's plane, so the same whichever way the base
-        turns) if they reach the position, else the
-        pitch nearest the current one that does (to the bisection's precision), with the roll
-        nearest the current one on a grid of _ROLL_STEP; orientations from
-        ``Arm.pose_from_xyzpr``, solutions from ``Arm.ik_nearest``. ``reference``: the
-        configuration whose orientation is kept as far as possible (default q0)."""
-        position = np.asarray(target, dtype=np.float64)[:3, 3]
-        ref = q0 if reference is None else reference
-        # First the current orientation itself (the exact answer for a position it reaches).
-        same = self._reach(self.arm.fk(ref)[:3, :3], position, q0)
-        if same is not None:
-            return same
-        _, pitch0, roll0 = self.arm.fk_xyzpr(ref)
-        rolls = [roll0, roll0 + math.pi] if coarse else [roll0, roll0 + _ROLL_STEP, roll0 - _ROLL_STEP, roll0 + math.pi]
-        pitch_step = _COARSE_PITCH_STEP if coarse else _PITCH_STEP
-
-        def at(pitch: float, roll: float) -> Optional[NDArray[np.float64]]:
-            rotation = self.arm.pose_from_xyzpr(position, pitch, roll, current=q0)[:3, :3]
-            if self._clearly_out_of_reach(rotation, position, q0):
-                return None
-            return self._reach(rotation, position, q0)
-
-        # The grid, nearest the current pitch first, in chunks: one batch call of the core's
-        # candidates a chunk leaves out the orientations for which every branch is out of reach.
-        steps = int(_PITCH_SPAN / pitch_step)
-        grid = [(k, sign, roll) for k in range(steps + 1) for sign in ((1.0, -1.0) if k else (1.0,)) for roll in rolls]
-        for (k, sign, roll), pose in self._hopeful(grid, pitch0, pitch_step, position, q0):
-            good = pitch0 + sign * k * pitch_step
-            found = self._reach(pose[:3, :3], position, q0)
-            if found is None:
-                continue
-            if k == 0:
-                return found
-            # Bisection between the last pitch that fails and the first that works.
-            bad = pitch0 + sign * (k - 1) * pitch_step
-            for _ in range(_BISECTIONS):
-                mid = 0.5 * (bad + good)
-                q_mid = at(mid, roll)
-                if q_mid is None:
-                    bad = mid
-                else:
-                    good, found = mid, q_mid
-            return found
-        return None
-
-    def _closest(self, target: NDArray[np.float64], q0: NDArray[np.float64], solve: _Solver) -> NDArray[np.float64]:
-        """The configuration that gets closest to an unreachable target along the straight
-        line from the current tool position: the furthest point of it that position-only IK
-        reaches (with the target's orientation there when the arm can take it)."""
-        start = self.arm.fk(q0)[:3, 3]
-        goal = target[:3, 3]
-
-        def at(s: float) -> NDArray[np.float64]:
-            t = target.copy()
-            t[:3, 3] = start + s * (goal - start)
-            return t
-
-        best: Optional[NDArray[np.float64]] = None
-        lo, hi = 0.0, 1.0
-        for _ in range(_SEGMENT_BISECTIONS):
-            mid = 0.5 * (lo + hi)
-            q = self._position_only(at(mid), q0, coarse=True)
-            if q is None:
-                hi = mid
-            else:
-                lo, best = mid, q
-        if best is not None:
-            q = solve(at(lo), q0) if solve is not self._position_only else None
-            if q is not None and np.linalg.norm(self.arm.fk(q)[:3, 3] - at(lo)[:3, 3]) <= 1e-9:
-                best = q
-        result = q0.copy() if best is None else best
-        gap = float(np.linalg.norm(self.arm.fk(result)[:3, 3] - goal))
-        message = (
-            f"lv5150.lerobot: target position out of reach by {gap * 1e3:.1f} mm (or reachable "
-            "only outside the joint limits); returning the configuration that gets closest "
-            "along the line from the current tool position"
-        )
-        _LOG.info(message)
-        if not self._warned:
-            self._warned = True
-            warnings.warn(message + " (said once per RobotKinematics)", RuntimeWarning, stacklevel=3)
-        return result
-
-
-def _angle_between(a: NDArray[np.float64], b: NDArray[np.float64]) -> float:
-    """The angle (rad) of the rotation between two rotation matrices: the criterion for
-    choosing among the core's solutions."""
-    return float(np.arccos(np.clip((np.trace(a.T @ b) - 1.0) / 2.0, -1.0, 1.0)))
+def _fixed_dt(dt: Optional[float], fps: Optional[float]) -> Optional[float]:
+    """The fixed time step of ``dt`` or ``fps``, None for a measured one."""
+    if dt is not None and fps is not None:
+        raise ValueError("give dt or fps, not both")
+    if fps is not None:
+        if not (math.isfinite(fps) and fps > 0.0):
+            raise ValueError(f"fps must be a finite number > 0, got {fps}")
+        return 1.0 / float(fps)
+    if dt is not None and not (math.isfinite(dt) and dt > 0.0):
+        raise ValueError(f"dt must be a finite number > 0, got {dt}")
+    return None if dt is None else float(dt)
 
 
 def _check_names(names: Sequence[str], chain: Sequence[str], others: Sequence[str]) -> None:
