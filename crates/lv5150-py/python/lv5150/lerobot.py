@@ -323,16 +323,14 @@ class RobotKinematics:
         """Reseeds the tracker from the caller's joints on the first call and after a jump."""
         previous = self._previous
         if previous is not None:
-            jump = np.abs(q0 - previous)
-            if not np.any(jump > self._resync):  # NaN (a dropped reading) is no jump
-                if np.all(np.isfinite(q0)):
-                    self._previous = q0
+            jump = float(np.abs(q0 - previous).max())  # NaN or inf for a dropped reading
+            if not math.isfinite(jump):
+                return  # no jump; the last good reading stays the reference
+            self._previous = q0
+            if jump <= self._resync:
                 return
-            _LOG.info(
-                "current_joint_pos jumped by %.1f deg since the last call: tracking from it",
-                math.degrees(float(np.nanmax(jump))),
-            )
-        self.tracker.reset(q0)  # ValueError for values that are not finite
+            _LOG.info("current_joint_pos jumped by %.1f deg since the last call: tracking from it", math.degrees(jump))
+        self.tracker.reset(q0)  # ValueError for values that are not finite (the first call)
         self._previous = q0
         self._last_call = None
 
