@@ -285,7 +285,7 @@ def bench_lerobot(ticks: int, repeats: int) -> List[Row]:
     """The drop-in on a teleoperation stream, against the core's Arm.ik on the same stream."""
     from lv5150.lerobot import RobotKinematics
 
-    kin = RobotKinematics(SO101, target_frame_name="gripper_frame_link")
+    kin = RobotKinematics(SO101, target_frame_name="gripper_frame_link", fps=60)
     arm = kin.arm
     qs, Ts = so101_targets(arm, ticks)
     rows: List[Row] = []
@@ -304,6 +304,7 @@ def bench_lerobot(ticks: int, repeats: int) -> List[Row]:
 
     def drop_in_loop() -> None:
         out.clear()
+        kin.reset(start)  # each repeat a new stream
         q = start
         for T in Ts:
             q = kin.inverse_kinematics(q, T)
@@ -313,15 +314,8 @@ def bench_lerobot(ticks: int, repeats: int) -> List[Row]:
     got = np.radians(np.array(out)[:, :5])
     reached = float((np.abs(arm.fk(got) - Ts).max(axis=(1, 2)) < 1e-9).mean())
     rows.append(("SO-101 RobotKinematics.inverse_kinematics", t / ticks, "call", reached, residual(arm, got, Ts)))
-    home = np.degrees(arm.home)
-    rng = np.random.default_rng(17)
-    picks = rng.choice(ticks, size=min(ticks, 500), replace=False)
-    t0 = time.perf_counter()
-    far = [kin.inverse_kinematics(home, Ts[i]) for i in picks]
-    t = time.perf_counter() - t0
-    got = np.radians(np.array(far))
-    ok = np.abs(arm.fk(got) - Ts[picks]).max(axis=(1, 2)) < 1e-9
-    rows.append(("SO-101 RobotKinematics, from home", t / len(picks), "call", float(ok.mean()), residual(arm, got[ok], Ts[picks][ok])))
+    # One-off solves from home are Arm.ik's (the drop-in is a tracker: one bounded step a
+    # call; bench/bench_teleop.py measures it on teleoperation streams).
     return rows
 
 
