@@ -336,3 +336,38 @@ def test_with_limits_widens_and_narrows() -> None:
         arm.with_limits(np.array([[1.0, -1.0]] * 5))
     with pytest.raises(ValueError, match=r"\(5, 2\)"):
         arm.with_limits(np.zeros((5, 3)))
+
+
+def test_ticks_run_without_the_gil() -> None:
+    """A Python thread keeps running while `track` steps through a long stream: the ticks are
+    done with the GIL released (held, the thread could not run inside the call's span, past
+    one switch interval at its ends)."""
+    import threading
+    import time
+
+    arm = LAB
+    rng = np.random.default_rng(9)
+    targets = np.array([pose(*rng.uniform(-3, 3, 3), *rng.uniform(-0.6, 0.6, 3)) for _ in range(2000)])
+    targets = np.tile(targets, (100, 1, 1))  # 200,000 ticks
+    stamps: List[float] = []
+    done = threading.Event()
+
+    def spin() -> None:
+        while not done.is_set():
+            stamps.append(time.perf_counter())
+            time.sleep(0)
+
+    tracker = lv5150.Tracker(arm)
+    thread = threading.Thread(target=spin)
+    thread.start()
+    try:
+        t0 = time.perf_counter()
+        tracker.track(targets, 1 / 60)
+        t1 = time.perf_counter()
+    finally:
+        done.set()
+        thread.join()
+    margin = 0.05
+    assert t1 - t0 > 4 * margin, t1 - t0
+    inside = [t for t in stamps if t0 + margin < t < t1 - margin]
+    assert len(inside) > 10, (len(inside), t1 - t0)
