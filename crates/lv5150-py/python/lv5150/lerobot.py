@@ -21,7 +21,7 @@ controller's target; each call returns the next joint command:
 * every joint moves at most ``max_velocity * dt`` a call (the URDF's ``<limit velocity>``
   unless given), so a one-tick glitch of the target moves the arm by one bounded step, and a
   change of branch happens at joint speed, never as a jump;
-* fixed work a call: a few microseconds in the core, about 10 in all from Python.
+* fixed work a call (no search): a few microseconds in the core, 10-20 in all from Python.
 
 ``current_joint_pos`` seeds the tracker on the first call, and again whenever it jumps from the
 previous call's by more than ``resync_deg`` on a joint (the arm was moved, or the class is used
