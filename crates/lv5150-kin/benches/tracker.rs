@@ -4,28 +4,10 @@
 #[path = "common/streams.rs"]
 mod streams;
 
-use std::path::PathBuf;
-
 use criterion::{Criterion, criterion_group, criterion_main};
-use lv5150_kin::urdf::{UrdfOptions, load_urdf};
 use lv5150_kin::{Arm, Tracker, TrackerOptions};
 use nalgebra::Isometry3;
-use streams::{DT, phone, smooth};
-
-fn arms() -> Vec<Arm> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/robots");
-    let mut arms = vec![Arm::lab_volt_5150()];
-    for rel in [
-        "so101/so101.urdf",
-        "wx250/wx250.urdf",
-        "youbot_arm/youbot_arm.urdf",
-    ] {
-        if let Ok(m) = load_urdf(dir.join(rel), &UrdfOptions::default()) {
-            arms.push(m.arm);
-        }
-    }
-    arms
-}
+use streams::{DT, phone, robots, smooth};
 
 fn bench_stream(c: &mut Criterion, arm: &Arm, name: &str, stream: &[Isometry3<f64>]) {
     let Ok(mut tracker) = Tracker::new(arm, &arm.home(), TrackerOptions::for_arm(arm)) else {
@@ -44,7 +26,7 @@ fn bench_stream(c: &mut Criterion, arm: &Arm, name: &str, stream: &[Isometry3<f6
 }
 
 fn tracker(c: &mut Criterion) {
-    for arm in arms() {
+    for arm in robots() {
         let (_, reachable) = smooth(&arm, 3600, 0.35, 7);
         bench_stream(c, &arm, "smooth", &reachable);
         bench_stream(c, &arm, "phone", &phone(&arm, 3600, 1));

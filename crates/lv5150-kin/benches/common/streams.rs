@@ -5,8 +5,26 @@
 
 use std::f64::consts::PI;
 
+use lv5150_kin::urdf::{UrdfOptions, load_urdf};
 use lv5150_kin::{Arm, Joints};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+/// The Lab-Volt and the shared robots that load (`../shared/robots` beside the checkout).
+pub fn robots() -> Vec<Arm> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/robots");
+    let mut arms = vec![Arm::lab_volt_5150()];
+    for rel in [
+        "so101/so101.urdf",
+        "wx250/wx250.urdf",
+        "youbot_arm/youbot_arm.urdf",
+    ] {
+        match load_urdf(dir.join(rel), &UrdfOptions::default()) {
+            Ok(m) => arms.push(m.arm),
+            Err(e) => eprintln!("{rel}: {e} (skipped)"),
+        }
+    }
+    arms
+}
 
 /// The tick of every stream (s).
 pub const DT: f64 = 1.0 / 60.0;

@@ -8,38 +8,18 @@ mod streams;
 
 use std::f64::consts::PI;
 
-use lv5150_kin::urdf::{UrdfOptions, load_urdf};
 use lv5150_kin::{Arm, Joints, TrackState, TrackStep, Tracker, TrackerOptions};
 use nalgebra::{Isometry3, Matrix4, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use proptest::strategy::Just;
 
 use super::common::{config_within, family_member};
-use super::urdf::workspace;
 use streams::{DT, glitched, phone, smooth};
 
 const TICKS: usize = 1200;
 
-fn shared_arms() -> Vec<Arm> {
-    let dir = workspace().join("../shared/robots");
-    [
-        "wx250/wx250.urdf",
-        "so101/so101.urdf",
-        "youbot_arm/youbot_arm.urdf",
-    ]
-    .iter()
-    .filter_map(|rel| {
-        let path = dir.join(rel);
-        path.is_file()
-            .then(|| load_urdf(path, &UrdfOptions::default()).unwrap().arm)
-    })
-    .collect()
-}
-
 fn arms() -> Vec<Arm> {
-    let mut arms = vec![Arm::lab_volt_5150()];
-    arms.extend(shared_arms());
-    arms
+    streams::robots()
 }
 
 fn options(arm: &Arm) -> TrackerOptions {

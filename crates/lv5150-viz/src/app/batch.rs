@@ -50,6 +50,17 @@ pub(crate) const READ_BUFFER_BYTES: usize = 8 * 1024;
 /// Input files from this size on (bytes) get a progress bar on a terminal.
 const PROGRESS_BAR_BYTES: u64 = 64 * 1024;
 
+/// The CSV reader of an input file: fields trimmed, rows of any length, `#` comments, over a
+/// reader bounded per record.
+pub(crate) fn csv_reader<R: Read>(input: R) -> csv::Reader<BoundedReader<R>> {
+    csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .comment(Some(b'#'))
+        .buffer_capacity(READ_BUFFER_BYTES)
+        .from_reader(BoundedReader::new(input))
+}
+
 /// Counts of a batch.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct BatchSummary {
@@ -81,12 +92,7 @@ impl<'p, R: Read> PosesCsv<'p, R> {
     /// [`AppError::Csv`] naming `source` for an empty file, a header without a column, a
     /// header beyond [`MAX_RECORD_BYTES`]; [`AppError::Io`] when reading fails.
     pub fn open(input: R, source: &'p Path) -> Result<Self, AppError> {
-        let mut reader = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .flexible(true)
-            .comment(Some(b'#'))
-            .buffer_capacity(READ_BUFFER_BYTES)
-            .from_reader(BoundedReader::new(input));
+        let mut reader = csv_reader(input);
         let csv_error = |reason: String| AppError::Csv {
             path: source.to_path_buf(),
             reason,

@@ -21,8 +21,8 @@ use lv5150_kin::{
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 use super::AppError;
-use super::batch::READ_BUFFER_BYTES;
-use super::batch::bounded::{BoundedReader, RecordTooLong};
+use super::batch::bounded::RecordTooLong;
+use super::batch::csv_reader;
 use super::output::{Output, is_stdio, same_file};
 use super::robot_args::RobotArgs;
 
@@ -248,12 +248,7 @@ pub fn track_csv(
     source: &Path,
     period: f64,
 ) -> Result<TrackSummary, AppError> {
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .flexible(true)
-        .comment(Some(b'#'))
-        .buffer_capacity(READ_BUFFER_BYTES)
-        .from_reader(BoundedReader::new(input));
+    let mut reader = csv_reader(input);
     let csv_error = |reason: String| AppError::Csv {
         path: source.to_path_buf(),
         reason,
