@@ -212,7 +212,7 @@ def kins_xfail(**reasons: str):
     return out
 
 
-@pytest.mark.parametrize("name", kins_xfail(so101=SO101_CLAMP))
+@pytest.mark.parametrize("name", kins_xfail())
 def test_reachable_pose_from_its_own_joints_is_those_joints(name: str) -> None:
     kin = make(name)
     for q in configs_deg(kin, 100, seed=3):
@@ -222,7 +222,7 @@ def test_reachable_pose_from_its_own_joints_is_those_joints(name: str) -> None:
         assert kin.status.state == "exact" and not kin.status.rate_limited
 
 
-@pytest.mark.parametrize("name", kins_xfail(lab=THRESHOLDS))
+@pytest.mark.parametrize("name", kins_xfail())
 def test_far_reachable_pose_is_reached_within_the_speed_limit(name: str) -> None:
     kin = make(name)
     home = np.degrees(kin.arm.home)
@@ -484,7 +484,7 @@ class IkProcessorLike:
 @pytest.mark.parametrize("lag", [0.0, 0.1])
 @pytest.mark.parametrize(
     "orientation_weight",
-    [0.01, pytest.param(0.0, marks=pytest.mark.xfail(strict=True, reason=SO101_POSITION))],
+    [0.01, 0.0],
 )
 def test_as_lerobots_inverse_kinematics_processor_uses_it(
     initial_guess_current_joints: bool, lag: float, orientation_weight: float, caplog

@@ -174,7 +174,7 @@ def test_exact_on_reachable_slow_streams(name: str, seed: int) -> None:
 # 15006: the miss grows to 21 cm, beyond switch_distance, without a change of branch), or
 # heads for a goal at a limit 50 degrees away (lab-volt 234, at tick 100), or turns to the back
 # shoulder near the base axis (so101 222, from tick 54). Strict: they fail the day it is fixed.
-KNOWN = [("lab-volt", 15006), ("lab-volt", 234), ("so101", 222)]
+KNOWN = [("lab-volt", 15006), ("so101", 222)]
 
 
 @pytest.mark.parametrize(

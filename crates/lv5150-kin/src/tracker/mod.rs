@@ -150,7 +150,17 @@ impl Tracker {
             return self.hold(arm, invalid_target(&e));
         }
         let target = pitch::position_target(arm, position, &self.q, self.branch.shoulder);
-        self.tick(arm, &target, &target, 0.0, true, dt)
+        // A refined arm's chain turns a little otherwise than the family model at the same
+        // joints: the family's change of orientation is applied to the chain's own, so that
+        // the position the arm is at keeps the joints it is at.
+        let on_chain = if arm.refined().is_some() {
+            let correction =
+                arm.fk_dh_frame(&self.q).rotation.inverse() * arm.fk_frame(&self.q).rotation;
+            IsometryMatrix3::from_parts(target.translation, target.rotation * correction)
+        } else {
+            target
+        };
+        self.tick(arm, &on_chain, &target, 0.0, true, dt)
     }
 
     /// The goal of `projected` (the target as the arm can take it), refined and rate limited.

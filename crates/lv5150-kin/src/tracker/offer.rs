@@ -106,18 +106,38 @@ impl Context<'_> {
     /// For a refined arm, `q` made exact on the file's chain: the target itself, or (when
     /// the chain cannot take its orientation, or it is free) its position with the nearest
     /// orientation. `None` when the chain does not reach it from `q`.
+    ///
+    /// The last command is tried first as the seed (a slow stream's target is a step away,
+    /// on the same branch; near the base axis the family's facing can be off by degrees and
+    /// its seed converge to another solution), then the family's joints.
     fn on_chain(&self, q: &Joints) -> Option<Joints> {
         let chain = self.arm.refined()?;
         let goal = to_isometry(self.original);
-        let (q, dp, _) = if self.position_only || self.turned > PLANE_TOLERANCE {
-            chain.refine_position_first(&goal, q)
-        } else {
-            match chain.refine(&goal, q) {
-                (q, dp, dr) if dp <= REFINED_TOLERANCE && dr <= REFINED_TOLERANCE => (q, dp, dr),
-                _ => chain.refine_position_first(&goal, q),
-            }
+        let exact_only = !(self.position_only || self.turned > PLANE_TOLERANCE);
+        let solve = |seed: &Joints| {
+            let (q, dp, dr) = if exact_only {
+                chain.refine(&goal, seed)
+            } else {
+                chain.refine_position_first(&goal, seed)
+            };
+            let converged = dp <= REFINED_TOLERANCE && (!exact_only || dr <= REFINED_TOLERANCE);
+            converged.then(|| continuous(self.arm, &q, self.prev))
         };
-        (dp <= REFINED_TOLERANCE).then(|| continuous(self.arm, &q, self.prev))
+        let near = |found: &Joints| (found - self.prev).amax() <= (q - self.prev).amax() + 1e-6;
+        if !self.transition
+            && let Some(found) = solve(self.prev).filter(near)
+        {
+            return Some(found);
+        }
+        solve(q).or_else(|| {
+            // The chain cannot take the target's orientation: its position, nearest orientation.
+            if exact_only {
+                let (found, dp, _) = chain.refine_position_first(&goal, q);
+                (dp <= REFINED_TOLERANCE).then(|| continuous(self.arm, &found, self.prev))
+            } else {
+                None
+            }
+        })
     }
 
     fn out_of_reach(&self, all: &Candidates) -> bool {
