@@ -50,6 +50,34 @@ def replace(index, **kw):
     return j
 
 
+def inertial(mass, ixx, iyy, izz, ixy="0", ixz="0", iyz="0"):
+    return (f'<inertial><origin xyz="0.01 0 0"/><mass value="{mass}"/>'
+            f'<inertia ixx="{ixx}" ixy="{ixy}" ixz="{ixz}" iyy="{iyy}" iyz="{iyz}" izz="{izz}"/></inertial>')
+
+
+# Rigid bodies for every moving link, so that only the defect of a case is doubtful.
+BODIES = {l: inertial("0.4", "0.0004", "0.0005", "0.0006") for l in ["l1", "l2", "l3", "l4", "l5"]}
+
+
+def with_limits(joints, limits):
+    """The joints with other limits, by name: {name: (lower, upper)}."""
+    return [(n, k, p, c, xyz, rpy, axis, limits.get(n)) for n, k, p, c, xyz, rpy, axis in joints]
+
+
+def robot_limits(joints, links=LINKS, link_body=None):
+    """robot() with a <limit> per joint (None: the default)."""
+    text = robot(links=links, joints=[j[:7] for j in joints], link_body=link_body)
+    for name, kind, *_rest, lim in joints:
+        if lim is None:
+            continue
+        lower, upper = lim
+        head = f'<joint name="{name}" type="{kind}">'
+        start = text.index(head)
+        at = text.index(LIMIT, start)
+        text = text[:at] + f'<limit lower="{lower}" upper="{upper}" effort="1" velocity="1"/>' + text[at + len(LIMIT):]
+    return text
+
+
 def mesh(filename):
     return (f'<visual><geometry><mesh filename="{filename}"/></geometry></visual>')
 
@@ -95,6 +123,25 @@ cases = {
     "mesh_absolute": robot(link_body={"l2": mesh("/etc/passwd")}),
     "mesh_file_uri": robot(link_body={"l2": mesh("file:///etc/passwd")}),
     "mesh_missing": robot(link_body={"l2": mesh("package://no_such_package/meshes/l2.stl")}),
+    # Real files that must load (issue 25). An xArm-5-like defect: the forearm's principal
+    # moments break the triangle inequality (0.0012 + 0.0013 < 0.0031).
+    "inertia_triangle": robot(link_body={**BODIES, "l3": inertial("0.9", "0.0012", "0.0013", "0.0031")}),
+    # An AL5D-like defect: a plate fixed to the base whose tensor is not positive definite
+    # (the product of inertia ixy larger than the moments: principal moments -3e-4, 7e-4, 3e-4).
+    "inertia_not_pd_fixed": robot(
+        links=LINKS + ["base_plate"],
+        joints=JOINTS + [("plate_joint", "fixed", "base", "base_plate", "0 0 0.01", "0 0 0", None)],
+        link_body={**BODIES, "base_plate": inertial("0.2", "0.0002", "0.0002", "0.0003", ixy="0.0005")}),
+    # Interbotix-like limits: waist and roll at +-3.14158 rad, 1.3e-5 short of pi; shoulder,
+    # elbow and wrist about a WidowX 250's (no reaching back over the shoulder).
+    "limits_pi": robot_limits(with_limits(JOINTS, {
+        "j1": ("-3.14158", "3.14158"), "j2": ("-1.88", "1.99"), "j3": ("-2.15", "1.6"),
+        "j4": ("-1.74", "2.15"), "j5": ("-3.14158", "3.14158")})),
+    # SO-100-like: the zero pose exactly on two limits (shoulder and elbow), the roll's zero
+    # half a turn from the family's (the tool frame turned about the roll axis).
+    "zero_on_limits": robot_limits(with_limits(
+        [*JOINTS[:5], ("tool_joint", "fixed", "l5", "tool", "0 0 -0.06", "3.141592653589793 0 3.141592653589793", None)],
+        {"j2": ("0", "3"), "j3": ("0", "3"), "j1": ("-3.14158", "3.14158"), "j5": ("-3.14158", "3.14158")})),
 }
 
 for name, text in cases.items():

@@ -99,6 +99,32 @@ impl RigidBody {
         }
     }
 
+    /// Whether its numbers are finite and bounded (a mass within [`MAX_MASS`] in magnitude,
+    /// a centre of mass within [`crate::MAX_LENGTH`]), whatever the tensor's physics: the
+    /// check of a model that says it rests on doubtful inertias.
+    ///
+    /// # Errors
+    /// [`ModelError::BadInertia`] naming `what` and the number.
+    pub fn check_finite(&self, what: &str) -> Result<(), ModelError> {
+        let ok = self.mass.is_finite()
+            && self.mass.abs() <= MAX_MASS
+            && self
+                .com
+                .iter()
+                .all(|v| v.is_finite() && v.abs() <= crate::MAX_LENGTH)
+            && self
+                .inertia
+                .iter()
+                .all(|v| v.is_finite() && v.abs() <= MAX_MASS);
+        if ok {
+            return Ok(());
+        }
+        Err(ModelError::BadInertia {
+            what: what.to_owned(),
+            condition: "mass, centre of mass and inertia must be finite and bounded".into(),
+        })
+    }
+
     /// The body in another frame: `self` given in frame `b`, `a_from_b` maps b to a.
     #[must_use]
     pub fn transformed(&self, a_from_b: &Isometry3<f64>) -> RigidBody {

@@ -95,6 +95,12 @@ pub struct Dynamics {
     effort: [f64; 5],
     massless_links: Vec<String>,
     sources: Vec<String>,
+    /// Links whose `<inertial>` is not a rigid body's, lumped into the bodies as given.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Vec::is_empty")
+    )]
+    doubtful: Vec<String>,
     /// `bodies` on the joint-aligned chain, what the algorithms run on.
     #[cfg_attr(feature = "serde", serde(skip))]
     local: local::Local,
@@ -112,6 +118,8 @@ struct Stored {
     effort: [f64; 5],
     massless_links: Vec<String>,
     sources: Vec<String>,
+    #[serde(default)]
+    doubtful: Vec<String>,
 }
 
 /// Effort limits with `+inf` (no limit) as `null`, which JSON can carry.
@@ -132,7 +140,21 @@ mod no_limit_as_null {
 impl TryFrom<Stored> for Dynamics {
     type Error = ModelError;
     fn try_from(s: Stored) -> Result<Dynamics, ModelError> {
-        let mut d = Dynamics::new(s.chain, s.links, s.effort)?.with_gravity(s.gravity)?;
+        let mut d = if s.doubtful.is_empty() {
+            Dynamics::new(s.chain, s.links, s.effort)?
+        } else {
+            // A model that says it rests on doubtful inertias: its bodies need only be finite.
+            for (k, b) in s.links.iter().enumerate() {
+                b.check_finite(&format!("body {k}"))?;
+            }
+            let massless = std::array::from_fn(|_| RigidBody::massless());
+            let mut d = Dynamics::new(s.chain, massless, s.effort)?;
+            d.links = s.links;
+            d.doubtful = s.doubtful;
+            d.refresh();
+            d
+        };
+        d = d.with_gravity(s.gravity)?;
         if let Some(p) = s.payload {
             d = d.with_payload(p)?;
         }
@@ -172,7 +194,8 @@ impl Dynamics {
     }
 
     /// A model of `chain` with the given link bodies, effort limits, the links that had no
-    /// mass, and where the numbers come from (for loaders; not checked).
+    /// mass, where the numbers come from, and the links whose doubtful inertias the bodies
+    /// lump (for loaders; not checked).
     #[cfg(feature = "urdf")]
     pub(crate) fn from_parts(
         chain: SerialChain,
@@ -180,12 +203,14 @@ impl Dynamics {
         effort: [f64; 5],
         massless_links: Vec<String>,
         sources: Vec<String>,
+        doubtful: Vec<String>,
     ) -> Dynamics {
         let mut d = Dynamics::massless(chain);
         d.links = links;
         d.effort = effort;
         d.massless_links = massless_links;
         d.sources = sources;
+        d.doubtful = doubtful;
         d.refresh();
         d
     }
@@ -275,6 +300,31 @@ impl Dynamics {
         &self.sources
     }
 
+    /// The links whose `<inertial>` is not a rigid body's (see
+    /// [`UrdfWarning::Inertia`](crate::urdf::UrdfWarning::Inertia)) and which the bodies lump
+    /// as the file gives them: every torque, mass matrix and acceleration of this model rests
+    /// on them. Empty for a model of rigid bodies.
+    #[must_use]
+    pub fn doubtful_links(&self) -> &[String] {
+        &self.doubtful
+    }
+
+    /// The model, when it rests on no doubtful inertia: the strict door for callers that
+    /// must not compute torques from numbers that are not a rigid body's.
+    ///
+    /// # Errors
+    /// [`ModelError::BadInertia`] naming the [`Dynamics::doubtful_links`].
+    pub fn strict(&self) -> Result<&Dynamics, ModelError> {
+        if self.doubtful.is_empty() {
+            return Ok(self);
+        }
+        Err(ModelError::BadInertia {
+            what: format!("the dynamics model (links {:?})", self.doubtful),
+            condition: "rests on inertias that are not a rigid body's, used as the file gives them"
+                .into(),
+        })
+    }
+
     /// Total mass of the moving bodies, payload included (kg).
     #[must_use]
     pub fn moving_mass(&self) -> f64 {
@@ -337,6 +387,7 @@ impl Dynamics {
             effort: [f64::INFINITY; 5],
             massless_links: Vec::new(),
             sources: vec!["no masses given".into()],
+            doubtful: Vec::new(),
             local,
         }
     }

@@ -73,6 +73,7 @@ pub(super) fn derive(
         gripper_joints: found.gripper_joints,
         tool_link_alternatives: found.alternatives,
         missing_meshes: tree.missing,
+        warnings: Vec::new(),
     })
 }
 

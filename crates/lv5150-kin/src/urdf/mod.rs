@@ -26,6 +26,7 @@ mod scan;
 mod select;
 mod tree;
 mod values;
+mod warning;
 
 use std::path::{Path, PathBuf};
 
@@ -41,6 +42,7 @@ pub use model::{
 pub use scan::{MAX_BYTES, MAX_DEPTH, MAX_ELEMENTS};
 pub(crate) use tree::Tree;
 pub(crate) use values::pose;
+pub use warning::UrdfWarning;
 /// Loads a URDF file: the arm and every link's geometry.
 ///
 /// # Errors
@@ -170,6 +172,21 @@ fn load(
     let roots = mesh::MeshRoots { base_dir, search };
     let tree = Tree::build(&robot, &roots)?;
     let mut model = family::derive(tree, &robot.name, options)?;
+    model.warnings = warning::inertia_warnings(&model.links);
+    if options.strict_inertia
+        && let Some(UrdfWarning::Inertia {
+            link,
+            inertia,
+            condition,
+            ..
+        }) = model.warnings.first()
+    {
+        return Err(ModelError::from(UrdfError::BadInertia {
+            link: link.clone(),
+            inertia: *inertia,
+            condition: condition.clone(),
+        }));
+    }
     model.arm = model
         .arm
         .with_dynamics(crate::Dynamics::from_model(&model, &[]));

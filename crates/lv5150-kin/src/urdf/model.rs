@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use super::Inertial;
+use super::{Inertial, UrdfWarning};
 use crate::Joints;
 use crate::arm::Arm;
 use crate::fk::LinkFrames;
@@ -33,6 +33,11 @@ pub struct UrdfOptions {
     /// it loads as the nearest family member, its fit measured ([`Arm::urdf_fit`]) and its IK
     /// made exact to the file by refinement.
     pub tolerance: f64,
+    /// Refuse a file whose links' `<inertial>` are not rigid bodies'
+    /// ([`UrdfError::BadInertia`](crate::UrdfError::BadInertia)) instead of loading it with a
+    /// [`UrdfWarning::Inertia`](super::UrdfWarning::Inertia). Off by default: kinematics does
+    /// not need inertias, and real files carry doubtful ones.
+    pub strict_inertia: bool,
 }
 
 impl Default for UrdfOptions {
@@ -44,6 +49,7 @@ impl Default for UrdfOptions {
             use_ros_package_path: true,
             base_dir: None,
             tolerance: UrdfOptions::DEFAULT_TOLERANCE,
+            strict_inertia: false,
         }
     }
 }
@@ -68,6 +74,13 @@ impl UrdfOptions {
     #[must_use]
     pub fn with_tolerance(mut self, tolerance: f64) -> Self {
         self.tolerance = tolerance;
+        self
+    }
+
+    /// The options refusing doubtful inertias (see [`UrdfOptions::strict_inertia`]).
+    #[must_use]
+    pub fn with_strict_inertia(mut self, strict: bool) -> Self {
+        self.strict_inertia = strict;
         self
     }
 
@@ -350,6 +363,9 @@ pub struct UrdfModel {
     pub tool_link_alternatives: Vec<String>,
     /// Mesh references that could not be resolved, left out of the visuals and collisions.
     pub missing_meshes: Vec<MissingMesh>,
+    /// What the file says that loads but is doubtful (links whose inertias are not rigid
+    /// bodies'), each naming the element and the defect.
+    pub warnings: Vec<UrdfWarning>,
 }
 
 /// `root_from_frame` of DH frame `k` (0 base, 1–5 links, anything larger the tool).

@@ -3,7 +3,7 @@
 //! of the file's links), and the identities between them.
 
 use lv5150_kin::dynamics::{Dynamics, Payload, RigidBody, STANDARD_GRAVITY};
-use lv5150_kin::urdf::{UrdfModel, UrdfOptions, load_urdf, load_urdf_str};
+use lv5150_kin::urdf::{UrdfModel, UrdfOptions, UrdfWarning, load_urdf, load_urdf_str};
 use lv5150_kin::{Arm, Joints, ModelError, Profile, joints_from_deg};
 use nalgebra::{Matrix3, Matrix5, Point3, Vector3, Vector6};
 use proptest::prelude::*;
@@ -355,26 +355,78 @@ fn inertial(mass: &str, ixx: &str, iyy: &str, izz: &str) -> String {
 }
 
 #[test]
-fn inertials_that_are_not_rigid_bodies_are_refused_by_name() {
+fn inertials_that_are_not_rigid_bodies_load_with_a_warning_or_are_refused_strictly() {
     let ok = with_inertial(&inertial("1", "0.01", "0.01", "0.01")).unwrap();
     let d = ok.arm.dynamics().unwrap();
     assert!((d.moving_mass() - 1.0).abs() < 1e-15);
     assert_eq!(d.massless_links(), ["l2", "l3", "l4", "l5", "tool"]);
+    assert!(ok.warnings.is_empty() && d.doubtful_links().is_empty());
+    assert!(d.strict().is_ok());
     for (text, needle) in [
         (inertial("-1", "0.01", "0.01", "0.01"), "mass"),
-        (inertial("nan", "0.01", "0.01", "0.01"), "mass"),
         (inertial("1", "-0.01", "0.01", "0.01"), "positive definite"),
         (inertial("1", "0.01", "0.01", "0.03"), "triangle"),
+        // A tensor with a zero moment is not a body.
+        (inertial("1", "0.01", "0.01", "0.0"), "positive definite"),
     ] {
-        let e = with_inertial(&text).unwrap_err();
+        // Loads: the kinematics are the file's, the link named with its defect.
+        let m = with_inertial(&text).unwrap();
+        assert_eq!(m.warnings.len(), 1, "{text}");
+        let UrdfWarning::Inertia {
+            link, in_dynamics, ..
+        } = &m.warnings[0]
+        else {
+            panic!("{:?}", m.warnings)
+        };
+        assert!(link == "l1" && *in_dynamics);
+        let msg = m.warnings[0].to_string();
+        assert!(
+            msg.contains(needle) && msg.contains("l1") && msg.contains("doubtful"),
+            "{msg}"
+        );
+        // The dynamics use the numbers as given and say so.
+        let d = m.arm.dynamics().unwrap();
+        assert_eq!(d.doubtful_links(), ["l1"]);
+        assert!(d.sources().iter().any(|s| s.contains("doubtful")));
+        let e = d.strict().unwrap_err().to_string();
+        assert!(e.contains("l1"), "{e}");
+        // Strictly, refused by name as before.
+        let e = load_urdf_str(
+            &ONE_LINK.replace("INERTIAL", &text),
+            &UrdfOptions::default().with_strict_inertia(true),
+        )
+        .unwrap_err();
         let msg = e.to_string();
         assert!(msg.contains(needle) && msg.contains("l1"), "{msg}");
     }
-    // A point mass is accepted; a tensor with a zero moment is not a body.
-    with_inertial(&inertial("1", "0", "0", "0")).unwrap();
-    with_inertial(&inertial("1", "0.01", "0.01", "0.0")).unwrap_err();
-    // A thin rod sits on the triangle equality: accepted.
-    with_inertial(&inertial("1", "0.01", "0.01", "1e-12")).unwrap();
+    // A number that is not finite is refused as everywhere in a file.
+    let e = with_inertial(&inertial("nan", "0.01", "0.01", "0.01")).unwrap_err();
+    assert!(e.to_string().contains("mass"), "{e}");
+    let e = with_inertial(&inertial("1", "inf", "0.01", "0.01")).unwrap_err();
+    assert!(e.to_string().contains("ixx"), "{e}");
+    // A point mass is accepted; a thin rod sits on the triangle equality: accepted.
+    assert!(
+        with_inertial(&inertial("1", "0", "0", "0"))
+            .unwrap()
+            .warnings
+            .is_empty()
+    );
+    let rod = with_inertial(&inertial("1", "0.01", "0.01", "1e-12")).unwrap();
+    assert!(rod.warnings.is_empty());
+}
+
+#[test]
+fn a_model_on_doubtful_inertias_survives_serialisation_and_says_so() {
+    let m = with_inertial(&inertial("1", "0.01", "0.01", "0.03")).unwrap();
+    let d = m.arm.dynamics().unwrap();
+    let json = serde_json::to_string(d).unwrap();
+    let back: Dynamics = serde_json::from_str(&json).unwrap();
+    assert_eq!(&back, d);
+    assert_eq!(back.doubtful_links(), ["l1"]);
+    // Without the mark, the same bodies are refused as not physical.
+    let unmarked = json.replace(r#","doubtful":["l1"]"#, "");
+    assert_ne!(unmarked, json);
+    assert!(serde_json::from_str::<Dynamics>(&unmarked).is_err());
 }
 
 #[test]

@@ -190,6 +190,19 @@ const LOADS: &[(&str, Loads)] = &[
             .iter()
             .any(|x| x.reason.contains("not found"))
     }),
+    // Issue 25: real files' defects that must not block kinematics (see urdf/real_files.rs).
+    ("inertia_triangle", |m| {
+        m.warnings.len() == 1
+            && m.warnings[0].to_string().contains("\"l3\"")
+            && m.warnings[0].to_string().contains("triangle inequality")
+    }),
+    ("inertia_not_pd_fixed", |m| {
+        m.warnings.len() == 1
+            && m.warnings[0].to_string().contains("\"base_plate\"")
+            && m.warnings[0].to_string().contains("not positive definite")
+    }),
+    ("limits_pi", |m| m.warnings.is_empty()),
+    ("zero_on_limits", |m| m.warnings.is_empty()),
 ];
 
 #[test]
