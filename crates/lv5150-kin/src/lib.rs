@@ -32,12 +32,12 @@ pub use collision::{
     stl_points,
 };
 pub use dynamics::{Dynamics, Payload, RigidBody};
-pub use error::{IkError, LimitViolation, ModelError, PlanError, UrdfError};
+pub use error::{IkError, LimitViolation, ModelError, PlanError, UrdfError, decimals_apart};
 pub use fk::{LinkFrames, reference};
 pub use ik::{
     Branch, Candidate, CandidateStatus, Candidates, CollidingPair, Elbow, IkOptions,
-    LIMIT_TOLERANCE, PLANE_TOLERANCE, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE,
-    Shoulder, Sign, Solution,
+    LIMIT_CLAMP_TOLERANCE, LIMIT_TOLERANCE, PLANE_TOLERANCE, POSITION_TOLERANCE, REFINED_TOLERANCE,
+    ROTATION_TOLERANCE, Shoulder, Sign, Solution,
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use reach::{MAX_PITCHES, MAX_VOXELS, ReachGrid, ReachabilityMap};

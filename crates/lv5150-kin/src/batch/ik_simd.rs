@@ -8,7 +8,8 @@
 //! the base-axis threshold, an approach off the arm's plane by more than half the rotation
 //! tolerance, θ5 undefined, the wrist point near the shoulder axis, an FK residual within
 //! a factor 4 of the tolerance, an exact candidate's joint within 1e-10 rad of a limit or
-//! outside a limit by less than 1e-5 rad (the refit at a limit), two solutions' displacements
+//! outside a limit by less than twice `LIMIT_CLAMP_TOLERANCE` (the refit at a limit, the
+//! clamp onto it), two solutions' displacements
 //! within 1e-12. Elsewhere the lanes make the same choice as the scalar path, with the same
 //! joints to the bit: the same operations in the same order, and the `atan2` of
 //! [`super::lanes`] that the scalar kernel uses too.
@@ -32,7 +33,9 @@ use super::simd::{LANES, TrigLanes, V3, dh_lanes, flange_lanes};
 use super::{JOINTS_LEN, POSE_LEN};
 use crate::Joints;
 use crate::arm::Arm;
-use crate::ik::{IkOptions, POSITION_TOLERANCE, ROTATION_TOLERANCE, check_current};
+use crate::ik::{
+    IkOptions, LIMIT_CLAMP_TOLERANCE, POSITION_TOLERANCE, ROTATION_TOLERANCE, check_current,
+};
 use crate::pose::Target;
 
 mod closed_form;
@@ -349,7 +352,8 @@ impl<'a> IkKernel<'a> {
     /// The joints of DH angles `thetas`, each reduced to the limits nearest `current`: the
     /// joints, the weighted displacement, whether all are within their limits, and whether a
     /// reduction is unsure (a bound within the rounding band, or a joint outside a limit by
-    /// less than 1e-5 rad, where the scalar path refits at the limit).
+    /// less than twice [`LIMIT_CLAMP_TOLERANCE`], where the scalar path refits or clamps at
+    /// the limit).
     #[inline(always)]
     fn joints(&self, thetas: &[V; 5], current: &[V; 5]) -> ([V; 5], V, V, V) {
         let mut q = [splat(0.0); 5];
@@ -362,7 +366,9 @@ impl<'a> IkKernel<'a> {
             let outside = !within;
             if outside.any() {
                 let d = to_limit(x, self.lower[j], self.upper[j]);
-                unsure_any |= outside & d.simd_lt(splat(1e-5));
+                // The scalar path refits at a limit within 1e-6 and clamps onto it within
+                // `LIMIT_CLAMP_TOLERANCE`: such lanes are its to decide.
+                unsure_any |= outside & d.simd_lt(splat(2.0 * LIMIT_CLAMP_TOLERANCE));
             }
             within_all &= within;
             q[j] = x;

@@ -1,6 +1,6 @@
 //! [`IkError`]: why a pose could not be solved.
 
-use super::{Q, Sig};
+use super::{Q, Sig, beyond, decimals_apart};
 use crate::arm::JointSet;
 use crate::ik::CollidingPair;
 
@@ -118,12 +118,18 @@ fn describe_violations(violations: &[LimitViolation]) -> String {
                 .joints
                 .iter()
                 .map(|j| {
+                    let (q, lo, hi) = (v.q[j], v.lower[j], v.upper[j]);
+                    let (qd, lod, hid) = (q.to_degrees(), lo.to_degrees(), hi.to_degrees());
+                    let d = decimals_apart(qd, lod, hid, 2);
+                    let by = beyond(q, lo, hi);
+                    let by = if by.is_empty() {
+                        by
+                    } else {
+                        format!(" ({by})")
+                    };
                     format!(
-                        "{} = {:.2} deg not in [{:.2}, {:.2}] deg",
-                        Q(j),
-                        v.q[j].to_degrees(),
-                        v.lower[j].to_degrees(),
-                        v.upper[j].to_degrees()
+                        "{} = {qd:.d$} deg not in [{lod:.d$}, {hid:.d$}] deg{by}",
+                        Q(j)
                     )
                 })
                 .collect();

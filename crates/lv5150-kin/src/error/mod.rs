@@ -24,6 +24,67 @@ impl std::fmt::Display for Q {
     }
 }
 
+/// The number of decimals that shows `value` apart from the bound of `[lower, upper]` it
+/// lies outside of, printed in the same unit with `{:.d$}`: at least `min`, at most 12. A
+/// message printing a limit with it never reads "−180.00° not in [−180.00°, 180.00°]".
+///
+/// ```
+/// let (v, hi) = (180.0_f64, 3.14158_f64.to_degrees());
+/// let d = lv5150_kin::decimals_apart(v, -hi, hi, 2);
+/// assert_eq!(d, 3);
+/// assert_eq!(format!("{v:.d$} not in [{:.d$}, {:.d$}]", -hi, hi), "180.000 not in [-179.999, 179.999]");
+/// ```
+#[must_use]
+pub fn decimals_apart(value: f64, lower: f64, upper: f64, min: usize) -> usize {
+    let bound = if value < lower {
+        lower
+    } else if value > upper {
+        upper
+    } else {
+        return min;
+    };
+    if !(value.is_finite() && bound.is_finite() && value.abs().max(bound.abs()) < 1e12) {
+        return min;
+    }
+    let mut d = min;
+    while d < 12 && format!("{value:.d$}") == format!("{bound:.d$}") {
+        d += 1;
+    }
+    d
+}
+
+/// How far outside `[lower, upper]` `value` is, as a clause: `1.2e-4 rad beyond the upper
+/// limit`; empty within.
+pub(crate) fn beyond(value: f64, lower: f64, upper: f64) -> String {
+    let (by, which) = if value < lower {
+        (lower - value, "lower")
+    } else if value > upper {
+        (value - upper, "upper")
+    } else {
+        return String::new();
+    };
+    format!("{} rad beyond the {which} limit", Sig(by))
+}
+
+/// `value rad is outside [lower, upper] rad (… beyond the … limit)`, with the decimals that
+/// show why (at least `min`).
+pub(crate) fn rad_outside(value: f64, lower: f64, upper: f64, min: usize) -> String {
+    let by = beyond(value, lower, upper);
+    let by = if by.is_empty() {
+        by
+    } else {
+        format!(" ({by})")
+    };
+    let (v, l, u) = (Sig(value).to_string(), Sig(lower), Sig(upper));
+    // Six significant digits where they tell the value from its bound, else the decimals
+    // that do.
+    if v != l.to_string() && v != u.to_string() {
+        return format!("{v} rad is outside [{l}, {u}] rad{by}");
+    }
+    let d = decimals_apart(value, lower, upper, min);
+    format!("{value:.d$} rad is outside [{lower:.d$}, {upper:.d$}] rad{by}")
+}
+
 /// A number as a person reads it in a message: up to six significant digits, in scientific
 /// notation when very large or very small (1e308 is not printed as 309 digits, 1e-7 mm not
 /// as "0.000").

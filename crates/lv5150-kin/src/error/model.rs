@@ -1,6 +1,6 @@
 //! [`ModelError`]: why an arm description was refused.
 
-use super::{Q, Sig, UrdfError};
+use super::{Q, Sig, UrdfError, rad_outside};
 
 /// Why an arm model (its DH lengths, joints, transforms, or a file describing it) was refused.
 ///
@@ -64,7 +64,7 @@ pub enum ModelError {
     },
     /// The home configuration lies outside the joint limits.
     #[error(
-        "{q} ({name}): home value {value} rad is outside the limits [{lower}, {upper}] rad", q = Q(*.joint)
+        "{q} ({name}): home value {}", rad_outside(*value, *lower, *upper, 4), q = Q(*.joint)
     )]
     HomeOutsideLimits {
         /// Index of the joint, 0 to 4.

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use super::{IkError, Q};
+use super::{IkError, Q, rad_outside};
 use crate::ik::Branch;
 use crate::ik::CollidingPair;
 
@@ -38,7 +38,7 @@ pub enum PlanError {
     },
     /// The start or goal configuration is outside the joint limits.
     #[error(
-        "{which} configuration: {q} = {value:.4} rad is outside [{lower:.4}, {upper:.4}] rad", q = Q(*.joint)
+        "{which} configuration: {q} = {}", rad_outside(*value, *lower, *upper, 4), q = Q(*.joint)
     )]
     OutsideLimits {
         /// `start` or `goal`.

@@ -170,6 +170,11 @@ pub struct Candidate {
     /// The roll joint was moved by a half turn (a symmetric tool): the pose reached is the
     /// target turned by π about its approach vector, the same grasp.
     pub roll_flipped: bool,
+    /// The joints of an exact solution clamped onto a limit they overshot by at most
+    /// [`LIMIT_CLAMP_TOLERANCE`](super::LIMIT_CLAMP_TOLERANCE) (empty for a solution exact to
+    /// the tolerances): the errors above are then the clamped joints' residual.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub clamped: JointSet,
 }
 
 impl Candidate {
@@ -198,6 +203,10 @@ pub struct Solution {
     pub rotation_error: f64,
     /// See [`Candidate::roll_flipped`].
     pub roll_flipped: bool,
+    /// See [`Candidate::clamped`]: the joints put onto a limit, whose residual the errors
+    /// above report.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub clamped: JointSet,
 }
 
 /// All eight candidates for a target, and what the choice needs to explain itself.
@@ -265,6 +274,7 @@ impl Candidates {
                 position_error: c.position_error,
                 rotation_error: c.rotation_error,
                 roll_flipped: c.roll_flipped,
+                clamped: c.clamped,
             })
         })
     }

@@ -258,16 +258,7 @@ impl Arm {
         // it (eq. 35 has two; only one reproduces the approach).
         let s234_front = a.x * c1 + a.y * s1;
         let dh = *self.dh();
-        let mut out: [Candidate; 8] = std::array::from_fn(|index| Candidate {
-            index,
-            branch: Branch::of_index(index),
-            q: None,
-            status: CandidateStatus::NotASolution,
-            position_error: f64::NAN,
-            rotation_error: f64::NAN,
-            displacement: f64::NAN,
-            roll_flipped: false,
-        });
+        let mut out: [Candidate; 8] = std::array::from_fn(unsolved);
         for shoulder in [Shoulder::Front, Shoulder::Back] {
             let angles = front.of(shoulder);
             let radial = p.x * angles.c1 + p.y * angles.s1 - dh.a1;
@@ -317,6 +308,21 @@ impl Arm {
             lower: std::array::from_fn(|i| joints[i].lower),
             upper: std::array::from_fn(|i| joints[i].upper),
         }
+    }
+}
+
+/// Candidate `index` before it is solved: no joints, not a solution.
+fn unsolved(index: usize) -> Candidate {
+    Candidate {
+        index,
+        branch: Branch::of_index(index),
+        q: None,
+        status: CandidateStatus::NotASolution,
+        position_error: f64::NAN,
+        rotation_error: f64::NAN,
+        displacement: f64::NAN,
+        roll_flipped: false,
+        clamped: JointSet::EMPTY,
     }
 }
 
@@ -385,6 +391,13 @@ impl Shared<'_> {
         if exact && !reduced.1.is_empty() {
             (reduced, errors) = self.refit(&thetas, reduced, errors, pitch, wp, theta1_free);
         }
+        if exact
+            && !reduced.1.is_empty()
+            && let Some(found) = self.clamped(&thetas, &reduced)
+        {
+            cand.clamped = reduced.1;
+            (reduced, errors) = found;
+        }
         let (q, outside, displacement, flipped) = reduced;
         cand.roll_flipped = flipped;
         cand.q = Some(q);
@@ -431,6 +444,20 @@ impl Shared<'_> {
             (reduced, errors) = found;
         }
         (reduced, errors)
+    }
+
+    /// An exact candidate still outside the limits by at most
+    /// [`LIMIT_CLAMP_TOLERANCE`](super::LIMIT_CLAMP_TOLERANCE): its joints clamped onto them,
+    /// with the residual of the clamped joints.
+    fn clamped(&self, thetas: &[f64; 5], reduced: &Reduced) -> Option<(Reduced, (f64, f64))> {
+        let c = self
+            .arm
+            .clamp_onto_limits(&reduced.0, reduced.1, self.current, reduced.3)?;
+        let joints = self.arm.joints();
+        let th: [f64; 5] =
+            std::array::from_fn(|i| thetas[i] + joints[i].direction.sign() * c.turned[i]);
+        let errors = self.errors(&Trig::from_thetas(&th));
+        Some(((c.q, JointSet::EMPTY, c.displacement, c.flipped), errors))
     }
 
     /// The wrist on the shoulder axis: θ2 is free and was taken from `current`. When that

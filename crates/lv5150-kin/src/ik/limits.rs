@@ -1,10 +1,11 @@
 //! Solutions put back on a joint limit they overshoot by rounding: pitch joints near a
-//! stretched or folded elbow, and the roll when the waist is free on the base axis.
+//! stretched or folded elbow, the roll when the waist is free on the base axis, and any joint
+//! within [`LIMIT_CLAMP_TOLERANCE`] outside a limit, clamped onto it.
 
 use std::f64::consts::PI;
 
-use super::LIMIT_TOLERANCE;
 use super::kernel::atan2;
+use super::{LIMIT_CLAMP_TOLERANCE, LIMIT_TOLERANCE};
 use crate::Joints;
 use crate::arm::{Arm, JointSet};
 
@@ -13,7 +14,71 @@ use crate::arm::{Arm, JointSet};
 /// stretched or folded elbow determines the pitch joints.
 const REFIT_SLACK: f64 = 1e-6;
 
+/// An exact solution's joints clamped onto the limits they overshoot by at most
+/// [`LIMIT_CLAMP_TOLERANCE`]: the joints, the turn of each joint that took it there (rad,
+/// at most the tolerance: add it, times the joint's direction, to the DH angles for the
+/// residual), the weighted displacement, and whether the roll is half-turned.
+pub(crate) struct Clamped {
+    pub q: Joints,
+    pub turned: Joints,
+    pub displacement: f64,
+    pub flipped: bool,
+}
+
 impl Arm {
+    /// The joints `q` (reduced to the limits nearest `current`, with `outside` outside them
+    /// and the roll half-turned when `flipped`) with each joint of `outside` clamped onto the
+    /// bound it is within [`LIMIT_CLAMP_TOLERANCE`] of, modulo whole turns (half turns of
+    /// roll for a symmetric tool), the bound nearest `current` when both are; `None` when a
+    /// joint is farther from both.
+    pub(crate) fn clamp_onto_limits(
+        &self,
+        q: &Joints,
+        outside: JointSet,
+        current: &Joints,
+        flipped: bool,
+    ) -> Option<Clamped> {
+        let mut out = Clamped {
+            q: *q,
+            turned: Joints::zeros(),
+            displacement: 0.0,
+            flipped,
+        };
+        for i in outside.iter() {
+            let j = &self.joints()[i];
+            let period = if i == 4 && self.spec().symmetric_tool {
+                PI
+            } else {
+                2.0 * PI
+            };
+            let wrap = |d: f64| d - period * (d / period).round();
+            let mut best: Option<(f64, f64)> = None;
+            for bound in [j.lower, j.upper] {
+                let d = wrap(bound - q[i]);
+                let far = (bound - current[i]).abs();
+                if bound.is_finite()
+                    && d.abs() <= LIMIT_CLAMP_TOLERANCE
+                    && best.is_none_or(|(b, _)| far < (b - current[i]).abs())
+                {
+                    best = Some((bound, d));
+                }
+            }
+            let (bound, d) = best?;
+            if period < 6.0 && ((bound - q[i] - d) / PI).round().rem_euclid(2.0) != 0.0 {
+                out.flipped = !out.flipped;
+            }
+            out.q[i] = bound;
+            out.turned[i] = d;
+        }
+        out.displacement = self
+            .joints()
+            .iter()
+            .enumerate()
+            .map(|(i, j)| j.weight * (out.q[i] - current[i]).abs())
+            .sum();
+        Some(out)
+    }
+
     /// Near a stretched or folded elbow the pitch joints of an exact solution are determined
     /// only to about √ε (the residual is quadratic in their error there), so a solution with
     /// a pitch joint exactly at its limit can come out just beyond it. When only pitch joints

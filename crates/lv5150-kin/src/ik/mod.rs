@@ -30,6 +30,15 @@ pub const ROTATION_TOLERANCE: f64 = 1e-9;
 /// A joint value this close outside a limit (rad) counts as at the limit: rounding of a
 /// solution computed exactly at a limit must not lose it.
 pub const LIMIT_TOLERANCE: f64 = 1e-9;
+/// An exact solution with a joint at most this far outside a limit (rad) is accepted with
+/// that joint clamped onto the limit: real files write limits rounded (Interbotix and SO-100
+/// waists and rolls at ±3.14158, 1.3e-5 short of π) and put the zero pose exactly on a limit,
+/// and a pose a hair off then needs a joint a hair outside. A tenth of a milliradian: far
+/// below a hobby servo's resolution (a 4096-step servo turns 1.5e-3 rad a step). The
+/// solution's `position_error` and `rotation_error` are then the residual of the clamped
+/// joints, at most this angle times the lever arm (a few 1e-5 m on a half-metre arm),
+/// instead of [`POSITION_TOLERANCE`] and [`ROTATION_TOLERANCE`].
+pub const LIMIT_CLAMP_TOLERANCE: f64 = 1e-4;
 /// The largest position (m) and rotation (rad) error of a solution refined on a file's own
 /// chain (an arm the family fits only within a tolerance).
 pub const REFINED_TOLERANCE: f64 = 1e-10;

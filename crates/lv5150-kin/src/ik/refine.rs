@@ -8,9 +8,9 @@ use std::f64::consts::PI;
 
 use nalgebra::{Isometry3, IsometryMatrix3};
 
-use super::{Candidates, Mode, REFINED_TOLERANCE};
+use super::{Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE};
 use crate::Joints;
-use crate::arm::Arm;
+use crate::arm::{Arm, JointSet};
 use crate::chain::SerialChain;
 use crate::error::IkError;
 use crate::fk::to_isometry;
@@ -24,7 +24,44 @@ const CHOICE_MARGIN: f64 = 0.05;
 
 impl Arm {
     /// The candidates of an arm whose FK is a file's chain (see the module documentation).
+    /// A target that no branch reaches, but whose nearest pose the chain reaches (the
+    /// position kept) is within [`PLANE_TOLERANCE`] of it (a pose rounded to float32, turned
+    /// by 1e-8 rad), is solved as that pose, the angle reported in
+    /// [`Candidates::plane_angle`]: the door of the exact family's closed form.
     pub(crate) fn candidates_refined(
+        &self,
+        chain: &SerialChain,
+        target: &IsometryMatrix3<f64>,
+        current: &Joints,
+        mode: Mode,
+    ) -> Candidates {
+        let all = self.candidates_refined_as_given(chain, target, current, mode);
+        let converged = all.candidates.iter().any(|c| {
+            matches!(
+                c.status,
+                CandidateStatus::Solution | CandidateStatus::OutsideLimits { .. }
+            )
+        });
+        // (The family's plane angle says nothing here: near the base axis it is degrees for
+        // poses the chain reaches exactly.)
+        if converged {
+            return all;
+        }
+        let Some(reached) = self.nearest_reachable_refined(chain, target, current) else {
+            return all;
+        };
+        let turned = reached.rotation.angle_to(&target.rotation);
+        let moved = (reached.translation.vector - target.translation.vector).norm();
+        if !(turned <= PLANE_TOLERANCE && moved <= REFINED_TOLERANCE) {
+            return all;
+        }
+        let mut again = self.candidates_refined_as_given(chain, &reached, current, mode);
+        again.plane_angle = turned;
+        again
+    }
+
+    /// [`Arm::candidates_refined`] of the target as given.
+    fn candidates_refined_as_given(
         &self,
         chain: &SerialChain,
         target: &IsometryMatrix3<f64>,
@@ -139,7 +176,9 @@ impl Arm {
                 cand.status = CandidateStatus::NotASolution;
                 continue;
             }
-            let (q, dp, dr) = chain.refine(&goal, &seed);
+            let (refined, dp, dr) = chain.refine(&goal, &seed);
+            let q = refined;
+            cand.clamped = JointSet::EMPTY;
             cand.position_error = dp;
             cand.rotation_error = dr;
             if !(dp <= REFINED_TOLERANCE && dr <= REFINED_TOLERANCE) {
@@ -148,7 +187,19 @@ impl Arm {
                 }
                 continue;
             }
-            let (q, outside, displacement, flipped) = self.reduce_to_limits(&q, current);
+            let (mut q, mut outside, mut displacement, mut flipped) =
+                self.reduce_to_limits(&q, current);
+            if !outside.is_empty()
+                && let Some(c) = self.clamp_onto_limits(&q, outside, current, flipped)
+            {
+                // The residual of the clamped joints, by the file's chain.
+                let reached = chain.fk(&(refined + c.turned));
+                cand.position_error = (reached.translation.vector - goal.translation.vector).norm();
+                cand.rotation_error = reached.rotation.angle_to(&goal.rotation);
+                cand.clamped = outside;
+                (q, outside, displacement, flipped) =
+                    (c.q, JointSet::EMPTY, c.displacement, c.flipped);
+            }
             cand.q = Some(q);
             cand.displacement = displacement;
             cand.roll_flipped = flipped;
@@ -229,6 +280,15 @@ impl Arm {
         current: &Joints,
     ) -> Result<(Solution, Isometry3<f64>, f64), IkError> {
         let (reachable, angle) = self.nearest_reachable_any(target, current);
+        let moved = (reachable.translation.vector - target.translation.vector).norm();
+        if self.refined().is_some() && moved > REFINED_TOLERANCE {
+            // The file's chain reaches no pose at the target's position from any seed: the
+            // family's projection (about the flange) would move the tool point.
+            return Err(IkError::NoExactSolution {
+                position_error: moved,
+                rotation_error: angle,
+            });
+        }
         let solution = self.choose(&reachable, current, IkOptions::default())?;
         Ok((solution, to_isometry(&reachable), angle))
     }

@@ -4,7 +4,8 @@
 use std::f64::consts::PI;
 
 use lv5150_kin::{
-    Arm, CandidateStatus, Candidates, Joints, POSITION_TOLERANCE, ROTATION_TOLERANCE,
+    Arm, CandidateStatus, Candidates, Joints, LIMIT_CLAMP_TOLERANCE, POSITION_TOLERANCE,
+    ROTATION_TOLERANCE,
 };
 use proptest::prelude::*;
 
@@ -18,11 +19,26 @@ fn check(arm: &Arm, q: &Joints, current: &Joints, all: &Candidates) -> Result<()
         match (c.status, c.q) {
             (CandidateStatus::Solution, Some(qc)) => {
                 let (dp, dr) = residual(arm, &qc, &target);
+                // A solution clamped onto a limit reproduces the target to the clamp's lever.
+                let tol = if c.clamped.is_empty() {
+                    1e-9
+                } else {
+                    LIMIT_CLAMP_TOLERANCE * (1.0 + arm.scale())
+                };
                 prop_assert!(
-                    dp <= 1e-9 && dr <= 1e-9,
+                    dp <= tol && dr <= tol,
                     "candidate {} residual {dp:e} m {dr:e} rad",
                     c.index
                 );
+                prop_assert!((dp - c.position_error).abs() <= 1e-9);
+                for j in c.clamped.iter() {
+                    let joint = &arm.joints()[j];
+                    prop_assert!(
+                        [joint.lower, joint.upper]
+                            .iter()
+                            .any(|b| b.to_bits() == qc[j].to_bits())
+                    );
+                }
                 prop_assert!(arm.limit_violations(&qc).is_empty());
                 let mut q_alt = *q;
                 if c.roll_flipped {

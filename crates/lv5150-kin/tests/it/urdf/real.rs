@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use lv5150_kin::urdf::{UrdfModel, UrdfOptions, load_urdf};
-use lv5150_kin::{CandidateStatus, Joints, REFINED_TOLERANCE};
+use lv5150_kin::{CandidateStatus, Joints, LIMIT_CLAMP_TOLERANCE, REFINED_TOLERANCE};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::{pose_diff, workspace};
@@ -150,7 +150,13 @@ fn check_robot(rel: &str, tool: &str, exact: bool) {
         for c in &candidates.candidates {
             if let (CandidateStatus::Solution, Some(s)) = (c.status, c.q) {
                 let reached = independent::fk(&all, &base, tool, &names, &s);
-                if pose_diff(&reached, &target) > REFINED_TOLERANCE {
+                // A solution clamped onto a limit reproduces the target to the clamp's lever.
+                let tol = if c.clamped.is_empty() {
+                    REFINED_TOLERANCE
+                } else {
+                    LIMIT_CLAMP_TOLERANCE * (1.0 + arm.scale())
+                };
+                if pose_diff(&reached, &target) > tol {
                     wrong += 1;
                 }
                 let d = (s - q).map(|x| {
