@@ -202,6 +202,13 @@ pub struct ChainFit {
     pub chain: SerialChain,
     /// The DH model's distance from it.
     pub fit: UrdfFit,
+    /// The roll (rad) the family's task space reads at the file's zero pose: the task
+    /// space ([`Arm::fk_xyzpr`], [`Arm::ik_xyzpr`], [`Arm::pose_from_xyzpr`]) measures roll
+    /// from it, so that the wrist as the file's maker put it at zero reads roll 0 (an
+    /// Interbotix arm's would read −90°, an SO-100's −180°). Kept with the chain, beside the
+    /// mount and the tool it follows from; 0 where absent (older serialised arms).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub roll_zero: f64,
 }
 
 /// Gauss–Newton steps at most: from a seed within a millimetre the error is squared at each
@@ -236,6 +243,15 @@ impl Arm {
     #[must_use]
     pub fn urdf_fit(&self) -> Option<UrdfFit> {
         self.spec().chain.as_ref().map(|c| c.fit)
+    }
+
+    /// The roll (rad) that task-space poses are measured from: [`ChainFit::roll_zero`] for an
+    /// arm loaded from a URDF, 0 otherwise (the Lab-Volt preset and DH arms read the DH
+    /// roll θ5 itself).
+    #[must_use]
+    #[inline]
+    pub fn roll_zero(&self) -> f64 {
+        self.spec().chain.as_ref().map_or(0.0, |c| c.roll_zero)
     }
 
     /// Whether FK and IK go through the file's chain (a fit that is not exact).

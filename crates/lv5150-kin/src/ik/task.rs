@@ -1,5 +1,7 @@
 //! The nearest reachable pose of a 5-DOF arm, and its task space: position, pitch, roll.
 
+use std::f64::consts::TAU;
+
 use nalgebra::{Isometry3, IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
 
 use super::kernel::len2;
@@ -103,7 +105,8 @@ impl Arm {
     }
 
     /// The tool pose (`base_from_tool`) of a task-space pose. When the tool point is on the
-    /// base axis the plane is that of `current`'s θ1.
+    /// base axis the plane is that of `current`'s θ1. For an arm loaded from a URDF the roll
+    /// is measured from the file's zero pose ([`Arm::roll_zero`]).
     ///
     /// # Errors
     /// [`IkError::InvalidPose`] / [`IkError::InvalidCurrent`] for values that are not finite.
@@ -144,9 +147,10 @@ impl Arm {
         };
         let mut p = tool_point;
         let mut r = Matrix3::identity();
+        let roll = xyzpr.roll + self.roll_zero();
         for _ in 0..if t == Vector3::zeros() { 1 } else { 6 } {
             let (c1, s1) = facing(&p);
-            r = rotation_from_pitch_roll(c1, s1, xyzpr.pitch, xyzpr.roll);
+            r = rotation_from_pitch_roll(c1, s1, xyzpr.pitch, roll);
             p = tool_point - r * t;
         }
         let flange =
@@ -177,7 +181,10 @@ impl Arm {
     }
 
     /// The task-space pose (position, pitch, roll) of joint values `q`. When the tool point is
-    /// on the base axis the plane is that of θ1.
+    /// on the base axis the plane is that of θ1. Pitch is the approach's angle above the
+    /// horizontal; roll the turn about the approach, measured for an arm loaded from a URDF
+    /// from the file's zero pose ([`Arm::roll_zero`]), so that the file's zero pose reads
+    /// roll 0, and within [−π, π].
     #[must_use]
     pub fn fk_xyzpr(&self, q: &Joints) -> Xyzpr {
         let th = self.thetas(q);
@@ -195,6 +202,14 @@ impl Arm {
             (c, s)
         };
         let (pitch, roll) = pitch_roll_of_rotation(&r, c1, s1);
+        let zero = self.roll_zero();
+        let roll = if zero == 0.0 {
+            roll
+        } else {
+            // Within [−π, π], measured from the file's zero pose.
+            let d = roll - zero;
+            d - TAU * (d / TAU).round()
+        };
         let tool_point = match &self.flange_from_tool {
             Some(t) => p + r * t.translation.vector,
             None => p,

@@ -57,7 +57,13 @@ pub(super) fn derive(
     spec.chain = Some(ChainFit {
         chain: file_chain,
         fit,
+        roll_zero: 0.0,
     });
+    // The task space's roll measured from the file's zero pose.
+    let roll_zero = Arm::new(spec.clone())?.fk_xyzpr(&Joints::zeros()).roll;
+    if let Some(c) = &mut spec.chain {
+        c.roll_zero = roll_zero;
+    }
     let arm = Arm::new(spec)?;
     assign_links(&mut tree, &arm, &base_from_link)?;
     Ok(UrdfModel {
