@@ -46,8 +46,10 @@ pub fn decimals_apart(value: f64, lower: f64, upper: f64, min: usize) -> usize {
     if !(value.is_finite() && bound.is_finite() && value.abs().max(bound.abs()) < 1e12) {
         return min;
     }
+    // Compared as numbers: "-0.00" and "0.00" do not tell a value from its bound either.
+    let printed = |x: f64, d: usize| format!("{x:.d$}").parse::<f64>().unwrap_or(x);
     let mut d = min;
-    while d < 12 && format!("{value:.d$}") == format!("{bound:.d$}") {
+    while d < 12 && (printed(value, d) - printed(bound, d)).abs() < f64::MIN_POSITIVE {
         d += 1;
     }
     d

@@ -7,6 +7,7 @@ mod hostile;
 mod packages;
 mod properties;
 mod real;
+mod real_files;
 mod writer;
 
 use lv5150_kin::Joints;
