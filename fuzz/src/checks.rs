@@ -3,8 +3,8 @@
 use std::f64::consts::PI;
 
 use lv5150_kin::{
-    Arm, CandidateStatus, Candidates, Joints, POSITION_TOLERANCE, ROTATION_TOLERANCE, Solution,
-    reference, urdf,
+    Arm, CandidateStatus, Candidates, JointSet, Joints, POSITION_TOLERANCE, ROTATION_TOLERANCE,
+    Solution, reference, urdf,
 };
 use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Vector3};
 
@@ -38,9 +38,15 @@ fn reached_target(target: &IsometryMatrix3<f64>, roll_flipped: bool) -> Isometry
 }
 
 /// Tolerance of the reference check: the solver's tolerance plus the rounding of two
-/// different FK evaluations (closed form against the DH product) at the arm's scale.
-fn tolerances(arm: &Arm, target: &IsometryMatrix3<f64>) -> (f64, f64) {
+/// different FK evaluations (closed form against the DH product) at the arm's scale; for a
+/// solution with joints clamped onto a limit, the clamp's lever
+/// (`LIMIT_CLAMP_TOLERANCE` times the arm's size).
+fn tolerances(arm: &Arm, target: &IsometryMatrix3<f64>, clamped: JointSet) -> (f64, f64) {
     let size = arm.scale() + target.translation.vector.norm() + 1.0;
+    if !clamped.is_empty() {
+        let t = lv5150_kin::LIMIT_CLAMP_TOLERANCE * size;
+        return (t, t);
+    }
     (
         POSITION_TOLERANCE + 1e-13 * size,
         ROTATION_TOLERANCE + 1e-13,
@@ -68,9 +74,9 @@ fn solved_target(arm: &Arm, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f6
 /// plane when rounding left it just off) within the tolerance.
 pub fn check_candidates(arm: &Arm, all: &Candidates, target: &IsometryMatrix3<f64>) {
     let target = &solved_target(arm, target);
-    let (tp, tr) = tolerances(arm, target);
     for c in &all.candidates {
         if c.status == CandidateStatus::Solution {
+            let (tp, tr) = tolerances(arm, target, c.clamped);
             let Some(q) = c.q else {
                 panic!("solution without joints: {c:?}");
             };
@@ -89,7 +95,7 @@ pub fn check_candidates(arm: &Arm, all: &Candidates, target: &IsometryMatrix3<f6
 /// The chosen solution reproduces `target`.
 pub fn check_solution(arm: &Arm, s: &Solution, target: &IsometryMatrix3<f64>) {
     let target = &solved_target(arm, target);
-    let (tp, tr) = tolerances(arm, target);
+    let (tp, tr) = tolerances(arm, target, s.clamped);
     let (dp, dr) = residual(arm, &s.q, &reached_target(target, s.roll_flipped));
     assert!(
         dp <= tp && dr <= tr,
