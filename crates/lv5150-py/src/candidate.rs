@@ -211,6 +211,18 @@ impl PyCandidate {
         self.candidate.roll_flipped
     }
 
+    /// The joints (0 to 4) of a solution clamped onto a limit they overshot by at most
+    /// 1e-4 rad (a file's ±3.14158 limits, a zero pose on a limit): `position_error` and
+    /// `rotation_error` are then the clamped joints' residual. Empty for an exact solution.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> arm.ik_candidates(arm.fk(arm.home))[0].clamped
+    /// []
+    #[getter]
+    fn clamped(&self) -> Vec<usize> {
+        self.candidate.clamped.iter().collect()
+    }
+
     fn __repr__(&self) -> String {
         let c = &self.candidate;
         let q = c.q.map_or_else(

@@ -15,17 +15,44 @@ use rayon::prelude::*;
 
 use crate::arm::PyArm;
 use crate::convert::{check_finite, float_array, shape_str, vector3};
-use crate::error::{model_error, value_error};
+use crate::error::{InertiaWarning, model_error, value_error};
 use crate::parallel::pool;
 
-/// The arm's dynamics model, or a `ValueError` saying how to get one.
-fn model(arm: &Arm) -> PyResult<&Dynamics> {
+/// The arm's dynamics model, or a `ValueError` saying how to get one. A model that rests on
+/// doubtful inertias says so with an `lv5150.InertiaWarning` (an error under
+/// `warnings.simplefilter("error")`).
+fn model<'a>(py: Python<'_>, arm: &'a Arm) -> PyResult<&'a Dynamics> {
+    let d = model_of(arm)?;
+    warn_if_doubtful(py, arm)?;
+    Ok(d)
+}
+
+/// The arm's dynamics model, or a `ValueError` saying how to get one (no warning: for what
+/// does not compute with the inertias).
+fn model_of(arm: &Arm) -> PyResult<&Dynamics> {
     arm.dynamics().ok_or_else(|| {
         value_error(format!(
             "arm {:?} has no dynamics model (an arm given by its DH table alone): load it from a URDF with <inertial> elements, or give it a payload with with_payload",
             arm.name()
         ))
     })
+}
+
+/// An `lv5150.InertiaWarning` when the arm's dynamics rest on doubtful inertias.
+pub(crate) fn warn_if_doubtful(py: Python<'_>, arm: &Arm) -> PyResult<()> {
+    let Some(d) = arm.dynamics() else {
+        return Ok(());
+    };
+    if !d.doubtful_links().is_empty() {
+        let message = std::ffi::CString::new(format!(
+            "the dynamics of {:?} rest on links whose inertias are not rigid bodies', used as the file gives them: {:?} (see Arm.warnings)",
+            arm.name(),
+            d.doubtful_links()
+        ))
+        .unwrap_or_default();
+        PyErr::warn(py, &py.get_type::<InertiaWarning>(), &message, 1)?;
+    }
+    Ok(())
 }
 
 /// Joint vectors from `(5,)` (then `None`) or `(N, 5)` (then `Some(N)`), finite.
@@ -130,7 +157,7 @@ fn _dyn_inverse_dynamics<'py>(
     qd: &Bound<'py, PyAny>,
     qdd: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let d = model(&arm.get().arm)?;
+    let d = model(py, &arm.get().arm)?;
     per_row(py, &[(q, "q"), (qd, "qd"), (qdd, "qdd")], |r| {
         Ok(d.inverse_dynamics(&r[0], &r[1], &r[2]))
     })
@@ -142,7 +169,7 @@ fn _dyn_gravity_torques<'py>(
     arm: &Bound<'py, PyArm>,
     q: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let d = model(&arm.get().arm)?;
+    let d = model(py, &arm.get().arm)?;
     per_row(py, &[(q, "q")], |r| Ok(d.gravity_torques(&r[0])))
 }
 
@@ -154,7 +181,7 @@ fn _dyn_forward_dynamics<'py>(
     qd: &Bound<'py, PyAny>,
     tau: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let d = model(&arm.get().arm)?;
+    let d = model(py, &arm.get().arm)?;
     per_row(py, &[(q, "q"), (qd, "qd"), (tau, "tau")], |r| {
         d.forward_dynamics(&r[0], &r[1], &r[2]).ok_or_else(|| {
             value_error(format!(
@@ -171,7 +198,7 @@ fn _dyn_mass_matrix<'py>(
     arm: &Bound<'py, PyArm>,
     q: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let d = model(&arm.get().arm)?;
+    let d = model(py, &arm.get().arm)?;
     let (n, cols) = batch(&[(q, "q")])?;
     let mut out = vec![0.0; cols[0].len() * 25];
     // nalgebra is column-major and M symmetric: the column order is the row order.
@@ -216,7 +243,7 @@ fn _dyn_effort_limits<'py>(
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     Ok(PyArray1::from_slice(
         py,
-        &model(&arm.get().arm)?.effort_limits(),
+        &model_of(&arm.get().arm)?.effort_limits(),
     ))
 }
 
@@ -261,7 +288,7 @@ fn _dyn_with_payload(
 #[pyfunction]
 fn _dyn_with_gravity(arm: &Bound<'_, PyArm>, gravity: &Bound<'_, PyAny>) -> PyResult<PyArm> {
     let g = vector3(gravity, "gravity")?;
-    let d = model(&arm.get().arm)?
+    let d = model_of(&arm.get().arm)?
         .with_gravity(g)
         .map_err(|e| model_error(&e))?;
     let mut new = arm.get().clone();

@@ -54,6 +54,13 @@ pyo3::create_exception!(
     "An arm description (DH lengths, joints, limits, a URDF file) was refused."
 );
 
+pyo3::create_exception!(
+    lv5150,
+    InertiaWarning,
+    pyo3::exceptions::PyUserWarning,
+    "The dynamics rest on a link whose <inertial> is not a rigid body's, used as the file gives it (see Arm.warnings)."
+);
+
 /// A core IK error as the Python exception a caller catches.
 pub(crate) fn ik_error(err: &CoreIkError) -> PyErr {
     let message = err.to_string();

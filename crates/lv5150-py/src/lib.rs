@@ -32,6 +32,7 @@ fn lv5150_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CollisionError", py.get_type::<error::CollisionError>())?;
     m.add("ModelError", py.get_type::<error::ModelError>())?;
     m.add("PlanError", py.get_type::<error::PlanError>())?;
+    m.add("InertiaWarning", py.get_type::<error::InertiaWarning>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -39,7 +39,8 @@ pub(crate) fn warn_effort(
 }
 
 /// Adds `"tau"` (N, 5), the joint torques at every sample (N·m), to a planned move's dict
-/// when the arm has a dynamics model.
+/// when the arm has a dynamics model (with an `lv5150.InertiaWarning` when it rests on
+/// doubtful inertias).
 pub(crate) fn add_tau(
     py: Python<'_>,
     out: &Bound<'_, PyDict>,
@@ -49,6 +50,7 @@ pub(crate) fn add_tau(
     let Some(d) = arm.dynamics() else {
         return Ok(());
     };
+    crate::dynamics::warn_if_doubtful(py, arm)?;
     let tau: Vec<f64> = d
         .trajectory_torques(trajectory)
         .iter()

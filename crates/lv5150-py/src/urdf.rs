@@ -1,11 +1,12 @@
 //! `Arm.from_urdf` and `Arm.from_urdf_string`: the loader's options from Python, and what a
 //! URDF arm knows beyond the core `Arm` (its base and tool links, the driven joints left out
-//! of the chain, the meshes that could not be found), kept beside it and pickled with it.
+//! of the chain, the meshes that could not be found, the warnings), kept beside it and
+//! pickled with it.
 
 use std::path::PathBuf;
 
 use lv5150_kin::CollisionModel;
-use lv5150_kin::urdf::{UrdfModel, UrdfOptions};
+use lv5150_kin::urdf::{UrdfModel, UrdfOptions, UrdfWarning};
 use pyo3::prelude::*;
 
 use crate::error::{model_error, value_error};
@@ -13,6 +14,10 @@ use crate::interrupt::detach_interruptible;
 
 /// A mesh a URDF names that could not be resolved: (link, reference, reason).
 pub(crate) type MissingMesh = (String, String, String);
+
+/// Something doubtful the URDF says that loads anyway: (kind, element, sentence), e.g.
+/// `("inertia", "link3", "link \"link3\": inertial … is not a rigid body's: …")`.
+pub(crate) type Warning = (String, String, String);
 
 /// What a URDF arm knows beyond its kinematics.
 #[derive(Clone, Debug, PartialEq)]
@@ -25,10 +30,28 @@ pub(crate) struct UrdfInfo {
     pub(crate) gripper_joints: Vec<String>,
     /// Visual or collision meshes left out because they could not be found.
     pub(crate) missing_meshes: Vec<MissingMesh>,
+    /// What the file says that loads but is doubtful (links whose inertias are not rigid
+    /// bodies').
+    pub(crate) warnings: Vec<Warning>,
 }
 
-/// The pickled form of [`UrdfInfo`].
-pub(crate) type UrdfState = (String, String, Vec<String>, Vec<MissingMesh>);
+/// The pickled form of [`UrdfInfo`] (`warnings` last, absent from older pickles).
+pub(crate) type UrdfState = (
+    String,
+    String,
+    Vec<String>,
+    Vec<MissingMesh>,
+    Option<Vec<Warning>>,
+);
+
+/// A core warning as its tuple.
+fn warning(w: &UrdfWarning) -> Warning {
+    let (kind, element) = match w {
+        UrdfWarning::Inertia { link, .. } => ("inertia", link.clone()),
+        _ => ("other", String::new()),
+    };
+    (kind.to_owned(), element, w.to_string())
+}
 
 impl UrdfInfo {
     fn of(model: &UrdfModel) -> Self {
@@ -52,6 +75,7 @@ impl UrdfInfo {
                 .iter()
                 .map(|m| (m.link.clone(), m.reference.clone(), m.reason.clone()))
                 .collect(),
+            warnings: model.warnings.iter().map(warning).collect(),
         }
     }
 
@@ -61,16 +85,18 @@ impl UrdfInfo {
             self.tool_link.clone(),
             self.gripper_joints.clone(),
             self.missing_meshes.clone(),
+            Some(self.warnings.clone()),
         )
     }
 
     pub(crate) fn from_state(state: UrdfState) -> Self {
-        let (base_link, tool_link, gripper_joints, missing_meshes) = state;
+        let (base_link, tool_link, gripper_joints, missing_meshes, warnings) = state;
         UrdfInfo {
             base_link,
             tool_link,
             gripper_joints,
             missing_meshes,
+            warnings: warnings.unwrap_or_default(),
         }
     }
 }
@@ -83,6 +109,7 @@ pub(crate) struct LoadArgs {
     pub(crate) tolerance: Option<f64>,
     pub(crate) package_paths: Option<Vec<PathBuf>>,
     pub(crate) base_dir: Option<PathBuf>,
+    pub(crate) strict_inertia: bool,
 }
 
 impl LoadArgs {
@@ -92,6 +119,7 @@ impl LoadArgs {
             base_link: self.base_link.clone(),
             package_paths: self.package_paths.clone().unwrap_or_default(),
             base_dir: self.base_dir.clone(),
+            strict_inertia: self.strict_inertia,
             ..UrdfOptions::default()
         };
         if let Some(t) = self.tolerance {

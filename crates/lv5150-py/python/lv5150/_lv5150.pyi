@@ -18,6 +18,7 @@ __all__ = [
     "CollisionError",
     "ModelError",
     "PlanError",
+    "InertiaWarning",
     "__version__",
 ]
 
@@ -45,6 +46,9 @@ class PlanError(ValueError):
 
 class ModelError(ValueError):
     """An arm description (DH lengths, joints, limits, a URDF file) was refused."""
+
+class InertiaWarning(UserWarning):
+    """The dynamics rest on a link whose <inertial> is not a rigid body's, used as the file gives it (see Arm.warnings)."""
 
 @final
 class Candidate:
@@ -78,6 +82,8 @@ class Candidate:
     def joints_outside_limits(self) -> List[int]: ...
     @property
     def roll_flipped(self) -> bool: ...
+    @property
+    def clamped(self) -> List[int]: ...
 
 @final
 class Arm:
@@ -93,6 +99,7 @@ class Arm:
         collision: bool = False,
         tolerance: Optional[float] = None,
         package_paths: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
+        strict_inertia: bool = False,
     ) -> Arm: ...
     @staticmethod
     def from_urdf_string(
@@ -103,6 +110,7 @@ class Arm:
         tolerance: Optional[float] = None,
         package_paths: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
         base_dir: Union[str, "os.PathLike[str]", None] = None,
+        strict_inertia: bool = False,
     ) -> Arm: ...
     @staticmethod
     def from_dh(
@@ -134,6 +142,8 @@ class Arm:
     def fit_error(self) -> Optional[Tuple[float, float]]: ...
     @property
     def missing_meshes(self) -> List[Tuple[str, str, str]]: ...
+    @property
+    def warnings(self) -> List[Tuple[str, str, str]]: ...
     @property
     def limits(self) -> _Float64Array: ...
     @property

@@ -139,7 +139,9 @@ impl PyArm {
     /// computes and every IK solution is refined on (`Arm.fit_error` says by how much the
     /// family model differed). `package_paths`: folders for `package://` meshes. A mesh
     /// that cannot be found is no error (see `Arm.missing_meshes`) unless `collision=True`
-    /// needs it.
+    /// needs it. Nor is an `<inertial>` that is not a rigid body's (see `Arm.warnings`: the
+    /// dynamics then use it as given and warn with `lv5150.InertiaWarning`), unless
+    /// `strict_inertia=True` refuses it.
     ///
     /// Raises `lv5150.ModelError` (the file cannot be read, is not a valid URDF, is not an
     /// arm of the family within `tolerance`, names a link that is not there) and
@@ -151,8 +153,9 @@ impl PyArm {
     #[staticmethod]
     #[pyo3(signature = (
         path, tool_link = None, base_link = None, collision = false, tolerance = None,
-        package_paths = None
+        package_paths = None, strict_inertia = false
     ))]
+    #[allow(clippy::too_many_arguments)] // the Python signature of the contract
     fn from_urdf(
         py: Python<'_>,
         path: PathBuf,
@@ -161,6 +164,7 @@ impl PyArm {
         collision: bool,
         tolerance: Option<f64>,
         package_paths: Option<Vec<PathBuf>>,
+        strict_inertia: bool,
     ) -> PyResult<Self> {
         let args = LoadArgs {
             tool_link,
@@ -169,6 +173,7 @@ impl PyArm {
             tolerance,
             package_paths,
             base_dir: None,
+            strict_inertia,
         };
         let (arm, info) = urdf::load(py, Source::File(path), &args)?;
         Ok(PyArm {
@@ -186,7 +191,7 @@ impl PyArm {
     #[staticmethod]
     #[pyo3(signature = (
         xml, tool_link = None, base_link = None, collision = false, tolerance = None,
-        package_paths = None, base_dir = None
+        package_paths = None, base_dir = None, strict_inertia = false
     ))]
     #[allow(clippy::too_many_arguments)] // the Python signature of the contract
     fn from_urdf_string(
@@ -198,6 +203,7 @@ impl PyArm {
         tolerance: Option<f64>,
         package_paths: Option<Vec<PathBuf>>,
         base_dir: Option<PathBuf>,
+        strict_inertia: bool,
     ) -> PyResult<Self> {
         let args = LoadArgs {
             tool_link,
@@ -206,6 +212,7 @@ impl PyArm {
             tolerance,
             package_paths,
             base_dir,
+            strict_inertia,
         };
         let (arm, info) = urdf::load(py, Source::Text(xml), &args)?;
         Ok(PyArm {

@@ -25,7 +25,7 @@ use pyo3::types::PyDict;
 
 use crate::convert::{float_array, joints, joints_to_py, shape_error};
 use crate::error::{ik_error, model_error, value_error};
-use crate::urdf::{MissingMesh, UrdfInfo, UrdfState};
+use crate::urdf::{MissingMesh, UrdfInfo, UrdfState, Warning};
 
 /// A 5-DOF arm of the Lab-Volt 5150 family: base yaw, three parallel pitch joints, wrist roll.
 ///
@@ -271,5 +271,21 @@ impl PyArm {
         self.urdf
             .as_ref()
             .map_or_else(Vec::new, |u| u.missing_meshes.clone())
+    }
+
+    /// What the URDF says that loads but is doubtful, as a list of `(kind, element, message)`:
+    /// `("inertia", link, sentence)` for a link whose `<inertial>` is not a rigid body's (a
+    /// tensor that is not positive definite, moments breaking the triangle inequality). The
+    /// kinematics are the file's; the dynamics use such a link as given and warn
+    /// (`lv5150.InertiaWarning`) on every call that rests on it. Empty for a sound file and
+    /// for an arm not loaded from URDF.
+    ///
+    /// >>> lv5150.Arm.from_urdf(LAB_VOLT_URDF).warnings
+    /// []
+    #[getter]
+    fn warnings(&self) -> Vec<Warning> {
+        self.urdf
+            .as_ref()
+            .map_or_else(Vec::new, |u| u.warnings.clone())
     }
 }
