@@ -30,10 +30,18 @@ pub fn load_urdf_model(request: &UrdfRequest) -> Result<lv5150_kin::urdf::UrdfMo
     options.base_link.clone_from(&request.base_link);
     // The loader bounds the file (size, depth, no entities) before parsing and resolves
     // meshes next to the file only.
-    lv5150_kin::urdf::load_urdf(&request.path, &options).map_err(|e| AppError::Urdf {
-        path: request.path.clone(),
-        reason: e.to_string(),
-    })
+    let model =
+        lv5150_kin::urdf::load_urdf(&request.path, &options).map_err(|e| AppError::Urdf {
+            path: request.path.clone(),
+            reason: e.to_string(),
+        })?;
+    // What loads but is doubtful goes to stderr (the command line, the window's terminal);
+    // the viewer shows it too (`AppState::model_warnings`).
+    #[cfg(not(target_arch = "wasm32"))]
+    for w in &model.warnings {
+        eprintln!("lv5150: warning: {}: {w}", request.path.display());
+    }
+    Ok(model)
 }
 
 /// Replaces the viewer's arm by the one a URDF file describes: its kinematics from the core's

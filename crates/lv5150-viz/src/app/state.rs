@@ -73,6 +73,9 @@ pub struct AppState {
     pub show_collision: bool,
     /// Where the visuals came from (`built-in` or a file).
     pub model_source: String,
+    /// What the loaded file says that loads but is doubtful (the loader's warnings, e.g. a
+    /// link whose inertia is not a rigid body's), a sentence each; shown with the warnings.
+    pub model_warnings: Vec<String>,
     /// The robot's name (the window title and the panel show it).
     pub robot_name: String,
     /// The arm is the Lab-Volt 5150 (built in, or a file with its kinematics): the paper's
@@ -140,6 +143,7 @@ impl AppState {
             collision_visuals: None,
             show_collision: false,
             model_source: "built-in Lab-Volt 5150 (primitive visuals)".into(),
+            model_warnings: Vec::new(),
             robot_name: if is_lab_volt {
                 "Lab-Volt 5150".into()
             } else {
@@ -198,6 +202,7 @@ impl AppState {
             visuals: report,
         };
         next.model_source = format!("{name} ({})", summary.visuals);
+        next.model_warnings = model.warnings.iter().map(ToString::to_string).collect();
         next.options = self.options;
         next.mode = self.mode;
         next.camera.yaw_rad = self.camera.yaw_rad;

@@ -251,3 +251,42 @@ fn torque_reports_the_gravity_torques_against_the_limits() {
     ]);
     assert!(!ok && err.contains("payload"), "{err}");
 }
+
+/// A file from the core's URDF corpus (`tests/urdf_corpus/`).
+fn corpus(name: &str) -> String {
+    format!(
+        "{}/../../tests/urdf_corpus/{name}.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+#[test]
+fn a_file_with_doubtful_inertias_loads_and_says_so_on_stderr() {
+    // Issue 25: refused before ("inertia ... is refused").
+    for (file, link, defect) in [
+        ("inertia_triangle", "\"l3\"", "triangle inequality"),
+        ("inertia_not_pd_fixed", "\"base_plate\"", "not positive definite"),
+    ] {
+        let path = corpus(file);
+        let (ok, stdout, stderr) = run(&["fk", "--urdf", &path, "--joints-deg", "0,20,-40,20,0"]);
+        assert!(ok, "{file}: {stderr}");
+        assert!(stdout.contains("tool point"), "{stdout}");
+        assert!(
+            stderr.contains("warning") && stderr.contains(link) && stderr.contains(defect),
+            "{file}: {stderr}"
+        );
+    }
+}
+
+#[test]
+fn the_files_zero_pose_reads_roll_zero_on_the_command_line() {
+    // Issue 25: an SO-100-like file read roll -180 deg at its zero pose.
+    let path = corpus("zero_on_limits");
+    let v = json(&["fk", "--urdf", &path, "--joints-deg", "0,0,0,0,0", "--json"]);
+    let text = v.to_string();
+    let roll = v["roll_deg"]
+        .as_f64()
+        .or_else(|| v["tool"]["roll_deg"].as_f64())
+        .unwrap_or_else(|| panic!("{text}"));
+    assert!(roll.abs() < 1e-9, "{text}");
+}

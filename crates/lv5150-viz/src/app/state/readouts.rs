@@ -20,10 +20,15 @@ impl AppState {
         (w, ratio)
     }
 
-    /// Warnings to show: unreachable target, projected orientation, near a singularity.
+    /// Warnings to show: the file's (doubtful inertias), unreachable target, projected
+    /// orientation, torques on doubtful inertias, near a singularity.
     #[must_use]
     pub fn warnings(&self) -> Vec<String> {
-        let mut out = Vec::new();
+        let mut out: Vec<String> = self
+            .model_warnings
+            .iter()
+            .map(|w| format!("File: {w}"))
+            .collect();
         if self.mode == Mode::Ik
             && let Some(ik) = &self.ik
         {
@@ -53,6 +58,14 @@ impl AppState {
                     ));
                 }
             }
+        }
+        if let Some(d) = self.arm.dynamics()
+            && !d.doubtful_links().is_empty()
+        {
+            out.push(format!(
+                "Torques rest on inertias that are not rigid bodies' (links {}), used as the file gives them",
+                d.doubtful_links().join(", ")
+            ));
         }
         if let TorqueBars::Gravity(bars) = self.torque_bars() {
             for bar in bars.iter().filter(|b| b.load == Load::Over) {
