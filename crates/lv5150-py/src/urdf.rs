@@ -35,14 +35,9 @@ pub(crate) struct UrdfInfo {
     pub(crate) warnings: Vec<Warning>,
 }
 
-/// The pickled form of [`UrdfInfo`] (`warnings` last, absent from older pickles).
-pub(crate) type UrdfState = (
-    String,
-    String,
-    Vec<String>,
-    Vec<MissingMesh>,
-    Option<Vec<Warning>>,
-);
+/// The pickled form of [`UrdfInfo`] but its warnings (pickled apart, so that older
+/// pickles, without them, still load).
+pub(crate) type UrdfState = (String, String, Vec<String>, Vec<MissingMesh>);
 
 /// A core warning as its tuple.
 fn warning(w: &UrdfWarning) -> Warning {
@@ -85,18 +80,17 @@ impl UrdfInfo {
             self.tool_link.clone(),
             self.gripper_joints.clone(),
             self.missing_meshes.clone(),
-            Some(self.warnings.clone()),
         )
     }
 
-    pub(crate) fn from_state(state: UrdfState) -> Self {
-        let (base_link, tool_link, gripper_joints, missing_meshes, warnings) = state;
+    pub(crate) fn from_state(state: UrdfState, warnings: Vec<Warning>) -> Self {
+        let (base_link, tool_link, gripper_joints, missing_meshes) = state;
         UrdfInfo {
             base_link,
             tool_link,
             gripper_joints,
             missing_meshes,
-            warnings: warnings.unwrap_or_default(),
+            warnings,
         }
     }
 }

@@ -15,7 +15,7 @@ use pyo3::types::{PyString, PyType};
 
 use crate::convert::joints;
 use crate::error::{model_error, state_error, value_error};
-use crate::urdf::{self, LoadArgs, Source, UrdfInfo, UrdfState};
+use crate::urdf::{self, LoadArgs, Source, UrdfInfo, UrdfState, Warning};
 
 use super::{PyArm, Reduced, five, limit_pairs};
 
@@ -260,12 +260,17 @@ impl PyArm {
             Some(d) => Some(serde_json::to_string(d).map_err(|e| state_error(&e))?),
             None => None,
         };
-        Ok((restore, (json, limits, collision, urdf, dynamics)))
+        let warnings = slf
+            .get()
+            .urdf
+            .as_ref()
+            .map_or_else(Vec::new, |u| u.warnings.clone());
+        Ok((restore, (json, limits, collision, urdf, dynamics, warnings)))
     }
 
-    /// The inverse of `__reduce__`.
+    /// The inverse of `__reduce__` (`warnings` absent from older pickles).
     #[classmethod]
-    #[pyo3(signature = (json, limits, collision = None, urdf = None, dynamics = None))]
+    #[pyo3(signature = (json, limits, collision = None, urdf = None, dynamics = None, warnings = None))]
     fn _from_state(
         _cls: &Bound<'_, PyType>,
         json: &str,
@@ -273,8 +278,9 @@ impl PyArm {
         collision: Option<&str>,
         urdf: Option<UrdfState>,
         dynamics: Option<&str>,
+        warnings: Option<Vec<Warning>>,
     ) -> PyResult<Self> {
-        let urdf = urdf.map(UrdfInfo::from_state);
+        let urdf = urdf.map(|u| UrdfInfo::from_state(u, warnings.unwrap_or_default()));
         let mut spec: ArmSpec = serde_json::from_str(json).map_err(|e| state_error(&e))?;
         if limits.len() != 5 {
             return Err(value_error(format!(

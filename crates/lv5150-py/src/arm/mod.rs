@@ -58,7 +58,8 @@ pub(crate) struct PyArm {
 
 /// `ik_nearest`'s `(q, reached, angle)`.
 type NearestResult<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>, f64);
-/// `__reduce__`'s `(restore, (spec_json, limits, collision_json, urdf, dynamics_json))`.
+/// `__reduce__`'s `(restore, (spec_json, limits, collision_json, urdf, dynamics_json,
+/// warnings))`.
 type Reduced<'py> = (
     Bound<'py, PyAny>,
     (
@@ -67,6 +68,7 @@ type Reduced<'py> = (
         Option<String>,
         Option<UrdfState>,
         Option<String>,
+        Vec<Warning>,
     ),
 );
 
