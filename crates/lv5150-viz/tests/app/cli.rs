@@ -265,7 +265,11 @@ fn a_file_with_doubtful_inertias_loads_and_says_so_on_stderr() {
     // Issue 25: refused before ("inertia ... is refused").
     for (file, link, defect) in [
         ("inertia_triangle", "\"l3\"", "triangle inequality"),
-        ("inertia_not_pd_fixed", "\"base_plate\"", "not positive definite"),
+        (
+            "inertia_not_pd_fixed",
+            "\"base_plate\"",
+            "not positive definite",
+        ),
     ] {
         let path = corpus(file);
         let (ok, stdout, stderr) = run(&["fk", "--urdf", &path, "--joints-deg", "0,20,-40,20,0"]);
