@@ -20,6 +20,7 @@ __all__ = [
     "PlanError",
     "Tracker",
     "TrackStatus",
+    "InertiaWarning",
     "__version__",
 ]
 
@@ -48,6 +49,9 @@ class PlanError(ValueError):
 
 class ModelError(ValueError):
     """An arm description (DH lengths, joints, limits, a URDF file) was refused."""
+
+class InertiaWarning(UserWarning):
+    """The dynamics rest on a link whose <inertial> is not a rigid body's, used as the file gives it (see Arm.warnings)."""
 
 @final
 class Candidate:
@@ -81,6 +85,8 @@ class Candidate:
     def joints_outside_limits(self) -> List[int]: ...
     @property
     def roll_flipped(self) -> bool: ...
+    @property
+    def clamped(self) -> List[int]: ...
 
 @final
 class Arm:
@@ -96,6 +102,7 @@ class Arm:
         collision: bool = False,
         tolerance: Optional[float] = None,
         package_paths: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
+        strict_inertia: bool = False,
     ) -> Arm: ...
     @staticmethod
     def from_urdf_string(
@@ -106,6 +113,7 @@ class Arm:
         tolerance: Optional[float] = None,
         package_paths: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
         base_dir: Union[str, "os.PathLike[str]", None] = None,
+        strict_inertia: bool = False,
     ) -> Arm: ...
     @staticmethod
     def from_dh(
@@ -137,6 +145,8 @@ class Arm:
     def fit_error(self) -> Optional[Tuple[float, float]]: ...
     @property
     def missing_meshes(self) -> List[Tuple[str, str, str]]: ...
+    @property
+    def warnings(self) -> List[Tuple[str, str, str]]: ...
     @property
     def limits(self) -> _Float64Array: ...
     @property
