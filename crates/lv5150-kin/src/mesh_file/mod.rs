@@ -1,29 +1,32 @@
 //! Mesh files (STL binary and ASCII, Collada DAE, Wavefront OBJ) read into triangles with
-//! stated bounds, through the [mesh-loader](https://crates.io/crates/mesh-loader) crate: one
-//! loading path for the viewer's mesh visuals and the collision hulls.
+//! stated bounds: STL and OBJ through the [mesh-loader](https://crates.io/crates/mesh-loader)
+//! crate, Collada by a bounded reader of our own on roxmltree (`collada/`); one loading path
+//! for the viewer's mesh visuals and the collision hulls.
 //!
 //! Bounds, checked before and after parsing so that a hostile file is a clear error, never a
 //! hang, an allocation of gigabytes or a crash:
 //! - a file larger than [`MAX_MESH_BYTES`] (64 MiB) is refused from its size, unread;
 //! - a binary STL whose header claims more triangles than the file holds is refused
 //!   (truncated), before the parser sees it;
-//! - a Collada file whose `count="N"` attributes claim more values than its bytes can hold
-//!   is refused before parsing (the parser reserves memory by those counts);
+//! - a Collada file is bounded as XML before its tree is built (nesting, elements,
+//!   attributes, no DTD: [`collada::MAX_DEPTH`] and the others), and its reader allocates
+//!   only by what the text holds, never by a count it claims, and checks every index;
 //! - more than [`MAX_MESH_TRIANGLES`] (2 million) triangles in a file is refused;
 //! - a file with no triangle, a face index out of range or a vertex that is not finite or
 //!   beyond [`crate::MAX_LENGTH`] after scaling is refused.
 //!
-//! Collada node transforms and `<unit meter>` are applied by the loader, so positions are in
-//! the file's frame in metres; STL and OBJ have no unit and are taken as they are (the URDF's
+//! Collada node transforms (parent first) and `<unit meter>` are applied by the reader, so
+//! positions are in the file's frame in metres; STL and OBJ have no unit and are taken as they are (the URDF's
 //! `scale` converts them).
 
 use std::path::Path;
 
 use crate::error::ModelError;
 
+pub mod collada;
 mod prescan;
 
-use prescan::{check_collada_counts, check_stl_count, collada_in_file_units};
+use prescan::check_stl_count;
 
 /// Largest mesh file read (bytes).
 pub const MAX_MESH_BYTES: u64 = 64 << 20;
@@ -199,20 +202,7 @@ fn parse(
                 .load_stl_from_slice(bytes, file)
                 .map_err(|e| unreadable("STL", e))?
         }
-        MeshFormat::Collada => {
-            check_collada_counts(bytes, file)?;
-            let (bytes, unit_m) = collada_in_file_units(bytes, file)?;
-            let mut scene = guarded(file, || loader.load_collada_from_slice(&bytes, file))?
-                .map_err(|e| unreadable("Collada file", e))?;
-            // The unit scales everything, node translations included (mesh-loader scales
-            // only the vertices, inside the nodes' transforms): applied here, after them.
-            for mesh in &mut scene.meshes {
-                for v in &mut mesh.vertices {
-                    *v = v.map(|c| c * unit_m);
-                }
-            }
-            scene
-        }
+        MeshFormat::Collada => return checked(collada::read_collada(bytes, file)?, file),
         MeshFormat::Obj => loader
             .load_obj_from_slice_with_reader(bytes, file, companion_reader(folder))
             .map_err(|e| unreadable("OBJ file", e))?,
@@ -222,70 +212,70 @@ fn parse(
     for (i, mesh) in scene.meshes.into_iter().enumerate() {
         triangles = triangles.saturating_add(mesh.faces.len());
         if triangles > MAX_MESH_TRIANGLES {
-            return Err(mesh_error(
-                file,
-                format!("more than the {MAX_MESH_TRIANGLES} triangles accepted"),
-            ));
+            return Err(too_many(file));
         }
-        if mesh.faces.is_empty() {
+        let rgba = scene.materials.get(i).and_then(|m| m.color.diffuse);
+        parts.push(MeshPart {
+            positions: mesh.vertices,
+            normals: mesh.normals,
+            indices: mesh.faces.into_iter().flatten().collect(),
+            rgba,
+        });
+    }
+    checked(parts, file)
+}
+
+fn too_many(file: &str) -> ModelError {
+    mesh_error(
+        file,
+        format!("more than the {MAX_MESH_TRIANGLES} triangles accepted"),
+    )
+}
+
+/// The parts with triangles, each checked: indices in range, vertices finite; normals kept
+/// only when there is a finite one per vertex, colours only when finite (clamped to 0..=1).
+fn checked(parts: Vec<MeshPart>, file: &str) -> Result<MeshData, ModelError> {
+    let mut out = Vec::new();
+    let mut triangles = 0_usize;
+    for mut part in parts {
+        triangles = triangles.saturating_add(part.triangle_count());
+        if triangles > MAX_MESH_TRIANGLES {
+            return Err(too_many(file));
+        }
+        if part.indices.is_empty() {
             continue;
         }
-        let n = mesh.vertices.len();
-        if let Some(face) = mesh.faces.iter().find(|f| {
-            f.iter()
-                .any(|&v| usize::try_from(v).map_or(true, |v| v >= n))
+        let n = part.positions.len();
+        if let Some(face) = part.indices.chunks(3).find(|f| {
+            f.len() < 3
+                || f.iter()
+                    .any(|&v| usize::try_from(v).map_or(true, |v| v >= n))
         }) {
             return Err(mesh_error(
                 file,
                 format!("a triangle refers to vertex {face:?} of {n}"),
             ));
         }
-        if let Some(v) = mesh
-            .vertices
+        if let Some(v) = part
+            .positions
             .iter()
             .find(|v| v.iter().any(|c| !c.is_finite()))
         {
             return Err(mesh_error(file, format!("vertex {v:?} is not finite")));
         }
-        let normals =
-            if mesh.normals.len() == n && mesh.normals.iter().flatten().all(|c| c.is_finite()) {
-                mesh.normals
-            } else {
-                Vec::new()
-            };
-        let rgba = scene
-            .materials
-            .get(i)
-            .and_then(|m| m.color.diffuse)
+        if part.normals.len() != n || !part.normals.iter().flatten().all(|c| c.is_finite()) {
+            part.normals = Vec::new();
+        }
+        part.rgba = part
+            .rgba
             .filter(|c| c.iter().all(|v| v.is_finite()))
             .map(|c| c.map(|v| v.clamp(0.0, 1.0)));
-        parts.push(MeshPart {
-            positions: mesh.vertices,
-            normals,
-            indices: mesh.faces.into_iter().flatten().collect(),
-            rgba,
-        });
+        out.push(part);
     }
-    if parts.is_empty() {
+    if out.is_empty() {
         return Err(mesh_error(file, "the file holds no triangles"));
     }
-    Ok(MeshData { parts })
-}
-
-/// Runs the parser, turning a panic of it (mesh-loader's Collada reader has a few on
-/// malformed references) into an error. Native builds only unwind; on wasm32 a panic aborts.
-fn guarded<T>(file: &str, parse: impl FnOnce() -> T) -> Result<T, ModelError> {
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(parse)).map_err(|panic| {
-        let what = panic
-            .downcast_ref::<&str>()
-            .map(|s| (*s).to_owned())
-            .or_else(|| panic.downcast_ref::<String>().cloned())
-            .unwrap_or_default();
-        mesh_error(
-            file,
-            format!("not a readable mesh: the parser failed ({what})"),
-        )
-    })
+    Ok(MeshData { parts: out })
 }
 
 /// The vertices of a mesh file, scaled, every one finite and within [`crate::MAX_LENGTH`].

@@ -87,14 +87,15 @@ fn collada_applies_its_node_transform_unit_and_colour() {
 }
 
 #[test]
-#[ignore = "mesh-loader 0.1.13 composes nested Collada nodes child first (to report upstream)"]
 fn collada_nested_nodes_compose_parent_first() {
     // A parent node turning a quarter about z holds a child node moving 10 mm along x:
     // the origin lands at y = 10 mm.
-    let text = collada("#tri", "1").replace(
-        "<node id=\"n\">\n    <translate>10 0 0</translate>",
-        "<node id=\"p\"><rotate>0 0 1 90</rotate><node id=\"n\">\n    <translate>10 0 0</translate>",
-    ).replace("</node></visual_scene>", "</node></node></visual_scene>");
+    let text = collada("#tri", "1")
+        .replace(
+            "<node id=\"n\">",
+            "<node id=\"p\"><rotate>0 0 1 90</rotate><node id=\"n\">",
+        )
+        .replace("</node></visual_scene>", "</node></node></visual_scene>");
     let data = parse_mesh_bytes(text.as_bytes(), "nested.dae").unwrap();
     let first = data.parts[0].positions[0];
     assert!(
@@ -139,12 +140,12 @@ fn an_absurd_triangle_count_is_refused_before_parsing() {
     refused(
         collada("#tri", "4000000000").as_bytes(),
         "count.dae",
-        "a count of 4000000000 values",
+        "count=\"4000000000\" triangles, its <p> holds 1 (absurd or truncated)",
     );
     refused(
         collada("#tri", "99999999999999999999999").as_bytes(),
         "count2.dae",
-        "count too large",
+        "is not a count",
     );
     assert!(t.elapsed().as_secs_f64() < 5.0);
 }
@@ -194,3 +195,5 @@ fn unknown_formats_and_missing_or_huge_files_are_refused() {
     let _ = std::fs::remove_file(&giant);
     assert!(e.to_string().contains("more than the"), "{e}");
 }
+
+mod collada;
