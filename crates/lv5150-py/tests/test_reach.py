@@ -99,10 +99,13 @@ def test_collisions_only_remove_angles() -> None:
 def test_npz_round_trip(arm: lv5150.Arm, tmp_path: Path) -> None:
     m = arm.reachability_map(resolution=0.1, pitches=4)
     m.save_npz(tmp_path / "map.npz")
-    back = ReachabilityMap.load_npz(tmp_path / "map.npz")
-    assert back == m
+    back = ReachabilityMap.load_npz(tmp_path / "map.npz", arm=arm)
+    assert back == m and back.robot == m.robot == arm.name
     with np.load(tmp_path / "map.npz") as data:
-        assert set(data.files) == {"fractions", "origin", "resolution", "pitches"}
+        assert set(data.files) == {"fractions", "origin", "resolution", "pitches", "robot"}
+    other = lv5150.Arm.from_dh(0.2554, 0.19025, 0.19025, 0.115, name="another arm")
+    with pytest.raises(ValueError, match="computed for the robot"):
+        ReachabilityMap.load_npz(tmp_path / "map.npz", arm=other)
 
 
 def test_ply_has_the_reached_voxels(arm: lv5150.Arm, tmp_path: Path) -> None:

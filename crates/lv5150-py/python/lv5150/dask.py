@@ -74,4 +74,6 @@ def reachability_map(
     for (start, size), values in zip(parts, client.gather(futures)):
         x, y, z = start
         fractions[x : x + size[0], y : y + size[1], z : z + size[2]] = values
-    return ReachabilityMap(fractions, np.asarray(origin), float(resolution), int(pitches))
+    return ReachabilityMap(
+        fractions, np.asarray(origin), float(resolution), int(pitches), robot=arm.name
+    )
