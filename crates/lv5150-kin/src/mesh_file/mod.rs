@@ -26,7 +26,7 @@ use crate::error::ModelError;
 pub mod collada;
 mod prescan;
 
-use prescan::check_stl_count;
+use prescan::stl_body;
 
 /// Largest mesh file read (bytes).
 pub const MAX_MESH_BYTES: u64 = 64 << 20;
@@ -168,21 +168,36 @@ fn check_size(file: &str, size: u64) -> Result<(), ModelError> {
     Ok(())
 }
 
-/// Reads an OBJ's companion files (materials) from `folder` only, each within the size bound.
+/// Reads an OBJ's companion files (materials) as mesh files are read: from `folder` only
+/// (its name's last component; a symbolic link leading out of the folder is refused), a
+/// regular file only (a FIFO would block, a device never end), within the size bound.
 fn companion_reader(
     folder: Option<&Path>,
 ) -> impl FnMut(&Path) -> std::io::Result<Vec<u8>> + use<'_> {
     move |wanted: &Path| {
+        use std::io::Read as _;
         let refuse = |why: &str| std::io::Error::new(std::io::ErrorKind::NotFound, why.to_owned());
         let folder = folder.ok_or_else(|| refuse("no folder to read companion files from"))?;
         let name = wanted
             .file_name()
             .ok_or_else(|| refuse("not a file name"))?;
-        let path = folder.join(name);
-        if std::fs::metadata(&path)?.len() > MAX_MESH_BYTES {
+        let root = std::fs::canonicalize(folder)?;
+        let path = std::fs::canonicalize(folder.join(name))?;
+        if !path.starts_with(&root) {
+            return Err(refuse("a companion file outside the mesh's folder"));
+        }
+        let meta = std::fs::metadata(&path)?;
+        if !meta.is_file() {
+            return Err(refuse("a companion file that is not a regular file"));
+        }
+        if meta.len() > MAX_MESH_BYTES {
             return Err(refuse("companion file too large"));
         }
-        std::fs::read(path)
+        let mut bytes = Vec::new();
+        std::fs::File::open(&path)?
+            .take(MAX_MESH_BYTES)
+            .read_to_end(&mut bytes)?;
+        Ok(bytes)
     }
 }
 
@@ -196,12 +211,9 @@ fn parse(
     let unreadable =
         |what: &str, e: std::io::Error| mesh_error(file, format!("not a readable {what}: {e}"));
     let scene = match format {
-        MeshFormat::Stl => {
-            check_stl_count(bytes, file)?;
-            loader
-                .load_stl_from_slice(bytes, file)
-                .map_err(|e| unreadable("STL", e))?
-        }
+        MeshFormat::Stl => loader
+            .load_stl_from_slice(&stl_body(bytes, file)?, file)
+            .map_err(|e| unreadable("STL", e))?,
         MeshFormat::Collada => return checked(collada::read_collada(bytes, file)?, file),
         MeshFormat::Obj => loader
             .load_obj_from_slice_with_reader(bytes, file, companion_reader(folder))

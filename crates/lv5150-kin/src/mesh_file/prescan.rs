@@ -4,17 +4,38 @@
 use super::mesh_error;
 use crate::error::ModelError;
 
-/// A binary STL whose header claims more triangles than its bytes hold is truncated (the
-/// parser would read what is there and say nothing).
-pub(super) fn check_stl_count(bytes: &[u8], file: &str) -> Result<(), ModelError> {
-    let ascii = bytes.starts_with(b"solid")
-        && bytes
-            .get(..bytes.len().min(512))
-            .is_some_and(|head| head.iter().all(u8::is_ascii));
-    if ascii {
-        return Ok(());
+/// The bytes of an STL for mesh-loader, checked: a binary STL whose header claims more
+/// triangles than its bytes hold is truncated (the parser would read what is there and say
+/// nothing). A file is binary when its size is exactly what its header's count makes (some
+/// binary headers begin with `solid`); else it is ASCII when it begins with `solid` after
+/// white space, its UTF-8 byte-order mark dropped (the name after `solid` may be any text).
+pub(super) fn stl_body<'a>(
+    bytes: &'a [u8],
+    file: &str,
+) -> Result<std::borrow::Cow<'a, [u8]>, ModelError> {
+    let count = bytes
+        .get(80..84)
+        .map(|c| u64::from(u32::from_le_bytes([c[0], c[1], c[2], c[3]])));
+    let exact_binary = count.is_some_and(|n| bytes.len() as u64 == 84 + 50 * n);
+    let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let start = text
+        .iter()
+        .position(|b| !b.is_ascii_whitespace())
+        .unwrap_or(text.len());
+    if !exact_binary && text[start..].starts_with(b"solid") {
+        // mesh-loader reads only an ASCII name: a name in other UTF-8 is dropped (unused).
+        let line_end = text[start..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(text.len(), |e| start + e);
+        if text[start..line_end].is_ascii() {
+            return Ok(std::borrow::Cow::Borrowed(text));
+        }
+        let mut owned = b"solid mesh".to_vec();
+        owned.extend_from_slice(&text[line_end..]);
+        return Ok(std::borrow::Cow::Owned(owned));
     }
-    let Some(count) = bytes.get(80..84) else {
+    let Some(claimed) = count else {
         return Err(mesh_error(
             file,
             format!(
@@ -23,7 +44,6 @@ pub(super) fn check_stl_count(bytes: &[u8], file: &str) -> Result<(), ModelError
             ),
         ));
     };
-    let claimed = u64::from(u32::from_le_bytes([count[0], count[1], count[2], count[3]]));
     let held = (bytes.len() as u64 - 84) / 50;
     if claimed > held {
         return Err(mesh_error(
@@ -33,5 +53,5 @@ pub(super) fn check_stl_count(bytes: &[u8], file: &str) -> Result<(), ModelError
             ),
         ));
     }
-    Ok(())
+    Ok(std::borrow::Cow::Borrowed(bytes))
 }

@@ -74,6 +74,35 @@ fn stl_binary_and_ascii_load() {
 }
 
 #[test]
+fn ascii_stl_with_white_space_a_bom_or_a_utf8_name_loads() {
+    // Issue 25, item 9: these were taken for binary ("claims 1953654134 triangles").
+    let body = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n\
+                vertex 0 1 0\nendloop\nendfacet\n";
+    let padded = format!("solid t\n{}endsolid t\n", body.repeat(4));
+    for text in [
+        format!("  \n\t{padded}"),
+        format!("\u{feff}{padded}"),
+        format!(
+            "solid r\u{f4}bot \u{2014} bras\n{}endsolid\n",
+            body.repeat(4)
+        ),
+    ] {
+        let data = parse_mesh_bytes(text.as_bytes(), "ascii.stl")
+            .unwrap_or_else(|e| panic!("{text:?}: {e}"));
+        assert_eq!(data.triangle_count(), 4, "{text:?}");
+    }
+    // A binary STL whose header begins with "solid" is still binary (its size says so).
+    let mut binary = binary_stl(1, &[TRIANGLE]);
+    binary[..5].copy_from_slice(b"solid");
+    assert_eq!(
+        parse_mesh_bytes(&binary, "bin.stl")
+            .unwrap()
+            .triangle_count(),
+        1
+    );
+}
+
+#[test]
 fn collada_applies_its_node_transform_unit_and_colour() {
     let data = parse_mesh_bytes(collada("#tri", "1").as_bytes(), "t.dae").unwrap();
     assert_eq!(data.triangle_count(), 1);
@@ -114,6 +143,48 @@ fn obj_loads_with_and_without_its_material_library() {
     }
     let data = parse_mesh_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "t.obj").unwrap();
     assert_eq!(data.triangle_count(), 1);
+}
+
+#[cfg(unix)]
+#[test]
+fn an_obj_s_material_library_is_read_as_a_mesh_file_is() {
+    // Issue 25, item 9: a FIFO as the .mtl hung the load; a link out of the folder was read.
+    let dir = std::env::temp_dir().join(format!("lv5150-mtl-{}", std::process::id()));
+    let outside = dir.join("outside");
+    let inside = dir.join("mesh");
+    std::fs::create_dir_all(&outside).unwrap();
+    std::fs::create_dir_all(&inside).unwrap();
+    let obj = "mtllib m.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    std::fs::write(inside.join("t.obj"), obj).unwrap();
+    std::fs::write(outside.join("m.mtl"), "newmtl red\nKd 1 0 0\n").unwrap();
+    let _ = std::fs::remove_file(inside.join("m.mtl"));
+    std::os::unix::fs::symlink(outside.join("m.mtl"), inside.join("m.mtl")).unwrap();
+    // Read through the link, the colour would be red; refused, the part has none.
+    let data = read_mesh_file(&inside.join("t.obj"));
+    if let Ok(d) = &data {
+        assert_eq!(
+            d.parts[0].rgba, None,
+            "the linked .mtl outside the folder was read"
+        );
+    }
+    std::fs::remove_file(inside.join("m.mtl")).unwrap();
+    let status = std::process::Command::new("mkfifo")
+        .arg(inside.join("m.mtl"))
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let (send, receive) = std::sync::mpsc::channel();
+    let path = inside.join("t.obj");
+    std::thread::spawn(move || {
+        let _ = send.send(read_mesh_file(&path).map(|d| d.triangle_count()));
+    });
+    let result = receive
+        .recv_timeout(std::time::Duration::from_secs(10))
+        .expect("a FIFO as the material library hangs the load");
+    let _ = std::fs::remove_dir_all(&dir);
+    if let Ok(n) = result {
+        assert_eq!(n, 1);
+    }
 }
 
 #[test]
