@@ -14,6 +14,7 @@ use pyo3::types::PyDict;
 use rayon::prelude::*;
 
 use crate::arm::PyArm;
+use crate::batch::buffer;
 use crate::convert::{check_finite, float_array, shape_str, vector3};
 use crate::error::{model_error, value_error};
 use crate::parallel::pool;
@@ -32,7 +33,10 @@ fn model(arm: &Arm) -> PyResult<&Dynamics> {
 fn joint_rows(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Option<usize>, Vec<Joints>)> {
     let array = float_array(obj, what)?;
     let view = array.as_array();
-    let values: Vec<f64> = view.iter().copied().collect();
+    // Fallible: 10⁹ rows are a MemoryError, not an abort.
+    let mut values = buffer(view.len(), 1, 0.0)?;
+    values.clear();
+    values.extend(view.iter().copied());
     check_finite(&values, what)?;
     let n = match view.shape() {
         [5] => None,
@@ -44,13 +48,11 @@ fn joint_rows(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Option<usize>, Ve
             )));
         }
     };
-    Ok((
-        n,
-        values
-            .chunks_exact(5)
-            .map(Joints::from_column_slice)
-            .collect(),
-    ))
+    let mut rows = buffer(values.len() / 5, 1, Joints::zeros())?;
+    for (row, v) in rows.iter_mut().zip(values.chunks_exact(5)) {
+        *row = Joints::from_column_slice(v);
+    }
+    Ok((n, rows))
 }
 
 /// The arguments as rows of equal count; a `(5,)` argument is used for every row.
@@ -75,8 +77,11 @@ fn batch(args: &[(&Bound<'_, PyAny>, &str)]) -> PyResult<(Option<usize>, Vec<Vec
 /// Below this many rows a batch runs on the calling thread: the pool costs microseconds.
 const PARALLEL_ROWS: usize = 1024;
 
+/// Rows computed between two checks for Python signals (Ctrl-C): a few milliseconds of work.
+const ROWS_PER_CHECK: usize = 1 << 15;
+
 /// Fills `out` by rows of `width` with `f(row index, row)`, without the GIL, on all cores
-/// for large batches.
+/// for large batches, checking Python's signals every [`ROWS_PER_CHECK`] rows.
 fn fill<F>(py: Python<'_>, out: &mut [f64], width: usize, f: F) -> PyResult<()>
 where
     F: Fn(usize, &mut [f64]) -> PyResult<()> + Send + Sync,
@@ -89,14 +94,20 @@ where
         });
     }
     let pool = pool()?;
-    py.detach(|| {
-        pool.install(|| {
-            out.par_chunks_mut(width)
-                .with_min_len(256)
-                .enumerate()
-                .try_for_each(|(i, o)| f(i, o))
-        })
-    })
+    for (c, chunk) in out.chunks_mut(ROWS_PER_CHECK * width).enumerate() {
+        let first = c * ROWS_PER_CHECK;
+        py.detach(|| {
+            pool.install(|| {
+                chunk
+                    .par_chunks_mut(width)
+                    .with_min_len(256)
+                    .enumerate()
+                    .try_for_each(|(i, o)| f(first + i, o))
+            })
+        })?;
+        py.check_signals()?;
+    }
+    Ok(())
 }
 
 /// Evaluates `f` on every row and returns `(5,)` or `(N, 5)`.
@@ -106,7 +117,7 @@ fn per_row<'py>(
     f: impl Fn(&[Joints]) -> PyResult<Joints> + Send + Sync,
 ) -> PyResult<Bound<'py, PyAny>> {
     let (n, cols) = batch(args)?;
-    let mut out = vec![0.0; n.unwrap_or(1) * 5];
+    let mut out = buffer(n.unwrap_or(1), 5, 0.0)?;
     fill(py, &mut out, 5, |i, o| {
         let mut row = [Joints::zeros(); 3];
         for (r, c) in row.iter_mut().zip(&cols) {
@@ -173,7 +184,7 @@ fn _dyn_mass_matrix<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let d = model(&arm.get().arm)?;
     let (n, cols) = batch(&[(q, "q")])?;
-    let mut out = vec![0.0; cols[0].len() * 25];
+    let mut out = buffer(cols[0].len(), 25, 0.0)?;
     // nalgebra is column-major and M symmetric: the column order is the row order.
     fill(py, &mut out, 25, |i, o| {
         o.copy_from_slice(d.mass_matrix(&cols[0][i]).as_slice());

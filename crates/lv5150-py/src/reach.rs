@@ -8,6 +8,7 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::intern;
 use pyo3::prelude::*;
 
+use crate::batch::buffer;
 use crate::convert::vector3;
 use crate::error::{model_error, value_error};
 use crate::parallel::pool;
@@ -15,8 +16,9 @@ use crate::parallel::pool;
 /// `reachability_grid`'s `(origin, shape)`.
 pub(crate) type GridParts<'py> = (Bound<'py, PyArray1<f64>>, (usize, usize, usize));
 
-/// Voxels computed between two checks for Python signals (whole x layers, at least one).
-const SLAB_VOXELS: usize = 1 << 14;
+/// IK solves (voxels × pitches) between two checks for Python signals (whole x layers, at
+/// least one): the interval is one of work, whatever the number of pitches.
+const SLAB_SOLVES: usize = 1 << 19;
 
 /// The grid of `reachability_map`: `bounds` `((3,), (3,))` or the arm's reach box.
 pub(crate) fn grid(
@@ -58,10 +60,21 @@ pub(crate) fn block<'py>(
     start: [usize; 3],
     size: [usize; 3],
 ) -> PyResult<Bound<'py, PyAny>> {
+    // Checked before anything is allocated: the block within the grid (so its size is at
+    // most the grid's, whose product fits), then a fallible buffer (MemoryError, not abort).
+    if (0..3).any(|a| start[a].checked_add(size[a]).is_none_or(|e| e > grid.shape[a])) {
+        return Err(model_error(&lv5150_kin::ModelError::InvalidGrid {
+            reason: format!(
+                "block {start:?} + {size:?} is not within the grid {:?}",
+                grid.shape
+            ),
+        }));
+    }
     let layer = size[1] * size[2];
-    let per_slab = (SLAB_VOXELS / layer.max(1)).max(1);
+    let per_slab = (SLAB_SOLVES / layer.saturating_mul(grid.pitches).max(1)).max(1);
     let pool = pool()?;
-    let mut out: Vec<f32> = Vec::with_capacity(size.iter().product());
+    let mut out: Vec<f32> = buffer(size[0] * layer, 1, 0.0)?;
+    out.clear();
     let mut i = 0;
     while i < size[0] {
         let n = per_slab.min(size[0] - i);
@@ -102,19 +115,21 @@ pub(crate) fn map<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let grid = grid(arm, resolution, pitches, check_collisions, bounds)?;
     let fractions = block(py, arm, &grid, [0; 3], grid.shape)?;
-    wrap(py, fractions, &grid)
+    wrap(py, fractions, &grid, arm.name())
 }
 
-/// `lv5150.reach.ReachabilityMap(fractions, origin, resolution, pitches)`.
+/// `lv5150.reach.ReachabilityMap(fractions, origin, resolution, pitches, robot)`, `robot`
+/// the arm's name (stored by `save_npz`, so that another arm's map is refused).
 pub(crate) fn wrap<'py>(
     py: Python<'py>,
     fractions: Bound<'py, PyAny>,
     grid: &ReachGrid,
+    robot: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
     let origin = PyArray1::from_slice(py, grid.origin.as_slice());
     py.import(intern!(py, "lv5150.reach"))?
         .getattr(intern!(py, "ReachabilityMap"))?
-        .call1((fractions, origin, grid.resolution, grid.pitches))
+        .call1((fractions, origin, grid.resolution, grid.pitches, robot))
 }
 
 /// A grid given by its parts (the Dask path's), checked by the core.

@@ -217,3 +217,13 @@ def test_a_move_over_an_effort_limit_is_refused_or_warned() -> None:
     assert any("effort limit" in str(w.message) for w in caught)
     assert plan["tau"].shape == plan["q"].shape
     assert arm.plan_joint(arm.home, arm.home + 0.1)["tau"].shape[1] == 5
+
+
+def test_a_batch_too_large_to_hold_is_a_memory_error(arm: lv5150.Arm) -> None:
+    # Issue 25, item 8: 10^9 rows (a broadcast view, no memory of its own) aborted the
+    # process on a failed allocation.
+    rows = np.broadcast_to(np.zeros(5), (10**9, 5))
+    with pytest.raises(MemoryError):
+        arm.gravity_torques(rows)
+    with pytest.raises(MemoryError):
+        arm.mass_matrix(rows)

@@ -160,3 +160,10 @@ def test_blocks_cover_the_grid_once() -> None:
     assert np.all(seen == 1)
     with pytest.raises(ValueError):
         lv5150.dask.blocks((1, 1, 1), 0)
+
+
+def test_a_block_is_checked_before_it_is_allocated(arm: lv5150.Arm) -> None:
+    # Issue 25, item 8: a (2^20)^3 block was allocated before its size was checked (abort).
+    m = arm.reachability_map(resolution=0.1, pitches=2)
+    with pytest.raises(lv5150.ModelError, match="not within the grid"):
+        arm.reachability_block(m.origin, 0.1, m.shape, 2, False, (0, 0, 0), (2**20, 2**20, 2**20))
