@@ -50,6 +50,8 @@ pub mod output;
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod reach;
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
+pub mod reach_write;
+#[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod robot_args;
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
 pub mod torque;

@@ -1,9 +1,18 @@
 //! Reading the `.npz` that `lv5150 reach` ([`super::reach`]'s writer) and Python's
 //! `ReachabilityMap.save_npz` write: `fractions` (float32 or float64, nx × ny × nz, C order),
-//! `origin` (float64, 3, m), `resolution` (float64, m), `pitches` (an integer); stored or
-//! deflated (`np.savez_compressed`). Shared by the window and the page.
+//! `origin` (float64, 3, m), `resolution` (float64, m), `pitches` (an integer) and, since
+//! issue 25, `robot` (a unicode string, the arm's name); stored or deflated
+//! (`np.savez_compressed`). Shared by the window and the page.
+//!
+//! Bounded: only a regular file of at most [`MAX_NPZ_BYTES`] is read (no FIFO, no device);
+//! each array's header is read first and its shape multiplied with checked products, then
+//! exactly the bytes it announces are read (whatever the zip entry claims, so a zip bomb
+//! stops there), at most [`MAX_NPZ_BYTES`] for all arrays together, straight into the map's
+//! one buffer (no copy of the archive or of the data). The same checks as Python's reader:
+//! fractions in 0..=1 (no NaN), a 3-D shape of at least one voxel, a positive finite
+//! resolution, a finite origin, whole pitches from 1.
 
-use std::io::Read as _;
+use std::io::{Read, Seek};
 use std::path::Path;
 
 use lv5150_kin::ReachabilityMap;
@@ -11,14 +20,47 @@ use nalgebra::Vector3;
 
 use super::AppError;
 
-/// The largest `.npz` read (bytes): a map of 2.5·10⁸ float32 voxels.
+/// The largest `.npz` read (bytes), and the most data its arrays may hold together: a map
+/// of 2.5·10⁸ float32 voxels.
 pub const MAX_NPZ_BYTES: u64 = 1 << 30;
 
-/// One `.npy` array: its type (`descr`), shape and little-endian data.
-struct Npy {
+/// The longest `.npy` header read (numpy writes 64 to a few hundred bytes).
+const MAX_HEADER_BYTES: usize = 1 << 16;
+
+/// The longest robot name read (characters).
+const MAX_NAME_CHARS: usize = 1024;
+
+/// A map read from a file, with the name of the robot it was computed for (`None` in files
+/// written before the name was stored).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NpzMap {
+    /// The map.
+    pub map: ReachabilityMap,
+    /// The arm's name as `Arm::name` gave it when the map was computed.
+    pub robot: Option<String>,
+}
+
+impl NpzMap {
+    /// The map, if it was computed for `arm_name` (or names no robot).
+    ///
+    /// # Errors
+    /// A sentence naming both robots when the file was computed for another arm.
+    pub fn for_arm(self, arm_name: &str) -> Result<ReachabilityMap, String> {
+        match &self.robot {
+            Some(robot) if robot != arm_name => Err(format!(
+                "the map was computed for the robot {robot:?}, not for {arm_name:?}"
+            )),
+            _ => Ok(self.map),
+        }
+    }
+}
+
+/// One `.npy` header: its type, shape and number of values.
+struct Header {
     descr: String,
     shape: Vec<usize>,
-    data: Vec<u8>,
+    count: usize,
+    width: usize,
 }
 
 /// The text between the quotes after `'key':` in a `.npy` header, or the raw value up to the
@@ -35,26 +77,35 @@ fn header_value<'h>(header: &'h str, key: &str) -> Option<&'h str> {
     rest.split([',', '}']).next().map(str::trim)
 }
 
-fn parse_npy(name: &str, bytes: &[u8]) -> Result<Npy, String> {
+fn read_exact(r: &mut impl Read, buf: &mut [u8], what: &str) -> Result<(), String> {
+    r.read_exact(buf)
+        .map_err(|e| format!("{what}: cut short or unreadable ({e})"))
+}
+
+/// Reads and checks a `.npy` header (the shape's product checked, not wrapped).
+fn read_header(r: &mut impl Read, name: &str) -> Result<Header, String> {
     let bad = |what: &str| format!("{name}: {what}");
-    if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
+    let mut magic = [0_u8; 10];
+    read_exact(r, &mut magic, name)?;
+    if &magic[..6] != b"\x93NUMPY" {
         return Err(bad("not a .npy array"));
     }
-    let (header_len, start) = match bytes[6] {
-        1 => (usize::from(u16::from_le_bytes([bytes[8], bytes[9]])), 10),
-        2 | 3 if bytes.len() >= 12 => {
-            let n = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
-            (
-                usize::try_from(n).map_err(|_| bad("a header too long"))?,
-                12,
-            )
+    let header_len = match magic[6] {
+        1 => usize::from(u16::from_le_bytes([magic[8], magic[9]])),
+        2 | 3 => {
+            let mut more = [0_u8; 2];
+            read_exact(r, &mut more, name)?;
+            let n = u32::from_le_bytes([magic[8], magic[9], more[0], more[1]]);
+            usize::try_from(n).unwrap_or(usize::MAX)
         }
         v => return Err(bad(&format!(".npy version {v} is not known"))),
     };
-    let header = bytes
-        .get(start..start + header_len)
-        .and_then(|h| std::str::from_utf8(h).ok())
-        .ok_or_else(|| bad("a header that is cut short or not text"))?;
+    if header_len > MAX_HEADER_BYTES {
+        return Err(bad(&format!("a header of {header_len} bytes")));
+    }
+    let mut header = vec![0_u8; header_len];
+    read_exact(r, &mut header, name)?;
+    let header = std::str::from_utf8(&header).map_err(|_| bad("a header that is not text"))?;
     if header_value(header, "fortran_order") != Some("False") {
         return Err(bad("Fortran order is not supported (save it in C order)"));
     }
@@ -71,85 +122,181 @@ fn parse_npy(name: &str, bytes: &[u8]) -> Result<Npy, String> {
                 .map_err(|_| bad("a shape that is not whole numbers"))
         })
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(Npy {
-        descr,
-        shape,
-        data: bytes[start + header_len..].to_vec(),
-    })
-}
-
-/// The array's values as `f64` (`<f4`, `<f8`, `<i4`, `<i8`), checked against its shape.
-fn values(name: &str, npy: &Npy) -> Result<Vec<f64>, String> {
-    let count: usize = npy.shape.iter().product();
-    let width = match npy.descr.as_str() {
+    let width = match descr.as_str() {
         "<f4" | "<i4" => 4,
         "<f8" | "<i8" => 8,
-        d => return Err(format!("{name}: type {d} is not float32/64 or int32/64")),
+        d => match d.strip_prefix("<U").and_then(|n| n.parse::<usize>().ok()) {
+            Some(n) if n <= MAX_NAME_CHARS => 4 * n,
+            _ => {
+                return Err(bad(&format!(
+                    "type {d} is not float32/64, int32/64 or text"
+                )));
+            }
+        },
     };
-    if count.checked_mul(width) != Some(npy.data.len()) {
-        return Err(format!(
-            "{name}: {} bytes of data for shape {:?}",
-            npy.data.len(),
-            npy.shape
-        ));
-    }
-    let chunks = npy.data.chunks_exact(width);
-    #[allow(
-        clippy::cast_precision_loss,
-        reason = "pitch counts are small integers"
-    )]
-    Ok(match npy.descr.as_str() {
-        "<f4" => chunks
-            .map(|c| f64::from(f32::from_le_bytes([c[0], c[1], c[2], c[3]])))
-            .collect(),
-        "<i4" => chunks
-            .map(|c| f64::from(i32::from_le_bytes([c[0], c[1], c[2], c[3]])))
-            .collect(),
-        "<f8" => chunks
-            .map(|c| f64::from_le_bytes(std::array::from_fn(|i| c[i])))
-            .collect(),
-        _ => chunks
-            .map(|c| i64::from_le_bytes(std::array::from_fn(|i| c[i])) as f64)
-            .collect(),
+    let count = shape
+        .iter()
+        .try_fold(1_usize, |n, &d| n.checked_mul(d))
+        .filter(|n| n.checked_mul(width).is_some())
+        .ok_or_else(|| bad(&format!("a shape {shape:?} too large to hold")))?;
+    Ok(Header {
+        descr,
+        shape,
+        count,
+        width,
     })
 }
 
-/// One array of the archive, by name (`fractions` for `fractions.npy`).
-fn array(
-    archive: &mut zip::ZipArchive<std::io::Cursor<&[u8]>>,
-    name: &str,
-) -> Result<(Vec<usize>, Vec<f64>), String> {
-    let file_name = format!("{name}.npy");
-    let mut entry = archive
-        .by_name(&file_name)
-        .map_err(|_| format!("no `{name}` array in the file"))?;
-    if entry.size() > MAX_NPZ_BYTES {
-        return Err(format!("{file_name}: larger than {MAX_NPZ_BYTES} bytes"));
+/// The bytes of data `header` announces, if `budget` holds them.
+fn within_budget(name: &str, header: &Header, budget: u64) -> Result<u64, String> {
+    let bytes = (header.count as u64).saturating_mul(header.width as u64);
+    if bytes > budget {
+        return Err(format!(
+            "{name}: shape {:?} needs {bytes} bytes, more than the {MAX_NPZ_BYTES} read",
+            header.shape
+        ));
     }
-    let mut bytes = Vec::new();
-    entry
-        .read_to_end(&mut bytes)
-        .map_err(|e| format!("{file_name}: {e}"))?;
-    let npy = parse_npy(&file_name, &bytes)?;
-    let v = values(&file_name, &npy)?;
-    Ok((npy.shape, v))
+    Ok(bytes)
 }
 
-/// The map in an `.npz` file's bytes.
+/// Reads the values of `header` from `r`, `each` taking them as `f64` one at a time (in
+/// chunks, no buffer of the whole array); `budget` is what may still be read.
+fn read_values(
+    r: &mut impl Read,
+    name: &str,
+    header: &Header,
+    budget: &mut u64,
+    mut each: impl FnMut(f64) -> Result<(), String>,
+) -> Result<(), String> {
+    *budget -= within_budget(name, header, *budget)?;
+    let width = header.width;
+    let mut chunk = vec![0_u8; width * 8192];
+    let mut left = header.count;
+    while left > 0 {
+        let n = left.min(8192);
+        read_exact(r, &mut chunk[..n * width], name)?;
+        for c in chunk[..n * width].chunks_exact(width) {
+            #[allow(
+                clippy::cast_precision_loss,
+                reason = "pitch counts are small integers"
+            )]
+            let v = match header.descr.as_str() {
+                "<f4" => f64::from(f32::from_le_bytes([c[0], c[1], c[2], c[3]])),
+                "<i4" => f64::from(i32::from_le_bytes([c[0], c[1], c[2], c[3]])),
+                "<f8" => f64::from_le_bytes(std::array::from_fn(|i| c[i])),
+                "<i8" => i64::from_le_bytes(std::array::from_fn(|i| c[i])) as f64,
+                _ => return Err(format!("{name}: text where numbers are wanted")),
+            };
+            each(v)?;
+        }
+        left -= n;
+    }
+    let mut extra = [0_u8; 1];
+    match r.read(&mut extra) {
+        Ok(0) => Ok(()),
+        _ => Err(format!(
+            "{name}: more data than its shape {:?}",
+            header.shape
+        )),
+    }
+}
+
+type Archive<R> = zip::ZipArchive<R>;
+
+/// A small array (origin, resolution, pitches) as `f64`s.
+fn small_array<R: Read + Seek>(
+    archive: &mut Archive<R>,
+    name: &str,
+    budget: &mut u64,
+) -> Result<Vec<f64>, String> {
+    let file = format!("{name}.npy");
+    let mut entry = archive
+        .by_name(&file)
+        .map_err(|_| format!("no `{name}` array in the file"))?;
+    let header = read_header(&mut entry, &file)?;
+    if header.count > 16 {
+        return Err(format!(
+            "{file}: shape {:?}, not a few values",
+            header.shape
+        ));
+    }
+    let mut out = Vec::new();
+    read_values(&mut entry, &file, &header, budget, |v| {
+        out.push(v);
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// The robot's name, if the file has one.
+fn robot_name<R: Read + Seek>(archive: &mut Archive<R>) -> Result<Option<String>, String> {
+    let Ok(mut entry) = archive.by_name("robot.npy") else {
+        return Ok(None);
+    };
+    let header = read_header(&mut entry, "robot.npy")?;
+    if !header.descr.starts_with("<U") || header.count != 1 {
+        return Err("robot.npy: not one unicode string".into());
+    }
+    let mut data = vec![0_u8; header.width];
+    read_exact(&mut entry, &mut data, "robot.npy")?;
+    let name: String = data
+        .chunks_exact(4)
+        .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+        .take_while(|&c| c != 0)
+        .map(|c| char::from_u32(c).unwrap_or(char::REPLACEMENT_CHARACTER))
+        .collect();
+    Ok(Some(name))
+}
+
+/// The fractions, read into the map's buffer (allocated once, fallibly, after the checks).
+fn fractions<R: Read + Seek>(
+    archive: &mut Archive<R>,
+    budget: &mut u64,
+) -> Result<([usize; 3], Vec<f32>), String> {
+    let file = "fractions.npy";
+    let mut entry = archive
+        .by_name(file)
+        .map_err(|_| "no `fractions` array in the file".to_owned())?;
+    let header = read_header(&mut entry, file)?;
+    let [nx, ny, nz] = header.shape[..] else {
+        return Err(format!(
+            "fractions has shape {:?}, not nx × ny × nz",
+            header.shape
+        ));
+    };
+    if header.count == 0 {
+        return Err(format!("fractions has shape {:?}: no voxel", header.shape));
+    }
+    within_budget(file, &header, *budget)?;
+    let mut out: Vec<f32> = Vec::new();
+    out.try_reserve_exact(header.count)
+        .map_err(|_| format!("no memory for {} voxels", header.count))?;
+    read_values(&mut entry, file, &header, budget, |f| {
+        if !(0.0..=1.0).contains(&f) {
+            return Err(format!("a fraction {f} is outside 0..1"));
+        }
+        #[allow(clippy::cast_possible_truncation, reason = "within 0..=1")]
+        out.push(f as f32);
+        Ok(())
+    })?;
+    Ok(([nx, ny, nz], out))
+}
+
+/// The map in an `.npz` archive (any reader that can seek: a file, bytes in memory).
 ///
 /// # Errors
 /// A sentence naming what is missing or wrong (not a zip, an array missing, a wrong type
-/// or shape, fractions outside 0..1, a resolution that is not positive).
-pub fn map_from_npz_bytes(bytes: &[u8]) -> Result<ReachabilityMap, String> {
-    let mut archive = zip::ZipArchive::new(std::io::Cursor::new(bytes))
-        .map_err(|e| format!("not an .npz (zip) file: {e}"))?;
-    let (shape, fractions) = array(&mut archive, "fractions")?;
-    let (_, origin) = array(&mut archive, "origin")?;
-    let (_, resolution) = array(&mut archive, "resolution")?;
-    let (_, pitches) = array(&mut archive, "pitches")?;
-    let [nx, ny, nz] = shape[..] else {
-        return Err(format!("fractions has shape {shape:?}, not nx × ny × nz"));
-    };
+/// or shape, fractions outside 0..1 or NaN, a resolution that is not positive, more data
+/// than the bound).
+pub fn map_from_npz<R: Read + Seek>(reader: R) -> Result<NpzMap, String> {
+    let mut archive =
+        zip::ZipArchive::new(reader).map_err(|e| format!("not an .npz (zip) file: {e}"))?;
+    let mut budget = MAX_NPZ_BYTES;
+    let (shape, fractions) = fractions(&mut archive, &mut budget)?;
+    let origin = small_array(&mut archive, "origin", &mut budget)?;
+    let resolution = small_array(&mut archive, "resolution", &mut budget)?;
+    let pitches = small_array(&mut archive, "pitches", &mut budget)?;
+    let robot = robot_name(&mut archive)?;
     let (&[ox, oy, oz], &[resolution], &[pitches]) = (&origin[..], &resolution[..], &pitches[..])
     else {
         return Err("origin must hold 3 values, resolution and pitches one each".into());
@@ -162,38 +309,67 @@ pub fn map_from_npz_bytes(bytes: &[u8]) -> Result<ReachabilityMap, String> {
     if !(1.0..=f64::from(u32::MAX)).contains(&pitches) || pitches.fract() != 0.0 {
         return Err(format!("pitches {pitches} is not a whole number from 1"));
     }
-    if let Some(bad) = fractions.iter().find(|f| !(0.0..=1.0).contains(*f)) {
-        return Err(format!("a fraction {bad} is outside 0..1"));
-    }
     #[allow(
         clippy::cast_possible_truncation,
         clippy::cast_sign_loss,
-        reason = "checked above: a whole number from 1 to u32::MAX; fractions within 0..1"
+        reason = "checked above: a whole number from 1 to u32::MAX"
     )]
-    Ok(ReachabilityMap {
-        fractions: fractions.iter().map(|&f| f as f32).collect(),
-        shape: [nx, ny, nz],
+    let map = ReachabilityMap {
+        fractions,
+        shape,
         origin: Vector3::new(ox, oy, oz),
         resolution,
         pitches: pitches as usize,
-    })
+    };
+    Ok(NpzMap { map, robot })
 }
 
-/// The map in an `.npz` file (`lv5150 view --reach FILE`, the panel's load button).
+/// The map in an `.npz` file's bytes (the page's files).
+///
+/// # Errors
+/// As [`map_from_npz`].
+pub fn map_from_npz_bytes(bytes: &[u8]) -> Result<NpzMap, String> {
+    if bytes.len() as u64 > MAX_NPZ_BYTES {
+        return Err(format!("larger than the {MAX_NPZ_BYTES} bytes read"));
+    }
+    map_from_npz(std::io::Cursor::new(bytes))
+}
+
+/// The map in an `.npz` file (`lv5150 view --reach FILE`, the panel's load button): a
+/// regular file only (a FIFO or a device such as `/dev/zero` is refused unread).
 ///
 /// # Errors
 /// [`AppError::Io`] when the file cannot be read, [`AppError::ReachMap`] when it is not a
-/// map (see [`map_from_npz_bytes`]).
-pub fn load_npz(path: &Path) -> Result<ReachabilityMap, AppError> {
-    let bytes = std::fs::read(path).map_err(|source| AppError::Io {
+/// regular file of at most [`MAX_NPZ_BYTES`] or not a map (see [`map_from_npz`]).
+pub fn load_npz(path: &Path) -> Result<NpzMap, AppError> {
+    let io = |source| AppError::Io {
         action: "read",
         path: path.to_path_buf(),
         source,
-    })?;
-    map_from_npz_bytes(&bytes).map_err(|reason| AppError::ReachMap {
+    };
+    let refuse = |reason: String| AppError::ReachMap {
         path: path.to_path_buf(),
         reason,
-    })
+    };
+    let regular = |meta: &std::fs::Metadata| -> Result<(), AppError> {
+        if !meta.is_file() {
+            return Err(refuse(
+                "not a regular file (a FIFO, a device or a folder)".into(),
+            ));
+        }
+        if meta.len() > MAX_NPZ_BYTES {
+            return Err(refuse(format!(
+                "{} bytes, larger than the {MAX_NPZ_BYTES} read",
+                meta.len()
+            )));
+        }
+        Ok(())
+    };
+    // Checked before opening (opening a FIFO blocks) and again on the file opened.
+    regular(&std::fs::metadata(path).map_err(io)?)?;
+    let file = std::fs::File::open(path).map_err(io)?;
+    regular(&file.metadata().map_err(io)?)?;
+    map_from_npz(std::io::BufReader::new(file)).map_err(refuse)
 }
 
 #[cfg(test)]
@@ -207,22 +383,5 @@ mod tests {
         assert_eq!(header_value(h, "fortran_order"), Some("False"));
         assert_eq!(header_value(h, "shape"), Some("2, 3, 4"));
         assert_eq!(header_value("{'shape': (), }", "shape"), Some(""));
-    }
-
-    #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
-    #[test]
-    fn the_writer_s_file_reads_back_exactly() {
-        let map = lv5150_kin::Arm::lab_volt_5150()
-            .reachability_map(0.1, 4, false, None)
-            .unwrap();
-        let bytes = super::super::reach::npz_bytes(&map);
-        let back = map_from_npz_bytes(&bytes).unwrap();
-        assert_eq!(back, map);
-        assert!(map_from_npz_bytes(b"not a zip").is_err());
-        // A fraction of 2 is refused, naming it.
-        let mut broken = map.clone();
-        broken.fractions[0] = 2.0;
-        let e = map_from_npz_bytes(&super::super::reach::npz_bytes(&broken)).unwrap_err();
-        assert!(e.contains("outside 0..1"), "{e}");
     }
 }

@@ -19,6 +19,37 @@ pub const SQUARE_FILL: f64 = 0.85;
 /// The most voxels drawn as the cloud (every `stride`-th voxel an axis beyond that).
 pub const MAX_CLOUD_POINTS: usize = 8000;
 
+/// The most voxels a slice or the cloud visits (a map of any shape, 1 × 1 × 2.5·10⁷
+/// included, is thinned to it: every `stride`-th voxel an axis, drawn `stride` times wider).
+pub const MAX_DRAWN_VOXELS: usize = 1 << 16;
+
+/// The least stride `s` with `Π ceil(n / s)` over `dims` at most `max`.
+#[must_use]
+pub fn stride_within(dims: &[usize], max: usize) -> usize {
+    let cells = |s: usize| {
+        dims.iter()
+            .fold(1_usize, |p, &n| p.saturating_mul(n.div_ceil(s)))
+    };
+    let (mut lo, mut hi) = (1_usize, 1_usize);
+    while cells(hi) > max {
+        lo = hi;
+        hi = hi.saturating_mul(2);
+        if hi == usize::MAX {
+            return hi;
+        }
+    }
+    // cells(hi) <= max; the least such stride lies in (lo, hi] (or is 1).
+    while lo < hi && cells(lo) > max {
+        let mid = lo + (hi - lo) / 2;
+        if cells(mid) > max {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    hi.min(lo.max(1))
+}
+
 /// The colour of a fraction: `None` (not drawn) for 0 (and for anything not above 0),
 /// else [`RAMP_SRGB8`] interpolated in sRGB, `f` clamped to 1.
 #[must_use]
@@ -71,15 +102,17 @@ fn centre(map: &ReachabilityMap, index: [usize; 3]) -> Point3<f64> {
 }
 
 /// The squares of the reached voxels of `layer` along `axis`, each in the slice plane,
-/// [`SQUARE_FILL`] of a voxel wide, coloured by [`fraction_color`].
+/// [`SQUARE_FILL`] of a voxel wide, coloured by [`fraction_color`]; a plane of more than
+/// [`MAX_DRAWN_VOXELS`] voxels is thinned to every `stride`-th an axis, `stride` times wider.
 #[must_use]
 pub fn slice_squares(map: &ReachabilityMap, axis: usize, layer: usize) -> Vec<Square> {
     let (u, v) = in_plane_axes(axis);
-    let half = map.resolution * SQUARE_FILL / 2.0;
+    let stride = stride_within(&[map.shape[u], map.shape[v]], MAX_DRAWN_VOXELS);
+    let half = map.resolution * SQUARE_FILL / 2.0 * stride as f64;
     let (half_u, half_v) = (Vector3::ith(u, half), Vector3::ith(v, half));
     let mut out = Vec::new();
-    for a in 0..map.shape[u] {
-        for b in 0..map.shape[v] {
+    for a in (0..map.shape[u]).step_by(stride) {
+        for b in (0..map.shape[v]).step_by(stride) {
             let mut index = [0; 3];
             index[axis] = layer;
             index[u] = a;
@@ -98,14 +131,16 @@ pub fn slice_squares(map: &ReachabilityMap, axis: usize, layer: usize) -> Vec<Sq
 }
 
 /// Every `stride`-th reached voxel an axis (the stride the least that keeps the cloud
-/// within [`MAX_CLOUD_POINTS`]), as small squares facing the camera.
+/// within [`MAX_CLOUD_POINTS`] on a map reached evenly, and its visit within
+/// [`MAX_DRAWN_VOXELS`] on a map of any shape), as small squares facing the camera.
 #[must_use]
 pub fn cloud_squares(map: &ReachabilityMap, basis: &ViewBasis) -> Vec<Square> {
     let reached = map.fractions.iter().filter(|&&f| f > 0.0).count();
-    let mut stride = 1;
-    while reached / (stride * stride * stride) > MAX_CLOUD_POINTS {
+    let mut stride = 1_usize;
+    while reached / stride.saturating_pow(3) > MAX_CLOUD_POINTS {
         stride += 1;
     }
+    let stride = stride.max(stride_within(&map.shape, MAX_DRAWN_VOXELS));
     let half = map.resolution * 0.3;
     let (half_u, half_v) = (
         basis.right_in_world.into_inner() * half,
@@ -279,6 +314,47 @@ mod tests {
         let dir = Unit::new_normalize(Vector3::new(0.1, 1.0, 0.0));
         let p = pick(&map, 1, 0, &Point3::new(-0.2, -1.0, 0.12), &dir).unwrap();
         assert_eq!(p.index, [0, 0, 1], "hit at x = -0.11");
+    }
+
+    #[test]
+    fn long_thin_maps_are_thinned_in_slices_and_clouds() {
+        // 1 × 1 × 2.5·10⁷, every voxel reached: the slice along x once held 2.5·10⁷ squares.
+        let n = 25_000_000;
+        let map = ReachabilityMap {
+            fractions: vec![0.5; n],
+            shape: [1, 1, n],
+            origin: Vector3::zeros(),
+            resolution: 0.001,
+            pitches: 4,
+        };
+        let slice = slice_squares(&map, 0, 0);
+        assert!(
+            !slice.is_empty() && slice.len() <= MAX_DRAWN_VOXELS,
+            "{}",
+            slice.len()
+        );
+        // Thinned squares are as much wider: the slice still spans the map.
+        let last = slice.last().unwrap();
+        assert!(
+            last.centre_in_world_m.z > 0.99 * 25_000.0,
+            "{}",
+            last.centre_in_world_m.z
+        );
+        let basis = crate::OrbitCamera::preset(crate::ViewPreset::Iso, Point3::origin(), 1.0)
+            .basis_in_world();
+        let cloud = cloud_squares(&map, &basis);
+        assert!(
+            !cloud.is_empty() && cloud.len() <= MAX_DRAWN_VOXELS,
+            "{}",
+            cloud.len()
+        );
+        assert_eq!(stride_within(&[1, 25_000_000], 1 << 16), 382);
+        assert_eq!(stride_within(&[10, 10], 100), 1);
+        assert_eq!(stride_within(&[10, 10], 99), 2);
+        assert_eq!(
+            stride_within(&[usize::MAX, usize::MAX, usize::MAX], 1),
+            usize::MAX
+        );
     }
 
     #[test]

@@ -123,9 +123,12 @@ fn load_row(ui: &mut egui::Ui, state: &mut AppState) {
         .on_hover_text("A map written by `lv5150 reach --out map.npz` (or Python's save_npz)");
         if ui.button("load").clicked() {
             let path = std::path::PathBuf::from(state.reach.npz_path.trim());
-            match super::reach_npz::load_npz(&path) {
+            let loaded = super::reach_npz::load_npz(&path)
+                .map_err(|e| e.to_string())
+                .and_then(|m| m.for_arm(state.arm.name()));
+            match loaded {
                 Ok(map) => state.reach.set_map(map, path.display().to_string()),
-                Err(e) => state.reach.error = Some(e.to_string()),
+                Err(e) => state.reach.error = Some(e),
             }
         }
     });

@@ -59,7 +59,13 @@ pub fn run_viewer(args: &ViewArgs, log: &mut dyn Write) -> Result<(), AppError> 
     })?;
     let mut state = args.robot.state()?;
     if let Some(path) = &args.reach {
-        let map = super::reach_npz::load_npz(path)?; // the reachability overlay
+        // The reachability overlay: a map computed for another arm is refused.
+        let map = super::reach_npz::load_npz(path)?
+            .for_arm(state.arm.name())
+            .map_err(|reason| AppError::ReachMap {
+                path: path.clone(),
+                reason,
+            })?;
         state.reach.set_map(map, path.display().to_string());
     }
     let mut app = ViewerApp {

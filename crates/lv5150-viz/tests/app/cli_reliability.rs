@@ -390,3 +390,48 @@ fn a_fifo_is_read_as_a_stream() {
     assert!(result.status.success(), "{}", stderr(&result));
     assert_eq!(String::from_utf8_lossy(&result.stdout).lines().count(), 3);
 }
+
+#[test]
+fn reach_out_on_a_full_disk_keeps_the_old_map_whole() {
+    // Issue 25, item 7: the map was written in place, so a full disk left it truncated.
+    let dir = scratch("reach_full_disk");
+    for name in ["map.npz", "map.ply"] {
+        let out = dir.join(name);
+        let first = run(&[
+            "reach",
+            "--resolution-mm",
+            "80",
+            "--pitches",
+            "4",
+            "--out",
+            s(&out),
+        ]);
+        assert!(first.status.success(), "{}", stderr(&first));
+        let before = std::fs::read(&out).unwrap();
+        // A file-size limit of 1 KiB (SIGXFSZ ignored: writes fail with EFBIG), as a full
+        // disk would make them fail, on a finer map than the one on disk.
+        let limited = Command::new("sh")
+            .arg("-c")
+            .arg("trap '' XFSZ; ulimit -f 2; exec \"$@\"")
+            .arg("sh")
+            .arg(bin())
+            .args([
+                "reach",
+                "--resolution-mm",
+                "40",
+                "--pitches",
+                "4",
+                "--out",
+                s(&out),
+            ])
+            .output()
+            .unwrap();
+        assert!(
+            !limited.status.success(),
+            "{name}: a write beyond the limit succeeded"
+        );
+        assert!(stderr(&limited).contains(name), "{}", stderr(&limited));
+        assert_eq!(std::fs::read(&out).unwrap(), before, "{name} changed");
+        assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
+    }
+}
