@@ -3,10 +3,13 @@
 
 mod arms;
 mod checks;
+pub mod collada_gen;
+mod mesh;
 pub mod urdf_gen;
 mod values;
 
 pub use arms::{arm, arms};
+pub use mesh::check_mesh;
 pub use checks::{
     check_candidates, check_solution, exercise_model, residual, rotation_angle, round_trip,
 };
