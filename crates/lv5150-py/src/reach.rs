@@ -62,7 +62,11 @@ pub(crate) fn block<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     // Checked before anything is allocated: the block within the grid (so its size is at
     // most the grid's, whose product fits), then a fallible buffer (MemoryError, not abort).
-    if (0..3).any(|a| start[a].checked_add(size[a]).is_none_or(|e| e > grid.shape[a])) {
+    if (0..3).any(|a| {
+        start[a]
+            .checked_add(size[a])
+            .is_none_or(|e| e > grid.shape[a])
+    }) {
         return Err(model_error(&lv5150_kin::ModelError::InvalidGrid {
             reason: format!(
                 "block {start:?} + {size:?} is not within the grid {:?}",

@@ -192,7 +192,7 @@ struct FullAfter {
     left: usize,
 }
 
-impl io::Write for FullAfter {
+impl Write for FullAfter {
     fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
         if self.left == 0 {
             return Err(io::Error::other("no space left on device"));
