@@ -99,10 +99,13 @@ def test_collisions_only_remove_angles() -> None:
 def test_npz_round_trip(arm: lv5150.Arm, tmp_path: Path) -> None:
     m = arm.reachability_map(resolution=0.1, pitches=4)
     m.save_npz(tmp_path / "map.npz")
-    back = ReachabilityMap.load_npz(tmp_path / "map.npz")
-    assert back == m
+    back = ReachabilityMap.load_npz(tmp_path / "map.npz", arm=arm)
+    assert back == m and back.robot == m.robot == arm.name
     with np.load(tmp_path / "map.npz") as data:
-        assert set(data.files) == {"fractions", "origin", "resolution", "pitches"}
+        assert set(data.files) == {"fractions", "origin", "resolution", "pitches", "robot"}
+    other = lv5150.Arm.from_dh(0.2554, 0.19025, 0.19025, 0.115, name="another arm")
+    with pytest.raises(ValueError, match="computed for the robot"):
+        ReachabilityMap.load_npz(tmp_path / "map.npz", arm=other)
 
 
 def test_ply_has_the_reached_voxels(arm: lv5150.Arm, tmp_path: Path) -> None:
@@ -157,3 +160,10 @@ def test_blocks_cover_the_grid_once() -> None:
     assert np.all(seen == 1)
     with pytest.raises(ValueError):
         lv5150.dask.blocks((1, 1, 1), 0)
+
+
+def test_a_block_is_checked_before_it_is_allocated(arm: lv5150.Arm) -> None:
+    # Issue 25, item 8: a (2^20)^3 block was allocated before its size was checked (abort).
+    m = arm.reachability_map(resolution=0.1, pitches=2)
+    with pytest.raises(lv5150.ModelError, match="not within the grid"):
+        arm.reachability_block(m.origin, 0.1, m.shape, 2, False, (0, 0, 0), (2**20, 2**20, 2**20))

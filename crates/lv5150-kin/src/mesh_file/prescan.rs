@@ -1,62 +1,41 @@
-//! What is checked of a mesh file's bytes before a parser sees them: the triangle count an
-//! STL declares, the counts a Collada file declares, and its unit.
+//! What is checked of an STL file's bytes before mesh-loader sees them: the triangle count
+//! it declares.
 
 use super::mesh_error;
 use crate::error::ModelError;
 
-/// The Collada text with its `<unit meter="…">` set to 1, and that unit (1 when none):
-/// the caller scales the loaded vertices by it.
-pub(super) fn collada_in_file_units<'a>(
+/// The bytes of an STL for mesh-loader, checked: a binary STL whose header claims more
+/// triangles than its bytes hold is truncated (the parser would read what is there and say
+/// nothing). A file is binary when its size is exactly what its header's count makes (some
+/// binary headers begin with `solid`); else it is ASCII when it begins with `solid` after
+/// white space, its UTF-8 byte-order mark dropped (the name after `solid` may be any text).
+pub(super) fn stl_body<'a>(
     bytes: &'a [u8],
     file: &str,
-) -> Result<(std::borrow::Cow<'a, [u8]>, f32), ModelError> {
-    const KEY: &[u8] = b"meter=\"";
-    let Some(unit_at) = bytes.windows(5).position(|w| w == b"<unit") else {
-        return Ok((std::borrow::Cow::Borrowed(bytes), 1.0));
-    };
-    let tag_end = bytes[unit_at..]
+) -> Result<std::borrow::Cow<'a, [u8]>, ModelError> {
+    let count = bytes
+        .get(80..84)
+        .map(|c| u64::from(u32::from_le_bytes([c[0], c[1], c[2], c[3]])));
+    let exact_binary = count.is_some_and(|n| bytes.len() as u64 == 84 + 50 * n);
+    let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let start = text
         .iter()
-        .position(|&b| b == b'>')
-        .map_or(bytes.len(), |e| unit_at + e);
-    let tag = &bytes[unit_at..tag_end];
-    let Some(key_at) = tag.windows(KEY.len()).position(|w| w == KEY) else {
-        return Ok((std::borrow::Cow::Borrowed(bytes), 1.0));
-    };
-    let start = unit_at + key_at + KEY.len();
-    let len = bytes[start..tag_end]
-        .iter()
-        .position(|&b| b == b'"')
-        .unwrap_or(0);
-    let text = std::str::from_utf8(&bytes[start..start + len]).unwrap_or("");
-    let unit: f32 = text
-        .trim()
-        .parse()
-        .ok()
-        .filter(|u: &f32| u.is_finite() && *u > 0.0)
-        .ok_or_else(|| {
-            mesh_error(
-                file,
-                format!("a unit of {text:?} metres is not a positive number"),
-            )
-        })?;
-    let mut out = Vec::with_capacity(bytes.len());
-    out.extend_from_slice(&bytes[..start]);
-    out.push(b'1');
-    out.extend_from_slice(&bytes[start + len..]);
-    Ok((std::borrow::Cow::Owned(out), unit))
-}
-
-/// A binary STL whose header claims more triangles than its bytes hold is truncated (the
-/// parser would read what is there and say nothing).
-pub(super) fn check_stl_count(bytes: &[u8], file: &str) -> Result<(), ModelError> {
-    let ascii = bytes.starts_with(b"solid")
-        && bytes
-            .get(..bytes.len().min(512))
-            .is_some_and(|head| head.iter().all(u8::is_ascii));
-    if ascii {
-        return Ok(());
+        .position(|b| !b.is_ascii_whitespace())
+        .unwrap_or(text.len());
+    if !exact_binary && text[start..].starts_with(b"solid") {
+        // mesh-loader reads only an ASCII name: a name in other UTF-8 is dropped (unused).
+        let line_end = text[start..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(text.len(), |e| start + e);
+        if text[start..line_end].is_ascii() {
+            return Ok(std::borrow::Cow::Borrowed(text));
+        }
+        let mut owned = b"solid mesh".to_vec();
+        owned.extend_from_slice(&text[line_end..]);
+        return Ok(std::borrow::Cow::Owned(owned));
     }
-    let Some(count) = bytes.get(80..84) else {
+    let Some(claimed) = count else {
         return Err(mesh_error(
             file,
             format!(
@@ -65,7 +44,6 @@ pub(super) fn check_stl_count(bytes: &[u8], file: &str) -> Result<(), ModelError
             ),
         ));
     };
-    let claimed = u64::from(u32::from_le_bytes([count[0], count[1], count[2], count[3]]));
     let held = (bytes.len() as u64 - 84) / 50;
     if claimed > held {
         return Err(mesh_error(
@@ -75,37 +53,5 @@ pub(super) fn check_stl_count(bytes: &[u8], file: &str) -> Result<(), ModelError
             ),
         ));
     }
-    Ok(())
-}
-
-/// Every `count="N"` attribute of a Collada file must fit its bytes: each value takes at
-/// least two characters (a digit and a separator), so no count can exceed half the file.
-pub(super) fn check_collada_counts(bytes: &[u8], file: &str) -> Result<(), ModelError> {
-    const KEY: &[u8] = b"count=\"";
-    let limit = bytes.len() / 2;
-    let mut rest = bytes;
-    while let Some(at) = rest.windows(KEY.len()).position(|w| w == KEY) {
-        rest = &rest[at + KEY.len()..];
-        let digits = rest.iter().take_while(|b| b.is_ascii_digit()).count();
-        let value = std::str::from_utf8(&rest[..digits])
-            .ok()
-            .and_then(|s| s.parse::<u64>().ok());
-        match value {
-            Some(v) if v <= limit as u64 => {}
-            Some(v) => {
-                return Err(mesh_error(
-                    file,
-                    format!(
-                        "a count of {v} values in a file of {} bytes (absurd or truncated)",
-                        bytes.len()
-                    ),
-                ));
-            }
-            None if digits > 0 => {
-                return Err(mesh_error(file, "a count too large to read"));
-            }
-            None => {}
-        }
-    }
-    Ok(())
+    Ok(std::borrow::Cow::Borrowed(bytes))
 }
