@@ -59,6 +59,19 @@ pub enum UrdfError {
         /// What the scanner or the parser found.
         reason: String,
     },
+    /// A xacro file cannot be expanded: a construct that is not supported, an expression
+    /// that does not evaluate, a missing argument, macro or include, or a bound passed.
+    #[error("{file}:{line}: {construct}: {reason}")]
+    Xacro {
+        /// The xacro file (the included one, when the error is in an include).
+        file: String,
+        /// The line of the element (1-based; 0 when not known).
+        line: u32,
+        /// The construct: an element such as `xacro:include`, or the text evaluated.
+        construct: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// A `<link>` or `<joint>` lacks a required attribute, or it is empty.
     #[error("a <{element}> has no {attribute:?} attribute (byte {offset})")]
     MissingAttribute {

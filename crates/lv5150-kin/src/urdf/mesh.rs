@@ -98,7 +98,7 @@ impl MeshRoots {
     /// folders (each a package or a folder of packages), and an ancestor of the URDF's folder
     /// only when it is a ROS package of that name (a folder `NAME` holding a `package.xml`
     /// whose `<name>` is `NAME`), or holds one. Nothing else is searched.
-    fn package_roots(&self, package: &str) -> Vec<PathBuf> {
+    pub(crate) fn package_roots(&self, package: &str) -> Vec<PathBuf> {
         let mut roots = Vec::new();
         if let Some(base) = &self.base_dir {
             roots.push(base.join(package));

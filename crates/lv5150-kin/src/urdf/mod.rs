@@ -26,6 +26,7 @@ mod scan;
 mod select;
 mod tree;
 mod values;
+mod xacro;
 
 use std::path::{Path, PathBuf};
 
@@ -41,7 +42,11 @@ pub use model::{
 pub use scan::{MAX_BYTES, MAX_DEPTH, MAX_ELEMENTS};
 pub(crate) use tree::Tree;
 pub(crate) use values::pose;
-/// Loads a URDF file: the arm and every link's geometry.
+pub use xacro::{
+    MAX_INCLUDE_DEPTH, MAX_MACRO_DEPTH, MAX_STEPS, expand_xacro, expand_xacro_str, is_xacro_path,
+};
+/// Loads a URDF file: the arm and every link's geometry. A xacro file (a name ending in
+/// `.xacro`) is expanded first ([`expand_xacro`], with [`UrdfOptions::xacro_args`]).
 ///
 /// # Errors
 /// [`ModelError`]: the file cannot be read, is too large or malformed, is not a valid URDF,
@@ -53,6 +58,22 @@ pub fn load_urdf(path: impl AsRef<Path>, options: &UrdfOptions) -> Result<UrdfMo
 
 /// [`load_urdf`], with URDF errors not yet naming the file.
 fn read_and_load(path: &Path, options: &UrdfOptions) -> Result<UrdfModel, ModelError> {
+    let text = if is_xacro_path(path) {
+        expand_xacro(path, options)?
+    } else {
+        read_text(path)?
+    };
+    let base_dir = options
+        .base_dir
+        .clone()
+        .or_else(|| path.parent().map(Path::to_path_buf));
+    let mut model = load(&text, base_dir, options)?;
+    model.source = Some(path.to_path_buf());
+    Ok(model)
+}
+
+/// The text of a regular file of at most [`MAX_BYTES`], in UTF-8.
+pub(crate) fn read_text(path: &Path) -> Result<String, ModelError> {
     use std::io::Read;
     let io = |e: std::io::Error| {
         ModelError::from(UrdfError::Io {
@@ -83,18 +104,11 @@ fn read_and_load(path: &Path, options: &UrdfOptions) -> Result<UrdfModel, ModelE
     if bytes.len() as u64 > MAX_BYTES {
         return Err(too_large(bytes.len() as u64));
     }
-    let text = String::from_utf8(bytes).map_err(|e| {
+    String::from_utf8(bytes).map_err(|e| {
         ModelError::from(UrdfError::Syntax {
             reason: format!("not UTF-8: {e}"),
         })
-    })?;
-    let base_dir = options
-        .base_dir
-        .clone()
-        .or_else(|| path.parent().map(Path::to_path_buf));
-    let mut model = load(&text, base_dir, options)?;
-    model.source = Some(path.to_path_buf());
-    Ok(model)
+    })
 }
 
 /// Loads a URDF from a string: the arm and every link's geometry. Relative mesh paths
@@ -161,12 +175,7 @@ fn load(
             }));
         }
     };
-    let mut search = options.package_paths.clone();
-    if options.use_ros_package_path
-        && let Some(p) = std::env::var_os("ROS_PACKAGE_PATH")
-    {
-        search.extend(std::env::split_paths(&p).filter(|p| !p.as_os_str().is_empty()));
-    }
+    let search = xacro::search_paths(options);
     let roots = mesh::MeshRoots { base_dir, search };
     let tree = Tree::build(&robot, &roots)?;
     let mut model = family::derive(tree, &robot.name, options)?;

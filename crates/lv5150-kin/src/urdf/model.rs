@@ -1,5 +1,6 @@
 //! The data a URDF loads into: options, joints, links, geometry, the model and its FK.
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
@@ -33,6 +34,8 @@ pub struct UrdfOptions {
     /// it loads as the nearest family member, its fit measured ([`Arm::urdf_fit`]) and its IK
     /// made exact to the file by refinement.
     pub tolerance: f64,
+    /// The arguments of a xacro file (`$(arg name)`), over its `<xacro:arg>` defaults.
+    pub xacro_args: BTreeMap<String, String>,
 }
 
 impl Default for UrdfOptions {
@@ -44,6 +47,7 @@ impl Default for UrdfOptions {
             use_ros_package_path: true,
             base_dir: None,
             tolerance: UrdfOptions::DEFAULT_TOLERANCE,
+            xacro_args: BTreeMap::new(),
         }
     }
 }
@@ -82,6 +86,13 @@ impl UrdfOptions {
     #[must_use]
     pub fn with_package_path(mut self, path: impl Into<PathBuf>) -> Self {
         self.package_paths.push(path.into());
+        self
+    }
+
+    /// The options with one more xacro argument (`name:=value` on the command line).
+    #[must_use]
+    pub fn with_xacro_arg(mut self, name: impl Into<String>, value: impl Into<String>) -> Self {
+        self.xacro_args.insert(name.into(), value.into());
         self
     }
 

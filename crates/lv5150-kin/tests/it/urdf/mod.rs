@@ -8,6 +8,7 @@ mod packages;
 mod properties;
 mod real;
 mod writer;
+mod xacro;
 
 use lv5150_kin::Joints;
 use lv5150_kin::urdf::UrdfModel;
