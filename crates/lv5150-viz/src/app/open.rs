@@ -18,9 +18,12 @@ pub struct UrdfRequest {
     pub tool_link: Option<String>,
     /// The base link (`None`: the root link).
     pub base_link: Option<String>,
+    /// The arguments of a xacro file (`$(arg name)`), over its defaults.
+    pub xacro_args: std::collections::BTreeMap<String, String>,
 }
 
-/// Loads a URDF file with the core's loader.
+/// Loads a URDF file with the core's loader (a `.xacro` file expanded first, with the
+/// request's arguments).
 ///
 /// # Errors
 /// [`AppError::Urdf`] with the loader's reason.
@@ -28,6 +31,7 @@ pub fn load_urdf_model(request: &UrdfRequest) -> Result<lv5150_kin::urdf::UrdfMo
     let mut options = UrdfOptions::default();
     options.tool_link.clone_from(&request.tool_link);
     options.base_link.clone_from(&request.base_link);
+    options.xacro_args.clone_from(&request.xacro_args);
     // The loader bounds the file (size, depth, no entities) before parsing and resolves
     // meshes next to the file only.
     lv5150_kin::urdf::load_urdf(&request.path, &options).map_err(|e| AppError::Urdf {

@@ -11,9 +11,14 @@ use super::state::AppState;
 /// The arm to use: the built-in Lab-Volt, or one from a URDF file.
 #[derive(Debug, Default, Clone, Args)]
 pub struct RobotArgs {
-    /// A robot description (URDF) to use instead of the built-in Lab-Volt 5150.
+    /// A robot description (URDF, or xacro: `.urdf.xacro`, `.xacro`) to use instead of the
+    /// built-in Lab-Volt 5150.
     #[arg(long, value_name = "FILE")]
     pub urdf: Option<PathBuf>,
+    /// With a xacro --urdf: an argument of the file, `NAME:=VALUE` (repeat for more); the
+    /// others take their `<xacro:arg>` defaults.
+    #[arg(long = "xacro-arg", value_name = "NAME:=VALUE", requires = "urdf", value_parser = xacro_arg)]
+    pub xacro_args: Vec<(String, String)>,
     /// With --urdf: the link whose frame is the base frame (default: the root link).
     #[arg(long, value_name = "LINK", requires = "urdf")]
     pub base_link: Option<String>,
@@ -25,6 +30,16 @@ pub struct RobotArgs {
     pub collision: bool,
 }
 
+/// `NAME:=VALUE` (as ROS's xacro takes its arguments) as a pair.
+fn xacro_arg(text: &str) -> Result<(String, String), String> {
+    match text.split_once(":=") {
+        Some((name, value)) if !name.trim().is_empty() => {
+            Ok((name.trim().to_owned(), value.to_owned()))
+        }
+        _ => Err(format!("{text:?}: give a xacro argument as NAME:=VALUE")),
+    }
+}
+
 impl RobotArgs {
     /// The URDF to load, if any.
     #[must_use]
@@ -33,6 +48,7 @@ impl RobotArgs {
             path: path.clone(),
             tool_link: self.tool_link.clone(),
             base_link: self.base_link.clone(),
+            xacro_args: self.xacro_args.iter().cloned().collect(),
         })
     }
 
@@ -59,5 +75,21 @@ impl RobotArgs {
             state.show_collision = self.collision;
         }
         Ok(state)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::xacro_arg;
+
+    #[test]
+    fn xacro_arguments_read_as_ros_writes_them() {
+        assert_eq!(
+            xacro_arg("prefix:=a/b").unwrap(),
+            ("prefix".to_owned(), "a/b".to_owned())
+        );
+        assert_eq!(xacro_arg("x:=").unwrap(), ("x".to_owned(), String::new()));
+        assert!(xacro_arg("x=1").is_err());
+        assert!(xacro_arg(":=1").is_err());
     }
 }

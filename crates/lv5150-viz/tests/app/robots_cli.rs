@@ -192,3 +192,47 @@ fn a_csv_of_targets_is_solved_for_a_urdf_arm() {
     }
     assert_eq!(rows[2][11], "unreachable", "{text}");
 }
+
+#[test]
+fn fk_takes_a_xacro_with_arguments_and_agrees_with_its_urdf() {
+    let Some(path) = robot("wx250/wx250.urdf") else {
+        return;
+    };
+    let xacro = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../lv5150-kin/tests/xacro/arms/wx250.urdf.xacro");
+    let fk = |args: &[&str]| -> serde_json::Value {
+        let mut all = vec!["fk", "--joints-deg", "10,-20,30,40,50", "--json"];
+        all.extend_from_slice(args);
+        serde_json::from_str(&run(&all)).unwrap()
+    };
+    let file = fk(&["--urdf", path.to_str().unwrap()]);
+    let ours = fk(&[
+        "--urdf",
+        xacro.to_str().unwrap(),
+        "--xacro-arg",
+        "robot_name:=arm2",
+        "--xacro-arg",
+        "meshes:=false",
+    ]);
+    for r in 0..4 {
+        for c in 0..4 {
+            let (a, b) = (
+                file["base_from_tool"][r][c].as_f64().unwrap(),
+                ours["base_from_tool"][r][c].as_f64().unwrap(),
+            );
+            assert!((a - b).abs() < 1e-12, "({r},{c}): {a} vs {b}");
+        }
+    }
+    let out = std::process::Command::new(bin())
+        .args([
+            "fk",
+            "--urdf",
+            xacro.to_str().unwrap(),
+            "--xacro-arg",
+            "meshes",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("NAME:=VALUE"));
+}

@@ -79,7 +79,9 @@ pub(super) fn view_controls(
     ui.horizontal(|ui| {
         ui.label("URDF:");
         ui.text_edit_singleline(&mut ui_state.urdf_path)
-            .on_hover_text("A path, or drop a file on the window");
+            .on_hover_text(
+                "A URDF or xacro file (.urdf.xacro: its arguments take their defaults), or drop a file on the window",
+            );
         if ui.button("Open").clicked() && !ui_state.urdf_path.trim().is_empty() {
             requests.open_urdf = Some(ui_state.urdf_path.trim().into());
         }
