@@ -12,6 +12,8 @@ mod ik;
 pub mod interrupt;
 #[cfg(any(feature = "urdf", feature = "collision"))]
 pub mod mesh_file;
+#[cfg(feature = "mjcf")]
+pub mod mjcf;
 pub mod paper;
 mod pose;
 mod reach;

@@ -72,6 +72,19 @@ pub enum UrdfError {
         /// What is wrong.
         reason: String,
     },
+    /// A MuJoCo model (MJCF) cannot be read: an element or value that is not supported or
+    /// not valid.
+    #[error("{file}:{line}: <{element}>: {reason}")]
+    Mjcf {
+        /// The MJCF file (the included one, when the error is in an include).
+        file: String,
+        /// The line of the element (1-based; 0 when not known).
+        line: u32,
+        /// The element, e.g. `joint`.
+        element: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// A `<link>` or `<joint>` lacks a required attribute, or it is empty.
     #[error("a <{element}> has no {attribute:?} attribute (byte {offset})")]
     MissingAttribute {

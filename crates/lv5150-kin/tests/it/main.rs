@@ -18,6 +18,7 @@ mod dynamics;
 mod errors;
 mod fk;
 mod meshes;
+mod mjcf;
 mod paper;
 mod properties;
 mod reach;
