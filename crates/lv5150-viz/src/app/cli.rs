@@ -289,7 +289,7 @@ pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
     } else if let Some(joints) = &args.joints_deg {
         state.joints_deg = parse_list::<5>("--joints-deg", joints)?;
     }
-    if args.robot.urdf.is_some() {
+    if args.robot.urdf.is_some() || args.robot.mjcf.is_some() {
         // A file's arm has no hand-tuned framing: fit it as posed, from the asked direction.
         state.fit_camera(f64::from(width) / f64::from(height));
     }

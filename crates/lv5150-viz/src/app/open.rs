@@ -23,7 +23,8 @@ pub struct UrdfRequest {
 }
 
 /// Loads a URDF file with the core's loader (a `.xacro` file expanded first, with the
-/// request's arguments).
+/// request's arguments; a MuJoCo model, an `.xml` whose root is `<mujoco>`, read by the
+/// core's MJCF reader).
 ///
 /// # Errors
 /// [`AppError::Urdf`] with the loader's reason.
@@ -34,7 +35,12 @@ pub fn load_urdf_model(request: &UrdfRequest) -> Result<lv5150_kin::urdf::UrdfMo
     options.xacro_args.clone_from(&request.xacro_args);
     // The loader bounds the file (size, depth, no entities) before parsing and resolves
     // meshes next to the file only.
-    lv5150_kin::urdf::load_urdf(&request.path, &options).map_err(|e| AppError::Urdf {
+    let loaded = if lv5150_kin::mjcf::is_mjcf_path(&request.path) {
+        lv5150_kin::mjcf::load_mjcf(&request.path, &options)
+    } else {
+        lv5150_kin::urdf::load_urdf(&request.path, &options)
+    };
+    loaded.map_err(|e| AppError::Urdf {
         path: request.path.clone(),
         reason: e.to_string(),
     })

@@ -1,4 +1,5 @@
-//! The arm a command works on: the built-in Lab-Volt, or one from a URDF with its links.
+//! The arm a command works on: the built-in Lab-Volt, or one from a URDF (or xacro, or
+//! MuJoCo model) with its links.
 
 use std::path::PathBuf;
 
@@ -10,23 +11,30 @@ use super::state::AppState;
 
 /// The arm to use: the built-in Lab-Volt, or one from a URDF file.
 #[derive(Debug, Default, Clone, Args)]
+#[command(group = clap::ArgGroup::new("model").args(["urdf", "mjcf"]))]
 pub struct RobotArgs {
     /// A robot description (URDF, or xacro: `.urdf.xacro`, `.xacro`) to use instead of the
     /// built-in Lab-Volt 5150.
     #[arg(long, value_name = "FILE")]
     pub urdf: Option<PathBuf>,
+    /// A MuJoCo model (MJCF, `.xml`) to use instead of the built-in Lab-Volt 5150; name its
+    /// tool site with --tool-link.
+    #[arg(long, value_name = "FILE", conflicts_with = "urdf")]
+    pub mjcf: Option<PathBuf>,
     /// With a xacro --urdf: an argument of the file, `NAME:=VALUE` (repeat for more); the
     /// others take their `<xacro:arg>` defaults.
     #[arg(long = "xacro-arg", value_name = "NAME:=VALUE", requires = "urdf", value_parser = xacro_arg)]
     pub xacro_args: Vec<(String, String)>,
-    /// With --urdf: the link whose frame is the base frame (default: the root link).
-    #[arg(long, value_name = "LINK", requires = "urdf")]
+    /// With --urdf or --mjcf: the link whose frame is the base frame (default: the root
+    /// link; `world` for MJCF).
+    #[arg(long, value_name = "LINK", requires = "model")]
     pub base_link: Option<String>,
-    /// With --urdf: the link whose frame is the tool frame (default: the loader's rule).
-    #[arg(long, value_name = "LINK", requires = "urdf")]
+    /// With --urdf or --mjcf: the link (or MJCF site) whose frame is the tool frame
+    /// (default: the loader's rule).
+    #[arg(long, value_name = "LINK", requires = "model")]
     pub tool_link: Option<String>,
-    /// With --urdf: draw the collision geometry instead of the visuals.
-    #[arg(long, requires = "urdf")]
+    /// With --urdf or --mjcf: draw the collision geometry instead of the visuals.
+    #[arg(long, requires = "model")]
     pub collision: bool,
 }
 
@@ -44,12 +52,15 @@ impl RobotArgs {
     /// The URDF to load, if any.
     #[must_use]
     pub fn request(&self) -> Option<super::UrdfRequest> {
-        self.urdf.as_ref().map(|path| super::UrdfRequest {
-            path: path.clone(),
-            tool_link: self.tool_link.clone(),
-            base_link: self.base_link.clone(),
-            xacro_args: self.xacro_args.iter().cloned().collect(),
-        })
+        self.urdf
+            .as_ref()
+            .or(self.mjcf.as_ref())
+            .map(|path| super::UrdfRequest {
+                path: path.clone(),
+                tool_link: self.tool_link.clone(),
+                base_link: self.base_link.clone(),
+                xacro_args: self.xacro_args.iter().cloned().collect(),
+            })
     }
 
     /// The arm alone (kinematics, no visuals).

@@ -236,3 +236,33 @@ fn fk_takes_a_xacro_with_arguments_and_agrees_with_its_urdf() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("NAME:=VALUE"));
 }
+
+#[test]
+fn fk_takes_a_mujoco_model_and_agrees_with_the_urdf() {
+    let Some(path) = robot("wx250/wx250.urdf") else {
+        return;
+    };
+    let mjcf =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../lv5150-kin/tests/mjcf/wx250.xml");
+    let fk = |flag: &str, file: &std::path::Path| -> serde_json::Value {
+        let args = [
+            "fk",
+            flag,
+            file.to_str().unwrap(),
+            "--joints-deg",
+            "10,-20,30,40,50",
+            "--json",
+        ];
+        serde_json::from_str(&run(&args)).unwrap()
+    };
+    let (file, ours) = (fk("--urdf", &path), fk("--mjcf", &mjcf));
+    for r in 0..4 {
+        for c in 0..4 {
+            let (a, b) = (
+                file["base_from_tool"][r][c].as_f64().unwrap(),
+                ours["base_from_tool"][r][c].as_f64().unwrap(),
+            );
+            assert!((a - b).abs() < 1e-12, "({r},{c}): {a} vs {b}");
+        }
+    }
+}

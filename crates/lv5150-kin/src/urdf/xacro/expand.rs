@@ -30,7 +30,13 @@ pub(crate) struct Expander {
     pub macro_depth: usize,
     /// Lazy properties being evaluated.
     pub lazy_depth: usize,
+    /// Elements being evaluated inside each other (through macro bodies too).
+    pub nesting: usize,
 }
+
+/// The deepest nesting of elements being evaluated, macro bodies and blocks included (the
+/// stack a hostile file could otherwise exhaust).
+pub(crate) const MAX_NESTING: usize = 256;
 
 /// The property names of an expression, looked up from table `scope`.
 struct Lookup<'x> {
@@ -181,8 +187,21 @@ impl Expander {
 
     /// Evaluates an element: its attributes (dropping `xacro:` ones and the xacro
     /// namespace declaration), then its children.
-    pub(crate) fn eval_element(&mut self, mut e: Element) -> Result<Element, Fail> {
+    pub(crate) fn eval_element(&mut self, e: Element) -> Result<Element, Fail> {
         self.step()?;
+        if self.nesting >= MAX_NESTING {
+            return Err(Fail::new(
+                &e.name,
+                format!("elements and macro bodies nest deeper than {MAX_NESTING}"),
+            ));
+        }
+        self.nesting += 1;
+        let r = self.eval_element_inner(e);
+        self.nesting -= 1;
+        r
+    }
+
+    fn eval_element_inner(&mut self, mut e: Element) -> Result<Element, Fail> {
         let loc = e.loc.clone();
         let attrs = std::mem::take(&mut e.attrs);
         for (name, value) in attrs {

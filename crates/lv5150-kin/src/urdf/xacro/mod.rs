@@ -15,7 +15,8 @@
 //! YAML (`xacro.load_yaml`), lists and dictionaries, namespaced and wildcard includes,
 //! `$(eval)`, `$(cwd)`. Comments are dropped.
 //!
-//! Bounded: [`MAX_INCLUDE_DEPTH`], [`MAX_MACRO_DEPTH`], [`MAX_STEPS`] elements processed,
+//! Bounded: [`MAX_INCLUDE_DEPTH`], [`MAX_MACRO_DEPTH`], 256 elements evaluated inside each
+//! other (macro bodies included), [`MAX_STEPS`] elements processed,
 //! the URDF's own [`MAX_BYTES`] for every file read and for the text made.
 //!
 //! ```
@@ -169,6 +170,7 @@ fn expand(
         steps: 0,
         macro_depth: 0,
         lazy_depth: 0,
+        nesting: 0,
     };
     let loc = root.loc.clone();
     let root = x

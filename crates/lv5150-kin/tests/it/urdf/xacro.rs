@@ -280,6 +280,15 @@ fn bounds_stop_hostile_files() {
     assert!(expand_xacro_str(&doubling(10), &o).is_ok());
     let (_, _, _, reason) = refusal(&doubling(40));
     assert!(reason.contains("steps"), "{reason}");
+    // A macro whose body nests 30 deep, calling itself at the bottom: stopped by the
+    // nesting bound before the stack runs out.
+    let deep = format!(
+        "<xacro:macro name=\"m\" params=\"\">{}<xacro:m/>{}</xacro:macro><xacro:m/>",
+        "<a>".repeat(30),
+        "</a>".repeat(30)
+    );
+    let (_, _, _, reason) = refusal(&doc(&deep));
+    assert!(reason.contains("nest deeper than 256"), "{reason}");
     // A file including itself.
     let tmp = std::env::temp_dir().join(format!("lv5150-xacro-self-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).unwrap();
