@@ -83,6 +83,8 @@ pub(crate) struct LoadArgs {
     pub(crate) tolerance: Option<f64>,
     pub(crate) package_paths: Option<Vec<PathBuf>>,
     pub(crate) base_dir: Option<PathBuf>,
+    /// The arguments of a xacro file.
+    pub(crate) xacro_args: std::collections::BTreeMap<String, String>,
 }
 
 impl LoadArgs {
@@ -92,6 +94,7 @@ impl LoadArgs {
             base_link: self.base_link.clone(),
             package_paths: self.package_paths.clone().unwrap_or_default(),
             base_dir: self.base_dir.clone(),
+            xacro_args: self.xacro_args.clone(),
             ..UrdfOptions::default()
         };
         if let Some(t) = self.tolerance {
@@ -117,6 +120,7 @@ pub(crate) fn load(
     let model = py
         .detach(|| match source {
             Source::File(path) => lv5150_kin::urdf::load_urdf(path, &options),
+            Source::Mjcf(path) => lv5150_kin::mjcf::load_mjcf(path, &options),
             Source::Text(xml) => lv5150_kin::urdf::load_urdf_str(&xml, &options),
         })
         .map_err(|e| model_error(&e))?;
@@ -132,5 +136,7 @@ pub(crate) fn load(
 /// Where a URDF comes from.
 pub(crate) enum Source {
     File(PathBuf),
+    /// A MuJoCo model (MJCF) file.
+    Mjcf(PathBuf),
     Text(String),
 }

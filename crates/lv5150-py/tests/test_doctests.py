@@ -21,6 +21,8 @@ GLOBS = {
     "lv5150": lv5150,
     "LAB_VOLT_URDF": str(ROOT / "assets" / "lv5150" / "lv5150.urdf"),
     "SO101_URDF": str(SO101),
+    "WX250_MJCF": str(ROOT / "crates" / "lv5150-kin" / "tests" / "mjcf" / "wx250.xml"),
+    "WX250_XACRO": str(ROOT / "crates" / "lv5150-kin" / "tests" / "xacro" / "arms" / "wx250.urdf.xacro"),
     "RobotKinematics": lv5150.lerobot.RobotKinematics,
 }
 

@@ -1,7 +1,7 @@
 """Type stubs of the compiled module ``lv5150._lv5150`` (checked by ``mypy.stubtest``)."""
 
 import os
-from typing import Any, ClassVar, Dict, List, Literal, Optional, Sequence, Tuple, Union, final
+from typing import Any, ClassVar, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -87,6 +87,16 @@ class Arm:
     def lab_volt_5150() -> Arm: ...
     @staticmethod
     def from_urdf(
+        path: Union[str, "os.PathLike[str]"],
+        tool_link: Optional[str] = None,
+        base_link: Optional[str] = None,
+        collision: bool = False,
+        tolerance: Optional[float] = None,
+        package_paths: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
+        args: Optional[Mapping[str, str]] = None,
+    ) -> Arm: ...
+    @staticmethod
+    def from_mjcf(
         path: Union[str, "os.PathLike[str]"],
         tool_link: Optional[str] = None,
         base_link: Optional[str] = None,

@@ -81,6 +81,13 @@ _COARSE_PITCH_STEP = math.radians(20.0)
 _Solver = Callable[[NDArray[np.float64], NDArray[np.float64]], Optional[NDArray[np.float64]]]
 
 
+def _load(path: str, tool_link: str) -> Arm:
+    """The arm of a URDF or xacro file, or of a MuJoCo model (an ``.xml``/``.mjcf`` file)."""
+    if path.lower().endswith((".xml", ".mjcf")):
+        return Arm.from_mjcf(path, tool_link=tool_link)
+    return Arm.from_urdf(path, tool_link=tool_link)
+
+
 class RobotKinematics:
     """Forward and inverse kinematics of a 5-DOF arm from its URDF, with LeRobot's interface.
 
@@ -125,7 +132,7 @@ class RobotKinematics:
     ) -> None:
         self.urdf_path = os.fspath(urdf_path)
         self.target_frame_name = target_frame_name
-        self.arm = Arm.from_urdf(self.urdf_path, tool_link=target_frame_name)
+        self.arm = _load(self.urdf_path, target_frame_name)
         chain = self.arm.joint_names
         names = list(chain) if joint_names is None else [str(n) for n in joint_names]
         _check_names(names, chain, list(getattr(self.arm, "gripper_joints", [])))
@@ -287,7 +294,7 @@ class RobotKinematics:
     def _frame_arm(self, frame_name: str) -> Arm:
         arm = self._frames.get(frame_name)
         if arm is None:
-            arm = Arm.from_urdf(self.urdf_path, tool_link=frame_name)
+            arm = _load(self.urdf_path, frame_name)
             self._frames[frame_name] = arm
         return arm
 

@@ -5,6 +5,7 @@
 // Python's conventions (names without backticks, doctest output such as ['a', 'b']).
 #![allow(clippy::doc_markdown, clippy::doc_link_with_quotes)]
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use lv5150_kin::{Arm, ArmSpec, CollisionModel, CollisionSpec, DhParams, Direction, Joint};
@@ -141,19 +142,71 @@ impl PyArm {
     /// that cannot be found is no error (see `Arm.missing_meshes`) unless `collision=True`
     /// needs it.
     ///
+    /// A xacro file (a name ending in `.xacro`, such as `robot.urdf.xacro`) is expanded
+    /// first, without ROS: `args` gives its arguments (`{"name": "value"}`, as
+    /// `name:=value` on xacro's command line), the others take their `<xacro:arg>` defaults;
+    /// `$(find pkg)` looks where `package://` meshes are looked for.
+    ///
     /// Raises `lv5150.ModelError` (the file cannot be read, is not a valid URDF, is not an
-    /// arm of the family within `tolerance`, names a link that is not there) and
-    /// `ValueError` for a negative or NaN `tolerance`.
+    /// arm of the family within `tolerance`, names a link that is not there; a xacro
+    /// construct that is not supported, with its file and line) and `ValueError` for a
+    /// negative or NaN `tolerance`.
     ///
     /// >>> arm = lv5150.Arm.from_urdf(SO101_URDF)
     /// >>> arm.base_link, arm.tool_link, arm.gripper_joints
     /// ('base_link', 'gripper_frame_link', ['gripper'])
+    /// >>> lv5150.Arm.from_urdf(WX250_XACRO, args={"robot_name": "wx"}).tool_link
+    /// 'wx/ee_gripper_link'
+    #[staticmethod]
+    #[pyo3(signature = (
+        path, tool_link = None, base_link = None, collision = false, tolerance = None,
+        package_paths = None, args = None
+    ))]
+    #[allow(clippy::too_many_arguments)] // the Python signature of the contract
+    fn from_urdf(
+        py: Python<'_>,
+        path: PathBuf,
+        tool_link: Option<String>,
+        base_link: Option<String>,
+        collision: bool,
+        tolerance: Option<f64>,
+        package_paths: Option<Vec<PathBuf>>,
+        args: Option<BTreeMap<String, String>>,
+    ) -> PyResult<Self> {
+        let args = LoadArgs {
+            tool_link,
+            base_link,
+            collision,
+            tolerance,
+            package_paths,
+            base_dir: None,
+            xacro_args: args.unwrap_or_default(),
+        };
+        let (arm, info) = urdf::load(py, Source::File(path), &args)?;
+        Ok(PyArm {
+            arm,
+            urdf: Some(info),
+        })
+    }
+
+    /// The arm of a MuJoCo model (MJCF file), read into the same model a URDF gives: `world`
+    /// is the base link (poses are MuJoCo's world coordinates), each body a link, each named
+    /// `<site>` a link fixed to its body that `tool_link` may name (default: the URDF rule,
+    /// a site named like a tool point, else the deepest link on the fifth joint). The other
+    /// arguments as `from_urdf`; `fk` agrees with MuJoCo's `site_xpos`/`site_xmat`.
+    ///
+    /// Raises `lv5150.ModelError` (an element that is not read, with its file and line, or
+    /// not an arm of the family).
+    ///
+    /// >>> arm = lv5150.Arm.from_mjcf(WX250_MJCF)
+    /// >>> arm.base_link, arm.tool_link, arm.gripper_joints
+    /// ('world', 'ee_gripper', ['left_finger', 'right_finger'])
     #[staticmethod]
     #[pyo3(signature = (
         path, tool_link = None, base_link = None, collision = false, tolerance = None,
         package_paths = None
     ))]
-    fn from_urdf(
+    fn from_mjcf(
         py: Python<'_>,
         path: PathBuf,
         tool_link: Option<String>,
@@ -169,8 +222,9 @@ impl PyArm {
             tolerance,
             package_paths,
             base_dir: None,
+            xacro_args: BTreeMap::new(),
         };
-        let (arm, info) = urdf::load(py, Source::File(path), &args)?;
+        let (arm, info) = urdf::load(py, Source::Mjcf(path), &args)?;
         Ok(PyArm {
             arm,
             urdf: Some(info),
@@ -206,6 +260,7 @@ impl PyArm {
             tolerance,
             package_paths,
             base_dir,
+            xacro_args: BTreeMap::new(),
         };
         let (arm, info) = urdf::load(py, Source::Text(xml), &args)?;
         Ok(PyArm {
