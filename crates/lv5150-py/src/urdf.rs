@@ -104,6 +104,8 @@ pub(crate) struct LoadArgs {
     pub(crate) package_paths: Option<Vec<PathBuf>>,
     pub(crate) base_dir: Option<PathBuf>,
     pub(crate) strict_inertia: bool,
+    /// The arguments of a xacro file.
+    pub(crate) xacro_args: std::collections::BTreeMap<String, String>,
 }
 
 impl LoadArgs {
@@ -111,9 +113,10 @@ impl LoadArgs {
         let mut options = UrdfOptions {
             tool_link: self.tool_link.clone(),
             base_link: self.base_link.clone(),
+            strict_inertia: self.strict_inertia,
             package_paths: self.package_paths.clone().unwrap_or_default(),
             base_dir: self.base_dir.clone(),
-            strict_inertia: self.strict_inertia,
+            xacro_args: self.xacro_args.clone(),
             ..UrdfOptions::default()
         };
         if let Some(t) = self.tolerance {
@@ -139,6 +142,7 @@ pub(crate) fn load(
     let model = py
         .detach(|| match source {
             Source::File(path) => lv5150_kin::urdf::load_urdf(path, &options),
+            Source::Mjcf(path) => lv5150_kin::mjcf::load_mjcf(path, &options),
             Source::Text(xml) => lv5150_kin::urdf::load_urdf_str(&xml, &options),
         })
         .map_err(|e| model_error(&e))?;
@@ -154,5 +158,7 @@ pub(crate) fn load(
 /// Where a URDF comes from.
 pub(crate) enum Source {
     File(PathBuf),
+    /// A MuJoCo model (MJCF) file.
+    Mjcf(PathBuf),
     Text(String),
 }

@@ -1,5 +1,6 @@
 //! The data a URDF loads into: options, joints, links, geometry, the model and its FK.
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
@@ -38,6 +39,8 @@ pub struct UrdfOptions {
     /// [`UrdfWarning::Inertia`](super::UrdfWarning::Inertia). Off by default: kinematics does
     /// not need inertias, and real files carry doubtful ones.
     pub strict_inertia: bool,
+    /// The arguments of a xacro file (`$(arg name)`), over its `<xacro:arg>` defaults.
+    pub xacro_args: BTreeMap<String, String>,
 }
 
 impl Default for UrdfOptions {
@@ -50,6 +53,7 @@ impl Default for UrdfOptions {
             base_dir: None,
             tolerance: UrdfOptions::DEFAULT_TOLERANCE,
             strict_inertia: false,
+            xacro_args: BTreeMap::new(),
         }
     }
 }
@@ -95,6 +99,13 @@ impl UrdfOptions {
     #[must_use]
     pub fn with_package_path(mut self, path: impl Into<PathBuf>) -> Self {
         self.package_paths.push(path.into());
+        self
+    }
+
+    /// The options with one more xacro argument (`name:=value` on the command line).
+    #[must_use]
+    pub fn with_xacro_arg(mut self, name: impl Into<String>, value: impl Into<String>) -> Self {
+        self.xacro_args.insert(name.into(), value.into());
         self
     }
 

@@ -72,6 +72,13 @@ _MAX_DT = 0.1
 _FIRST_DT = 1.0 / 30.0
 
 
+def _load(path: str, tool_link: str) -> Arm:
+    """The arm of a URDF or xacro file, or of a MuJoCo model (an ``.xml``/``.mjcf`` file)."""
+    if path.lower().endswith((".xml", ".mjcf")):
+        return Arm.from_mjcf(path, tool_link=tool_link)
+    return Arm.from_urdf(path, tool_link=tool_link)
+
+
 class RobotKinematics:
     """Forward kinematics and a streaming inverse of a 5-DOF arm from its URDF, with LeRobot's
     interface.
@@ -139,7 +146,7 @@ class RobotKinematics:
     ) -> None:
         self.urdf_path = os.fspath(urdf_path)
         self.target_frame_name = target_frame_name
-        arm = Arm.from_urdf(self.urdf_path, tool_link=target_frame_name)
+        arm = _load(self.urdf_path, target_frame_name)
         self.calibration = calibration
         if calibration is not None:
             arm = calibration.apply(arm)
@@ -414,7 +421,7 @@ class RobotKinematics:
     def _frame_arm(self, frame_name: str) -> Arm:
         arm = self._frames.get(frame_name)
         if arm is None:
-            arm = Arm.from_urdf(self.urdf_path, tool_link=frame_name)
+            arm = _load(self.urdf_path, frame_name)
             self._frames[frame_name] = arm
         return arm
 

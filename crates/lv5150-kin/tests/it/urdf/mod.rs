@@ -9,6 +9,7 @@ mod properties;
 mod real;
 mod real_files;
 mod writer;
+mod xacro;
 
 use lv5150_kin::Joints;
 use lv5150_kin::urdf::UrdfModel;
