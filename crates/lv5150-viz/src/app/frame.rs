@@ -152,6 +152,8 @@ impl FrameGpu {
         let computing = state.reach.tick(&state.arm); // the reachability map's next block
         let view = self.view.as_ref().map(|(_, v)| *v);
         let (mut requests, mut output) = self.run_ui(state, ui_state, view, raw_input);
+        // A key held down in Teleop mode this frame moves the target from the next one.
+        let moving = moving || state.teleop_wants_frames();
         let textures_to_free = ui::apply_texture_deltas(
             &self.context,
             &mut self.egui_renderer,
@@ -297,14 +299,15 @@ impl FrameGpu {
     }
 }
 
-/// The requests of two passes of one frame: the later size, either's screenshot and fit,
-/// the later file.
+/// The requests of two passes of one frame: the later size, either's screenshot, fit and
+/// recording to save, the later file.
 fn merge_requests(earlier: UiRequests, later: UiRequests) -> UiRequests {
     UiRequests {
         view_size_px: later.view_size_px,
         screenshot: earlier.screenshot || later.screenshot,
         open_urdf: later.open_urdf.or(earlier.open_urdf),
         fit: earlier.fit || later.fit,
+        save_recording: earlier.save_recording || later.save_recording,
     }
 }
 

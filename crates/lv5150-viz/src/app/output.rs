@@ -316,9 +316,65 @@ pub fn write_png(
     out.finish()
 }
 
+/// The name a Teleop recording saved at `unix_s` (seconds since 1970, UTC) gets, in the
+/// folder the screenshots go to: `lv5150-teleop-20261221-180912.csv`.
+#[must_use]
+pub fn recording_file_name(unix_s: u64) -> PathBuf {
+    let days = i64::try_from(unix_s / 86_400).unwrap_or(0);
+    let secs = unix_s % 86_400;
+    // Days since 1970-01-01 as a civil date (the proleptic Gregorian calendar).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    PathBuf::from(format!(
+        "lv5150-teleop-{year:04}{month:02}{day:02}-{:02}{:02}{:02}.csv",
+        secs / 3600,
+        secs / 60 % 60,
+        secs % 60
+    ))
+}
+
+/// Writes `text` to `path` atomically (see [`AtomicFile`]).
+///
+/// # Errors
+/// [`AppError::Io`] naming `path`.
+pub fn write_text(path: &Path, text: &str) -> Result<(), AppError> {
+    let mut file = AtomicFile::create(path)?;
+    file.write_all(text.as_bytes())
+        .map_err(|source| AppError::Io {
+            action: "write",
+            path: path.to_path_buf(),
+            source,
+        })?;
+    file.commit()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn recording_names_carry_the_utc_date_and_time() {
+        assert_eq!(
+            recording_file_name(0),
+            PathBuf::from("lv5150-teleop-19700101-000000.csv")
+        );
+        // 2026-12-21 18:09:12 UTC; 2024-02-29 23:59:59 UTC (a leap day).
+        assert_eq!(
+            recording_file_name(1_797_876_552),
+            PathBuf::from("lv5150-teleop-20261221-180912.csv")
+        );
+        assert_eq!(
+            recording_file_name(1_709_251_199),
+            PathBuf::from("lv5150-teleop-20240229-235959.csv")
+        );
+    }
 
     #[test]
     fn a_dropped_file_leaves_the_target_and_no_temporary() {

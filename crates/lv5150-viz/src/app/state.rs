@@ -7,15 +7,22 @@
 //! - `target`: the IK target as a person enters it, and solving it ([`TargetInput`], [`IkView`]);
 //! - `moves`: a planned move and its playback ([`Animation`], [`MoveKind`]);
 //! - `view`: the scene to draw and the camera (zoom, fit);
-//! - `readouts`: what the panels read off the state (warnings, manipulability, torques).
+//! - `readouts`: what the panels read off the state (warnings, manipulability, torques);
+//! - `teleop`: Teleop mode, the core's tracker following a target once a frame ([`Teleop`]);
+//! - `recording`: Teleop mode's recording of the commands as CSV ([`TeleopRecording`]).
 
 mod moves;
 mod readouts;
+mod recording;
 mod target;
+mod teleop;
 mod view;
 
 pub use moves::{Animation, MoveKind};
+pub use recording::{MAX_RECORDED_ROWS, RECORDING_CSV_HEADER, RecordedRow, TeleopRecording};
 pub use target::{IkView, TargetInput};
+pub use teleop::{Jog, MAX_TELEOP_DT_S, TRAIL_SECONDS, Teleop, TrailPoint};
+pub use view::TELEOP_TARGET_TRAIL_COLOR;
 
 use lv5150_kin::{Arm, Joints, joints_from_deg, joints_to_deg, paper};
 use nalgebra::Isometry3;
@@ -34,6 +41,8 @@ pub enum Mode {
     Fk,
     /// By a target pose.
     Ik,
+    /// By a target the arm follows at its joint speeds (the core's tracker, once a frame).
+    Teleop,
 }
 
 /// Whether `arm` has the Lab-Volt 5150's kinematics: FK of every Table 2 case as the preset's
@@ -116,6 +125,8 @@ pub struct AppState {
     pub status: String,
     /// The reachability overlay (`app/reach_overlay.rs`); a new arm starts without a map.
     pub reach: ReachOverlay,
+    /// Teleop mode's target, tracker, trail and recording.
+    pub teleop: Teleop,
     manipulability_home: f64,
 }
 
@@ -135,6 +146,7 @@ impl AppState {
         let manipulability_home = arm.manipulability(&home);
         let target = TargetInput::from_xyzpr(&arm.fk_xyzpr(&home));
         let is_lab_volt = is_lab_volt(&arm);
+        let teleop = Teleop::new(&arm, &home);
         let mut state = Self {
             visuals,
             collision_visuals: None,
@@ -164,6 +176,7 @@ impl AppState {
             camera,
             status: String::new(),
             reach: ReachOverlay::new(&arm),
+            teleop,
             manipulability_home,
             arm,
         };
@@ -257,8 +270,9 @@ impl AppState {
         self.ik.as_ref()?.candidates.candidates.get(i)?.q
     }
 
-    /// Switches to FK or IK. Into IK, the target starts at the shown pose, so that the arm
-    /// stays where it is (the current configuration is then the chosen solution).
+    /// Switches to FK, IK or Teleop. Into IK, the target starts at the shown pose, so that
+    /// the arm stays where it is (the current configuration is then the chosen solution);
+    /// into Teleop, the tracker starts at the current configuration, its target at the tool.
     pub fn set_mode(&mut self, mode: Mode) {
         if mode == self.mode {
             return;
@@ -272,6 +286,9 @@ impl AppState {
             self.target = TargetInput::from_xyzpr(&self.arm.fk_xyzpr(&q));
             self.fixed_target_pose = Some(self.arm.fk(&q));
             self.picked = None;
+        }
+        if mode == Mode::Teleop {
+            self.restart_teleop();
         }
         self.solve();
     }

@@ -8,12 +8,14 @@
 //!
 //! - `joints`: FK mode's joint sliders, pose readout and gripper;
 //! - `target`: IK mode's target, move controls and the candidates table;
+//! - `teleop`: Teleop mode's speeds, keys, recording, and its status over the 3D view;
 //! - `view`: the view switches and the 3D view itself (orbit, pan, zoom, target drag);
 //! - `gpu`: egui on wgpu, shared by the integrations ([`ViewTexture`], [`encode_egui`], …).
 
 mod gpu;
 mod joints;
 mod target;
+mod teleop;
 mod view;
 
 pub use gpu::{VIEW_FORMAT, ViewTexture, apply_texture_deltas, encode_egui, ensure_view_texture};
@@ -38,6 +40,9 @@ pub struct UiRequests {
     /// Frame the arm in the view (the fit button, a view preset, a double-click); done by
     /// [`show`] itself, reported for the integration's information.
     pub fit: bool,
+    /// Save Teleop mode's recording as CSV (desktop: a file beside the screenshots; page: a
+    /// download).
+    pub save_recording: bool,
 }
 
 /// UI-only state that is not part of the arm's state.
@@ -76,6 +81,9 @@ pub fn show(
     if let Some(path) = dropped.into_iter().next() {
         ui_state.urdf_path = path.display().to_string();
         requests.open_urdf = Some(path);
+    }
+    if state.mode == Mode::Teleop {
+        teleop::read_keys(ui, state); // held keys, whether or not the panel is shown
     }
     let mut open = !ui_state.panel_hidden;
     // A narrow screen (a phone upright) has the panel below the view, which keeps the width.
@@ -117,6 +125,11 @@ fn controls(
         ui.selectable_value(&mut mode, Mode::Fk, "FK: set joints");
         ui.selectable_value(&mut mode, Mode::Ik, "IK: set a target")
             .on_hover_text("The target starts at the arm's current pose");
+        ui.selectable_value(&mut mode, Mode::Teleop, "Teleop")
+            .on_hover_text(
+                "Drive a target by dragging it, keys or a gamepad: the arm follows at its \
+                 joint speeds, never jumping",
+            );
         state.set_mode(mode);
     });
     ui.horizontal_wrapped(|ui| {
@@ -131,6 +144,9 @@ fn controls(
         if ui.button("home").clicked() {
             state.animation = None;
             state.joints_deg = joints_to_deg(&state.arm.home());
+            if state.mode == Mode::Teleop {
+                state.restart_teleop();
+            }
             state.solve();
         }
     });
@@ -138,6 +154,7 @@ fn controls(
     match state.mode {
         Mode::Fk => joints::fk_controls(ui, state),
         Mode::Ik => target::ik_controls(ui, state),
+        Mode::Teleop => teleop::teleop_controls(ui, state, requests),
     }
     ui.separator();
     egui::CollapsingHeader::new(RichText::new("Joint torques").strong())

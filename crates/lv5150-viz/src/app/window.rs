@@ -1,7 +1,7 @@
 //! The desktop viewer: a winit window with a wgpu surface; each frame is
 //! [`super::frame`]'s (egui on top, the 3D view rendered into a texture that egui shows).
 //! What is the window's own: winit's input and platform output, the title, a URDF typed or
-//! dropped, screenshots, `--exit-after-frames`.
+//! dropped, screenshots, Teleop recordings saved, `--exit-after-frames`.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -218,6 +218,9 @@ impl ViewerApp<'_> {
                     };
                 }
                 screenshot_asked = requests.screenshot;
+                if requests.save_recording {
+                    state.status = save_recording(state);
+                }
             },
             || window.pre_present_notify(),
         )?;
@@ -260,6 +263,20 @@ impl ViewerApp<'_> {
         let line = self.state.status.clone();
         self.note(&line);
         Ok(())
+    }
+}
+
+/// Saves Teleop mode's recording as CSV in the folder the screenshots go to (the working
+/// folder), named by the UTC time; returns the status line saying where, or why not.
+fn save_recording(state: &AppState) -> String {
+    let unix_s = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let path = super::output::recording_file_name(unix_s);
+    let rows = state.teleop.recording.rows().len();
+    match super::output::write_text(&path, &state.teleop.recording.to_csv()) {
+        Ok(()) => format!("saved {} ({rows} rows)", path.display()),
+        Err(e) => format!("cannot save the recording: {e}"),
     }
 }
 

@@ -4,7 +4,7 @@
 use lv5150_kin::{Arm, CandidateStatus, CartesianOptions, Joints, Profile, joints_to_deg};
 use nalgebra::Point3;
 
-use super::AppState;
+use super::{AppState, Mode};
 use crate::app::wording;
 
 /// How a move goes from the current configuration to the chosen one.
@@ -217,6 +217,9 @@ impl AppState {
     /// Advances the animation by `dt_s` seconds; at its end the arm is at the target and the
     /// target is solved anew from there. Returns whether something moved.
     pub fn advance(&mut self, dt_s: f64) -> bool {
+        if self.mode == Mode::Teleop && self.animation.is_none() {
+            return self.teleop_tick(dt_s); // the tracker's tick (`teleop.rs`)
+        }
         let Some(animation) = &mut self.animation else {
             return false;
         };

@@ -122,14 +122,30 @@ impl AppState {
         if self.mode == Mode::Fk {
             self.joints_deg = c.joints_deg;
         }
+        if self.mode == Mode::Teleop {
+            // The arm follows to the case at its joint speeds.
+            self.teleop.target = self.arm.fk(&q);
+        }
         self.solve();
         self.status = format!("Table 2, case {}", c.case);
     }
 
-    /// Moves the target so that it lies on the ray from the camera through a pixel, at the
-    /// depth it had (the drag plane faces the camera). `width`/`height` are the view's size.
+    /// Where the target being dragged is (root frame, m): the Teleop target in Teleop mode,
+    /// else the IK target.
+    #[must_use]
+    pub fn drag_handle(&self) -> Vector3<f64> {
+        if self.mode == Mode::Teleop {
+            self.teleop.target.translation.vector
+        } else {
+            self.target.to_xyzpr().position
+        }
+    }
+
+    /// Moves the target (the IK target, or in Teleop mode the Teleop target) so that it lies
+    /// on the ray from the camera through a pixel, at the depth it had (the drag plane faces
+    /// the camera). `width`/`height` are the view's size.
     pub fn drag_target_to_pixel(&mut self, pixel: nalgebra::Point2<f64>, width: u32, height: u32) {
-        let old = Vector3::from(self.target.xyz_mm) * 1e-3;
+        let old = self.drag_handle();
         let forward = self.camera.basis_in_world().forward_in_world.into_inner();
         let (origin, direction) = self.camera.ray_through_pixel(&pixel, width, height);
         let denom = direction.dot(&forward);
@@ -141,6 +157,10 @@ impl AppState {
             return;
         }
         let p = origin + direction.into_inner() * t;
+        if self.mode == Mode::Teleop {
+            self.set_teleop_position(&p.coords); // the tracker follows at the next frame
+            return;
+        }
         let mut target = self.target;
         target.xyz_mm = [p.x * 1e3, p.y * 1e3, p.z * 1e3];
         self.target = target;

@@ -7,7 +7,12 @@ use super::{AppState, MAX_VIEW_DISTANCE_FACTOR, Mode};
 use crate::app::arm_scene::{
     self, ArmSceneInput, ArmVisuals, Gripper, SceneOptions, WorkspaceSlice, default_camera_distance,
 };
+use crate::color::Rgba;
 use crate::scene::Scene;
+
+/// Colour of the Teleop target's trail: the target marker's cyan, a little darker (the
+/// tool's trail is the scene's magenta).
+pub const TELEOP_TARGET_TRAIL_COLOR: Rgba = Rgba::new(0.0, 0.55, 0.75, 1.0);
 
 impl AppState {
     /// The trail of the planned move (tool points), when there is one.
@@ -18,6 +23,7 @@ impl AppState {
         }
         match (self.mode, &self.plan) {
             (Mode::Ik, Some(Ok(plan))) => plan.tool_path(&self.arm, 96),
+            (Mode::Teleop, _) => self.teleop.trail.iter().map(|p| p.tool).collect(),
             _ => Vec::new(),
         }
     }
@@ -31,9 +37,15 @@ impl AppState {
         let ik = self.ik.as_ref().filter(|_| ik_mode);
         let current = self.q();
         let show_current_ghost = ik_mode && (q - current).amax() > 1e-6;
+        let teleop = self.mode == Mode::Teleop;
         let (azimuth_rad, pitch_rad) = if ik_mode {
             let t = self.target.to_xyzpr();
             (t.position.y.atan2(t.position.x), t.pitch)
+        } else if teleop {
+            let p = self.teleop.target.translation.vector;
+            let approach = self.teleop.target.rotation * nalgebra::Vector3::z();
+            let horizontal = approach.x.hypot(approach.y);
+            (p.y.atan2(p.x), approach.z.atan2(horizontal))
         } else {
             let x = self.arm.fk_xyzpr(&q);
             (x.position.y.atan2(x.position.x), x.pitch)
@@ -46,7 +58,11 @@ impl AppState {
                 opening_m: self.gripper_mm * 1e-3,
                 fraction: self.gripper_fraction,
             },
-            target: ik.map(|v| &v.pose),
+            target: if teleop {
+                Some(&self.teleop.target)
+            } else {
+                ik.map(|v| &v.pose)
+            },
             candidates: ik.map(|v| &v.candidates),
             chosen: if self.animation.is_some() {
                 None
@@ -61,6 +77,11 @@ impl AppState {
             }),
         };
         let mut scene = arm_scene::build_scene(&input, &self.options);
+        if teleop && self.options.trail {
+            // The target's trail beside the tool's (the scene's trail).
+            let targets: Vec<Point3<f64>> = self.teleop.trail.iter().map(|p| p.target).collect();
+            scene.add_polyline(&targets, TELEOP_TARGET_TRAIL_COLOR);
+        }
         self.reach.add_to_scene(&mut scene, &self.camera); // the reachability overlay
         scene
     }

@@ -1,6 +1,6 @@
 //! The view's controls (presets, ghosts, what is drawn, screenshot, URDF) and the 3D view
 //! itself: its texture, and the mouse and touch gestures that orbit, pan and zoom the
-//! camera or drag the IK target.
+//! camera or drag the target (IK or Teleop).
 
 use egui::Color32;
 use nalgebra::Point2;
@@ -86,7 +86,8 @@ pub(super) fn view_controls(
     });
 }
 
-/// The 3D view: its texture, the gestures over it, the panel toggle and (IK mode) the hint.
+/// The 3D view: its texture, the gestures over it, the panel toggle, the IK hint or the
+/// Teleop status.
 #[allow(
     clippy::cast_possible_truncation,
     clippy::cast_sign_loss,
@@ -121,7 +122,7 @@ pub(super) fn view_3d(
     };
     if response.drag_started_by(egui::PointerButton::Primary) {
         ui_state.dragging_target =
-            state.mode == Mode::Ik && grabs_target(ui, state, &response, &pixels);
+            state.mode != Mode::Fk && grabs_target(ui, state, &response, &pixels);
     }
     if response.double_clicked() {
         requests.fit = true;
@@ -130,6 +131,9 @@ pub(super) fn view_3d(
     // The reachability value under the cursor.
     reach_view::hover(ui, &response, rect, ppp, pixels.size_px, state);
     panel_toggle(ui, rect, ui_state);
+    if state.mode == Mode::Teleop {
+        super::teleop::status_overlay(ui, rect, state);
+    }
     if state.mode == Mode::Ik {
         ui.painter().text(
             rect.left_top() + egui::vec2(8.0, 34.0),
@@ -161,8 +165,8 @@ impl ViewPixels {
     }
 }
 
-/// Whether a primary drag just started grabs the IK target (not the camera): with shift
-/// held, or near the target marker.
+/// Whether a primary drag just started grabs the target (IK or Teleop, not the camera):
+/// with shift held, or near the target marker.
 fn grabs_target(
     ui: &egui::Ui,
     state: &AppState,
@@ -170,7 +174,7 @@ fn grabs_target(
     pixels: &ViewPixels,
 ) -> bool {
     let [w, h] = pixels.size_px;
-    let target = nalgebra::Point3::from(state.target.to_xyzpr().position);
+    let target = nalgebra::Point3::from(state.drag_handle());
     if let (Some(pointer), Some(marker)) = (
         response.interact_pointer_pos(),
         state.camera.project(&target, w, h),
