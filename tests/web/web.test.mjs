@@ -472,6 +472,55 @@ test('webgl2: out-of-range and missing values are named, never clamped or NaN', 
   await p2.close();
 });
 
+test('webgl2: Teleop: the arm follows the target within its joint speeds, the recording is CSV', async () => {
+  const { page, errors } = await open(context, '?backend=webgl');
+  const start = await page.evaluate(() => window.lv5150.state());
+  const [x, y, z] = start.tool_mm;
+  const out = await page.evaluate(async ([x, y, z]) => {
+    const api = window.lv5150;
+    const msg = (f) => { try { f(); return 'accepted'; } catch (e) { return String(e.message); } };
+    const bad = { short: msg(() => api.teleop(1, 2)), nan: msg(() => api.teleop(1, 'y', 3)) };
+    api.teleop(x + 60, y + 40, z - 40);
+    api.teleopRecord(true);
+    const seen = [];
+    for (let i = 0; i < 1500; i++) {
+      const s = await api.nextFrame();
+      seen.push({ q: s.joints_deg, t: s.teleop.time_s, teleop: s.teleop, tool: s.tool_mm });
+      if (i > 5 && s.teleop.state && !s.teleop.rate_limited) break;
+    }
+    api.teleopRecord(false);
+    return { bad, seen, csv: api.teleopCsv(), end: api.state() };
+  }, [x, y, z]);
+  assert.match(out.bad.short, /three values: x, y, z \(mm\); got 2/);
+  assert.match(out.bad.nan, /y \(mm\) is NaN/);
+  assert.equal(out.end.mode, 'teleop');
+  assert.ok(out.seen.length > 5, 'the arm moved over several frames');
+  assert.ok(out.seen.some((s) => s.teleop.rate_limited), 'rate limited on the way');
+  // Each frame, no joint faster than the Lab-Volt's 0.5 rad/s.
+  const limitDegS = 0.5 * 180 / Math.PI;
+  for (let i = 1; i < out.seen.length; i++) {
+    const dt = out.seen[i].t - out.seen[i - 1].t;
+    for (let j = 0; j < 5; j++) {
+      const step = Math.abs(out.seen[i].q[j] - out.seen[i - 1].q[j]);
+      assert.ok(step <= limitDegS * dt + 1e-6, `q${j + 1} stepped ${step}° in ${dt} s`);
+    }
+  }
+  const last = out.seen[out.seen.length - 1];
+  assert.ok(['exact', 'projected'].includes(last.teleop.state), last.teleop.status);
+  assert.match(last.teleop.status, /^Teleop: (exact|projected)/);
+  const target = out.end.teleop.target_mm;
+  for (let j = 0; j < 3; j++) assert.ok(Math.abs(out.end.tool_mm[j] - target[j]) < 1e-3, `tool at the target: ${out.end.tool_mm} vs ${target}`);
+  assert.ok(out.end.teleop.trail_points > 5);
+  const lines = out.csv.trim().split('\n');
+  assert.match(lines[0], /^t_s,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,state,/);
+  assert.equal(lines.length - 1, out.end.teleop.recorded_rows);
+  assert.ok(lines.length - 1 >= out.seen.length - 1, `${lines.length - 1} rows for ${out.seen.length} frames`);
+  const row = lines[lines.length - 1].split(',');
+  for (let j = 0; j < 5; j++) assert.ok(Math.abs(Number(row[1 + j]) - out.end.joints_deg[j]) < 1e-5, `q${j + 1} of the last row`);
+  assert.deepEqual(errors, [], 'no console errors');
+  await page.close();
+});
+
 test('a phone held upright: the panel below, the 3D view keeps the width', async () => {
   const page = await context.newPage();
   await page.setViewportSize({ width: 390, height: 844 });

@@ -65,6 +65,18 @@ const api = {
     const [x, y, z, pitch, roll] = values.map(Number);
     return act((v) => v.set_target(x, y, z, pitch, roll));
   },
+  /** Teleop mode (started from the arm's pose when not on) with the target at x, y, z (mm). */
+  teleop(...values) {
+    if (values.length !== 3) {
+      throw new TypeError(`teleop: expected three values: x, y, z (mm); got ${values.length}`);
+    }
+    const [x, y, z] = values.map(Number);
+    return act((v) => v.teleop(x, y, z));
+  },
+  /** Starts (true) or stops recording Teleop's commands. */
+  teleopRecord: (on) => act((v) => v.teleop_record(Boolean(on))),
+  /** Teleop's recording as CSV text. */
+  teleopCsv: () => need().teleop_csv(),
   setGripper: (mm) => act((v) => v.set_gripper(Number(mm))),
   setMode: (mode) => act((v) => v.set_mode(String(mode))),
   setView: (view) => act((v) => v.set_view(String(view))),
@@ -142,6 +154,8 @@ function tick(timeMs) {
   const copied = viewer.take_copied_text();
   if (copied !== undefined && navigator.clipboard) navigator.clipboard.writeText(copied).catch(() => {});
   if (viewer.take_screenshot_request()) saveScreenshot();
+  const recording = viewer.take_recording_request();
+  if (recording !== undefined) saveRecording(recording);
   const urdfAsked = viewer.take_urdf_request();
   if (urdfAsked !== undefined) openUrdfUrl(urdfAsked);
   updateLive();
@@ -201,6 +215,16 @@ function saveScreenshot() {
     a.click();
     setTimeout(() => URL.revokeObjectURL(a.href), 1000);
   }, 'image/png');
+}
+
+/** Teleop's recording as a download, named as the desktop names its file. */
+function saveRecording(csv) {
+  const stamp = new Date().toISOString().replace(/[-:]/g, '').replace('T', '-').slice(0, 15);
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(new Blob([csv], { type: 'text/csv' }));
+  a.download = `lv5150-teleop-${stamp}.csv`;
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 
 // Input.

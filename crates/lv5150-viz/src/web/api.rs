@@ -143,7 +143,7 @@ impl WebViewer {
         Ok(())
     }
 
-    /// `fk` or `ik`.
+    /// `fk`, `ik` or `teleop` (which starts the tracker at the arm's configuration).
     ///
     /// # Errors
     /// For another name.
@@ -151,7 +151,15 @@ impl WebViewer {
         let mode = match mode.to_ascii_lowercase().as_str() {
             "fk" => Mode::Fk,
             "ik" => Mode::Ik,
-            other => return Err(js_error(format!("setMode: `{other}`: expected fk or ik"))),
+            "teleop" => {
+                self.state.set_mode(Mode::Teleop);
+                return Ok(());
+            }
+            other => {
+                return Err(js_error(format!(
+                    "setMode: `{other}`: expected fk, ik or teleop"
+                )));
+            }
         };
         self.state.animation = None;
         self.state.mode = mode;

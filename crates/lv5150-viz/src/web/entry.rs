@@ -51,6 +51,8 @@ pub struct WebViewer {
     cursor: &'static str,
     copied: Option<String>,
     screenshot_requested: bool,
+    /// The panel's "save CSV" was pressed (the page downloads Teleop's recording).
+    pub(super) recording_requested: bool,
     /// A URDF path typed into the panel's field, for the page to fetch (same origin).
     urdf_requested: Option<String>,
     pub(super) pending_files: Option<RobotFiles>,
@@ -161,6 +163,7 @@ impl WebViewer {
             cursor: "default",
             copied: None,
             screenshot_requested: false,
+            recording_requested: false,
             urdf_requested: None,
             pending_files: None,
         })
@@ -228,8 +231,10 @@ impl WebViewer {
         let dt = self.last_time_s.map_or(0.0, |t| (time_s - t).max(0.0));
         self.last_time_s = Some(time_s);
         let raw_input = self.raw_input(time_s);
+        let gamepad = super::teleop_api::poll_gamepad(&mut self.state);
         let (cursor, copied) = (&mut self.cursor, &mut self.copied);
         let (screenshot, urdf) = (&mut self.screenshot_requested, &mut self.urdf_requested);
+        let recording = &mut self.recording_requested;
         let outcome = self
             .gpu
             .frame(
@@ -252,6 +257,7 @@ impl WebViewer {
                         *urdf = Some(path);
                     }
                     *screenshot |= requests.screenshot;
+                    *recording |= requests.save_recording;
                 },
                 || {},
             )
@@ -281,6 +287,8 @@ impl WebViewer {
         let delay_ms = outcome.repaint_delay.as_secs_f64() * 1e3;
         Ok(if outcome.moving || !view_shown {
             0.0
+        } else if gamepad {
+            delay_ms.min(16.0) // a connected gamepad is read once a frame
         } else {
             delay_ms
         })

@@ -8,7 +8,7 @@
 //!   page, never a path).
 //! - On wasm32 only: the wasm-bindgen entry point (`entry`: `WebViewer`, used by
 //!   `web/main.js`, its start-up and frame), its script API (`api`: input, poses, targets,
-//!   views; `files`: robots from files; `reach_api`: the reachability map), what a link asks for, applied (`link`), what the
+//!   views; `files`: robots from files; `reach_api`: the reachability map; `teleop_api`: Teleop mode and the gamepad), what a link asks for, applied (`link`), what the
 //!   page reads back (`state_json`), the console and JS errors (`js`), and the translation
 //!   of DOM input into egui's (`input`).
 //!
@@ -33,3 +33,5 @@ mod link;
 mod reach_api;
 #[cfg(target_arch = "wasm32")]
 mod state_json;
+#[cfg(target_arch = "wasm32")]
+mod teleop_api;

@@ -9,7 +9,7 @@ use wasm_bindgen::prelude::*;
 
 use super::entry::WebViewer;
 use crate::app::report::CandidateReport;
-use crate::app::state::Mode;
+use crate::app::state::{AppState, Mode};
 
 #[wasm_bindgen]
 impl WebViewer {
@@ -50,7 +50,7 @@ impl WebViewer {
         json!({
             "backend": self.backend,
             "adapter": self.adapter,
-            "mode": match state.mode { Mode::Fk => "fk", Mode::Ik => "ik" },
+            "mode": match state.mode { Mode::Fk => "fk", Mode::Ik => "ik", Mode::Teleop => "teleop" },
             "model": state.model_source,
             "robot": state.robot_name,
             "is_lab_volt": state.is_lab_volt,
@@ -74,6 +74,7 @@ impl WebViewer {
             "warnings": state.warnings(),
             "status": state.status,
             "animating": state.animation.is_some(),
+            "teleop": teleop_json(state),
             "view_css": {
                 "x": self.view_origin_css[0],
                 "y": self.view_origin_css[1],
@@ -102,6 +103,7 @@ impl WebViewer {
             match state.mode {
                 Mode::Fk => "FK",
                 Mode::Ik => "IK",
+                Mode::Teleop => "Teleop",
             },
             x.position.x * 1e3,
             x.position.y * 1e3,
@@ -109,6 +111,9 @@ impl WebViewer {
             x.pitch.to_degrees(),
             x.roll.to_degrees()
         )];
+        if state.mode == Mode::Teleop {
+            lines.push(format!("{}.", state.teleop.status_text()));
+        }
         for warning in state.warnings() {
             lines.push(format!("Warning: {warning}."));
         }
@@ -117,4 +122,25 @@ impl WebViewer {
         }
         lines.join("\n")
     }
+}
+
+/// Teleop mode's part of the state: the target (mm), the last tick's status (its words and
+/// its parts), the trail's length and the rows recorded.
+fn teleop_json(state: &AppState) -> serde_json::Value {
+    let t = &state.teleop;
+    let p = t.target.translation.vector * 1e3;
+    let status = t.last.as_ref().map(|s| &s.status);
+    json!({
+        "target_mm": [p.x, p.y, p.z],
+        "status": t.status_text(),
+        "state": status.map(|s| s.state.name()),
+        "clamped_mm": status.map(|s| s.clamped * 1e3),
+        "projected_deg": status.map(|s| s.projected.to_degrees()),
+        "at_limits": status.map(|s| s.at_limits.iter().map(|i| i + 1).collect::<Vec<_>>()),
+        "rate_limited": status.map(|s| s.rate_limited),
+        "trail_points": t.trail.len(),
+        "recording": t.recording.is_on(),
+        "recorded_rows": t.recording.rows().len(),
+        "time_s": t.time_s,
+    })
 }

@@ -20,6 +20,7 @@ mod pixels;
 mod reach_overlay;
 mod robots;
 mod robots_cli;
+mod teleop;
 mod torque_panel;
 mod ui_image;
 mod viewer;
