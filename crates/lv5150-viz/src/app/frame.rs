@@ -82,7 +82,8 @@ pub enum Presented {
 /// What a frame tells its front end.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct FrameOutcome {
-    /// A move is under way (draw the next frame at once).
+    /// A move is under way, or in Teleop mode a key is held or the arm is on its way (draw
+    /// the next frame at once).
     pub moving: bool,
     /// Whether and how the frame reached the screen.
     pub presented: Presented,
