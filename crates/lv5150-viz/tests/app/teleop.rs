@@ -55,7 +55,10 @@ fn keys_move_the_target_and_the_arm_follows_within_its_joint_speeds() {
         let f = h.frame(DT, Vec::new());
         let q = h.state.q();
         let over = step_over_limit(&h.state.arm, &prev, &q);
-        assert!(over <= 1.0 + 1e-9, "a joint moved {over} × its speed limit in a frame");
+        assert!(
+            over <= 1.0 + 1e-9,
+            "a joint moved {over} × its speed limit in a frame"
+        );
         rate_limited_shown |= f.find("rate limited").is_some();
         prev = q;
     }
@@ -88,9 +91,17 @@ fn keys_move_the_target_and_the_arm_follows_within_its_joint_speeds() {
         matches!(status.state, TrackState::Exact | TrackState::Projected),
         "{status}"
     );
-    assert!(tool_to_target(&h.state) < 1e-6, "{}", tool_to_target(&h.state));
+    assert!(
+        tool_to_target(&h.state) < 1e-6,
+        "{}",
+        tool_to_target(&h.state)
+    );
     let shown = format!("Teleop: {status}");
-    assert!(last.find(&shown).is_some(), "{shown} not in {}", last.all_text());
+    assert!(
+        last.find(&shown).is_some(),
+        "{shown} not in {}",
+        last.all_text()
+    );
     assert!(h.state.teleop.trail.len() > 10);
 }
 
@@ -150,7 +161,9 @@ fn the_recording_has_a_row_a_tick_with_time_joints_and_state() {
     let header = fields(lines[0]);
     assert_eq!(
         &header[..7],
-        &["t_s", "q1_deg", "q2_deg", "q3_deg", "q4_deg", "q5_deg", "state"]
+        &[
+            "t_s", "q1_deg", "q2_deg", "q3_deg", "q4_deg", "q5_deg", "state"
+        ]
     );
     assert_eq!(lines.len(), 1 + commands.len(), "{csv}");
     for (k, (line, q_deg)) in lines[1..].iter().zip(&commands).enumerate() {
@@ -168,10 +181,17 @@ fn the_recording_has_a_row_a_tick_with_time_joints_and_state() {
             ["exact", "projected", "clamped", "at_limit", "held"].contains(&f[6]),
             "{line}"
         );
-        assert!(["0", "1"].contains(&f[10]) && ["0", "1"].contains(&f[11]), "{line}");
+        assert!(
+            ["0", "1"].contains(&f[10]) && ["0", "1"].contains(&f[11]),
+            "{line}"
+        );
     }
     let first = fields(lines[1]);
-    assert_eq!(first[10], "1", "the first ticks are rate limited: {}", lines[1]);
+    assert_eq!(
+        first[10], "1",
+        "the first ticks are rate limited: {}",
+        lines[1]
+    );
     let last = fields(lines[lines.len() - 1]);
     assert_eq!(last[6], "clamped", "{}", lines[lines.len() - 1]);
     let clamped_mm: f64 = last[7].parse().unwrap();
@@ -200,5 +220,13 @@ fn leaving_teleop_keeps_the_arm_where_it_went() {
     assert!((state.q() - q).amax() < 1e-9);
     // Non-finite positions are ignored; the scene shows both trails' target marker.
     state.set_teleop_position(&Vector3::new(f64::NAN, 0.0, 0.0));
-    assert!(state.teleop.target.translation.vector.iter().all(|v| v.is_finite()));
+    assert!(
+        state
+            .teleop
+            .target
+            .translation
+            .vector
+            .iter()
+            .all(|v| v.is_finite())
+    );
 }
