@@ -214,3 +214,32 @@ fn the_torque_bars_are_drawn_in_their_load_colours() {
     let n = count_near(&ik, [q2.r(), q2.g(), q2.b()]);
     assert!(n > 40, "only {n} pixels of q2's curve");
 }
+
+#[test]
+fn teleop_draws_the_trails_of_the_target_and_the_tool() {
+    let mut state = AppState::new(Arm::lab_volt_5150()).unwrap();
+    state.set_mode(Mode::Teleop);
+    let start = state.teleop.target.translation.vector;
+    // The target swept sideways faster than the arm follows: two trails apart.
+    for k in 0..60 {
+        let s = f64::from(k) / 60.0;
+        let offset = nalgebra::Vector3::new(0.08 * s, 0.1 * s, -0.2 * s);
+        state.set_teleop_position(&(start + offset));
+        state.advance(1.0 / 60.0);
+    }
+    assert!(state.teleop.last.as_ref().unwrap().status.rate_limited);
+    let with = draw_ui(&mut state, 1280, 800, 4);
+    if with.width() == 1 {
+        return;
+    }
+    with.save(scratch("ui_image").join("lab_volt_teleop.png"))
+        .unwrap();
+    state.options.trail = false;
+    let without = draw_ui(&mut state, 1280, 800, 4);
+    let differ = with
+        .pixels()
+        .zip(without.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(differ > 100, "the trails changed only {differ} pixels");
+}
