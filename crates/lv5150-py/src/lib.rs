@@ -14,6 +14,7 @@ mod interrupt;
 mod motion;
 mod parallel;
 mod reach;
+mod tracker;
 mod urdf;
 
 use pyo3::prelude::*;
@@ -26,12 +27,14 @@ fn lv5150_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<arm::PyArm>()?;
     dynamics::register(m)?;
     m.add_class::<candidate::PyCandidate>()?;
+    tracker::register(m)?;
     m.add("IkError", py.get_type::<error::IkError>())?;
     m.add("UnreachableError", py.get_type::<error::UnreachableError>())?;
     m.add("JointLimitError", py.get_type::<error::JointLimitError>())?;
     m.add("CollisionError", py.get_type::<error::CollisionError>())?;
     m.add("ModelError", py.get_type::<error::ModelError>())?;
     m.add("PlanError", py.get_type::<error::PlanError>())?;
+    m.add("InertiaWarning", py.get_type::<error::InertiaWarning>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -18,12 +18,16 @@ __all__ = [
     "CollisionError",
     "ModelError",
     "PlanError",
+    "Tracker",
+    "TrackStatus",
+    "InertiaWarning",
     "__version__",
 ]
 
 __version__: str
 
 _Float64Array: TypeAlias = NDArray[np.float64]
+_TrackState: TypeAlias = Literal["exact", "projected", "clamped", "at_limit", "held"]
 _Status: TypeAlias = Literal[
     "solution", "not_a_solution", "out_of_reach", "outside_limits", "collision", "not_converged"
 ]
@@ -45,6 +49,9 @@ class PlanError(ValueError):
 
 class ModelError(ValueError):
     """An arm description (DH lengths, joints, limits, a URDF file) was refused."""
+
+class InertiaWarning(UserWarning):
+    """The dynamics rest on a link whose <inertial> is not a rigid body's, used as the file gives it (see Arm.warnings)."""
 
 @final
 class Candidate:
@@ -78,6 +85,8 @@ class Candidate:
     def joints_outside_limits(self) -> List[int]: ...
     @property
     def roll_flipped(self) -> bool: ...
+    @property
+    def clamped(self) -> List[int]: ...
 
 @final
 class Arm:
@@ -93,6 +102,7 @@ class Arm:
         collision: bool = False,
         tolerance: Optional[float] = None,
         package_paths: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
+        strict_inertia: bool = False,
     ) -> Arm: ...
     @staticmethod
     def from_urdf_string(
@@ -103,6 +113,7 @@ class Arm:
         tolerance: Optional[float] = None,
         package_paths: Optional[Sequence[Union[str, "os.PathLike[str]"]]] = None,
         base_dir: Union[str, "os.PathLike[str]", None] = None,
+        strict_inertia: bool = False,
     ) -> Arm: ...
     @staticmethod
     def from_dh(
@@ -135,10 +146,13 @@ class Arm:
     @property
     def missing_meshes(self) -> List[Tuple[str, str, str]]: ...
     @property
+    def warnings(self) -> List[Tuple[str, str, str]]: ...
+    @property
     def limits(self) -> _Float64Array: ...
     @property
     def home(self) -> _Float64Array: ...
     def fk(self, q: ArrayLike) -> _Float64Array: ...
+    def with_limits(self, limits: ArrayLike) -> Arm: ...
     def ik_candidates(self, T: ArrayLike, current: Optional[ArrayLike] = None) -> List[Candidate]: ...
     def ik(
         self, T: ArrayLike, current: Optional[ArrayLike] = None, check_collisions: bool = True
@@ -237,3 +251,67 @@ class Arm:
             Optional[str],
         ],
     ]: ...
+
+@final
+class TrackStatus:
+    """What one Tracker tick did."""
+
+    @property
+    def state(self) -> _TrackState: ...
+    @property
+    def exact(self) -> bool: ...
+    @property
+    def projected_rad(self) -> float: ...
+    @property
+    def clamped_m(self) -> float: ...
+    @property
+    def at_limits(self) -> List[int]: ...
+    @property
+    def rate_limited(self) -> bool: ...
+    @property
+    def branch_changed(self) -> bool: ...
+    @property
+    def branch_index(self) -> int: ...
+    @property
+    def branch(self) -> str: ...
+    @property
+    def position_error(self) -> float: ...
+    @property
+    def rotation_error(self) -> float: ...
+    @property
+    def held(self) -> Optional[str]: ...
+
+@final
+class Tracker:
+    """A streaming solver for teleoperation: bounded steps towards any target."""
+
+    def __new__(
+        cls,
+        arm: Arm,
+        start: Optional[ArrayLike] = None,
+        *,
+        max_velocity: Union[float, ArrayLike, None] = None,
+        max_acceleration: Union[float, ArrayLike, None] = None,
+        max_dt: Optional[float] = None,
+        branch_patience: Optional[int] = None,
+        switch_distance: Optional[float] = None,
+        switch_angle: Optional[float] = None,
+        switch_margin: Optional[float] = None,
+    ) -> Tracker: ...
+    def step(self, target: ArrayLike, dt: float) -> _Float64Array: ...
+    def step_position(self, position: ArrayLike, dt: float) -> _Float64Array: ...
+    def track(self, targets: ArrayLike, dt: float) -> Tuple[_Float64Array, NDArray[np.int8]]: ...
+    STATES: ClassVar[Tuple[str, ...]]
+    def reset(self, q: ArrayLike) -> None: ...
+    @property
+    def command(self) -> _Float64Array: ...
+    @property
+    def goal(self) -> _Float64Array: ...
+    @property
+    def status(self) -> TrackStatus: ...
+    @property
+    def arm(self) -> Arm: ...
+    @property
+    def max_velocity(self) -> _Float64Array: ...
+    @property
+    def max_acceleration(self) -> Optional[_Float64Array]: ...

@@ -15,7 +15,7 @@ use pyo3::types::{PyString, PyType};
 
 use crate::convert::joints;
 use crate::error::{model_error, state_error, value_error};
-use crate::urdf::{self, LoadArgs, Source, UrdfInfo, UrdfState};
+use crate::urdf::{self, LoadArgs, Source, UrdfInfo, UrdfState, Warning};
 
 use super::{PyArm, Reduced, five, limit_pairs};
 
@@ -128,6 +128,34 @@ impl PyArm {
             .map_err(|e| model_error(&e))
     }
 
+    /// The same arm with other joint limits (rad): limits (5, 2) of (lower, upper) rows, one
+    /// per joint (infinite for unlimited). The URDF information and the collision model stay.
+    ///
+    /// Raises:
+    ///     lv5150.ModelError: a row with lower >= upper or NaN, or limits that leave the arm's
+    ///         home outside (the message names the joint). ValueError: a wrong shape.
+    ///
+    /// >>> arm = lv5150.Arm.lab_volt_5150()
+    /// >>> wider = arm.with_limits(arm.limits + [[-0.1, 0.1]] * 5)
+    /// >>> bool(np.allclose(wider.limits[1], arm.limits[1] + [-0.1, 0.1])), wider == arm
+    /// (True, False)
+    fn with_limits(&self, limits: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let pairs = limit_pairs(Some(limits))?;
+        let mut arm = self.arm.clone();
+        for (i, (lower, upper)) in pairs.into_iter().enumerate() {
+            arm = arm
+                .with_limits(i, lower, upper)
+                .map_err(|e| model_error(&e))?;
+        }
+        if let Some(model) = self.arm.collision() {
+            arm = arm.with_collision(model.clone());
+        }
+        Ok(PyArm {
+            arm,
+            urdf: self.urdf.clone(),
+        })
+    }
+
     /// The arm described by a URDF file: a chain of the family (base yaw, three parallel
     /// pitch joints, roll), whatever its link lengths, offsets, directions and limits.
     ///
@@ -139,7 +167,9 @@ impl PyArm {
     /// computes and every IK solution is refined on (`Arm.fit_error` says by how much the
     /// family model differed). `package_paths`: folders for `package://` meshes. A mesh
     /// that cannot be found is no error (see `Arm.missing_meshes`) unless `collision=True`
-    /// needs it.
+    /// needs it. Nor is an `<inertial>` that is not a rigid body's (see `Arm.warnings`: the
+    /// dynamics then use it as given and warn with `lv5150.InertiaWarning`), unless
+    /// `strict_inertia=True` refuses it.
     ///
     /// Raises `lv5150.ModelError` (the file cannot be read, is not a valid URDF, is not an
     /// arm of the family within `tolerance`, names a link that is not there) and
@@ -151,8 +181,9 @@ impl PyArm {
     #[staticmethod]
     #[pyo3(signature = (
         path, tool_link = None, base_link = None, collision = false, tolerance = None,
-        package_paths = None
+        package_paths = None, strict_inertia = false
     ))]
+    #[allow(clippy::too_many_arguments)] // the Python signature of the contract
     fn from_urdf(
         py: Python<'_>,
         path: PathBuf,
@@ -161,6 +192,7 @@ impl PyArm {
         collision: bool,
         tolerance: Option<f64>,
         package_paths: Option<Vec<PathBuf>>,
+        strict_inertia: bool,
     ) -> PyResult<Self> {
         let args = LoadArgs {
             tool_link,
@@ -169,6 +201,7 @@ impl PyArm {
             tolerance,
             package_paths,
             base_dir: None,
+            strict_inertia,
         };
         let (arm, info) = urdf::load(py, Source::File(path), &args)?;
         Ok(PyArm {
@@ -186,7 +219,7 @@ impl PyArm {
     #[staticmethod]
     #[pyo3(signature = (
         xml, tool_link = None, base_link = None, collision = false, tolerance = None,
-        package_paths = None, base_dir = None
+        package_paths = None, base_dir = None, strict_inertia = false
     ))]
     #[allow(clippy::too_many_arguments)] // the Python signature of the contract
     fn from_urdf_string(
@@ -198,6 +231,7 @@ impl PyArm {
         tolerance: Option<f64>,
         package_paths: Option<Vec<PathBuf>>,
         base_dir: Option<PathBuf>,
+        strict_inertia: bool,
     ) -> PyResult<Self> {
         let args = LoadArgs {
             tool_link,
@@ -206,6 +240,7 @@ impl PyArm {
             tolerance,
             package_paths,
             base_dir,
+            strict_inertia,
         };
         let (arm, info) = urdf::load(py, Source::Text(xml), &args)?;
         Ok(PyArm {
@@ -253,12 +288,17 @@ impl PyArm {
             Some(d) => Some(serde_json::to_string(d).map_err(|e| state_error(&e))?),
             None => None,
         };
-        Ok((restore, (json, limits, collision, urdf, dynamics)))
+        let warnings = slf
+            .get()
+            .urdf
+            .as_ref()
+            .map_or_else(Vec::new, |u| u.warnings.clone());
+        Ok((restore, (json, limits, collision, urdf, dynamics, warnings)))
     }
 
-    /// The inverse of `__reduce__`.
+    /// The inverse of `__reduce__` (`warnings` absent from older pickles).
     #[classmethod]
-    #[pyo3(signature = (json, limits, collision = None, urdf = None, dynamics = None))]
+    #[pyo3(signature = (json, limits, collision = None, urdf = None, dynamics = None, warnings = None))]
     fn _from_state(
         _cls: &Bound<'_, PyType>,
         json: &str,
@@ -266,8 +306,9 @@ impl PyArm {
         collision: Option<&str>,
         urdf: Option<UrdfState>,
         dynamics: Option<&str>,
+        warnings: Option<Vec<Warning>>,
     ) -> PyResult<Self> {
-        let urdf = urdf.map(UrdfInfo::from_state);
+        let urdf = urdf.map(|u| UrdfInfo::from_state(u, warnings.unwrap_or_default()));
         let mut spec: ArmSpec = serde_json::from_str(json).map_err(|e| state_error(&e))?;
         if limits.len() != 5 {
             return Err(value_error(format!(

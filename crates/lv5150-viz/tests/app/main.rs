@@ -22,5 +22,6 @@ mod robots;
 mod robots_cli;
 mod teleop;
 mod torque_panel;
+mod track_cli;
 mod ui_image;
 mod viewer;
