@@ -20,6 +20,7 @@ mod pixels;
 mod reach_overlay;
 mod robots;
 mod robots_cli;
+mod teleop;
 mod torque_panel;
 mod track_cli;
 mod ui_image;
