@@ -212,7 +212,13 @@ fn round_trip(arm: &Arm, q: &Joints, current: &Joints) -> Result<(), TestCaseErr
     for c in all.solutions() {
         let qc = c.q.unwrap();
         let (dp, dr) = residual(arm, &qc, &target);
-        prop_assert!(dp <= 1e-9 && dr <= 1e-9, "residual {dp:e} {dr:e}");
+        // A solution clamped onto a limit reproduces the target to the clamp's lever.
+        let tol = if c.clamped.is_empty() {
+            1e-9
+        } else {
+            lv5150_kin::LIMIT_CLAMP_TOLERANCE * (1.0 + arm.scale())
+        };
+        prop_assert!(dp <= tol && dr <= tol, "residual {dp:e} {dr:e}");
         let mut alt = *q;
         alt[4] += PI;
         found |= same_mod_2pi(&qc, q, 1e-6) || (c.roll_flipped && same_mod_2pi(&qc, &alt, 1e-6));

@@ -53,8 +53,14 @@ proptest! {
         for c in all.solutions() {
             let qc = c.q.unwrap();
             let (dp, dr) = residual(loaded, &qc, &target);
-            prop_assert!(dp <= 1e-9 && dr <= 1e-9, "residual {dp:e} m {dr:e} rad");
-            prop_assert!(pose_diff(&loaded.fk(&qc), &target) <= 1e-9);
+            // A solution clamped onto a limit reproduces the target to the clamp's lever.
+            let tol = if c.clamped.is_empty() {
+                1e-9
+            } else {
+                lv5150_kin::LIMIT_CLAMP_TOLERANCE * (1.0 + loaded.scale())
+            };
+            prop_assert!(dp <= tol && dr <= tol, "residual {dp:e} m {dr:e} rad");
+            prop_assert!(pose_diff(&loaded.fk(&qc), &target) <= tol);
             found |= same_mod_2pi(&qc, &q, 1e-6);
         }
         prop_assert!(found, "{q:?} not among the solutions {:#?}", all.candidates);
