@@ -401,8 +401,8 @@ test('webgl2: typing does not depend on the frame rate ("260", Tab, "30" in one 
     const { page, errors } = await open(context, '?backend=webgl&target=250,26,100,-60,15');
     await page.evaluate(() => window.lv5150.nextFrame());
     // Into the target's x field by keyboard: Tab from nothing focused walks the panel
-    // (FK, IK, the four Table 2 cases, home, then x).
-    await keysOneAFrame(page, Array(8).fill('Tab'));
+    // (FK, IK, Teleop, the four Table 2 cases, home, then x).
+    await keysOneAFrame(page, Array(9).fill('Tab'));
     const keys = ['2', '6', '0', 'Tab', '3', '0', 'Tab'];
     if (burst) await keysInOneFrame(page, keys);
     else await keysOneAFrame(page, keys);

@@ -171,12 +171,10 @@ def test_exact_on_reachable_slow_streams(name: str, seed: int) -> None:
 # Slow reachable paths that pass through a singular set, where the tracker keeps its branch
 # rather than the path's (its rule: change branch only when the current one cannot serve):
 # lab-volt 15006 crosses the stretched elbow, and the tracker stays on its own elbow, held at
-# the shoulder limit with a miss under switch_distance before it changes; so101 222 passes
-# within millimetres of the base axis, where the back shoulder needs less joint motion than
-# the front by more than switch_margin, and the tracker takes it. Neither is a jump (every
-# step is within the speed limit); both leave the path's own joints, so "exact on every free
-# tick" does not hold there. Strict: a change of that rule shows here.
-KNOWN = [("lab-volt", 15006), ("so101", 222)]
+# the shoulder limit with a miss under switch_distance before it changes. It is no jump (every
+# step is within the speed limit), but it leaves the path's own joints, so "exact on every
+# free tick" does not hold there. Strict: a change of that rule shows here.
+KNOWN = [("lab-volt", 15006)]
 
 
 @pytest.mark.parametrize(

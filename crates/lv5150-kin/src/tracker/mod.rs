@@ -151,12 +151,15 @@ impl Tracker {
         }
         let target = pitch::position_target(arm, position, &self.q, self.branch.shoulder);
         // A refined arm's chain turns a little otherwise than the family model at the same
-        // joints: the family's change of orientation is applied to the chain's own, so that
-        // the position the arm is at keeps the joints it is at.
+        // joints: the turn from the target built for where the arm is to the one built for
+        // the position is applied to the chain's own orientation, so that the position the
+        // arm is at keeps the joints it is at.
         let on_chain = if arm.refined().is_some() {
-            let correction =
-                arm.fk_dh_frame(&self.q).rotation.inverse() * arm.fk_frame(&self.q).rotation;
-            IsometryMatrix3::from_parts(target.translation, target.rotation * correction)
+            let at = arm.fk_frame(&self.q);
+            let here =
+                pitch::position_target(arm, &at.translation.vector, &self.q, self.branch.shoulder);
+            let turn = target.rotation * here.rotation.inverse();
+            IsometryMatrix3::from_parts(target.translation, turn * at.rotation)
         } else {
             target
         };
