@@ -8,13 +8,14 @@ coloured by fraction (MeshLab, CloudCompare, Blender, Open3D read it).
 
 from __future__ import annotations
 
+import io
 import os
 import stat
 import tempfile
 import zipfile
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import IO, Any, Iterator, Optional, Union
+from typing import IO, Any, Iterator, Optional, Union, cast
 
 import numpy as np
 
@@ -69,6 +70,8 @@ def _array(archive: zipfile.ZipFile, name: str, budget: list[int]) -> np.ndarray
         member = archive.open(f"{name}.npy")
     except KeyError:
         raise ValueError(f"no `{name}` array in the file") from None
+    # A zip member is a buffered reader (zipfile.ZipExtFile): it reads into a buffer.
+    reader = cast(io.BufferedIOBase, member)
     with member:
         version = np.lib.format.read_magic(member)
         if version == (1, 0):
@@ -91,10 +94,10 @@ def _array(archive: zipfile.ZipFile, name: str, budget: list[int]) -> np.ndarray
             )
         budget[0] -= size
         data = np.empty(count, dtype=dtype)
-        view = memoryview(data.view(np.uint8).reshape(-1))
+        view = data.view(np.uint8).reshape(-1).data  # a writable memoryview of the buffer
         done = 0
         while done < size:
-            n = member.readinto(view[done : min(size, done + (1 << 20))])
+            n = reader.readinto(view[done : min(size, done + (1 << 20))])
             if not n:
                 raise ValueError(f"{name}.npy: cut short ({done} of {size} bytes)")
             done += n
