@@ -1,7 +1,8 @@
 //! `lv5150 track`: a stream of targets in, one bounded joint command a row out, the input's
 //! columns kept, a bad row held with its reason.
 
-use std::process::Command;
+use std::path::Path;
+use std::process::{Command, Output};
 
 use lv5150_kin::{Arm, TrackerOptions};
 
@@ -28,6 +29,19 @@ fn stream() -> String {
     rows.join("\n") + "\n"
 }
 
+/// `lv5150 track --in input --out output` with `extra` arguments.
+fn track(input: &Path, output: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "track",
+        "--in",
+        input.to_str().unwrap(),
+        "--out",
+        output.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    Command::new(bin()).args(args).output().unwrap()
+}
+
 fn cell<'a>(header: &[&str], row: &'a [&'a str], name: &str) -> &'a str {
     row[header.iter().position(|h| *h == name).unwrap()]
 }
@@ -38,16 +52,7 @@ fn track_writes_a_bounded_command_a_row_and_keeps_the_input_columns() {
     let input = dir.join("targets.csv");
     let output = dir.join("commands.csv");
     std::fs::write(&input, stream()).unwrap();
-    let run = Command::new(bin())
-        .args([
-            "track",
-            "--in",
-            input.to_str().unwrap(),
-            "--out",
-            output.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let run = track(&input, &output, &[]);
     assert!(
         run.status.success(),
         "{}",
@@ -121,31 +126,11 @@ fn track_refuses_a_stream_without_positions_and_a_zero_rate() {
     let input = dir.join("no_xyz.csv");
     std::fs::write(&input, "t_s,a,b\n0,1,2\n").unwrap();
     let output = dir.join("out.csv");
-    let run = Command::new(bin())
-        .args([
-            "track",
-            "--in",
-            input.to_str().unwrap(),
-            "--out",
-            output.to_str().unwrap(),
-        ])
-        .output()
-        .unwrap();
+    let run = track(&input, &output, &[]);
     assert!(!run.status.success());
     assert!(String::from_utf8_lossy(&run.stderr).contains("x_mm, y_mm, z_mm"));
     assert!(!output.exists(), "no output for a refused input");
-    let run = Command::new(bin())
-        .args([
-            "track",
-            "--in",
-            input.to_str().unwrap(),
-            "--out",
-            output.to_str().unwrap(),
-            "--rate-hz",
-            "0",
-        ])
-        .output()
-        .unwrap();
+    let run = track(&input, &output, &["--rate-hz", "0"]);
     assert!(String::from_utf8_lossy(&run.stderr).contains("--rate-hz"));
 }
 
