@@ -151,7 +151,7 @@ fn track_reads_task_space_and_position_only_streams() {
             &mut tracker,
             input.as_bytes(),
             &mut out,
-            std::path::Path::new("t.csv"),
+            Path::new("t.csv"),
             1.0 / 60.0,
         )
         .unwrap();
