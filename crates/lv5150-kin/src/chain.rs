@@ -130,6 +130,8 @@ impl SerialChain {
         seed: &Joints,
     ) -> (Joints, f64, f64) {
         let mut q = *seed;
+        let mut secant = Secant::default();
+        let mut last_step = f64::INFINITY;
         for step in 0..MAX_CONSTRAINED_STEPS {
             let frames = self.joint_frames(&q);
             let (e, _) = pose_error(target, &frames[5]);
@@ -158,18 +160,93 @@ impl SerialChain {
             if !dq.iter().all(|v| v.is_finite()) {
                 break;
             }
-            q += dq;
-            if dq.amax() < 1e-15 {
+            let size = dq.amax();
+            if size < CONVERGED_STEP {
+                q += dq;
                 break;
             }
+            // Far from the solution, or converging fast (the position's part, quadratic), the
+            // plain step; contracting slowly (by the rotation the arm cannot take), the step
+            // extrapolated from the last ones.
+            let slow = size > SLOW_CONTRACTION * last_step && size < SECANT_FROM;
+            last_step = size;
+            secant.push(&q, &dq);
+            q = slow
+                .then(|| secant.extrapolated())
+                .flatten()
+                .unwrap_or(q + dq);
         }
         let (e, _) = pose_error(target, &self.fk(&q));
         (q, e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm())
     }
 }
 
-/// Constrained steps at most: convergence is linear in the rotation the arm cannot take.
+/// Constrained steps at most: the plain step converges linearly in the rotation the arm
+/// cannot take (by 0.5–0.85 a step at a turn of 1 rad); extrapolated, within 20.
 const MAX_CONSTRAINED_STEPS: usize = 30;
+
+/// A constrained step this small (rad) ends the refinement: the joints are then that close
+/// to where the steps lead (the rotation's optimum is flat there, and the position is kept
+/// to the step's square).
+const CONVERGED_STEP: f64 = 1e-11;
+
+/// A step larger than this fraction of the last one is slow: linear contraction, which the
+/// secant extrapolation removes.
+const SLOW_CONTRACTION: f64 = 0.1;
+
+/// Steps are extrapolated only once they are this small (rad): near the solution, where the
+/// contraction is linear.
+const SECANT_FROM: f64 = 0.05;
+
+/// Anderson acceleration of the constrained steps with two differences. Near the solution
+/// each step `f(q)` is nearly linear in `q`, and the position leaves two directions free, so
+/// two differences of the last steps give where they lead: the point the least-squares
+/// combination of the last iterates cancels the step at.
+#[derive(Default)]
+struct Secant {
+    /// The last three iterates and their steps, oldest first.
+    history: Vec<(Joints, Vector5<f64>)>,
+}
+
+impl Secant {
+    fn push(&mut self, q: &Joints, f: &Vector5<f64>) {
+        if self.history.len() == 3 {
+            self.history.remove(0);
+        }
+        self.history.push((*q, *f));
+    }
+
+    /// The extrapolated next iterate; `None` when there is too little history or the
+    /// differences are degenerate (then the plain step is the next).
+    fn extrapolated(&mut self) -> Option<Joints> {
+        let &(q, f) = self.history.last()?;
+        let differences = self.history.len() - 1;
+        if differences == 0 {
+            return None;
+        }
+        let mut df = nalgebra::Matrix5x2::<f64>::zeros();
+        let mut dx = nalgebra::Matrix5x2::<f64>::zeros();
+        for (c, pair) in self.history.windows(2).enumerate() {
+            df.set_column(c, &(pair[1].1 - pair[0].1));
+            dx.set_column(c, &(pair[1].0 - pair[0].0));
+        }
+        let mut normal = df.transpose() * df;
+        if differences == 1 {
+            normal[(1, 1)] = 1.0; // one difference: the second coefficient is 0
+        }
+        let ridge = 1e-14 * normal.trace();
+        normal[(0, 0)] += ridge;
+        normal[(1, 1)] += ridge;
+        let gamma = normal.cholesky().map(|c| c.solve(&(df.transpose() * f)));
+        match gamma {
+            Some(g) if g.iter().all(|v| v.is_finite()) => Some(q + f - (dx + df) * g),
+            _ => {
+                self.history.clear();
+                None
+            }
+        }
+    }
+}
 
 /// How far the DH model of an arm is from the chain of the file it was derived from: the
 /// largest differences of the tool pose over the joint limits.

@@ -22,6 +22,7 @@ mod mjcf;
 mod paper;
 mod properties;
 mod reach;
+mod refine;
 mod regressions;
 mod rounded_targets;
 mod singular;
