@@ -11,12 +11,14 @@
 //! - [`reach_overlay`]: the reachability map overlay's state ([`reach_compute`]: computed
 //!   block by block; [`reach_slice`]: its slice, colours and picking; [`reach_npz`]: `.npz`
 //!   files; [`reach_view`]: its panel section and the value under the cursor).
+//! - [`gamepad`]: a gamepad's reading as the Teleop jog (the window's gamepads: feature
+//!   `gamepad`).
 //! - [`frame`]: one frame (UI, 3D view, egui, present), shared by the window and the page.
 //! - [`report`]: the FK/IK reports printed by the CLI and shown in the viewer.
 //! - `batch`, `cli`, `window` (native only): CSV batches, the `lv5150` commands, the window.
 //!
 //! The layers, lowest first: `error`, `wording`, `arm_scene`, `mesh_source`, `urdf_visuals`,
-//! `torques`, `reach_slice`, `reach_compute`, `reach_npz`, `reach_overlay`, `state`, `report`,
+//! `torques`, `reach_slice`, `reach_compute`, `reach_npz`, `reach_overlay`, `state`, `gamepad`, `report`,
 //! `open`, `layout`, `torque_view`, `reach_view`, `ui`, `fonts`, `frame`, then the front ends
 //! (`window`, `cli`; the page in `crate::web`). A module imports only from the ones below it
 //! (and a module's parts, in the folder of its name, from their parent).
@@ -25,6 +27,7 @@ pub mod arm_scene;
 mod error;
 pub mod fonts;
 pub mod frame;
+pub mod gamepad;
 pub mod layout;
 pub mod mesh_source;
 pub mod open;

@@ -80,7 +80,14 @@ pub fn run_viewer(args: &ViewArgs, log: &mut dyn Write) -> Result<(), AppError> 
         last_frame: Instant::now(),
         started: Instant::now(),
         next_repaint: None,
+        #[cfg(feature = "gamepad")]
+        gamepads: None,
     };
+    #[cfg(feature = "gamepad")]
+    match super::gamepad::Gamepads::new() {
+        Ok(pads) => app.gamepads = Some(pads),
+        Err(e) => app.note(&e),
+    }
     event_loop.run_app(&mut app).map_err(|e| AppError::Window {
         reason: e.to_string(),
     })?;
@@ -110,6 +117,9 @@ struct ViewerApp<'a> {
     /// When egui asked to be repainted after a delay (a tooltip about to show, an
     /// animation): the event loop wakes up then.
     next_repaint: Option<Instant>,
+    /// The system's gamepads (feature `gamepad`), read in Teleop mode.
+    #[cfg(feature = "gamepad")]
+    gamepads: Option<super::gamepad::Gamepads>,
 }
 
 /// When to repaint for egui's `repaint_delay` requested at `now`: `None` for "at once"
@@ -204,6 +214,10 @@ impl ViewerApp<'_> {
         let dt = now.duration_since(self.last_frame).as_secs_f64();
         self.last_frame = now;
         let raw_input = gpu.egui_winit.take_egui_input(&gpu.window);
+        #[cfg(feature = "gamepad")]
+        let pad_connected = read_gamepad(self.gamepads.as_mut(), &mut self.state);
+        #[cfg(not(feature = "gamepad"))]
+        let pad_connected = false;
         let mut screenshot_asked = false;
         let (window, egui_winit) = (&gpu.window, &mut gpu.egui_winit);
         let outcome = gpu.frame.frame(
@@ -243,7 +257,11 @@ impl ViewerApp<'_> {
             self.save_screenshot()?;
         }
         self.next_repaint = repaint_deadline(Instant::now(), outcome.repaint_delay);
-        Ok(outcome.moving || outcome.repaint_delay.is_zero() || self.exit_after_frames.is_some())
+        // A connected gamepad is read once a frame, so frames keep coming in Teleop mode.
+        Ok(outcome.moving
+            || outcome.repaint_delay.is_zero()
+            || self.exit_after_frames.is_some()
+            || pad_connected)
     }
 
     /// Renders the 3D view again at its size into a PNG (`--screenshot`, or numbered).
@@ -270,6 +288,19 @@ impl ViewerApp<'_> {
         self.note(&line);
         Ok(())
     }
+}
+
+/// Reads the first connected gamepad into the Teleop jog (in Teleop mode only); returns
+/// whether one is connected there.
+#[cfg(feature = "gamepad")]
+fn read_gamepad(pads: Option<&mut super::gamepad::Gamepads>, state: &mut AppState) -> bool {
+    let reading = pads.and_then(super::gamepad::Gamepads::poll);
+    let teleop = state.mode == super::state::Mode::Teleop;
+    state.teleop.jog_pad = reading
+        .filter(|_| teleop)
+        .map(|r| r.jog())
+        .unwrap_or_default();
+    teleop && reading.is_some()
 }
 
 /// Saves Teleop mode's recording as CSV in the folder the screenshots go to (the working
