@@ -7,7 +7,7 @@ use crate::error::VizError;
 /// Everything that can go wrong in the viewer and the command line.
 ///
 /// ```
-/// use lv5150_viz::app::{AppError, parse_list};
+/// use lv5150_viz::app::{AppError, args::parse_list};
 ///
 /// let err = parse_list::<5>("--joints-deg", "1,2,x,4,5").unwrap_err();
 /// assert!(matches!(err, AppError::InvalidArgument { .. }));

@@ -29,7 +29,7 @@ use nalgebra::Isometry3;
 
 use super::arm_scene::{ArmVisuals, SceneOptions, default_camera_distance, default_camera_target};
 use super::mesh_source::MeshSource;
-use super::reach_overlay::ReachOverlay;
+use super::reach::overlay::ReachOverlay;
 use super::urdf_visuals::{GeometrySet, LoadSummary, visuals_from_model};
 use crate::camera::{OrbitCamera, ViewPreset};
 use crate::error::VizError;
@@ -126,7 +126,7 @@ pub struct AppState {
     pub camera: OrbitCamera,
     /// A message for the person (errors of file loading, screenshots).
     pub status: String,
-    /// The reachability overlay (`app/reach_overlay.rs`); a new arm starts without a map.
+    /// The reachability overlay (`app/reach/overlay.rs`); a new arm starts without a map.
     pub reach: ReachOverlay,
     /// Teleop mode's target, tracker, trail and recording.
     pub teleop: Teleop,

@@ -24,9 +24,9 @@ use egui::{Color32, RichText};
 use lv5150_kin::{joints_to_deg, paper};
 
 use super::layout;
-use super::reach_view;
+use super::reach::view as reach_view;
 use super::state::{AppState, Mode};
-use super::torque_view;
+use super::torque::view as torque_view;
 
 /// What the UI asks the integration to do after a frame.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -14,10 +14,10 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::{Window, WindowId};
 
+use super::args::RobotArgs;
 use super::error::AppError;
 use super::fonts;
 use super::frame::{FrameGpu, Presented, surface_config};
-use super::robot_args::RobotArgs;
 use super::state::AppState;
 use super::ui::UiState;
 use crate::context::RenderContext;
@@ -60,7 +60,7 @@ pub fn run_viewer(args: &ViewArgs, log: &mut dyn Write) -> Result<(), AppError> 
     let mut state = args.robot.state()?;
     if let Some(path) = &args.reach {
         // The reachability overlay: a map computed for another arm is refused.
-        let map = super::reach_npz::load_npz(path)?
+        let map = super::reach::npz::load_npz(path)?
             .for_arm(state.arm.name())
             .map_err(|reason| AppError::ReachMap {
                 path: path.clone(),

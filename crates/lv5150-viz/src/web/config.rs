@@ -13,7 +13,7 @@
 //! assert_eq!(bad.problems.len(), 2);
 //! ```
 
-use crate::app::{parse_list, parse_view};
+use crate::app::args::{parse_list, parse_view};
 use crate::camera::ViewPreset;
 
 /// Which graphics API the page asks for.

@@ -31,7 +31,7 @@ pub(super) fn joints_outside_limits(arm: &Arm, joints_deg: &[f64; 5]) -> Option<
 
 /// A view preset by name, with a message that names `what` (not a command-line option).
 pub(super) fn view_by_name(what: &str, name: &str) -> Result<ViewPreset, String> {
-    crate::app::parse_view(name)
+    crate::app::args::parse_view(name)
         .map_err(|_| format!("{what} `{name}`: expected front, side, top or iso"))
 }
 

@@ -5,7 +5,7 @@
 use std::process::Command;
 
 use lv5150_kin::{Arm, ReachabilityMap};
-use lv5150_viz::app::reach_slice::{self, fraction_color};
+use lv5150_viz::app::reach::slice::{self, fraction_color};
 use lv5150_viz::app::state::AppState;
 use lv5150_viz::app::ui::{self, UiRequests, UiState};
 use lv5150_viz::{OrbitCamera, ViewPreset};
@@ -265,7 +265,7 @@ fn the_panel_computes_the_map_and_a_new_arm_clears_it() {
         state.scene().squares.len(),
         0,
         "no squares without a map ({} cloud points at most)",
-        reach_slice::MAX_CLOUD_POINTS
+        slice::MAX_CLOUD_POINTS
     );
 }
 

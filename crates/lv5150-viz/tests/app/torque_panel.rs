@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use approx::assert_abs_diff_eq;
 use lv5150_kin::{Arm, joints_from_deg};
 use lv5150_viz::app::state::{AppState, Mode};
-use lv5150_viz::app::torque_view::{Load, TorqueBars};
+use lv5150_viz::app::torque::view::{Load, TorqueBars};
 
 use crate::panel_harness::{Harness, WX250_POSE_DEG, efforts_in_file, wx250_path, wx250_state};
 

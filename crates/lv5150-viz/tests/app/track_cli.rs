@@ -136,7 +136,7 @@ fn track_refuses_a_stream_without_positions_and_a_zero_rate() {
 
 #[test]
 fn track_reads_task_space_and_position_only_streams() {
-    use lv5150_viz::app::track::track_csv;
+    use lv5150_viz::app::cli::track::track_csv;
     let arm = Arm::lab_volt_5150();
     for (header, row) in [
         ("x_mm,y_mm,z_mm,pitch_deg,roll_deg", "250,0,100,-90,0"),

@@ -4,7 +4,7 @@
 
 use lv5150_kin::Arm;
 use lv5150_viz::app::state::{AppState, Mode};
-use lv5150_viz::app::torque_view::Load;
+use lv5150_viz::app::torque::view::Load;
 use lv5150_viz::app::ui::{self, UiState, VIEW_FORMAT, ViewTexture};
 use lv5150_viz::{RenderContext, Renderer};
 
@@ -210,7 +210,7 @@ fn the_torque_bars_are_drawn_in_their_load_colours() {
     let ik = draw_ui(&mut state, 1280, 1100, 4);
     ik.save(scratch("ui_image").join("wx250_ik_move.png"))
         .unwrap();
-    let q2 = lv5150_viz::app::torque_view::joint_color(1);
+    let q2 = lv5150_viz::app::torque::view::joint_color(1);
     let n = count_near(&ik, [q2.r(), q2.g(), q2.b()]);
     assert!(n > 40, "only {n} pixels of q2's curve");
 }

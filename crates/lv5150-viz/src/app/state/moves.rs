@@ -39,7 +39,7 @@ impl Animation {
     /// interpolation of 2 s if the planner refuses, e.g. a start outside the limits);
     /// `Err` explains a Cartesian line that cannot be followed. A move over the effort
     /// limits is planned (the viewer warns and shows where, see
-    /// [`crate::app::torques::first_over_limit`]).
+    /// [`crate::app::torque::numbers::first_over_limit`]).
     ///
     /// # Errors
     /// The planner's message when a straight line is asked for and cannot be planned.

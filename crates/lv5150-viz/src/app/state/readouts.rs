@@ -4,7 +4,7 @@
 use lv5150_kin::Joints;
 
 use super::{Animation, AppState, Mode, SINGULARITY_FRACTION};
-use crate::app::torques::{self, Load, TorqueBars};
+use crate::app::torque::numbers::{self as torques, Load, TorqueBars};
 use crate::app::wording;
 
 impl AppState {

@@ -8,7 +8,7 @@ use nalgebra::Point2;
 use super::gpu::ViewTexture;
 use super::{UiRequests, UiState};
 use crate::app::arm_scene::ShownCandidates;
-use crate::app::reach_view;
+use crate::app::reach::view as reach_view;
 use crate::app::state::{AppState, Mode};
 use crate::camera::ViewPreset;
 

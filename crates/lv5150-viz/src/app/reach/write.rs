@@ -1,6 +1,6 @@
 //! The writers of `lv5150 reach --out`: numpy's `.npz` (a ZIP64 of `.npy` files, stored)
 //! and a binary PLY point cloud, both streamed into any [`Write`] (an
-//! [`super::output::AtomicFile`] for the command): the map's values go out through a buffer
+//! [`crate::app::output::AtomicFile`] for the command): the map's values go out through a buffer
 //! of 64 KiB, never as a second copy of the map (the CRC of a ZIP entry is computed by a
 //! first pass over the values, the bytes written by a second).
 
@@ -136,7 +136,7 @@ fn utf32(name: &str) -> Vec<u8> {
 }
 
 /// Writes the `.npz` of a map computed for the arm named `robot`: `fractions`, `origin`,
-/// `resolution`, `pitches`, `robot` (see [`super::reach_npz`]).
+/// `resolution`, `pitches`, `robot` (see [`super::npz`]).
 ///
 /// # Errors
 /// What the writer returns.

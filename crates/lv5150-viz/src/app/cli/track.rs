@@ -20,11 +20,11 @@ use lv5150_kin::{
 };
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
-use super::AppError;
-use super::batch::bounded::RecordTooLong;
-use super::batch::csv_reader;
-use super::output::{Output, is_stdio, same_file};
-use super::robot_args::RobotArgs;
+use super::ik_csv::bounded::RecordTooLong;
+use super::ik_csv::csv_reader;
+use crate::app::AppError;
+use crate::app::args::RobotArgs;
+use crate::app::output::{Output, is_stdio, same_file};
 
 /// The columns added after the input's.
 pub const TRACK_COLUMNS: [&str; 11] = [
@@ -335,7 +335,9 @@ pub fn run_track(args: &TrackArgs, out: &mut dyn Write) -> Result<(), AppError> 
         None => 1.0 / 60.0,
     };
     let start = match &args.start_deg {
-        Some(t) => lv5150_kin::joints_from_deg(super::parse_list::<5>("--start-deg", t)?),
+        Some(t) => {
+            lv5150_kin::joints_from_deg(crate::app::args::parse_list::<5>("--start-deg", t)?)
+        }
         None => arm.home(),
     };
     let mut options = TrackerOptions::for_arm(&arm);

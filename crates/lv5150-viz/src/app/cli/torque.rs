@@ -7,8 +7,8 @@ use lv5150_kin::{Arm, Joints, Payload, joints_from_deg};
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::robot_args::RobotArgs;
-use super::{AppError, parse_list};
+use crate::app::AppError;
+use crate::app::args::{RobotArgs, parse_list};
 
 /// `lv5150 torque`.
 #[derive(Debug, Args)]

@@ -11,15 +11,15 @@
 //! the comment lines before it) longer than [`MAX_RECORD_BYTES`] stops the batch, so
 //! `/dev/zero`, a FIFO or standard input (`-`) are read with the same bound. The header is
 //! checked before the output is opened, and the output appears only once complete
-//! ([`super::output`]).
+//! ([`crate::app::output`]).
 
 use std::io::{Read, Write};
 use std::path::Path;
 
 use lv5150_kin::{Arm, Joints, Xyzpr, joints_to_deg};
 
-use super::AppError;
-use super::output::{Output, is_stdio, same_file};
+use crate::app::AppError;
+use crate::app::output::{Output, is_stdio, same_file};
 
 /// Input column names, in the order they are read.
 pub const INPUT_COLUMNS: [&str; 5] = ["x_mm", "y_mm", "z_mm", "pitch_deg", "roll_deg"];

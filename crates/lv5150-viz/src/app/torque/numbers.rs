@@ -4,7 +4,7 @@
 use egui::Color32;
 use lv5150_kin::{Arm, Joints};
 
-use super::wording::joint_label;
+use crate::app::wording::joint_label;
 
 /// Above this fraction of its effort limit a joint is shown as near the limit.
 pub const NEAR_LIMIT_FRACTION: f64 = 0.8;

@@ -1,4 +1,4 @@
-//! Reading the `.npz` that `lv5150 reach` ([`super::reach`]'s writer) and Python's
+//! Reading the `.npz` that `lv5150 reach` ([`super::write`]) and Python's
 //! `ReachabilityMap.save_npz` write: `fractions` (float32 or float64, nx × ny × nz, C order),
 //! `origin` (float64, 3, m), `resolution` (float64, m), `pitches` (an integer) and, since
 //! issue 25, `robot` (a unicode string, the arm's name); stored or deflated
@@ -18,7 +18,7 @@ use std::path::Path;
 use lv5150_kin::ReachabilityMap;
 use nalgebra::Vector3;
 
-use super::AppError;
+use crate::app::AppError;
 
 /// The largest `.npz` read (bytes), and the most data its arrays may hold together: a map
 /// of 2.5·10⁸ float32 voxels.

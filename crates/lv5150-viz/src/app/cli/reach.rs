@@ -4,7 +4,7 @@
 //! The `.npz` holds `fractions` (float32, nx × ny × nz), `origin` (float64, 3, m),
 //! `resolution` (float64, m), `pitches` (int64) and `robot` (the arm's name), as Python's
 //! `ReachabilityMap.save_npz` writes it: a ZIP of `.npy` files, stored without compression,
-//! streamed by [`super::reach_write`] into a temporary file renamed over `--out` when whole.
+//! streamed by [`crate::app::reach::write`] into a temporary file renamed over `--out` when whole.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -12,9 +12,9 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use lv5150_kin::{Arm, ReachGrid, ReachabilityMap};
 
-use super::AppError;
-use super::output::AtomicFile;
-pub use super::reach_write::{fraction_colour, write_npz, write_ply};
+use crate::app::AppError;
+use crate::app::output::AtomicFile;
+pub use crate::app::reach::write::{fraction_colour, write_npz, write_ply};
 
 /// `lv5150 reach`.
 #[derive(Debug, Args)]

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use clap::Args;
 use lv5150_kin::Arm;
 
-use super::AppError;
-use super::state::AppState;
+use crate::app::AppError;
+use crate::app::state::AppState;
 
 /// The arm to use: the built-in Lab-Volt, or one from a URDF file.
 #[derive(Debug, Default, Clone, Args)]
@@ -51,11 +51,11 @@ fn xacro_arg(text: &str) -> Result<(String, String), String> {
 impl RobotArgs {
     /// The URDF to load, if any.
     #[must_use]
-    pub fn request(&self) -> Option<super::UrdfRequest> {
+    pub fn request(&self) -> Option<crate::app::UrdfRequest> {
         self.urdf
             .as_ref()
             .or(self.mjcf.as_ref())
-            .map(|path| super::UrdfRequest {
+            .map(|path| crate::app::UrdfRequest {
                 path: path.clone(),
                 tool_link: self.tool_link.clone(),
                 base_link: self.base_link.clone(),
@@ -69,7 +69,7 @@ impl RobotArgs {
     /// [`AppError::Urdf`] when the file cannot be used.
     pub fn arm(&self) -> Result<Arm, AppError> {
         match self.request() {
-            Some(request) => Ok(super::load_urdf_model(&request)?.arm),
+            Some(request) => Ok(crate::app::load_urdf_model(&request)?.arm),
             None => Ok(Arm::lab_volt_5150()),
         }
     }
@@ -82,7 +82,7 @@ impl RobotArgs {
     pub fn state(&self) -> Result<AppState, AppError> {
         let mut state = AppState::new(Arm::lab_volt_5150())?;
         if let Some(request) = self.request() {
-            super::load_urdf_request(&mut state, &request)?;
+            crate::app::load_urdf_request(&mut state, &request)?;
             state.show_collision = self.collision;
         }
         Ok(state)

@@ -1,4 +1,4 @@
-//! The writers, and the reader of `super::super::reach_npz` on what they write and on
+//! The writers, and the reader of `super::super::npz` on what they write and on
 //! hostile archives of our own (issue 25, items 6 and 7).
 
 use std::io::Write as _;
@@ -6,7 +6,7 @@ use std::io::Write as _;
 use lv5150_kin::{Arm, ReachabilityMap};
 
 use super::*;
-use crate::app::reach_npz::{NpzMap, map_from_npz_bytes};
+use crate::app::reach::npz::{NpzMap, map_from_npz_bytes};
 
 fn npz(map: &ReachabilityMap, robot: &str) -> Vec<u8> {
     let mut out = Vec::new();

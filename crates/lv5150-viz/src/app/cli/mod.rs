@@ -1,4 +1,10 @@
-//! The `lv5150` command line.
+//! The `lv5150` command line: the commands and their arguments, `render`, `fk` and `ik` here,
+//! the others in their parts.
+//!
+//! - [`ik_csv`]: `ik --in --out`, a CSV of targets solved row by row.
+//! - [`reach`]: `lv5150 reach`, a reachability map written to a file.
+//! - [`torque`]: `lv5150 torque`, the torques that hold a pose.
+//! - [`track`]: `lv5150 track`, a stream of targets through the tracker.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -6,13 +12,19 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand};
 use lv5150_kin::{Arm, Joints, Xyzpr, joints_from_deg};
 
-use super::report::{FkReport, IkReport};
-pub use super::robot_args::RobotArgs;
-use super::state::{AppState, Mode, TargetInput};
-pub use super::window::ViewArgs;
-use super::{AppError, batch, parse_list, parse_size, parse_view};
+use crate::app::AppError;
+pub use crate::app::args::RobotArgs;
+use crate::app::args::{parse_list, parse_size, parse_view};
+use crate::app::report::{FkReport, IkReport};
+use crate::app::state::{AppState, Mode, TargetInput};
+pub use crate::app::window::ViewArgs;
 use crate::context::RenderContext;
 use crate::renderer::Renderer;
+
+pub mod ik_csv;
+pub mod reach;
+pub mod torque;
+pub mod track;
 
 /// Kinematics of the Lab-Volt 5150: a 3D viewer, offscreen renders, FK and IK.
 #[derive(Debug, Parser)]
@@ -46,12 +58,12 @@ pub enum Command {
     /// Inverse kinematics: the eight candidates and the choice, or a CSV file of targets.
     Ik(IkArgs),
     /// The joint torques that hold a pose against gravity, against the effort limits.
-    Torque(super::torque::TorqueArgs),
+    Torque(torque::TorqueArgs),
     /// Reachability map: where the gripper gets to, and at how many approach angles.
-    Reach(super::reach::ReachArgs),
+    Reach(reach::ReachArgs),
     /// Teleoperation: a stream of targets (CSV, one a tick) through the tracker, one joint
     /// command a row within the joint speeds, never jumping.
-    Track(super::track::TrackArgs),
+    Track(track::TrackArgs),
 }
 
 /// `lv5150 render`.
@@ -148,13 +160,13 @@ pub struct IkArgs {
 /// Any [`AppError`]; the caller prints it and exits non-zero.
 pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
     match cli.command {
-        None => super::window::run_viewer(&ViewArgs::default(), &mut std::io::stderr()),
-        Some(Command::View(args)) => super::window::run_viewer(&args, &mut std::io::stderr()),
+        None => crate::app::window::run_viewer(&ViewArgs::default(), &mut std::io::stderr()),
+        Some(Command::View(args)) => crate::app::window::run_viewer(&args, &mut std::io::stderr()),
         Some(Command::Render(args)) => {
-            super::output::check_png_name(&args.out)?;
+            crate::app::output::check_png_name(&args.out)?;
             let image = render_image(&args)?;
-            super::output::write_png(&image, &args.out, out)?;
-            if super::output::is_stdio(&args.out) {
+            crate::app::output::write_png(&image, &args.out, out)?;
+            if crate::app::output::is_stdio(&args.out) {
                 return Ok(());
             }
             writeln_out(
@@ -181,16 +193,16 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
             }
         }
         Some(Command::Ik(args)) => run_ik(&args, out),
-        Some(Command::Torque(args)) => super::torque::run(&args, out),
-        Some(Command::Reach(args)) => super::reach::run_reach(&args, out),
-        Some(Command::Track(args)) => super::track::run_track(&args, out),
+        Some(Command::Torque(args)) => torque::run(&args, out),
+        Some(Command::Reach(args)) => reach::run_reach(&args, out),
+        Some(Command::Track(args)) => track::run_track(&args, out),
     }
 }
 
 /// A sentence for each joint of `q` outside `arm`'s limits, joints named `q1`…`q5`.
 #[must_use]
 pub fn limit_warnings(arm: &Arm, q: &Joints) -> Vec<String> {
-    use super::wording::{fixed, joint_label};
+    use crate::app::wording::{fixed, joint_label};
     arm.joints()
         .iter()
         .enumerate()
@@ -231,7 +243,7 @@ fn run_ik(args: &IkArgs, out: &mut dyn Write) -> Result<(), AppError> {
     let arm = args.robot.arm()?;
     let current = current_joints(&arm, args.current_deg.as_ref())?;
     if let (Some(input), Some(output)) = (&args.input, &args.output) {
-        return batch::run(&arm, input, output, &current, out);
+        return ik_csv::run(&arm, input, output, &current, out);
     }
     let Some(xyz_text) = &args.xyz_mm else {
         return Err(AppError::InvalidArgument {
@@ -263,8 +275,8 @@ pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
     let view = parse_view(&args.view)?;
     let (width, height) = parse_size(&args.size)?;
     let mut state = args.robot.state()?;
-    state.gripper_mm = super::parse_gripper_mm(args.gripper_mm)?;
-    state.gripper_fraction = super::parse_gripper_open(args.gripper_open)?;
+    state.gripper_mm = crate::app::args::parse_gripper_mm(args.gripper_mm)?;
+    state.gripper_fraction = crate::app::args::parse_gripper_open(args.gripper_open)?;
     state.options.workspace = args.workspace;
     state.camera.set_view(view);
     if let Some(target) = &args.target {
@@ -289,7 +301,7 @@ pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
         };
         state.joints_deg = lv5150_kin::joints_to_deg(&q);
         state.solve();
-        state.options.candidates = super::arm_scene::ShownCandidates::All;
+        state.options.candidates = crate::app::arm_scene::ShownCandidates::All;
     } else if let Some(joints) = &args.joints_deg {
         state.joints_deg = parse_list::<5>("--joints-deg", joints)?;
     }
@@ -315,7 +327,7 @@ pub fn render_image(args: &RenderArgs) -> Result<image::RgbaImage, AppError> {
 /// Writes a PNG whole or not at all (`-`: standard output).
 ///
 /// # Errors
-/// See [`super::output::write_png`].
+/// See [`crate::app::output::write_png`].
 pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<(), AppError> {
-    super::output::write_png(image, path, &mut std::io::stdout())
+    crate::app::output::write_png(image, path, &mut std::io::stdout())
 }

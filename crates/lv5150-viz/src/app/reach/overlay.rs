@@ -1,8 +1,8 @@
 //! The reachability overlay's state and logic, GUI-free: the map of the loaded arm (computed
 //! or loaded from an `.npz`), its computation without freezing the viewer
-//! ([`super::reach_compute`]: on a background thread on the desktop, a block a frame on the
-//! page), the slice shown, and what it adds to the scene. The panel is [`super::reach_view`]; the
-//! geometry and colours are [`super::reach_slice`].
+//! ([`super::compute`]: on a background thread on the desktop, a block a frame on the
+//! page), the slice shown, and what it adds to the scene. The panel is [`super::view`]; the
+//! geometry and colours are [`super::slice`].
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -10,10 +10,10 @@ use std::time::Duration;
 use lv5150_kin::{Arm, ReachGrid, ReachabilityMap};
 use nalgebra::{Point2, Point3, Vector3};
 
-use super::reach_compute::Incremental;
+use super::compute::Incremental;
 #[cfg(not(target_arch = "wasm32"))]
-use super::reach_compute::job;
-use super::reach_slice::{self, Picked};
+use super::compute::job;
+use super::slice::{self, Picked};
 use crate::{OrbitCamera, Rgba, Scene};
 
 /// The voxel edge offered first (mm): a map of the Lab-Volt in a few seconds.
@@ -44,7 +44,7 @@ enum Computing {
 pub enum SliceView {
     /// The plane normal to an axis (0 = x, 1 = y, 2 = z).
     Plane(usize),
-    /// No plane: every reached voxel (thinned to [`reach_slice::MAX_CLOUD_POINTS`]) as a point.
+    /// No plane: every reached voxel (thinned to [`slice::MAX_CLOUD_POINTS`]) as a point.
     Cloud,
 }
 
@@ -197,7 +197,7 @@ impl ReachOverlay {
     pub fn layer(&self) -> Option<(usize, usize)> {
         match (self.map.as_deref(), self.view) {
             (Some(map), SliceView::Plane(axis)) => {
-                Some((axis, reach_slice::layer_at(map, axis, self.position_m)))
+                Some((axis, slice::layer_at(map, axis, self.position_m)))
             }
             _ => None,
         }
@@ -212,17 +212,15 @@ impl ReachOverlay {
         let Some((axis, layer)) = self.layer() else {
             scene
                 .squares
-                .extend(reach_slice::cloud_squares(map, &camera.basis_in_world()));
+                .extend(slice::cloud_squares(map, &camera.basis_in_world()));
             return;
         };
-        scene
-            .squares
-            .extend(reach_slice::slice_squares(map, axis, layer));
+        scene.squares.extend(slice::slice_squares(map, axis, layer));
         // The plane's outline over the whole map, so that an empty slice shows where it is.
         let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
         let corner = |a: usize, b: usize| {
             let mut p = map.origin;
-            p[axis] = reach_slice::layer_centre_m(map, axis, layer);
+            p[axis] = slice::layer_centre_m(map, axis, layer);
             p[u] += (a * map.shape[u]) as f64 * map.resolution;
             p[v] += (b * map.shape[v]) as f64 * map.resolution;
             Point3::from(p)
@@ -249,7 +247,7 @@ impl ReachOverlay {
         let map = self.map.as_deref().filter(|_| self.visible)?;
         let (axis, layer) = self.layer()?;
         let (origin, direction) = camera.ray_through_pixel(pixel, size_px[0], size_px[1]);
-        reach_slice::pick(map, axis, layer, &origin, &direction)
+        slice::pick(map, axis, layer, &origin, &direction)
     }
 }
 
@@ -282,7 +280,7 @@ mod tests {
             &mut scene,
             &OrbitCamera::preset(crate::ViewPreset::Iso, Point3::origin(), 1.0),
         );
-        let y = reach_slice::layer_centre_m(&map, 1, layer);
+        let y = slice::layer_centre_m(&map, 1, layer);
         assert!(!scene.squares.is_empty());
         assert!(
             scene

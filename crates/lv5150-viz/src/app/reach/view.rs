@@ -1,13 +1,13 @@
 //! The reachability overlay's egui parts: the panel's "Reachability" section (compute or
 //! load a map, the slice, the legend) and the value under the cursor in the 3D view. The
-//! state and logic are [`super::reach_overlay`]'s.
+//! state and logic are [`super::overlay`]'s.
 
 use egui::{Color32, RichText};
 
-use super::reach_overlay::SliceView;
-use super::reach_slice::{self, Picked};
-use super::state::AppState;
-use super::wording::fixed;
+use super::overlay::SliceView;
+use super::slice::{self, Picked};
+use crate::app::state::AppState;
+use crate::app::wording::fixed;
 
 /// What the cursor's voxel says: `x, y, z mm: fraction of N pitches` (the centre, mm).
 #[must_use]
@@ -41,7 +41,7 @@ fn legend(ui: &mut egui::Ui, pitches: usize) {
         #[allow(clippy::cast_precision_loss, reason = "a few steps")]
         let x = rect.min.x + w * s as f32;
         let cell = egui::Rect::from_min_size(egui::pos2(x, rect.min.y), egui::vec2(w + 0.5, 14.0));
-        if let Some(c) = reach_slice::fraction_color(f) {
+        if let Some(c) = slice::fraction_color(f) {
             ui.painter().rect_filled(cell, 0.0, color32(c));
         }
     }
@@ -123,7 +123,7 @@ fn load_row(ui: &mut egui::Ui, state: &mut AppState) {
         .on_hover_text("A map written by `lv5150 reach --out map.npz` (or Python's save_npz)");
         if ui.button("load").clicked() {
             let path = std::path::PathBuf::from(state.reach.npz_path.trim());
-            let loaded = super::reach_npz::load_npz(&path)
+            let loaded = super::npz::load_npz(&path)
                 .map_err(|e| e.to_string())
                 .and_then(|m| m.for_arm(state.arm.name()));
             match loaded {

@@ -6,12 +6,12 @@
 use egui::{Color32, RichText, Stroke};
 use lv5150_kin::Joints;
 
-use super::state::{Animation, AppState};
-pub use super::torques::{
+pub use super::numbers::{
     Load, NEAR_LIMIT_FRACTION, TorqueBar, TorqueBars, first_over_limit, joint_color,
     no_masses_reason, torque_bars,
 };
-use super::wording::{fixed, joint_label};
+use crate::app::state::{Animation, AppState};
+use crate::app::wording::{fixed, joint_label};
 
 /// The plot's vertical half-range (N·m): the largest torque of the move, and every effort
 /// limit that is not far beyond it (a limit more than twice the peak would flatten the
