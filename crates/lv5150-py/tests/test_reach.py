@@ -123,9 +123,9 @@ def test_ply_has_the_reached_voxels(arm: lv5150.Arm, tmp_path: Path) -> None:
     assert (r, g, b) == tuple(fraction_colours(np.float32(f)).tolist())
 
 
-def test_colours_run_from_blue_to_yellow() -> None:
-    c = fraction_colours(np.array([0.0, 1.0]))
-    assert c[0, 2] > c[0, 0] and c[1, 0] > c[1, 2]
+def test_colours_are_the_viewer_s_ramp() -> None:
+    c = fraction_colours(np.array([0.0, 0.5, 1.0]))
+    assert c.tolist() == [[252, 205, 185], [239, 90, 70], [140, 10, 35]]
 
 
 def test_the_map_pickles_with_the_arm(arm: lv5150.Arm) -> None:

@@ -127,11 +127,15 @@ def _check_map(fractions: np.ndarray, origin: np.ndarray, resolution: Any, pitch
 
 
 def fraction_colours(fractions: np.ndarray) -> np.ndarray:
-    """RGB (..., 3) uint8 of fractions in [0, 1]: dark blue (few angles) to yellow (all)."""
+    """RGB (..., 3) uint8 of fractions in [0, 1]: pale pink (few angles) to dark crimson (all).
+
+    The viewer's ramp (its slice and cloud, and ``lv5150 reach``'s PLY), one hue that no part
+    of the arms uses.
+    """
     f = np.clip(np.asarray(fractions, dtype=np.float64), 0.0, 1.0)[..., None]
-    low = np.array([48.0, 18.0, 120.0])
-    mid = np.array([32.0, 150.0, 140.0])
-    high = np.array([250.0, 230.0, 40.0])
+    low = np.array([252.0, 205.0, 185.0])
+    mid = np.array([239.0, 90.0, 70.0])
+    high = np.array([140.0, 10.0, 35.0])
     rgb = np.where(f < 0.5, low + (mid - low) * (2 * f), mid + (high - mid) * (2 * f - 1))
     return np.rint(rgb).astype(np.uint8)
 

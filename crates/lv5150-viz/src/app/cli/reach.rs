@@ -14,7 +14,7 @@ use lv5150_kin::{Arm, ReachGrid, ReachabilityMap};
 
 use crate::app::AppError;
 use crate::app::output::AtomicFile;
-pub use crate::app::reach::write::{fraction_colour, write_npz, write_ply};
+pub use crate::app::reach::write::{write_npz, write_ply};
 
 /// `lv5150 reach`.
 #[derive(Debug, Args)]

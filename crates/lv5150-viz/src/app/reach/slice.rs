@@ -9,7 +9,8 @@ use crate::{Rgba, Square, ViewBasis};
 
 /// The ramp's stops (8-bit sRGB), one hue that no part of the arms uses: a pale pink for a
 /// voxel reached at few approach angles (faint on the light background), red at half, a dark
-/// crimson at every angle (strong).
+/// crimson at every angle (strong). The one ramp of the map: the slice and cloud here, the
+/// PLY of `lv5150 reach` and Python's `lv5150.reach.fraction_colours` use it too.
 pub const RAMP_SRGB8: [[u8; 3]; 3] = [[252, 205, 185], [239, 90, 70], [140, 10, 35]];
 
 /// A slice's edge as a fraction of the voxel edge: the squares keep a small gap so that a
@@ -48,6 +49,27 @@ pub fn stride_within(dims: &[usize], max: usize) -> usize {
         }
     }
     hi.min(lo.max(1))
+}
+
+/// The 8-bit sRGB colour of a fraction, `f` clamped to 0..=1: [`RAMP_SRGB8`] interpolated,
+/// rounded half to even (as Python's `fraction_colours` rounds).
+#[must_use]
+pub fn fraction_srgb8(f: f32) -> [u8; 3] {
+    let f = f64::from(f.clamp(0.0, 1.0));
+    let [low, mid, high] = RAMP_SRGB8;
+    std::array::from_fn(|c| {
+        let (from, to) = (f64::from(low[c]), f64::from(mid[c]));
+        let v = if f < 0.5 {
+            from + (to - from) * (2.0 * f)
+        } else {
+            let (from, to) = (f64::from(mid[c]), f64::from(high[c]));
+            from + (to - from) * (2.0 * f - 1.0)
+        };
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // within 0..=255
+        {
+            v.round_ties_even().clamp(0.0, 255.0) as u8
+        }
+    })
 }
 
 /// The colour of a fraction: `None` (not drawn) for 0 (and for anything not above 0),

@@ -32,11 +32,6 @@ fn map_of(shape: [usize; 3], f: &[f32]) -> ReachabilityMap {
 }
 
 #[test]
-fn crc32_of_the_check_string() {
-    assert_eq!(!crc32_update(!0, b"123456789"), 0xCBF4_3926);
-}
-
-#[test]
 fn npy_headers_are_aligned() {
     let f = npy_header("<f4", &[2, 3, 4]);
     assert_eq!(&f[..8], b"\x93NUMPY\x01\x00");
@@ -45,6 +40,33 @@ fn npy_headers_are_aligned() {
     let text = std::str::from_utf8(&f[10..10 + header_len]).unwrap();
     assert!(text.contains("(2, 3, 4)"), "{text}");
     assert_eq!(f.len(), 10 + header_len);
+}
+
+#[test]
+fn the_archive_is_a_zip_of_stored_npy_files() {
+    let map = small_map();
+    let bytes = npz(&map, "Lab-Volt 5150");
+    let mut archive = zip::ZipArchive::new(io::Cursor::new(bytes)).unwrap();
+    let names: Vec<String> = (0..archive.len())
+        .map(|i| archive.by_index(i).unwrap().name().unwrap().into_owned())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "fractions.npy",
+            "origin.npy",
+            "resolution.npy",
+            "pitches.npy",
+            "robot.npy"
+        ]
+    );
+    let fractions = archive.by_name("fractions.npy").unwrap();
+    assert_eq!(fractions.compression(), zip::CompressionMethod::Stored);
+    let header_len = npy_header("<f4", &map.shape).len() as u64;
+    assert_eq!(
+        fractions.size(),
+        header_len + 4 * map.fractions.len() as u64
+    );
 }
 
 #[test]
@@ -183,8 +205,13 @@ fn ply_has_one_point_per_reached_voxel() {
     assert_eq!(bytes.len() - split, reached * 19);
     let header = std::str::from_utf8(&bytes[..split]).unwrap();
     assert!(header.contains(&format!("element vertex {reached}\n")));
-    assert_eq!(fraction_colour(0.0), [48, 18, 120]);
-    assert_eq!(fraction_colour(1.0), [250, 230, 40]);
+    // The points are coloured by the viewer's ramp, as its slice draws them.
+    let first = split + 12; // after the first point's x, y, z
+    let f = map.fractions.iter().copied().find(|&f| f > 0.0).unwrap();
+    assert_eq!(
+        bytes[first..first + 3],
+        crate::app::reach::slice::fraction_srgb8(f)
+    );
 }
 
 /// Fails every write after `left` bytes, as a full disk does.
