@@ -8,6 +8,7 @@ mod collision;
 pub mod dynamics;
 mod error;
 mod fk;
+pub mod format;
 mod ik;
 pub mod interrupt;
 #[cfg(any(feature = "urdf", feature = "collision"))]

@@ -28,7 +28,7 @@ pub enum IkError {
     },
     /// The current configuration has a value that is NaN, infinite or absurdly large.
     #[error(
-        "invalid current configuration: {q} is {value} rad (must be finite, |q| <= {max})", q = Q(*.joint)
+        "invalid current configuration: {q} is {} rad (must be finite, |q| <= {})", Sig(*value), Sig(*max), q = Q(*.joint)
     )]
     InvalidCurrent {
         /// Index of the joint, 0 to 4.

@@ -187,10 +187,12 @@ pub enum UrdfError {
         value: f64,
     },
     /// The tool link named in the options does not exist.
-    #[error("there is no link {link:?}")]
+    #[error("there is no link {link:?}; the file's links are {}", name_list(links))]
     UnknownLink {
         /// The link asked for.
         link: String,
+        /// The links the file has, in its order.
+        links: Vec<String>,
     },
     /// The arm's chain cannot be found without naming the tool link.
     #[error(
@@ -264,4 +266,23 @@ pub enum UrdfError {
 impl UrdfError {
     /// How messages name URDF text that came from no file.
     pub const TEXT: &'static str = "the URDF text";
+}
+
+/// Names as a message lists them: quoted, comma-separated, the first 40 and how many more.
+fn name_list(names: &[String]) -> String {
+    const SHOWN: usize = 40;
+    let mut text = names
+        .iter()
+        .take(SHOWN)
+        .map(|n| format!("{n:?}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if names.len() > SHOWN {
+        use std::fmt::Write as _;
+        let _ = write!(text, " and {} more", names.len() - SHOWN);
+    }
+    if text.is_empty() {
+        text.push_str("none");
+    }
+    text
 }

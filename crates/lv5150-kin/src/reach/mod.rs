@@ -23,6 +23,7 @@ use nalgebra::Vector3;
 use crate::arm::Arm;
 use crate::batch::ik_simd::IkKernel;
 use crate::error::ModelError;
+use crate::format::Sig;
 use crate::ik::IkOptions;
 
 /// The most voxels one map or block may have (about 10⁹, 4 GB of fractions; it fits a 32-bit
@@ -64,7 +65,8 @@ impl ReachGrid {
         let bad = |reason: String| Err(ModelError::InvalidGrid { reason });
         if !(resolution.is_finite() && resolution > 0.0) {
             return bad(format!(
-                "resolution {resolution} m must be positive and finite"
+                "resolution {} m must be positive and finite",
+                Sig(resolution)
             ));
         }
         if !(lower
@@ -93,7 +95,8 @@ impl ReachGrid {
             total *= n;
             if total > MAX_VOXELS as f64 {
                 return bad(format!(
-                    "more than {MAX_VOXELS} voxels at {resolution} m: split the map into blocks"
+                    "more than {MAX_VOXELS} voxels at {} m: split the map into blocks",
+                    Sig(resolution)
                 ));
             }
             #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]

@@ -22,6 +22,7 @@ mod inertial;
 mod joints;
 mod mesh;
 mod model;
+mod quiet;
 mod scan;
 mod select;
 mod tree;
@@ -162,8 +163,9 @@ fn load(
     options: &UrdfOptions,
 ) -> Result<UrdfModel, ModelError> {
     scan::prescan(text)?;
-    // urdf-rs is a third-party parser of untrusted text: contain a panic of it as an error.
-    let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(text));
+    // urdf-rs is a third-party parser of untrusted text: contain a panic of it as an error,
+    // without the panic's message and backtrace on stderr.
+    let parsed = quiet::catch_unwind(|| urdf_rs::read_from_string(text));
     let robot = match parsed {
         Ok(Ok(robot)) => robot,
         Ok(Err(e)) => {

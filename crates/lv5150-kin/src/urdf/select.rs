@@ -40,6 +40,7 @@ fn link_named(tree: &Tree, name: &str) -> Result<usize, ModelError> {
         .ok_or_else(|| {
             ModelError::from(UrdfError::UnknownLink {
                 link: name.to_owned(),
+                links: tree.links.iter().map(|l| l.name.clone()).collect(),
             })
         })
 }

@@ -2,10 +2,17 @@
 
 use std::fmt::Write as _;
 
-use lv5150_kin::{Arm, Branch, Candidate, Candidates, Joints, joints_to_deg};
+use lv5150_kin::{Arm, Branch, Candidate, Candidates, Joints};
 use serde::Serialize;
 
 use super::state::AppState;
+use super::wording::{degrees, fixed};
+
+/// Joints in degrees as a report gives them: those a person typed come back as typed
+/// ([`degrees`]: 30, not 29.999999999999996).
+fn joints_deg(q: &Joints) -> [f64; 5] {
+    std::array::from_fn(|k| degrees(q[k]))
+}
 
 /// Short labels of a branch: shoulder `front`/`back`, wrist sign `+`/`−`, elbow `up`/`down`.
 #[must_use]
@@ -49,7 +56,7 @@ impl FkReport {
         let x = arm.fk_xyzpr(q);
         let m = arm.fk_matrix(q);
         Self {
-            joints_deg: joints_to_deg(q),
+            joints_deg: joints_deg(q),
             xyz_mm: [x.position.x * 1e3, x.position.y * 1e3, x.position.z * 1e3],
             pitch_deg: x.pitch.to_degrees(),
             roll_deg: x.roll.to_degrees(),
@@ -61,29 +68,20 @@ impl FkReport {
     /// As a person reads it.
     #[must_use]
     pub fn to_text(&self) -> String {
-        let j = self.joints_deg;
+        let j: Vec<String> = self.joints_deg.iter().map(|v| fixed(*v, 3)).collect();
+        let [x, y, z] = self.xyz_mm.map(|v| fixed(v, 3));
         let mut s = format!(
-            "joints (deg):    {:.3}, {:.3}, {:.3}, {:.3}, {:.3}\n\
-             tool point (mm): x = {:.3}, y = {:.3}, z = {:.3}\n\
-             pitch = {:.3} deg, roll = {:.3} deg\n\
+            "joints (deg):    {}\n\
+             tool point (mm): x = {x}, y = {y}, z = {z}\n\
+             pitch = {} deg, roll = {} deg\n\
              base_from_tool (translation in m):\n",
-            j[0],
-            j[1],
-            j[2],
-            j[3],
-            j[4],
-            self.xyz_mm[0],
-            self.xyz_mm[1],
-            self.xyz_mm[2],
-            self.pitch_deg,
-            self.roll_deg
+            j.join(", "),
+            fixed(self.pitch_deg, 3),
+            fixed(self.roll_deg, 3)
         );
         for row in &self.base_from_tool {
-            _ = writeln!(
-                s,
-                "  [{:>10.6} {:>10.6} {:>10.6} {:>10.6}]",
-                row[0], row[1], row[2], row[3]
-            );
+            let [a, b, c, d] = row.map(|v| fixed(v, 6));
+            _ = writeln!(s, "  [{a:>10} {b:>10} {c:>10} {d:>10}]");
         }
         _ = writeln!(s, "manipulability:  {:.4e}", self.manipulability);
         s
@@ -140,7 +138,7 @@ impl CandidateReport {
             shoulder,
             wrist,
             elbow,
-            q_deg: c.q.as_ref().map(joints_to_deg),
+            q_deg: c.q.as_ref().map(joints_deg),
             status: c.status.name(),
             detail: AppState::describe_status(&c.status),
             displacement_rad: finite(c.displacement),
@@ -186,10 +184,10 @@ impl IkReport {
             target_xyz_mm,
             target_pitch_deg: pitch_deg,
             target_roll_deg: roll_deg,
-            current_deg: joints_to_deg(current),
+            current_deg: joints_deg(current),
             candidates: all.candidates.iter().map(CandidateReport::new).collect(),
             chosen: best.map(|b| b.index),
-            chosen_q_deg: best.map(|b| joints_to_deg(&b.q)),
+            chosen_q_deg: best.map(|b| joints_deg(&b.q)),
             failure: best
                 .is_none()
                 .then(|| super::wording::ik_error(&all.failure())),
@@ -199,21 +197,14 @@ impl IkReport {
     /// As a table.
     #[must_use]
     pub fn to_text(&self) -> String {
-        let t = self.target_xyz_mm;
-        let c = self.current_deg;
+        let [x, y, z] = self.target_xyz_mm.map(|v| fixed(v, 3));
+        let c: Vec<String> = self.current_deg.iter().map(|v| fixed(*v, 3)).collect();
         let mut s = format!(
-            "target: x = {:.3} mm, y = {:.3} mm, z = {:.3} mm, pitch = {:.3} deg, roll = {:.3} deg\n\
-             current (deg): {:.3}, {:.3}, {:.3}, {:.3}, {:.3}\n\n",
-            t[0],
-            t[1],
-            t[2],
-            self.target_pitch_deg,
-            self.target_roll_deg,
-            c[0],
-            c[1],
-            c[2],
-            c[3],
-            c[4]
+            "target: x = {x} mm, y = {y} mm, z = {z} mm, pitch = {} deg, roll = {} deg\n\
+             current (deg): {}\n\n",
+            fixed(self.target_pitch_deg, 3),
+            fixed(self.target_roll_deg, 3),
+            c.join(", ")
         );
         s.push_str(
             "   #  shoulder wrist elbow       q1       q2       q3       q4       q5  displ(rad)  pos err(mm)  rot err(deg)  status\n",
@@ -227,7 +218,7 @@ impl IkReport {
             let q = match r.q_deg {
                 Some(q) => q
                     .iter()
-                    .map(|v| format!("{:>8}", super::wording::fixed(*v, 3)))
+                    .map(|v| format!("{:>8}", fixed(*v, 3)))
                     .collect::<Vec<_>>()
                     .join(" "),
                 None => format!("{:>44}", "-"),
@@ -250,7 +241,7 @@ impl IkReport {
         s.push('\n');
         match (self.chosen, self.chosen_q_deg, &self.failure) {
             (Some(i), Some(q), _) => {
-                let q: Vec<String> = q.iter().map(|v| super::wording::fixed(*v, 3)).collect();
+                let q: Vec<String> = q.iter().map(|v| fixed(*v, 3)).collect();
                 _ = writeln!(
                     s,
                     "chosen: candidate {i}: {} deg (least weighted displacement)",

@@ -20,6 +20,19 @@ pub fn fixed(value: f64, decimals: usize) -> String {
     }
 }
 
+/// An angle in degrees from radians, rounded to 12 significant digits: degrees a person
+/// typed come back as typed (30° through radians is 29.999999999999996° otherwise), which
+/// is what a report that echoes them prints.
+#[must_use]
+pub fn degrees(rad: f64) -> f64 {
+    let deg = rad.to_degrees();
+    if deg.is_finite() {
+        format!("{deg:.11e}").parse().unwrap_or(deg)
+    } else {
+        deg
+    }
+}
+
 /// `count` and the noun, in the singular for one: "1 sample", "61 samples".
 #[must_use]
 pub fn count(count: usize, singular: &str, plural: &str) -> String {
@@ -137,6 +150,16 @@ mod tests {
         assert_eq!(fixed(-0.01, 2), "-0.01");
         assert_eq!(fixed(-12.0, 0), "-12");
         assert_eq!(fixed(1.23456, 2), "1.23");
+    }
+
+    #[test]
+    #[allow(clippy::float_cmp, reason = "the exact value is the point")]
+    fn degrees_come_back_as_typed() {
+        assert_eq!(30.0_f64.to_radians().to_degrees(), 29.999_999_999_999_996);
+        assert_eq!(degrees(30.0_f64.to_radians()), 30.0);
+        assert_eq!(degrees(-128.5_f64.to_radians()), -128.5);
+        assert_eq!(degrees(1e-9_f64.to_radians()), 1e-9);
+        assert!(degrees(f64::NAN).is_nan());
     }
 
     #[test]

@@ -329,7 +329,15 @@ fn an_unknown_tool_link_is_named() {
     let options = UrdfOptions::default().with_tool_link("nowhere");
     let r = load_urdf(corpus().join("valid_minimal.urdf"), &options);
     assert!(
-        matches!(r, Err(ModelError::Urdf { error: UrdfError::UnknownLink { link, .. }, .. }) if link == "nowhere")
+        matches!(&r, Err(ModelError::Urdf { error: UrdfError::UnknownLink { link, .. }, .. }) if link == "nowhere")
+    );
+    // The message lists the links there are, so the user can pick one.
+    let text = r.map(|_| ()).unwrap_err().to_string();
+    assert!(
+        text.contains("\"nowhere\"")
+            && text.contains("the file's links are")
+            && text.contains("\"tool\""),
+        "{text}"
     );
 }
 

@@ -2,6 +2,8 @@
 //! and the page: comma-separated numbers, image sizes, views, gripper openings; and
 //! ([`robot`], native) the arm a command works on.
 
+use lv5150_kin::format::Sig;
+
 use super::AppError;
 
 #[cfg(all(feature = "native", not(target_arch = "wasm32")))]
@@ -59,7 +61,7 @@ pub fn parse_gripper_mm(value: f64) -> Result<f64, AppError> {
     } else {
         Err(AppError::InvalidArgument {
             what: "--gripper-mm",
-            value: value.to_string(),
+            value: Sig(value).to_string(),
             reason: format!("the opening must be from 0 to {MAX_GRIPPER_MM} mm"),
         })
     }
@@ -75,7 +77,7 @@ pub fn parse_gripper_open(value: f64) -> Result<f64, AppError> {
     } else {
         Err(AppError::InvalidArgument {
             what: "--gripper-open",
-            value: value.to_string(),
+            value: Sig(value).to_string(),
             reason: "the opening is a fraction from 0 (closed) to 1 (open)".into(),
         })
     }

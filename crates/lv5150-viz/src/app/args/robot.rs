@@ -1,7 +1,7 @@
 //! The arm a command works on: the built-in Lab-Volt, or one from a URDF (or xacro, or
 //! MuJoCo model) with its links.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 use lv5150_kin::Arm;
@@ -33,9 +33,60 @@ pub struct RobotArgs {
     /// (default: the loader's rule).
     #[arg(long, value_name = "LINK", requires = "model")]
     pub tool_link: Option<String>,
-    /// With --urdf or --mjcf: draw the collision geometry instead of the visuals.
+    /// With --urdf or --mjcf, in `render` and `view`: draw the collision geometry instead of
+    /// the visuals (the commands that draw nothing warn and ignore it).
     #[arg(long, requires = "model")]
     pub collision: bool,
+}
+
+/// The robot files of a folder given where a file was expected: the `.urdf`, `.xacro` and
+/// `.xml` files in it, by name (the first 20).
+fn robot_files_in(folder: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(folder)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| e.file_type().is_ok_and(|t| t.is_file() || t.is_symlink()))
+        .filter_map(|e| e.file_name().into_string().ok())
+        .filter(|name| {
+            let lower = name.to_ascii_lowercase();
+            [".urdf", ".xacro", ".xml"]
+                .iter()
+                .any(|ext| lower.ends_with(ext))
+        })
+        .collect();
+    names.sort();
+    names.truncate(20);
+    names
+}
+
+/// [`AppError::InvalidArgument`] naming `what` when `path` is a folder: the robot files in it
+/// (or that it has none), so that the user picks one.
+///
+/// # Errors
+/// When `path` is a folder.
+pub fn not_a_folder(what: &'static str, path: &Path) -> Result<(), AppError> {
+    if !path.is_dir() {
+        return Ok(());
+    }
+    let files = robot_files_in(path);
+    let reason = if files.is_empty() {
+        "this is a folder with no .urdf, .xacro or .xml file in it; give the robot's file".into()
+    } else {
+        format!(
+            "this is a folder; give one of its robot files: {}",
+            files
+                .iter()
+                .map(|f| path.join(f).display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    Err(AppError::InvalidArgument {
+        what,
+        value: path.display().to_string(),
+        reason,
+    })
 }
 
 /// `NAME:=VALUE` (as ROS's xacro takes its arguments) as a pair.
@@ -49,6 +100,35 @@ fn xacro_arg(text: &str) -> Result<(String, String), String> {
 }
 
 impl RobotArgs {
+    /// Refuses a folder given as `--urdf` or `--mjcf`, naming the robot files in it.
+    fn check_not_a_folder(&self) -> Result<(), AppError> {
+        if let Some(path) = &self.urdf {
+            not_a_folder("--urdf", path)?;
+        }
+        if let Some(path) = &self.mjcf {
+            not_a_folder("--mjcf", path)?;
+        }
+        Ok(())
+    }
+
+    /// Warns on stderr that `--collision` does nothing for `command`, which draws nothing.
+    pub fn warn_unused_collision(&self, command: &str) {
+        if let Some(warning) = self.unused_collision(command) {
+            eprintln!("warning: {warning}");
+        }
+    }
+
+    /// The warning of [`RobotArgs::warn_unused_collision`], if `--collision` was given.
+    #[must_use]
+    pub fn unused_collision(&self, command: &str) -> Option<String> {
+        self.collision.then(|| {
+            format!(
+                "--collision draws the collision geometry in `render` and `view`; `{command}` \
+                 draws nothing, so it is ignored"
+            )
+        })
+    }
+
     /// The URDF to load, if any.
     #[must_use]
     pub fn request(&self) -> Option<crate::app::UrdfRequest> {
@@ -68,6 +148,7 @@ impl RobotArgs {
     /// # Errors
     /// [`AppError::Urdf`] when the file cannot be used.
     pub fn arm(&self) -> Result<Arm, AppError> {
+        self.check_not_a_folder()?;
         match self.request() {
             Some(request) => Ok(crate::app::load_urdf_model(&request)?.arm),
             None => Ok(Arm::lab_volt_5150()),
@@ -80,6 +161,7 @@ impl RobotArgs {
     /// # Errors
     /// [`AppError::Urdf`] when the file cannot be used.
     pub fn state(&self) -> Result<AppState, AppError> {
+        self.check_not_a_folder()?;
         let mut state = AppState::new(Arm::lab_volt_5150())?;
         if let Some(request) = self.request() {
             crate::app::load_urdf_request(&mut state, &request)?;

@@ -1,8 +1,10 @@
 //! `lv5150 ik --in poses.csv --out joints.csv`: many targets, one answer per row.
 //!
 //! Input: a header naming the columns `x_mm, y_mm, z_mm, pitch_deg, roll_deg` (any order,
-//! other columns ignored), `#` comment lines allowed. Output: the input's five columns, then
-//! `q1_deg … q5_deg`, `candidate`, `status` (`ok`, `unreachable`, `invalid`) and `reason`.
+//! other columns kept), `#` comment lines allowed. Output: the input's five columns, then
+//! `q1_deg … q5_deg`, `candidate`, `status` (`ok`, `unreachable`, `invalid`) and `reason`,
+//! then the input's other columns in their order (named `input_NAME` where a name is one of
+//! the output's), so that a row needs no joining back to its input.
 //! Each row is solved from the previous row's solution (a path stays on its branch), the
 //! first from `current`. A bad row gets a reason (with its physical line) and the file goes
 //! on.
@@ -82,6 +84,8 @@ use bounded::{BoundedReader, RecordTooLong, too_long};
 pub struct PosesCsv<'p, R: Read> {
     reader: csv::Reader<BoundedReader<R>>,
     index: [usize; 5],
+    /// The input's other columns: their positions and their names in the output.
+    extra: Vec<(usize, String)>,
     source: &'p Path,
 }
 
@@ -121,9 +125,23 @@ impl<'p, R: Read> PosesCsv<'p, R> {
                 ))
             })?;
         }
+        let extra = headers
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !index.contains(i))
+            .map(|(i, name)| {
+                let name = if OUTPUT_COLUMNS.contains(&name) {
+                    format!("input_{name}")
+                } else {
+                    name.to_owned()
+                };
+                (i, name)
+            })
+            .collect();
         Ok(Self {
             reader,
             index,
+            extra,
             source,
         })
     }
@@ -182,7 +200,11 @@ impl<'p, R: Read> PosesCsv<'p, R> {
                 reason: format!("cannot write the output: {other:?}"),
             },
         };
-        writer.write_record(OUTPUT_COLUMNS).map_err(write_error)?;
+        let header = OUTPUT_COLUMNS
+            .iter()
+            .copied()
+            .chain(self.extra.iter().map(|(_, name)| name.as_str()));
+        writer.write_record(header).map_err(write_error)?;
         let mut summary = BatchSummary::default();
         let mut q = *current;
         let mut record = csv::StringRecord::new();
@@ -212,7 +234,12 @@ impl<'p, R: Read> PosesCsv<'p, R> {
                 }
             };
             summary.rows += 1;
-            let out = solve_row(arm, parsed, &mut q, &mut summary);
+            let mut out = solve_row(arm, parsed, &mut q, &mut summary);
+            out.extend(
+                self.extra
+                    .iter()
+                    .map(|&(i, _)| record.get(i).unwrap_or("").to_owned()),
+            );
             writer.write_record(&out).map_err(write_error)?;
             progress(self.bytes_read(), summary.rows);
         }
@@ -439,6 +466,37 @@ mod tests {
     use super::*;
 
     #[test]
+    fn other_input_columns_follow_the_answer() {
+        let arm = Arm::lab_volt_5150();
+        let input = "id,x_mm,y_mm,z_mm,pitch_deg,roll_deg,status\n\
+                     a7,250,0,100,-90,0,todo\n\
+                     b8,abc,0,100,-90,0\n";
+        let mut out = Vec::new();
+        let summary = solve_csv(
+            &arm,
+            input.as_bytes(),
+            &mut out,
+            &arm.home(),
+            Path::new("t.csv"),
+            |_, _| {},
+        );
+        assert!(summary.is_ok(), "{summary:?}");
+        let text = String::from_utf8_lossy(&out);
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(
+            lines[0].ends_with(",status,reason,id,input_status"),
+            "{}",
+            lines[0]
+        );
+        assert!(lines[1].ends_with(",ok,,a7,todo"), "{}", lines[1]);
+        assert!(
+            lines[2].contains(",invalid,") && lines[2].ends_with(",b8,"),
+            "{}",
+            lines[2]
+        );
+    }
+
+    #[test]
     fn rates_are_whole_rows_per_second() {
         assert_eq!(format_rate(62_049, 1.0), "62049 rows/s");
         assert_eq!(format_rate(124_099, 2.0), "62050 rows/s");
@@ -476,6 +534,7 @@ mod tests {
         );
         let text = String::from_utf8_lossy(&out);
         assert_eq!(text.lines().count(), 5);
+        assert!(!text.contains("input_"), "{text}");
         assert!(
             text.lines()
                 .nth(2)

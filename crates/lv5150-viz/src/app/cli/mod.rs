@@ -91,12 +91,14 @@ pub struct RenderArgs {
     /// Camera: front, side, top or iso.
     #[arg(long, default_value = "iso")]
     pub view: String,
-    /// Gripper opening (mm) of the built-in arm's primitive fingers.
-    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
-    pub gripper_mm: f64,
-    /// Opening of a URDF arm's gripper joints, 0 (closed) to 1 (open).
-    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
-    pub gripper_open: f64,
+    /// Gripper opening (mm) of the built-in arm's primitive fingers (default 20; a warning
+    /// with --urdf or --mjcf, whose gripper opens with --gripper-open).
+    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
+    pub gripper_mm: Option<f64>,
+    /// Opening of a URDF arm's gripper joints, 0 (closed) to 1 (open) (default 0.5; a
+    /// warning for the built-in arm, whose fingers open with --gripper-mm).
+    #[arg(long, value_name = "0..1", allow_hyphen_values = true)]
+    pub gripper_open: Option<f64>,
     /// Draws the reachable-workspace outline for the tool's pitch.
     #[arg(long)]
     pub workspace: bool,
@@ -164,7 +166,11 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
         Some(Command::View(args)) => crate::app::window::run_viewer(&args, &mut std::io::stderr()),
         Some(Command::Render(args)) => {
             crate::app::output::check_png_name(&args.out)?;
-            let image = render_image(&args)?;
+            let state = render_state(&args)?;
+            for warning in render_warnings(&args, &state) {
+                eprintln!("warning: {warning}");
+            }
+            let image = render_image_of(&args, &state)?;
             crate::app::output::write_png(&image, &args.out, out)?;
             if crate::app::output::is_stdio(&args.out) {
                 return Ok(());
@@ -181,6 +187,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
         }
         Some(Command::Fk(args)) => {
             let q = joints_from_deg(parse_list::<5>("--joints-deg", &args.joints_deg)?);
+            args.robot.warn_unused_collision("fk");
             let arm = args.robot.arm()?;
             let report = FkReport::new(&arm, &q);
             for warning in limit_warnings(&arm, &q) {
@@ -240,6 +247,7 @@ fn current_joints(arm: &Arm, text: Option<&String>) -> Result<Joints, AppError> 
 }
 
 fn run_ik(args: &IkArgs, out: &mut dyn Write) -> Result<(), AppError> {
+    args.robot.warn_unused_collision("ik");
     let arm = args.robot.arm()?;
     let current = current_joints(&arm, args.current_deg.as_ref())?;
     if let (Some(input), Some(output)) = (&args.input, &args.output) {
@@ -275,8 +283,10 @@ pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
     let view = parse_view(&args.view)?;
     let (width, height) = parse_size(&args.size)?;
     let mut state = args.robot.state()?;
-    state.gripper_mm = crate::app::args::parse_gripper_mm(args.gripper_mm)?;
-    state.gripper_fraction = crate::app::args::parse_gripper_open(args.gripper_open)?;
+    state.gripper_mm =
+        crate::app::args::parse_gripper_mm(args.gripper_mm.unwrap_or(DEFAULT_GRIPPER_MM))?;
+    state.gripper_fraction =
+        crate::app::args::parse_gripper_open(args.gripper_open.unwrap_or(DEFAULT_GRIPPER_OPEN))?;
     state.options.workspace = args.workspace;
     state.camera.set_view(view);
     if let Some(target) = &args.target {
@@ -312,13 +322,74 @@ pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
     Ok(state)
 }
 
+/// A private runtime folder for an offscreen render when `XDG_RUNTIME_DIR` is not set or not
+/// absolute (Mesa's window-system layer prints `error: XDG_RUNTIME_DIR is invalid or not set`
+/// on every adapter it opens, though a render needs no window): `<temp>/lv5150-runtime-<uid>`,
+/// made with mode 0700, or `None` when the variable is fine or no folder can be made. The
+/// caller sets the variable to it before any thread starts.
+#[must_use]
+pub fn offscreen_runtime_dir(current: Option<&std::ffi::OsStr>) -> Option<PathBuf> {
+    use std::os::unix::fs::{DirBuilderExt as _, MetadataExt as _, PermissionsExt as _};
+    if current.is_some_and(|dir| Path::new(dir).is_absolute()) {
+        return None;
+    }
+    let uid = std::fs::metadata("/proc/self").ok()?.uid();
+    let dir = std::env::temp_dir().join(format!("lv5150-runtime-{uid}"));
+    let _ = std::fs::DirBuilder::new().mode(0o700).create(&dir);
+    // Only a folder of ours that no one else may enter.
+    let meta = std::fs::symlink_metadata(&dir).ok()?;
+    (meta.is_dir() && meta.uid() == uid && meta.permissions().mode().trailing_zeros() >= 6)
+        .then_some(dir)
+}
+
+/// The built-in arm's finger opening when `render` is given none (mm).
+pub const DEFAULT_GRIPPER_MM: f64 = 20.0;
+
+/// A URDF arm's gripper opening when `render` is given none (0 closed, 1 open).
+pub const DEFAULT_GRIPPER_OPEN: f64 = 0.5;
+
+/// What `render` warns about: joints given outside their limits (drawn anyway, as `fk`
+/// computes them), a gripper option for the other kind of arm (it does nothing).
+#[must_use]
+pub fn render_warnings(args: &RenderArgs, state: &AppState) -> Vec<String> {
+    let mut warnings = Vec::new();
+    if args.target.is_none() {
+        let q = joints_from_deg(state.joints_deg);
+        warnings.extend(
+            limit_warnings(&state.arm, &q)
+                .into_iter()
+                .map(|w| w.replace("the pose is computed anyway", "the pose is drawn anyway")),
+        );
+    }
+    let from_file = args.robot.urdf.is_some() || args.robot.mjcf.is_some();
+    if from_file && args.gripper_mm.is_some() {
+        warnings.push(
+            "--gripper-mm opens the built-in arm's fingers and does nothing here: a file's \
+             gripper opens with --gripper-open 0..1"
+                .into(),
+        );
+    }
+    if !from_file && args.gripper_open.is_some() {
+        warnings.push(
+            "--gripper-open opens a URDF arm's gripper joints and does nothing here: the \
+             built-in arm's fingers open with --gripper-mm"
+                .into(),
+        );
+    }
+    warnings
+}
+
 /// Renders the image of `lv5150 render` (needs a GPU or lavapipe, no window).
 ///
 /// # Errors
 /// Parsing errors, [`AppError::Viz`] without an adapter or for a bad size.
 pub fn render_image(args: &RenderArgs) -> Result<image::RgbaImage, AppError> {
+    render_image_of(args, &render_state(args)?)
+}
+
+/// Renders `state` as `lv5150 render` does, at `args`' size.
+fn render_image_of(args: &RenderArgs, state: &AppState) -> Result<image::RgbaImage, AppError> {
     let (width, height) = parse_size(&args.size)?;
-    let state = render_state(args)?;
     let context = RenderContext::headless()?;
     let mut renderer = Renderer::new(&context);
     Ok(renderer.render_to_image(&state.scene(), &state.camera, width, height)?)

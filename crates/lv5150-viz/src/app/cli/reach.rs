@@ -12,6 +12,8 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use lv5150_kin::{Arm, ReachGrid, ReachabilityMap};
 
+use lv5150_kin::format::Sig;
+
 use crate::app::AppError;
 use crate::app::output::AtomicFile;
 pub use crate::app::reach::write::{write_npz, write_ply};
@@ -23,7 +25,7 @@ pub struct ReachArgs {
     #[arg(long, value_name = "FILE")]
     pub urdf: Option<PathBuf>,
     /// The voxel edge (mm).
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
     pub resolution_mm: f64,
     /// Approach angles tried per voxel, evenly spaced over a turn.
     #[arg(long, default_value_t = 36)]
@@ -101,6 +103,9 @@ fn writes_ply(out: &Path) -> Result<bool, AppError> {
 /// # Errors
 /// [`AppError::Urdf`] for a file that does not load.
 fn load_arm(urdf: Option<&Path>) -> Result<Arm, AppError> {
+    if let Some(path) = urdf {
+        crate::app::args::robot::not_a_folder("--urdf", path)?;
+    }
     match urdf {
         Some(path) => Ok(lv5150_kin::urdf::load_urdf(
             path,
@@ -131,7 +136,7 @@ fn compute_map(arm: &Arm, args: &ReachArgs) -> Result<ReachabilityMap, AppError>
     }
     let invalid_resolution = |reason: String| AppError::InvalidArgument {
         what: "--resolution-mm",
-        value: args.resolution_mm.to_string(),
+        value: Sig(args.resolution_mm).to_string(),
         reason,
     };
     let (lower, upper) = arm.reach_bounds();

@@ -7,8 +7,12 @@ use lv5150_kin::{Arm, Joints, Payload, joints_from_deg};
 use nalgebra::Vector3;
 use serde::Serialize;
 
+use lv5150_kin::format::Sig;
+
 use crate::app::AppError;
 use crate::app::args::{RobotArgs, parse_list};
+use crate::app::torque::numbers::no_masses_reason;
+use crate::app::wording::{degrees, fixed};
 
 /// `lv5150 torque`.
 #[derive(Debug, Args)]
@@ -20,7 +24,12 @@ pub struct TorqueArgs {
     #[arg(long, value_name = "DEG,...", allow_hyphen_values = true)]
     pub joints_deg: String,
     /// A payload at the tool point (kg).
-    #[arg(long, value_name = "KG", default_value = "0")]
+    #[arg(
+        long,
+        value_name = "KG",
+        default_value = "0",
+        allow_negative_numbers = true
+    )]
     pub payload_kg: f64,
     /// Prints JSON instead of a table.
     #[arg(long)]
@@ -66,11 +75,20 @@ impl TorqueReport {
     pub fn new(arm: &Arm, q: &Joints, payload_kg: f64) -> Result<TorqueReport, AppError> {
         let bad_payload = |reason: &str| AppError::InvalidArgument {
             what: "--payload-kg",
-            value: payload_kg.to_string(),
+            value: Sig(payload_kg).to_string(),
             reason: reason.into(),
         };
         if !(payload_kg.is_finite() && (0.0..=1000.0).contains(&payload_kg)) {
             return Err(bad_payload("the payload must be a mass from 0 to 1000 kg"));
+        }
+        // As the viewer says it: zeros from massless links are no torques.
+        let massless = no_masses_reason(arm);
+        if let (Some(why), true) = (&massless, payload_kg <= 0.0) {
+            return Err(AppError::InvalidArgument {
+                what: "--urdf",
+                value: arm.name().to_owned(),
+                reason: why.trim_start_matches("No torques: ").to_owned(),
+            });
         }
         let arm = if payload_kg > 0.0 {
             arm.with_payload(Payload::point(payload_kg, Vector3::zeros()))
@@ -98,13 +116,18 @@ impl TorqueReport {
                 }
             })
             .collect();
+        let sources = if massless.is_some() {
+            vec!["the payload only: the arm's links carry no masses".to_owned()]
+        } else {
+            d.sources().to_vec()
+        };
         Ok(TorqueReport {
             robot: arm.name().to_owned(),
-            joints_deg: std::array::from_fn(|k| q[k].to_degrees()),
+            joints_deg: std::array::from_fn(|k| degrees(q[k])),
             payload_kg,
             joints,
             massless_links: d.massless_links().to_vec(),
-            sources: d.sources().to_vec(),
+            sources,
         })
     }
 
@@ -113,7 +136,7 @@ impl TorqueReport {
     pub fn to_text(&self) -> String {
         use std::fmt::Write as _;
         let mut s = String::new();
-        let deg: Vec<String> = self.joints_deg.iter().map(|d| format!("{d:.3}")).collect();
+        let deg: Vec<String> = self.joints_deg.iter().map(|d| fixed(*d, 3)).collect();
         let _ = writeln!(
             s,
             "{}: gravity torques at ({}) deg",
@@ -131,14 +154,17 @@ impl TorqueReport {
         for j in &self.joints {
             let limit = j
                 .effort_limit_nm
-                .map_or_else(|| "none".to_owned(), |l| format!("{l:.3}"));
+                .map_or_else(|| "none".to_owned(), |l| fixed(l, 3));
             let fraction = j
                 .fraction
                 .map_or_else(|| "-".to_owned(), |f| format!("{:.1} %", 100.0 * f));
             let _ = writeln!(
                 s,
-                "  {:<16} {:>12.4} {:>16} {:>8}",
-                j.name, j.gravity_nm, limit, fraction
+                "  {:<16} {:>12} {:>16} {:>8}",
+                j.name,
+                fixed(j.gravity_nm, 4),
+                limit,
+                fraction
             );
         }
         if !self.massless_links.is_empty() {
@@ -161,6 +187,7 @@ impl TorqueReport {
 /// As [`TorqueReport::new`], and [`AppError::Io`] when the output cannot be written.
 pub fn run(args: &TorqueArgs, out: &mut dyn Write) -> Result<(), AppError> {
     let q = joints_from_deg(parse_list::<5>("--joints-deg", &args.joints_deg)?);
+    args.robot.warn_unused_collision("torque");
     let report = TorqueReport::new(&args.robot.arm()?, &q, args.payload_kg)?;
     let text = if args.json {
         serde_json::to_string_pretty(&report)?

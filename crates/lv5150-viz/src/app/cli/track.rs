@@ -322,13 +322,14 @@ fn count(summary: &mut TrackSummary, step: &TrackStep) {
 /// # Errors
 /// Any [`AppError`] of the arguments, the arm, the files.
 pub fn run_track(args: &TrackArgs, out: &mut dyn Write) -> Result<(), AppError> {
+    args.robot.warn_unused_collision("track");
     let arm = args.robot.arm()?;
     let period = match args.rate_hz {
         Some(hz) if hz.is_finite() && hz > 0.0 => 1.0 / hz,
         Some(hz) => {
             return Err(AppError::InvalidArgument {
                 what: "--rate-hz",
-                value: hz.to_string(),
+                value: lv5150_kin::format::Sig(hz).to_string(),
                 reason: "must be a finite number of ticks per second above 0".into(),
             });
         }

@@ -25,6 +25,17 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(error) => return clap_exit(&error),
     };
+    if matches!(cli.command, Some(lv5150_viz::app::cli::Command::Render(_))) {
+        let current = std::env::var_os("XDG_RUNTIME_DIR");
+        if let Some(dir) = lv5150_viz::app::cli::offscreen_runtime_dir(current.as_deref()) {
+            // SAFETY: nothing else runs yet (no thread is started before this line), so no
+            // one reads the environment while it changes.
+            #[allow(unsafe_code)]
+            unsafe {
+                std::env::set_var("XDG_RUNTIME_DIR", dir);
+            }
+        }
+    }
     let mut stdout = stdio::Stdout::default();
     let result = run(cli, &mut stdout).and_then(|()| {
         stdout
