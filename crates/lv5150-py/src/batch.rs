@@ -13,15 +13,8 @@ use crate::convert::{float_array, joints_row, pose_row, poses, rows, shape_str};
 use crate::error::value_error;
 use crate::parallel::{CHUNK, SLICE, pool};
 
-/// The names of the candidate status codes of `ik_candidates_batch`, by code.
-pub(crate) const STATUS_NAMES: [&str; 6] = [
-    "solution",
-    "not_a_solution",
-    "out_of_reach",
-    "outside_limits",
-    "collision",
-    "not_converged",
-];
+/// The names of the candidate status codes of `ik_candidates_batch`, by code: the core's.
+pub(crate) const STATUS_NAMES: [&str; 6] = lv5150_kin::CandidateStatus::NAMES;
 
 /// `ik_batch`'s `(q, ok)`.
 pub(crate) type IkBatch<'py> = (Bound<'py, PyAny>, Bound<'py, PyAny>);
@@ -377,10 +370,7 @@ pub(crate) fn ik_candidates_batch<'py>(
             if let Some(q) = &c.q {
                 row[5 * k..5 * k + 5].copy_from_slice(q.as_slice());
             }
-            let code = STATUS_NAMES
-                .iter()
-                .position(|&name| name == c.status.name())
-                .unwrap_or(STATUS_NAMES.len());
+            let code = c.status.code();
             row[40 + k] = f64::from(u8::try_from(code).unwrap_or(u8::MAX));
         }
         true

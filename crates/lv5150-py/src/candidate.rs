@@ -4,7 +4,7 @@
 // Python's conventions (names without backticks, doctest output such as ['a', 'b']).
 #![allow(clippy::doc_markdown, clippy::doc_link_with_quotes)]
 
-use lv5150_kin::{Candidate, CandidateStatus, Elbow, Shoulder, Sign};
+use lv5150_kin::{Candidate, CandidateStatus};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
@@ -28,13 +28,6 @@ pub(crate) struct PyCandidate {
 impl From<Candidate> for PyCandidate {
     fn from(candidate: Candidate) -> Self {
         PyCandidate { candidate }
-    }
-}
-
-fn sign_name(sign: Sign) -> &'static str {
-    match sign {
-        Sign::Negative => "negative",
-        Sign::Positive => "positive",
     }
 }
 
@@ -70,10 +63,7 @@ impl PyCandidate {
     /// 'front'
     #[getter]
     fn shoulder(&self) -> &'static str {
-        match self.candidate.branch.shoulder {
-            Shoulder::Front => "front",
-            Shoulder::Back => "back",
-        }
+        self.candidate.branch.shoulder.name()
     }
 
     /// Sign taken for S234 (the paper's eq. 35): `"negative"` or `"positive"`.
@@ -84,7 +74,7 @@ impl PyCandidate {
     /// 'negative'
     #[getter]
     fn wrist(&self) -> &'static str {
-        sign_name(self.candidate.branch.wrist)
+        self.candidate.branch.wrist.name()
     }
 
     /// `"up"` or `"down"`: the elbow above or below the shoulder-wrist line.
@@ -95,10 +85,7 @@ impl PyCandidate {
     /// 'down'
     #[getter]
     fn elbow(&self) -> &'static str {
-        match self.candidate.branch.elbow() {
-            Elbow::Up => "up",
-            Elbow::Down => "down",
-        }
+        self.candidate.branch.elbow().name()
     }
 
     /// Sign taken for S3 (the paper's eq. 40): `"negative"` or `"positive"`.
@@ -109,7 +96,7 @@ impl PyCandidate {
     /// 'positive'
     #[getter]
     fn elbow_sign(&self) -> &'static str {
-        sign_name(self.candidate.branch.elbow_sign)
+        self.candidate.branch.elbow_sign.name()
     }
 
     /// `"solution"`, `"not_a_solution"`, `"out_of_reach"`, `"outside_limits"`,

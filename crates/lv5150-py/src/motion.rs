@@ -19,14 +19,8 @@ pub(crate) fn warn_effort(
     };
     let torques = d.trajectory_torques(trajectory);
     if let Some(v) = d.effort_violation(trajectory, &torques) {
-        let message = format!(
-            "at t = {:.3} s q{} ({}) needs {:.3} N·m, more than its effort limit of {:.3} N·m",
-            v.t,
-            v.joint + 1,
-            arm.joints()[v.joint].name,
-            v.torque,
-            v.limit
-        );
+        // The core's message, after the joint's name in the file.
+        let message = format!("{}: {v}", arm.joints()[v.joint].name);
         let category = py.get_type::<pyo3::exceptions::PyRuntimeWarning>();
         PyErr::warn(
             py,

@@ -46,7 +46,7 @@ def test_outside_limits(arm: lv5150.Arm) -> None:
         0.2554, 0.19025, 0.19025, 0.115, limits=[(-0.1, 0.1)] + [(-4.0, 4.0)] * 4
     )
     T = narrow.fk([1.0, 1.2, -1.0, 0.5, 0.0])  # waist at 1 rad, outside +-0.1 (and its flip)
-    with pytest.raises(lv5150.JointLimitError, match=r"q1 = 57\.30 deg not in \[-5\.73, 5\.73\] deg"):
+    with pytest.raises(lv5150.JointLimitError, match=r"q1 = 57\.30° not in \[-5\.73°, 5\.73°\]"):
         narrow.ik(T)
     statuses = {c.status for c in narrow.ik_candidates(T)}
     assert "outside_limits" in statuses and "solution" not in statuses

@@ -71,3 +71,23 @@ impl Dynamics {
         })
     }
 }
+
+/// The message of a violation, as every front end prints it: `at t = 0.500 s q2 needs
+/// 3.210 N·m, more than its effort limit of 2.000 N·m`.
+///
+/// ```
+/// let v = lv5150_kin::dynamics::EffortViolation { joint: 1, t: 0.5, torque: -3.21, limit: 2.0 };
+/// assert_eq!(v.to_string(), "at t = 0.500 s q2 needs -3.210 N·m, more than its effort limit of 2.000 N·m");
+/// ```
+impl std::fmt::Display for EffortViolation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "at t = {:.3} s q{} needs {:.3} N·m, more than its effort limit of {:.3} N·m",
+            self.t,
+            self.joint + 1,
+            self.torque,
+            self.limit
+        )
+    }
+}

@@ -2,6 +2,7 @@
 
 use super::{Q, Sig, beyond, decimals_apart};
 use crate::arm::JointSet;
+use crate::format::Deg;
 use crate::ik::CollidingPair;
 
 /// Why a pose could not be solved, or why the input was refused.
@@ -119,8 +120,7 @@ fn describe_violations(violations: &[LimitViolation]) -> String {
                 .iter()
                 .map(|j| {
                     let (q, lo, hi) = (v.q[j], v.lower[j], v.upper[j]);
-                    let (qd, lod, hid) = (q.to_degrees(), lo.to_degrees(), hi.to_degrees());
-                    let d = decimals_apart(qd, lod, hid, 2);
+                    let d = decimals_apart(q.to_degrees(), lo.to_degrees(), hi.to_degrees(), 2);
                     let by = beyond(q, lo, hi);
                     let by = if by.is_empty() {
                         by
@@ -128,8 +128,11 @@ fn describe_violations(violations: &[LimitViolation]) -> String {
                         format!(" ({by})")
                     };
                     format!(
-                        "{} = {qd:.d$} deg not in [{lod:.d$}, {hid:.d$}] deg{by}",
-                        Q(j)
+                        "{} = {:.d$} not in [{:.d$}, {:.d$}]{by}",
+                        Q(j),
+                        Deg(q),
+                        Deg(lo),
+                        Deg(hi)
                     )
                 })
                 .collect();

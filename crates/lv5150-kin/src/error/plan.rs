@@ -3,6 +3,7 @@
 use nalgebra::Vector3;
 
 use super::{IkError, Q, rad_outside};
+use crate::format::Deg;
 use crate::ik::Branch;
 use crate::ik::CollidingPair;
 
@@ -86,8 +87,8 @@ pub enum PlanError {
     },
     /// A joint would move more than the allowed step between two samples.
     #[error(
-        "sample {index} (t = {time:.3} s, at {}): {q} jumps by {:.3} deg (limit {:.3} deg per sample)",
-        mm(position), step.to_degrees(), limit.to_degrees(), q = Q(*.joint)
+        "sample {index} (t = {time:.3} s, at {}): {q} jumps by {:.3} (limit {:.3} per sample)",
+        mm(position), Deg(*step), Deg(*limit), q = Q(*.joint)
     )]
     JointJump {
         /// Sample index.
@@ -122,8 +123,8 @@ pub enum PlanError {
     },
     /// A joint would move faster than its velocity limit.
     #[error(
-        "sample {index} (t = {time:.3} s, at {}): {q} at {velocity:.3} rad/s exceeds its limit {limit:.3} rad/s",
-        mm(position), q = Q(*.joint)
+        "sample {index} (t = {time:.3} s, at {}): {q} would turn at {:.1}/s, over its limit of {:.1}/s",
+        mm(position), Deg(*velocity), Deg(*limit), q = Q(*.joint)
     )]
     JointVelocity {
         /// Sample index.

@@ -132,16 +132,33 @@ pub enum CandidateStatus {
 
 impl CandidateStatus {
     /// A short name: `solution`, `not_a_solution`, `out_of_reach`, `outside_limits`,
-    /// `collision`.
+    /// `collision`, `not_converged` (one of [`CandidateStatus::NAMES`]).
     #[must_use]
     pub fn name(&self) -> &'static str {
+        Self::NAMES[self.code()]
+    }
+
+    /// The names of the statuses by code ([`CandidateStatus::code`]), as batch results give
+    /// them.
+    pub const NAMES: [&'static str; 6] = [
+        "solution",
+        "not_a_solution",
+        "out_of_reach",
+        "outside_limits",
+        "collision",
+        "not_converged",
+    ];
+
+    /// The status's code: its place in [`CandidateStatus::NAMES`].
+    #[must_use]
+    pub fn code(&self) -> usize {
         match self {
-            CandidateStatus::Solution => "solution",
-            CandidateStatus::NotASolution => "not_a_solution",
-            CandidateStatus::OutOfReach { .. } => "out_of_reach",
-            CandidateStatus::OutsideLimits { .. } => "outside_limits",
-            CandidateStatus::Collision { .. } => "collision",
-            CandidateStatus::NotConverged => "not_converged",
+            CandidateStatus::Solution => 0,
+            CandidateStatus::NotASolution => 1,
+            CandidateStatus::OutOfReach { .. } => 2,
+            CandidateStatus::OutsideLimits { .. } => 3,
+            CandidateStatus::Collision { .. } => 4,
+            CandidateStatus::NotConverged => 5,
         }
     }
 }
@@ -337,5 +354,78 @@ impl Candidates {
             position_error,
             rotation_error,
         }
+    }
+}
+
+// The branch labels as every front end prints them (the CLI, the viewer, Python).
+
+impl Shoulder {
+    /// `front` or `back`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Shoulder::Front => "front",
+            Shoulder::Back => "back",
+        }
+    }
+}
+
+impl Sign {
+    /// `negative` or `positive`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Sign::Negative => "negative",
+            Sign::Positive => "positive",
+        }
+    }
+
+    /// `-` or `+`, for a table's narrow column.
+    #[must_use]
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Sign::Negative => "-",
+            Sign::Positive => "+",
+        }
+    }
+}
+
+impl Elbow {
+    /// `up` or `down`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Elbow::Up => "up",
+            Elbow::Down => "down",
+        }
+    }
+}
+
+#[cfg(test)]
+mod names {
+    use super::{CandidateStatus, Elbow, Shoulder, Sign};
+
+    #[test]
+    fn each_status_has_its_code_s_name_and_branches_their_labels() {
+        let all = [
+            CandidateStatus::Solution,
+            CandidateStatus::NotASolution,
+            CandidateStatus::OutOfReach { distance: 0.1 },
+            CandidateStatus::NotConverged,
+        ];
+        for status in all {
+            assert_eq!(CandidateStatus::NAMES[status.code()], status.name());
+        }
+        assert_eq!(CandidateStatus::NotConverged.name(), "not_converged");
+        assert_eq!(CandidateStatus::OutOfReach { distance: 0.1 }.code(), 2);
+        assert_eq!(
+            [
+                Shoulder::Back.name(),
+                Sign::Positive.name(),
+                Sign::Negative.symbol()
+            ],
+            ["back", "positive", "-"]
+        );
+        assert_eq!(Elbow::Down.name(), "down");
     }
 }

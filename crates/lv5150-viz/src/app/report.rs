@@ -14,22 +14,15 @@ fn joints_deg(q: &Joints) -> [f64; 5] {
     std::array::from_fn(|k| degrees(q[k]))
 }
 
-/// Short labels of a branch: shoulder `front`/`back`, wrist sign `+`/`−`, elbow `up`/`down`.
+/// Short labels of a branch, the core's names: shoulder `front`/`back`, wrist sign `+`/`-`,
+/// elbow `up`/`down`.
 #[must_use]
 pub fn branch_labels(branch: &Branch) -> (&'static str, &'static str, &'static str) {
-    let shoulder = match branch.shoulder {
-        lv5150_kin::Shoulder::Front => "front",
-        lv5150_kin::Shoulder::Back => "back",
-    };
-    let wrist = match branch.wrist {
-        lv5150_kin::Sign::Positive => "+",
-        lv5150_kin::Sign::Negative => "-",
-    };
-    let elbow = match branch.elbow() {
-        lv5150_kin::Elbow::Up => "up",
-        lv5150_kin::Elbow::Down => "down",
-    };
-    (shoulder, wrist, elbow)
+    (
+        branch.shoulder.name(),
+        branch.wrist.symbol(),
+        branch.elbow().name(),
+    )
 }
 
 /// The FK report.
@@ -188,9 +181,7 @@ impl IkReport {
             candidates: all.candidates.iter().map(CandidateReport::new).collect(),
             chosen: best.map(|b| b.index),
             chosen_q_deg: best.map(|b| joints_deg(&b.q)),
-            failure: best
-                .is_none()
-                .then(|| super::wording::ik_error(&all.failure())),
+            failure: best.is_none().then(|| all.failure().to_string()),
         }
     }
 

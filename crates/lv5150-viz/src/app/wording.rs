@@ -1,8 +1,6 @@
-//! Messages and numbers as a person reads them in the viewer and the CLI: joints numbered
-//! `q1`…`q5` as the tables number them (the core's errors count joints from 0), degrees
-//! instead of radians, no "-0.00", no "1 samples".
-
-use lv5150_kin::{IkError, PlanError};
+//! Numbers as a person reads them in the viewer and the CLI: joints numbered `q1`…`q5` as
+//! the tables number them, no "-0.00", no "1 samples", degrees as typed. Messages are the
+//! core's own (`Display` of its errors, with `lv5150_kin::format`), not re-worded here.
 
 /// The joint `index` (0 to 4) as the tables name it: `q1`…`q5`.
 #[must_use]
@@ -43,102 +41,6 @@ pub fn count(count: usize, singular: &str, plural: &str) -> String {
     }
 }
 
-/// A planning error with the joints named `q1`…`q5` and angles in degrees.
-#[must_use]
-pub fn plan_error(error: &PlanError) -> String {
-    match error {
-        PlanError::EffortExceeded {
-            time,
-            joint,
-            name,
-            torque,
-            limit,
-            ..
-        } => format!(
-            "at t = {time:.2} s {} ({name}) needs {} N·m, more than its effort limit of {} N·m",
-            joint_label(*joint),
-            fixed(*torque, 2),
-            fixed(*limit, 2)
-        ),
-        PlanError::OutsideLimits {
-            which,
-            joint,
-            value,
-            lower,
-            upper,
-        } => format!(
-            "the {which} configuration has {} = {}° outside [{}°, {}°]",
-            joint_label(*joint),
-            fixed(value.to_degrees(), 2),
-            fixed(lower.to_degrees(), 2),
-            fixed(upper.to_degrees(), 2)
-        ),
-        PlanError::JointJump {
-            time,
-            joint,
-            step,
-            limit,
-            ..
-        } => format!(
-            "at t = {time:.2} s {} jumps by {}° (at most {}° per sample)",
-            joint_label(*joint),
-            fixed(step.to_degrees(), 2),
-            fixed(limit.to_degrees(), 2)
-        ),
-        PlanError::JointVelocity {
-            time,
-            joint,
-            velocity,
-            limit,
-            ..
-        } => format!(
-            "at t = {time:.2} s {} would turn at {}°/s, over its limit of {}°/s",
-            joint_label(*joint),
-            fixed(velocity.to_degrees(), 1),
-            fixed(limit.to_degrees(), 1)
-        ),
-        other => other.to_string(),
-    }
-}
-
-/// An IK error with the joints named `q1`…`q5`.
-#[must_use]
-pub fn ik_error(error: &IkError) -> String {
-    match error {
-        IkError::OutsideLimits { violations } => {
-            let each: Vec<String> = violations
-                .iter()
-                .map(|v| {
-                    let joints: Vec<String> = v
-                        .joints
-                        .iter()
-                        .map(|j| {
-                            format!(
-                                "{} = {}° not in [{}°, {}°]",
-                                joint_label(j),
-                                fixed(v.q[j].to_degrees(), 2),
-                                fixed(v.lower[j].to_degrees(), 2),
-                                fixed(v.upper[j].to_degrees(), 2)
-                            )
-                        })
-                        .collect();
-                    format!("candidate {}: {}", v.candidate, joints.join(", "))
-                })
-                .collect();
-            format!(
-                "{} outside the joint limits: {}",
-                count(violations.len(), "exact solution", "exact solutions, all"),
-                each.join("; ")
-            )
-        }
-        IkError::InvalidCurrent { joint, value, .. } => format!(
-            "invalid current configuration: {} is {value} rad",
-            joint_label(*joint)
-        ),
-        other => other.to_string(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -167,20 +69,5 @@ mod tests {
         assert_eq!(count(1, "sample", "samples"), "1 sample");
         assert_eq!(count(0, "sample", "samples"), "0 samples");
         assert_eq!(count(61, "sample", "samples"), "61 samples");
-    }
-
-    #[test]
-    fn plan_errors_number_joints_as_the_table() {
-        let e = PlanError::OutsideLimits {
-            which: "goal",
-            joint: 2,
-            value: 3.0,
-            lower: -1.0,
-            upper: 1.0,
-        };
-        let text = plan_error(&e);
-        assert!(text.contains("q3"), "{text}");
-        assert!(!text.contains("joint 2"), "{text}");
-        assert!(text.contains("171.89°"), "{text}");
     }
 }

@@ -215,11 +215,8 @@ fn the_zero_pose_on_two_limits_solves_a_hair_off() {
     t.translation.vector -= Vector3::x() * 1e-7;
     let e = arm.ik(&t, &zero).unwrap_err().to_string();
     assert!(e.contains("rad beyond the lower limit"), "{e}");
-    // Not "-0.00 deg not in [0.00, …]": the digits that show it.
-    assert!(
-        e.contains("q3 = -0.08 deg not in [0.00, 171.89] deg"),
-        "{e}"
-    );
+    // Not "-0.00° not in [0.00°, …]": the digits that show it.
+    assert!(e.contains("q3 = -0.08° not in [0.00°, 171.89°]"), "{e}");
     // Outward it is out of reach.
     let mut t = home;
     t.translation.vector += Vector3::x() * 1e-7;
@@ -246,7 +243,9 @@ fn a_limit_message_prints_the_digits_that_show_why() {
     }
     .to_string();
     assert!(
-        e.contains("q3 = 171.894 deg not in [-171.887, 171.887] deg (1.20000e-4 rad beyond the upper limit)"),
+        e.contains(
+            "q3 = 171.894° not in [-171.887°, 171.887°] (1.20000e-4 rad beyond the upper limit)"
+        ),
         "{e}"
     );
 }

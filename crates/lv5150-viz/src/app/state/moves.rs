@@ -5,7 +5,6 @@ use lv5150_kin::{Arm, CandidateStatus, CartesianOptions, Joints, Profile, joints
 use nalgebra::Point3;
 
 use super::{AppState, Mode};
-use crate::app::wording;
 
 /// How a move goes from the current configuration to the chosen one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -48,12 +47,12 @@ impl Animation {
         let planned = match kind {
             MoveKind::Joint => planner
                 .plan_joint(from, to, Profile::Trapezoidal, 60.0)
-                .map_err(|e| wording::plan_error(&e)),
+                .map_err(|e| e.to_string()),
             MoveKind::Line => {
                 let goal = arm.fk(to);
                 planner
                     .plan_line(from, &goal, &CartesianOptions::default())
-                    .map_err(|e| wording::plan_error(&e))
+                    .map_err(|e| e.to_string())
             }
         };
         let (samples, tau) = match (planned, kind) {

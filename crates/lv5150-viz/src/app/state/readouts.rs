@@ -43,13 +43,13 @@ impl AppState {
                     && let Some((k, t, torque, limit)) =
                         torques::first_over_limit(&plan.samples, &plan.tau, &d.effort_limits())
                 {
-                    out.push(format!(
-                        "The move exceeds an effort limit: at t = {t:.2} s {} needs {} N·m, \
-                         its limit is {} N·m",
-                        wording::joint_label(k),
-                        wording::fixed(torque, 2),
-                        wording::fixed(limit, 2)
-                    ));
+                    let violation = lv5150_kin::dynamics::EffortViolation {
+                        joint: k,
+                        t,
+                        torque,
+                        limit,
+                    };
+                    out.push(format!("The move exceeds an effort limit: {violation}"));
                 }
                 if ik.projected_rad > 1e-9 {
                     out.push(format!(

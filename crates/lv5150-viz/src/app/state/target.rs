@@ -5,7 +5,6 @@ use lv5150_kin::{CandidateStatus, Candidates, IkError, Joints, Xyzpr, joints_fro
 use nalgebra::{Isometry3, Vector3};
 
 use super::{AppState, Mode};
-use crate::app::wording;
 
 /// A target as a person enters it: millimetres and degrees, 5-DOF task space.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -95,7 +94,7 @@ impl AppState {
         let best = candidates.best();
         let failure = match best {
             Some(_) => None,
-            None => Some(wording::ik_error(&candidates.failure())),
+            None => Some(candidates.failure().to_string()),
         };
         Ok(IkView {
             pose,
