@@ -28,6 +28,8 @@ pub(crate) struct UrdfInfo {
     pub(crate) tool_link: String,
     /// Driven joints below the arm's fifth joint, left out of the chain (jaw, fingers).
     pub(crate) gripper_joints: Vec<String>,
+    /// Other links the default tool-link rule could have picked as well.
+    pub(crate) tool_link_alternatives: Vec<String>,
     /// Visual or collision meshes left out because they could not be found.
     pub(crate) missing_meshes: Vec<MissingMesh>,
     /// What the file says that loads but is doubtful (links whose inertias are not rigid
@@ -35,8 +37,8 @@ pub(crate) struct UrdfInfo {
     pub(crate) warnings: Vec<Warning>,
 }
 
-/// The pickled form of [`UrdfInfo`] but its warnings (pickled apart, so that older
-/// pickles, without them, still load).
+/// The pickled form of [`UrdfInfo`] but its warnings and tool-link alternatives (pickled
+/// apart, so that older pickles, without them, still load).
 pub(crate) type UrdfState = (String, String, Vec<String>, Vec<MissingMesh>);
 
 /// A core warning as its tuple.
@@ -65,6 +67,7 @@ impl UrdfInfo {
                 .iter()
                 .filter_map(|&j| model.joints.get(j).map(|j| j.name.clone()))
                 .collect(),
+            tool_link_alternatives: model.tool_link_alternatives.clone(),
             missing_meshes: model
                 .missing_meshes
                 .iter()
@@ -83,12 +86,18 @@ impl UrdfInfo {
         )
     }
 
-    pub(crate) fn from_state(state: UrdfState, warnings: Vec<Warning>) -> Self {
+    /// From the pickled state and what is pickled apart (absent from older pickles).
+    pub(crate) fn from_state(
+        state: UrdfState,
+        warnings: Vec<Warning>,
+        tool_link_alternatives: Vec<String>,
+    ) -> Self {
         let (base_link, tool_link, gripper_joints, missing_meshes) = state;
         UrdfInfo {
             base_link,
             tool_link,
             gripper_joints,
+            tool_link_alternatives,
             missing_meshes,
             warnings,
         }

@@ -151,3 +151,24 @@ def test_loader_errors_are_model_errors(tmp_path: Path) -> None:
         lv5150.Arm.from_urdf_string(xml, base_dir=tmp_path, collision=True)
     with pytest.raises(lv5150.ModelError, match="revolute joints"):
         lv5150.Arm.from_urdf(SO101, tool_link="upper_arm_link")
+
+
+def _two_tips_urdf() -> str:
+    """The corpus's minimal arm with a second tool-named link beside `tool`: a tie."""
+    text = (Path(__file__).parents[3] / "tests/urdf_corpus/valid_minimal.urdf").read_text()
+    extra = (
+        '<link name="tool_b"/>'
+        '<joint name="tool_b_joint" type="fixed"><parent link="l5"/><child link="tool_b"/>'
+        '<origin xyz="0 0 -0.08"/></joint>'
+    )
+    return text.replace("</robot>", extra + "</robot>")
+
+
+def test_tool_link_alternatives_name_the_tied_links() -> None:
+    arm = lv5150.Arm.from_urdf_string(_two_tips_urdf())
+    assert arm.tool_link == "tool" and arm.tool_link_alternatives == ["tool_b"]
+    # Kept through a pickle; named, the choice is clear.
+    assert pickle.loads(pickle.dumps(arm)).tool_link_alternatives == ["tool_b"]
+    chosen = lv5150.Arm.from_urdf_string(_two_tips_urdf(), tool_link="tool_b")
+    assert chosen.tool_link == "tool_b" and chosen.tool_link_alternatives == []
+    assert lv5150.Arm.lab_volt_5150().tool_link_alternatives == []

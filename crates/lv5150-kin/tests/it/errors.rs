@@ -134,7 +134,7 @@ fn all_solutions_outside_limits_names_the_joints() {
     };
     assert!(!violations.is_empty());
     assert!(violations.iter().all(|v| !v.joints.is_empty()));
-    assert!(e.to_string().contains("q1 = 90.00 deg"), "{e}");
+    assert!(e.to_string().contains("q1 = 90.00°"), "{e}");
 }
 
 #[test]

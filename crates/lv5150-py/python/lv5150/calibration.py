@@ -418,6 +418,7 @@ class Calibration:
             ValueError: ``arm``'s joints are not this calibration's; lv5150.ModelError: the
                 arm's home leaves the calibrated ranges.
 
+        >>> # SO101_URDF: so101_new_calib.urdf from github.com/TheRobotStudio/SO-ARM100
         >>> arm = lv5150.Arm.from_urdf(SO101_URDF)
         >>> m = MotorCalibration(1, 0, 0, 0, 4095)
         >>> c = Calibration({n: m for n in arm.joint_names}, arm)

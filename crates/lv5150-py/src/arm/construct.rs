@@ -182,7 +182,7 @@ impl PyArm {
     /// construct that is not supported, with its file and line) and `ValueError` for a
     /// negative or NaN `tolerance`.
     ///
-    /// >>> arm = lv5150.Arm.from_urdf(SO101_URDF)
+    /// >>> arm = lv5150.Arm.from_urdf(SO101_URDF)  # the file names: see `help(lv5150.Arm)`
     /// >>> arm.base_link, arm.tool_link, arm.gripper_joints
     /// ('base_link', 'gripper_frame_link', ['gripper'])
     /// >>> lv5150.Arm.from_urdf(WX250_XACRO, args={"robot_name": "wx"}).tool_link
@@ -350,12 +350,29 @@ impl PyArm {
             .urdf
             .as_ref()
             .map_or_else(Vec::new, |u| u.warnings.clone());
-        Ok((restore, (json, limits, collision, urdf, dynamics, warnings)))
+        let alternatives = slf
+            .get()
+            .urdf
+            .as_ref()
+            .map_or_else(Vec::new, |u| u.tool_link_alternatives.clone());
+        Ok((
+            restore,
+            (
+                json,
+                limits,
+                collision,
+                urdf,
+                dynamics,
+                warnings,
+                alternatives,
+            ),
+        ))
     }
 
-    /// The inverse of `__reduce__` (`warnings` absent from older pickles).
+    /// The inverse of `__reduce__` (`warnings` and `alternatives` absent from older pickles).
     #[classmethod]
-    #[pyo3(signature = (json, limits, collision = None, urdf = None, dynamics = None, warnings = None))]
+    #[pyo3(signature = (json, limits, collision = None, urdf = None, dynamics = None, warnings = None, alternatives = None))]
+    #[allow(clippy::too_many_arguments, reason = "one argument a pickled field")]
     fn _from_state(
         _cls: &Bound<'_, PyType>,
         json: &str,
@@ -364,8 +381,15 @@ impl PyArm {
         urdf: Option<UrdfState>,
         dynamics: Option<&str>,
         warnings: Option<Vec<Warning>>,
+        alternatives: Option<Vec<String>>,
     ) -> PyResult<Self> {
-        let urdf = urdf.map(|u| UrdfInfo::from_state(u, warnings.unwrap_or_default()));
+        let urdf = urdf.map(|u| {
+            UrdfInfo::from_state(
+                u,
+                warnings.unwrap_or_default(),
+                alternatives.unwrap_or_default(),
+            )
+        });
         let mut spec: ArmSpec = serde_json::from_str(json).map_err(|e| state_error(&e))?;
         if limits.len() != 5 {
             return Err(value_error(format!(

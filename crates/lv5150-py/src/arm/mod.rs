@@ -38,9 +38,15 @@ use crate::urdf::{MissingMesh, UrdfInfo, UrdfState, Warning};
 /// pickles and deep-copies.
 ///
 /// Make one with `Arm.lab_volt_5150()`, `Arm.from_dh(...)`, `Arm.from_urdf(path)` or
-/// `Arm.from_urdf_string(xml)`. The examples below run as the package's doctests, where
-/// `np` is numpy, `LAB_VOLT_URDF` the repository's assets/lv5150/lv5150.urdf and `SO101_URDF`
-/// the SO-101's URDF (LeRobot's arm).
+/// `Arm.from_urdf_string(xml)`. In the examples below, `np` is numpy and the file names are
+/// robots' URDFs a user downloads from their makers: `SO101_URDF` is the SO-101's
+/// `Simulation/SO101/so101_new_calib.urdf` from TheRobotStudio's SO-ARM100 repository
+/// (<https://github.com/TheRobotStudio/SO-ARM100>), `WX250_XACRO` the WidowX-250's
+/// `interbotix_xsarm_descriptions/urdf/wx250.urdf.xacro` from Interbotix's
+/// interbotix_ros_manipulators (<https://github.com/Interbotix/interbotix_ros_manipulators>),
+/// and `LAB_VOLT_URDF` the Lab-Volt 5150's own URDF, `assets/lv5150/lv5150.urdf` in the
+/// lv5150 sources (`Arm.lab_volt_5150()` is the same arm, built in). The examples run as
+/// the package's doctests.
 ///
 /// >>> arm = lv5150.Arm.lab_volt_5150()
 /// >>> q = np.radians([45.0, 19.12, -81.12, 62.01, 0.0])  # the paper's Table 2, case 3
@@ -59,7 +65,7 @@ pub(crate) struct PyArm {
 /// `ik_nearest`'s `(q, reached, angle)`.
 type NearestResult<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray2<f64>>, f64);
 /// `__reduce__`'s `(restore, (spec_json, limits, collision_json, urdf, dynamics_json,
-/// warnings))`.
+/// warnings, tool_link_alternatives))`.
 type Reduced<'py> = (
     Bound<'py, PyAny>,
     (
@@ -69,6 +75,7 @@ type Reduced<'py> = (
         Option<UrdfState>,
         Option<String>,
         Vec<Warning>,
+        Vec<String>,
     ),
 );
 
@@ -245,6 +252,19 @@ impl PyArm {
         self.urdf
             .as_ref()
             .map_or_else(Vec::new, |u| u.gripper_joints.clone())
+    }
+
+    /// Other links the default tool-link rule could have picked as well as `tool_link`: list of
+    /// str, empty when the choice was clear, the tool link was named, or the arm is not from a
+    /// URDF. Name one with `tool_link=` to choose it (a viewer offers them).
+    ///
+    /// >>> lv5150.Arm.from_urdf(LAB_VOLT_URDF).tool_link_alternatives
+    /// []
+    #[getter]
+    fn tool_link_alternatives(&self) -> Vec<String> {
+        self.urdf
+            .as_ref()
+            .map_or_else(Vec::new, |u| u.tool_link_alternatives.clone())
     }
 
     /// For a URDF arm, `(position_m, rotation_rad)`: the largest FK difference between the family

@@ -26,7 +26,9 @@ impl PyArm {
     ///         False plans it and says where in a RuntimeWarning.
     ///
     /// Returns:
-    ///     dict of arrays: "t" (N,) s, "q" (N, 5) rad, "qd" (N, 5) rad/s, "qdd" (N, 5) rad/s^2.
+    ///     dict of arrays: "t" (N,) s, "q" (N, 5) rad, "qd" (N, 5) rad/s, "qdd" (N, 5) rad/s^2,
+    ///     and "tau" (N, 5) N·m, the joint torques at every sample by inverse dynamics, when
+    ///     the arm has masses (the built-in arm, a URDF with `<inertial>` elements).
     ///
     /// Raises:
     ///     lv5150.PlanError: a goal outside the limits, a bad rate, a torque over an effort
@@ -35,8 +37,8 @@ impl PyArm {
     ///
     /// >>> arm = lv5150.Arm.lab_volt_5150()
     /// >>> plan = arm.plan_joint(arm.home, arm.home + 0.2)
-    /// >>> np.allclose(plan["q"][-1], arm.home + 0.2), plan["q"].shape[1]
-    /// (True, 5)
+    /// >>> np.allclose(plan["q"][-1], arm.home + 0.2), plan["q"].shape[1], plan["tau"].shape[1]
+    /// (True, 5, 5)
     #[pyo3(signature = (start, goal, profile = "trapezoidal", rate_hz = 100.0, check_effort = true))]
     fn plan_joint<'py>(
         &self,
@@ -121,7 +123,8 @@ impl PyArm {
     /// voxel, the fraction of `pitches` approach angles p_k = -pi + (k + 1/2)*2*pi/pitches
     /// (roll 0) at which `ik_xyzpr` of the voxel centre (origin + (i + 1/2)*resolution)
     /// succeeds from home, within the limits, and without collision when asked. Runs without
-    /// the GIL on all cores; see docs/reachability.md.
+    /// the GIL on all cores. Ctrl-C stops it (`KeyboardInterrupt`); `lv5150 view --reach
+    /// MAP.npz` shows a map saved with `save_npz`.
     ///
     /// Args:
     ///     resolution: voxel edge (m); pitches: approach angles a voxel; check_collisions:
