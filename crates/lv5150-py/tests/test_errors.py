@@ -203,8 +203,9 @@ def test_bad_pickle_state() -> None:
     with pytest.raises(ValueError, match="not a pickled lv5150.Arm"):
         lv5150.Arm._from_state("{", [(0.0, 1.0)] * 5)  # type: ignore[attr-defined]
     arm = lv5150.Arm.lab_volt_5150()
-    restore, (state, limits, collision, urdf, dynamics, warnings) = arm.__reduce__()
+    restore, (state, limits, collision, urdf, dynamics, warnings, alternatives) = arm.__reduce__()
     assert collision is None and urdf is None and dynamics is not None and warnings == []
+    assert alternatives == []
     with pytest.raises(ValueError, match="not a pickled lv5150.Arm"):
         restore(state, limits, None, None, '{"chain": 1}')
     with pytest.raises(ValueError, match="5 limit pairs|expected 5"):
