@@ -1,4 +1,10 @@
-//! The `lv5150` command line.
+//! The `lv5150` command line: the commands and their arguments, `render`, `fk` and `ik` here,
+//! the others in their parts.
+//!
+//! - [`ik_csv`]: `ik --in --out`, a CSV of targets solved row by row.
+//! - [`reach`]: `lv5150 reach`, a reachability map written to a file.
+//! - [`torque`]: `lv5150 torque`, the torques that hold a pose.
+//! - [`track`]: `lv5150 track`, a stream of targets through the tracker.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -6,13 +12,19 @@ use std::path::{Path, PathBuf};
 use clap::{Args, Parser, Subcommand};
 use lv5150_kin::{Arm, Joints, Xyzpr, joints_from_deg};
 
-use super::report::{FkReport, IkReport};
-pub use super::robot_args::RobotArgs;
-use super::state::{AppState, Mode, TargetInput};
-pub use super::window::ViewArgs;
-use super::{AppError, batch, parse_list, parse_size, parse_view};
+use crate::app::AppError;
+pub use crate::app::args::RobotArgs;
+use crate::app::args::{parse_list, parse_size, parse_view};
+use crate::app::report::{FkReport, IkReport};
+use crate::app::state::{AppState, Mode, TargetInput};
+pub use crate::app::window::ViewArgs;
 use crate::context::RenderContext;
 use crate::renderer::Renderer;
+
+pub mod ik_csv;
+pub mod reach;
+pub mod torque;
+pub mod track;
 
 /// Kinematics of the Lab-Volt 5150: a 3D viewer, offscreen renders, FK and IK.
 #[derive(Debug, Parser)]
@@ -46,12 +58,12 @@ pub enum Command {
     /// Inverse kinematics: the eight candidates and the choice, or a CSV file of targets.
     Ik(IkArgs),
     /// The joint torques that hold a pose against gravity, against the effort limits.
-    Torque(super::torque::TorqueArgs),
+    Torque(torque::TorqueArgs),
     /// Reachability map: where the gripper gets to, and at how many approach angles.
-    Reach(super::reach::ReachArgs),
+    Reach(reach::ReachArgs),
     /// Teleoperation: a stream of targets (CSV, one a tick) through the tracker, one joint
     /// command a row within the joint speeds, never jumping.
-    Track(super::track::TrackArgs),
+    Track(track::TrackArgs),
 }
 
 /// `lv5150 render`.
@@ -79,12 +91,14 @@ pub struct RenderArgs {
     /// Camera: front, side, top or iso.
     #[arg(long, default_value = "iso")]
     pub view: String,
-    /// Gripper opening (mm) of the built-in arm's primitive fingers.
-    #[arg(long, default_value_t = 20.0, allow_hyphen_values = true)]
-    pub gripper_mm: f64,
-    /// Opening of a URDF arm's gripper joints, 0 (closed) to 1 (open).
-    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
-    pub gripper_open: f64,
+    /// Gripper opening (mm) of the built-in arm's primitive fingers (default 20; a warning
+    /// with --urdf or --mjcf, whose gripper opens with --gripper-open).
+    #[arg(long, value_name = "MM", allow_hyphen_values = true)]
+    pub gripper_mm: Option<f64>,
+    /// Opening of a URDF arm's gripper joints, 0 (closed) to 1 (open) (default 0.5; a
+    /// warning for the built-in arm, whose fingers open with --gripper-mm).
+    #[arg(long, value_name = "0..1", allow_hyphen_values = true)]
+    pub gripper_open: Option<f64>,
     /// Draws the reachable-workspace outline for the tool's pitch.
     #[arg(long)]
     pub workspace: bool,
@@ -148,13 +162,17 @@ pub struct IkArgs {
 /// Any [`AppError`]; the caller prints it and exits non-zero.
 pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
     match cli.command {
-        None => super::window::run_viewer(&ViewArgs::default(), &mut std::io::stderr()),
-        Some(Command::View(args)) => super::window::run_viewer(&args, &mut std::io::stderr()),
+        None => crate::app::window::run_viewer(&ViewArgs::default(), &mut std::io::stderr()),
+        Some(Command::View(args)) => crate::app::window::run_viewer(&args, &mut std::io::stderr()),
         Some(Command::Render(args)) => {
-            super::output::check_png_name(&args.out)?;
-            let image = render_image(&args)?;
-            super::output::write_png(&image, &args.out, out)?;
-            if super::output::is_stdio(&args.out) {
+            crate::app::output::check_png_name(&args.out)?;
+            let state = render_state(&args)?;
+            for warning in render_warnings(&args, &state) {
+                eprintln!("warning: {warning}");
+            }
+            let image = render_image_of(&args, &state)?;
+            crate::app::output::write_png(&image, &args.out, out)?;
+            if crate::app::output::is_stdio(&args.out) {
                 return Ok(());
             }
             writeln_out(
@@ -169,6 +187,7 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
         }
         Some(Command::Fk(args)) => {
             let q = joints_from_deg(parse_list::<5>("--joints-deg", &args.joints_deg)?);
+            args.robot.warn_unused_collision("fk");
             let arm = args.robot.arm()?;
             let report = FkReport::new(&arm, &q);
             for warning in limit_warnings(&arm, &q) {
@@ -181,16 +200,16 @@ pub fn run(cli: Cli, out: &mut dyn Write) -> Result<(), AppError> {
             }
         }
         Some(Command::Ik(args)) => run_ik(&args, out),
-        Some(Command::Torque(args)) => super::torque::run(&args, out),
-        Some(Command::Reach(args)) => super::reach::run_reach(&args, out),
-        Some(Command::Track(args)) => super::track::run_track(&args, out),
+        Some(Command::Torque(args)) => torque::run(&args, out),
+        Some(Command::Reach(args)) => reach::run_reach(&args, out),
+        Some(Command::Track(args)) => track::run_track(&args, out),
     }
 }
 
 /// A sentence for each joint of `q` outside `arm`'s limits, joints named `q1`…`q5`.
 #[must_use]
 pub fn limit_warnings(arm: &Arm, q: &Joints) -> Vec<String> {
-    use super::wording::{fixed, joint_label};
+    use crate::app::wording::{fixed, joint_label};
     arm.joints()
         .iter()
         .enumerate()
@@ -228,10 +247,11 @@ fn current_joints(arm: &Arm, text: Option<&String>) -> Result<Joints, AppError> 
 }
 
 fn run_ik(args: &IkArgs, out: &mut dyn Write) -> Result<(), AppError> {
+    args.robot.warn_unused_collision("ik");
     let arm = args.robot.arm()?;
     let current = current_joints(&arm, args.current_deg.as_ref())?;
     if let (Some(input), Some(output)) = (&args.input, &args.output) {
-        return batch::run(&arm, input, output, &current, out);
+        return ik_csv::run(&arm, input, output, &current, out);
     }
     let Some(xyz_text) = &args.xyz_mm else {
         return Err(AppError::InvalidArgument {
@@ -263,8 +283,10 @@ pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
     let view = parse_view(&args.view)?;
     let (width, height) = parse_size(&args.size)?;
     let mut state = args.robot.state()?;
-    state.gripper_mm = super::parse_gripper_mm(args.gripper_mm)?;
-    state.gripper_fraction = super::parse_gripper_open(args.gripper_open)?;
+    state.gripper_mm =
+        crate::app::args::parse_gripper_mm(args.gripper_mm.unwrap_or(DEFAULT_GRIPPER_MM))?;
+    state.gripper_fraction =
+        crate::app::args::parse_gripper_open(args.gripper_open.unwrap_or(DEFAULT_GRIPPER_OPEN))?;
     state.options.workspace = args.workspace;
     state.camera.set_view(view);
     if let Some(target) = &args.target {
@@ -289,7 +311,7 @@ pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
         };
         state.joints_deg = lv5150_kin::joints_to_deg(&q);
         state.solve();
-        state.options.candidates = super::arm_scene::ShownCandidates::All;
+        state.options.candidates = crate::app::arm_scene::ShownCandidates::All;
     } else if let Some(joints) = &args.joints_deg {
         state.joints_deg = parse_list::<5>("--joints-deg", joints)?;
     }
@@ -300,13 +322,74 @@ pub fn render_state(args: &RenderArgs) -> Result<AppState, AppError> {
     Ok(state)
 }
 
+/// A private runtime folder for an offscreen render when `XDG_RUNTIME_DIR` is not set or not
+/// absolute (Mesa's window-system layer prints `error: XDG_RUNTIME_DIR is invalid or not set`
+/// on every adapter it opens, though a render needs no window): `<temp>/lv5150-runtime-<uid>`,
+/// made with mode 0700, or `None` when the variable is fine or no folder can be made. The
+/// caller sets the variable to it before any thread starts.
+#[must_use]
+pub fn offscreen_runtime_dir(current: Option<&std::ffi::OsStr>) -> Option<PathBuf> {
+    use std::os::unix::fs::{DirBuilderExt as _, MetadataExt as _, PermissionsExt as _};
+    if current.is_some_and(|dir| Path::new(dir).is_absolute()) {
+        return None;
+    }
+    let uid = std::fs::metadata("/proc/self").ok()?.uid();
+    let dir = std::env::temp_dir().join(format!("lv5150-runtime-{uid}"));
+    let _ = std::fs::DirBuilder::new().mode(0o700).create(&dir);
+    // Only a folder of ours that no one else may enter.
+    let meta = std::fs::symlink_metadata(&dir).ok()?;
+    (meta.is_dir() && meta.uid() == uid && meta.permissions().mode().trailing_zeros() >= 6)
+        .then_some(dir)
+}
+
+/// The built-in arm's finger opening when `render` is given none (mm).
+pub const DEFAULT_GRIPPER_MM: f64 = 20.0;
+
+/// A URDF arm's gripper opening when `render` is given none (0 closed, 1 open).
+pub const DEFAULT_GRIPPER_OPEN: f64 = 0.5;
+
+/// What `render` warns about: joints given outside their limits (drawn anyway, as `fk`
+/// computes them), a gripper option for the other kind of arm (it does nothing).
+#[must_use]
+pub fn render_warnings(args: &RenderArgs, state: &AppState) -> Vec<String> {
+    let mut warnings = Vec::new();
+    if args.target.is_none() {
+        let q = joints_from_deg(state.joints_deg);
+        warnings.extend(
+            limit_warnings(&state.arm, &q)
+                .into_iter()
+                .map(|w| w.replace("the pose is computed anyway", "the pose is drawn anyway")),
+        );
+    }
+    let from_file = args.robot.urdf.is_some() || args.robot.mjcf.is_some();
+    if from_file && args.gripper_mm.is_some() {
+        warnings.push(
+            "--gripper-mm opens the built-in arm's fingers and does nothing here: a file's \
+             gripper opens with --gripper-open 0..1"
+                .into(),
+        );
+    }
+    if !from_file && args.gripper_open.is_some() {
+        warnings.push(
+            "--gripper-open opens a URDF arm's gripper joints and does nothing here: the \
+             built-in arm's fingers open with --gripper-mm"
+                .into(),
+        );
+    }
+    warnings
+}
+
 /// Renders the image of `lv5150 render` (needs a GPU or lavapipe, no window).
 ///
 /// # Errors
 /// Parsing errors, [`AppError::Viz`] without an adapter or for a bad size.
 pub fn render_image(args: &RenderArgs) -> Result<image::RgbaImage, AppError> {
+    render_image_of(args, &render_state(args)?)
+}
+
+/// Renders `state` as `lv5150 render` does, at `args`' size.
+fn render_image_of(args: &RenderArgs, state: &AppState) -> Result<image::RgbaImage, AppError> {
     let (width, height) = parse_size(&args.size)?;
-    let state = render_state(args)?;
     let context = RenderContext::headless()?;
     let mut renderer = Renderer::new(&context);
     Ok(renderer.render_to_image(&state.scene(), &state.camera, width, height)?)
@@ -315,7 +398,7 @@ pub fn render_image(args: &RenderArgs) -> Result<image::RgbaImage, AppError> {
 /// Writes a PNG whole or not at all (`-`: standard output).
 ///
 /// # Errors
-/// See [`super::output::write_png`].
+/// See [`crate::app::output::write_png`].
 pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<(), AppError> {
-    super::output::write_png(image, path, &mut std::io::stdout())
+    crate::app::output::write_png(image, path, &mut std::io::stdout())
 }

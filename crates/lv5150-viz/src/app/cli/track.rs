@@ -20,11 +20,11 @@ use lv5150_kin::{
 };
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
-use super::AppError;
-use super::batch::bounded::RecordTooLong;
-use super::batch::csv_reader;
-use super::output::{Output, is_stdio, same_file};
-use super::robot_args::RobotArgs;
+use super::ik_csv::bounded::RecordTooLong;
+use super::ik_csv::csv_reader;
+use crate::app::AppError;
+use crate::app::args::RobotArgs;
+use crate::app::output::{Output, is_stdio, same_file};
 
 /// The columns added after the input's.
 pub const TRACK_COLUMNS: [&str; 11] = [
@@ -322,20 +322,23 @@ fn count(summary: &mut TrackSummary, step: &TrackStep) {
 /// # Errors
 /// Any [`AppError`] of the arguments, the arm, the files.
 pub fn run_track(args: &TrackArgs, out: &mut dyn Write) -> Result<(), AppError> {
+    args.robot.warn_unused_collision("track");
     let arm = args.robot.arm()?;
     let period = match args.rate_hz {
         Some(hz) if hz.is_finite() && hz > 0.0 => 1.0 / hz,
         Some(hz) => {
             return Err(AppError::InvalidArgument {
                 what: "--rate-hz",
-                value: hz.to_string(),
+                value: lv5150_kin::format::Sig(hz).to_string(),
                 reason: "must be a finite number of ticks per second above 0".into(),
             });
         }
         None => 1.0 / 60.0,
     };
     let start = match &args.start_deg {
-        Some(t) => lv5150_kin::joints_from_deg(super::parse_list::<5>("--start-deg", t)?),
+        Some(t) => {
+            lv5150_kin::joints_from_deg(crate::app::args::parse_list::<5>("--start-deg", t)?)
+        }
         None => arm.home(),
     };
     let mut options = TrackerOptions::for_arm(&arm);

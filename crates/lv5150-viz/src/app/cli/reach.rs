@@ -4,7 +4,7 @@
 //! The `.npz` holds `fractions` (float32, nx × ny × nz), `origin` (float64, 3, m),
 //! `resolution` (float64, m), `pitches` (int64) and `robot` (the arm's name), as Python's
 //! `ReachabilityMap.save_npz` writes it: a ZIP of `.npy` files, stored without compression,
-//! streamed by [`super::reach_write`] into a temporary file renamed over `--out` when whole.
+//! streamed by [`crate::app::reach::write`] into a temporary file renamed over `--out` when whole.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -12,9 +12,11 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use lv5150_kin::{Arm, ReachGrid, ReachabilityMap};
 
-use super::AppError;
-use super::output::AtomicFile;
-pub use super::reach_write::{fraction_colour, write_npz, write_ply};
+use lv5150_kin::format::Sig;
+
+use crate::app::AppError;
+use crate::app::output::AtomicFile;
+pub use crate::app::reach::write::{write_npz, write_ply};
 
 /// `lv5150 reach`.
 #[derive(Debug, Args)]
@@ -23,7 +25,7 @@ pub struct ReachArgs {
     #[arg(long, value_name = "FILE")]
     pub urdf: Option<PathBuf>,
     /// The voxel edge (mm).
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
     pub resolution_mm: f64,
     /// Approach angles tried per voxel, evenly spaced over a turn.
     #[arg(long, default_value_t = 36)]
@@ -101,6 +103,9 @@ fn writes_ply(out: &Path) -> Result<bool, AppError> {
 /// # Errors
 /// [`AppError::Urdf`] for a file that does not load.
 fn load_arm(urdf: Option<&Path>) -> Result<Arm, AppError> {
+    if let Some(path) = urdf {
+        crate::app::args::robot::not_a_folder("--urdf", path)?;
+    }
     match urdf {
         Some(path) => Ok(lv5150_kin::urdf::load_urdf(
             path,
@@ -131,7 +136,7 @@ fn compute_map(arm: &Arm, args: &ReachArgs) -> Result<ReachabilityMap, AppError>
     }
     let invalid_resolution = |reason: String| AppError::InvalidArgument {
         what: "--resolution-mm",
-        value: args.resolution_mm.to_string(),
+        value: Sig(args.resolution_mm).to_string(),
         reason,
     };
     let (lower, upper) = arm.reach_bounds();
