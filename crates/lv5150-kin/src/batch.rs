@@ -11,8 +11,8 @@
 
 use nalgebra::Matrix4;
 
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::error::ModelError;
 use crate::ik::IkOptions;
 

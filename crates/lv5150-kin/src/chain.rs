@@ -7,8 +7,8 @@
 
 use nalgebra::{Isometry3, Matrix5, Matrix6x5, Unit, UnitQuaternion, Vector3, Vector5, Vector6};
 
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 
 /// Five revolute joints with fixed transforms between them.
 ///

@@ -5,8 +5,8 @@ use nalgebra::{
     UnitQuaternion, Vector3,
 };
 
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 
 /// Cosine and sine of the angles the closed form needs: θ1, θ2, θ2+θ3, θ2+θ3+θ4, θ5.
 #[derive(Debug, Clone, Copy)]
@@ -254,8 +254,8 @@ impl Arm {
 pub mod reference {
     use nalgebra::Matrix4;
 
-    use crate::Joints;
     use crate::arm::Arm;
+    use crate::arm::Joints;
 
     /// The standard DH matrix `Rz(θ)·Tz(d)·Tx(a)·Rx(α)`.
     #[must_use]

@@ -23,8 +23,9 @@ mod trajectory;
 pub mod urdf;
 
 pub use arm::{
-    Arm, ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH,
-    MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
+    Arm, ArmSpec, DhParams, Direction, Joint, JointSet, Joints, LIMIT_TOLERANCE,
+    MAX_JOINT_MAGNITUDE, MAX_LENGTH, MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg,
+    joints_to_deg,
 };
 pub use batch::{BATCH_CHUNK, JOINTS_LEN, POSE_LEN, SimdLevel, force_baseline_simd, simd_level};
 pub use chain::{ChainFit, SerialChain, UrdfFit};
@@ -39,7 +40,7 @@ pub use error::{IkError, LimitViolation, ModelError, PlanError, UrdfError, decim
 pub use fk::{LinkFrames, reference};
 pub use ik::{
     Branch, Candidate, CandidateStatus, Candidates, CollidingPair, Elbow, IkOptions,
-    LIMIT_CLAMP_TOLERANCE, LIMIT_TOLERANCE, PLANE_TOLERANCE, POSITION_TOLERANCE, REFINED_TOLERANCE,
+    LIMIT_CLAMP_TOLERANCE, PLANE_TOLERANCE, POSITION_TOLERANCE, REFINED_TOLERANCE,
     ROTATION_TOLERANCE, Shoulder, Sign, Solution,
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
@@ -48,9 +49,6 @@ pub use tracker::{HoldReason, TrackState, TrackStatus, TrackStep, Tracker, Track
 pub use trajectory::{
     COLLISION_STEP_RAD, CartesianOptions, MAX_SAMPLES, Profile, Sample, Trajectory,
 };
-
-/// Joint values of the five joints, base to wrist roll (rad).
-pub type Joints = nalgebra::Vector5<f64>;
 
 /// The Rust examples of the workspace's README, run as doctests so it stays true.
 #[cfg(doctest)]

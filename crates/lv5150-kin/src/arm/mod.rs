@@ -8,12 +8,11 @@ mod validate;
 
 use nalgebra::{Isometry3, IsometryMatrix3};
 
-use crate::Joints;
 use crate::error::ModelError;
 
 pub use spec::{
-    ArmSpec, DhParams, Direction, Joint, JointSet, MAX_JOINT_MAGNITUDE, MAX_LENGTH, MAX_WEIGHT,
-    MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
+    ArmSpec, DhParams, Direction, Joint, JointSet, Joints, LIMIT_TOLERANCE, MAX_JOINT_MAGNITUDE,
+    MAX_LENGTH, MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
 };
 #[cfg(feature = "collision")]
 pub(crate) use validate::check_rigid;
@@ -247,7 +246,7 @@ impl Arm {
         Joints::from_fn(|i, _| self.spec.joints[i].upper)
     }
 
-    /// The indices of the joints of `q` outside their limits (with [`crate::LIMIT_TOLERANCE`]).
+    /// The indices of the joints of `q` outside their limits (with [`LIMIT_TOLERANCE`]).
     #[must_use]
     pub fn limit_violations(&self, q: &Joints) -> JointSet {
         let mut set = JointSet::EMPTY;

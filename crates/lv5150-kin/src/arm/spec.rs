@@ -4,7 +4,8 @@
 
 use nalgebra::Isometry3;
 
-use crate::Joints;
+/// Joint values of the five joints, base to wrist roll (rad).
+pub type Joints = nalgebra::Vector5<f64>;
 
 /// Largest magnitude accepted for a length (m) in an arm model.
 pub const MAX_LENGTH: f64 = 1.0e3;
@@ -19,6 +20,10 @@ pub const MIN_LINK: f64 = 1.0e-6;
 
 /// Largest joint weight accepted in the displacement the choice minimises.
 pub const MAX_WEIGHT: f64 = 1.0e6;
+
+/// A joint value this close outside a limit (rad) counts as at the limit: rounding of a
+/// solution computed exactly at a limit must not lose it.
+pub const LIMIT_TOLERANCE: f64 = 1e-9;
 
 /// The DH lengths of the family (standard DH, `A_i = Rz(θi)·Tz(di)·Tx(ai)·Rx(αi)`), in metres.
 ///
@@ -131,11 +136,11 @@ impl Joint {
         self.direction.sign() * (theta - self.offset)
     }
 
-    /// Whether `q` is within the limits, allowing [`crate::LIMIT_TOLERANCE`] for rounding.
+    /// Whether `q` is within the limits, allowing [`LIMIT_TOLERANCE`] for rounding.
     #[must_use]
     #[inline]
     pub fn within_limits(&self, q: f64) -> bool {
-        q >= self.lower - crate::LIMIT_TOLERANCE && q <= self.upper + crate::LIMIT_TOLERANCE
+        q >= self.lower - LIMIT_TOLERANCE && q <= self.upper + LIMIT_TOLERANCE
     }
 }
 

@@ -31,8 +31,8 @@ use super::f64x4::F64x4;
 use super::dispatch::{self, Kernel};
 use super::simd::{LANES, TrigLanes, V3, dh_lanes, flange_lanes};
 use super::{JOINTS_LEN, POSE_LEN};
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::ik::{
     IkOptions, LIMIT_CLAMP_TOLERANCE, POSITION_TOLERANCE, ROTATION_TOLERANCE, check_current,
 };

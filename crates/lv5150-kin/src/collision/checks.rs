@@ -7,8 +7,8 @@ use parry3d_f64::query;
 use parry3d_f64::shape::SharedShape;
 
 use super::{Body, CollidingPair, CollisionModel, CollisionReport, Fixed, to_pose};
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 
 /// A pair waiting for its exact distance in [`CollisionModel::check`].
 #[derive(Debug, Clone, Copy)]

@@ -4,8 +4,8 @@
 use nalgebra::Point3;
 
 use super::{CollisionModel, PairSet};
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::error::ModelError;
 use crate::interrupt::interrupted;
 

@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Matrix5, Vector3};
 
 use super::Dynamics;
 use super::body::point_inertia;
-use crate::Joints;
+use crate::arm::Joints;
 
 impl Dynamics {
     /// The mass matrix `M(q)` (kg·m²): symmetric, positive definite when every joint moves

@@ -1,7 +1,7 @@
 //! Forward dynamics: the accelerations that torques give.
 
 use super::Dynamics;
-use crate::Joints;
+use crate::arm::Joints;
 
 impl Dynamics {
     /// The accelerations (rad/s²) that torques `tau` (N·m) give at `q`, `qd`:

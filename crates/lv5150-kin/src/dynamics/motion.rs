@@ -1,7 +1,7 @@
 //! Torques along a planned move, and the first sample where one exceeds its joint's limit.
 
 use super::Dynamics;
-use crate::Joints;
+use crate::arm::Joints;
 use crate::trajectory::Trajectory;
 
 /// A joint torque beyond its effort limit at a sample of a move.

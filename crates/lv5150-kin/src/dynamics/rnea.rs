@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 use super::Dynamics;
-use crate::Joints;
+use crate::arm::Joints;
 
 impl Dynamics {
     /// The joint torques (N·m) that give accelerations `qdd` (rad/s²) at `q` (rad) and

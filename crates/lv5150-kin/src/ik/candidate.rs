@@ -1,8 +1,8 @@
 //! What a candidate is: its branch, its status and errors, and the choice among the eight.
 
 use super::PLANE_TOLERANCE;
-use crate::Joints;
 use crate::arm::JointSet;
+use crate::arm::Joints;
 use crate::error::{IkError, LimitViolation};
 
 /// A pair of things that collide (distance at or below the margin).

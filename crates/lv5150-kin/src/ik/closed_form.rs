@@ -13,7 +13,7 @@ use super::{
     Branch, Candidate, CandidateStatus, Candidates, POSITION_TOLERANCE, ROTATION_TOLERANCE,
     Shoulder, Sign,
 };
-use crate::Joints;
+use crate::arm::Joints;
 use crate::arm::{Arm, DhParams, JointSet};
 use crate::fk::{Trig, flange_from_trig};
 

@@ -7,8 +7,9 @@ use std::f64::consts::{FRAC_1_SQRT_2, PI};
 
 use nalgebra::{IsometryMatrix3, Matrix3, Vector3};
 
-use super::{Candidates, LIMIT_TOLERANCE, PLANE_TOLERANCE, ROTATION_TOLERANCE};
-use crate::Joints;
+use super::{Candidates, PLANE_TOLERANCE, ROTATION_TOLERANCE};
+use crate::arm::Joints;
+use crate::arm::LIMIT_TOLERANCE;
 use crate::arm::{Arm, JointSet, MAX_JOINT_MAGNITUDE};
 use crate::error::IkError;
 

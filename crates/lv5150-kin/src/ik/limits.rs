@@ -4,9 +4,10 @@
 
 use std::f64::consts::PI;
 
+use super::LIMIT_CLAMP_TOLERANCE;
 use super::kernel::atan2;
-use super::{LIMIT_CLAMP_TOLERANCE, LIMIT_TOLERANCE};
-use crate::Joints;
+use crate::arm::Joints;
+use crate::arm::LIMIT_TOLERANCE;
 use crate::arm::{Arm, JointSet};
 
 /// Largest excess over a limit (rad) of a pitch joint of an exact solution that is put back

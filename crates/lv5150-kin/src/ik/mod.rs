@@ -27,9 +27,6 @@ pub(crate) use kernel::{Mode, check_current, rotation_angle};
 pub const POSITION_TOLERANCE: f64 = 1e-9;
 /// ... and the target orientation within this angle (rad).
 pub const ROTATION_TOLERANCE: f64 = 1e-9;
-/// A joint value this close outside a limit (rad) counts as at the limit: rounding of a
-/// solution computed exactly at a limit must not lose it.
-pub const LIMIT_TOLERANCE: f64 = 1e-9;
 /// An exact solution with a joint at most this far outside a limit (rad) is accepted with
 /// that joint clamped onto the limit: real files write limits rounded (Interbotix and SO-100
 /// waists and rolls at ±3.14158, 1.3e-5 short of π) and put the zero pose exactly on a limit,

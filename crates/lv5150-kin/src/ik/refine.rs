@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 use nalgebra::{Isometry3, IsometryMatrix3};
 
 use super::{Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE};
-use crate::Joints;
+use crate::arm::Joints;
 use crate::arm::{Arm, JointSet};
 use crate::chain::SerialChain;
 use crate::error::IkError;

@@ -3,8 +3,8 @@
 use nalgebra::IsometryMatrix3;
 
 use super::{Candidates, IkOptions, Mode, Solution, check_current};
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::error::IkError;
 use crate::pose::Target;
 

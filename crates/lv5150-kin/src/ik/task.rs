@@ -6,8 +6,8 @@ use nalgebra::{Isometry3, IsometryMatrix3, Matrix3, Rotation3, Translation3, Vec
 
 use super::kernel::len2;
 use super::{POSITION_TOLERANCE, Solution, check_current};
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::error::IkError;
 use crate::fk::{Trig, flange_from_trig, to_isometry};
 use crate::pose::Xyzpr;

@@ -5,8 +5,8 @@
 use nalgebra::{IsometryMatrix3, Vector3};
 
 use super::ReachGrid;
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::batch::ik_simd::{IkKernel, Lane};
 use crate::batch::simd::LANES;
 use crate::ik::IkOptions;

@@ -33,7 +33,7 @@ pub use options::TrackerOptions;
 pub use status::{HoldReason, TrackState, TrackStatus, TrackStep};
 
 use self::offer::{Context, Offer, clamp_to_limits, continuous, same_arm};
-use crate::Joints;
+use crate::arm::Joints;
 use crate::arm::{Arm, JointSet};
 use crate::error::{IkError, ModelError};
 use crate::ik::{

@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Matrix5, Translation3, Vector3, Vector6};
 
-use crate::Joints;
+use crate::arm::Joints;
 use crate::arm::{Arm, JointSet};
 use crate::fk::to_isometry;
 use crate::ik::{

@@ -5,8 +5,8 @@ use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
 
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::fk::{Trig, flange_from_trig};
 use crate::ik::Shoulder;
 

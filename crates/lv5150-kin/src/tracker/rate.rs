@@ -2,8 +2,8 @@
 //! acceleration limits.
 
 use super::TrackerOptions;
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 
 /// The command after one tick of `dt` seconds: the step from `prev` towards `goal`, all joints
 /// scaled by one factor so that none exceeds its speed; with an acceleration limit, each

@@ -2,8 +2,8 @@
 
 use std::fmt;
 
-use crate::Joints;
 use crate::arm::JointSet;
+use crate::arm::Joints;
 use crate::ik::Branch;
 
 /// The one word for a tick, the most important thing that happened first: a loop logs a

@@ -2,8 +2,8 @@
 
 use super::time_law::TimeLaw;
 use super::{MAX_SAMPLES, Profile, Sample, Trajectory, check_positive};
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::error::PlanError;
 
 /// Cap of the normalised speed and acceleration limits of a joint move (1/s, 1/s²).

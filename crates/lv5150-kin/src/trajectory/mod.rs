@@ -19,8 +19,8 @@ mod time_law;
 
 use nalgebra::Vector3;
 
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::error::PlanError;
 use crate::ik::check_current;
 

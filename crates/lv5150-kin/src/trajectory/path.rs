@@ -5,8 +5,8 @@ use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Translation3, UnitQuaternion, Vector3};
 
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::error::PlanError;
 use crate::pose::Xyzpr;
 

@@ -2,8 +2,8 @@
 
 use std::f64::consts::PI;
 
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::error::PlanError;
 use crate::ik::CollidingPair;
 

@@ -17,7 +17,7 @@
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use super::Tree;
-use crate::Joints;
+use crate::arm::Joints;
 use crate::arm::{Arm, ArmSpec, DhParams, Direction, Joint, MotionLimits};
 use crate::error::{ModelError, UrdfError};
 

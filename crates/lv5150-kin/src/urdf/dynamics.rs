@@ -13,7 +13,7 @@ impl Dynamics {
     #[must_use]
     pub fn from_model(model: &UrdfModel, gripper: &[(&str, f64)]) -> Dynamics {
         let chain = model.arm.chain();
-        let zero = crate::Joints::zeros();
+        let zero = crate::arm::Joints::zeros();
         let values = model.joint_values(&zero, gripper);
         let base_from_link = model.chain_fk(&values);
         let base_from_joint = chain.joint_frames(&zero);

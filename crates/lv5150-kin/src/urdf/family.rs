@@ -6,8 +6,8 @@ use nalgebra::Isometry3;
 
 use super::dh_fit::{clean, fit_family, not_family};
 use super::{JointKind, Tree, UrdfModel, UrdfOptions, dh_frame, select};
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::chain::{ChainFit, SerialChain, UrdfFit};
 use crate::error::ModelError;
 

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::{Inertial, UrdfWarning};
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::fk::LinkFrames;
 
 /// How to load a URDF.

@@ -9,7 +9,7 @@
 use std::f64::consts::{PI, TAU};
 
 use super::{V, splat};
-use crate::ik::LIMIT_TOLERANCE;
+use crate::arm::LIMIT_TOLERANCE;
 
 /// Round half away from zero (as `f64::round`) for |z| < 2^51.
 #[inline(always)]
