@@ -2,6 +2,7 @@
 
 mod arm;
 mod batch;
+mod branch;
 mod chain;
 #[cfg(feature = "collision")]
 mod collision;
@@ -28,6 +29,7 @@ pub use arm::{
     joints_to_deg,
 };
 pub use batch::{BATCH_CHUNK, JOINTS_LEN, POSE_LEN, SimdLevel, force_baseline_simd, simd_level};
+pub use branch::{Branch, CollidingPair, Elbow, Shoulder, Sign};
 pub use chain::{ChainFit, SerialChain, UrdfFit};
 #[cfg(feature = "collision")]
 pub use collision::{
@@ -39,9 +41,8 @@ pub use dynamics::{Dynamics, Payload, RigidBody};
 pub use error::{IkError, LimitViolation, ModelError, PlanError, UrdfError, decimals_apart};
 pub use fk::{LinkFrames, reference};
 pub use ik::{
-    Branch, Candidate, CandidateStatus, Candidates, CollidingPair, Elbow, IkOptions,
-    LIMIT_CLAMP_TOLERANCE, PLANE_TOLERANCE, POSITION_TOLERANCE, REFINED_TOLERANCE,
-    ROTATION_TOLERANCE, Shoulder, Sign, Solution,
+    Candidate, CandidateStatus, Candidates, IkOptions, LIMIT_CLAMP_TOLERANCE, PLANE_TOLERANCE,
+    POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, Solution,
 };
 pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use reach::{MAX_PITCHES, MAX_VOXELS, ReachGrid, ReachabilityMap};

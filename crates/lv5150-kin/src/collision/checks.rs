@@ -6,9 +6,10 @@ use parry3d_f64::math::Pose;
 use parry3d_f64::query;
 use parry3d_f64::shape::SharedShape;
 
-use super::{Body, CollidingPair, CollisionModel, CollisionReport, Fixed, to_pose};
+use super::{Body, CollisionModel, CollisionReport, Fixed, to_pose};
 use crate::arm::Arm;
 use crate::arm::Joints;
+use crate::branch::CollidingPair;
 
 /// A pair waiting for its exact distance in [`CollisionModel::check`].
 #[derive(Debug, Clone, Copy)]

@@ -2,7 +2,7 @@
 
 use super::{Q, Sig, beyond, decimals_apart};
 use crate::arm::JointSet;
-use crate::ik::CollidingPair;
+use crate::branch::CollidingPair;
 
 /// Why a pose could not be solved, or why the input was refused.
 ///

@@ -16,10 +16,7 @@ mod refine;
 mod solve;
 mod task;
 
-pub use candidate::{
-    Branch, Candidate, CandidateStatus, Candidates, CollidingPair, Elbow, IkOptions, Shoulder,
-    Sign, Solution,
-};
+pub use candidate::{Candidate, CandidateStatus, Candidates, IkOptions, Solution};
 pub(crate) use kernel::{Mode, check_current, rotation_angle};
 
 /// A candidate is a solution when FK of its joints reproduces the target position within this

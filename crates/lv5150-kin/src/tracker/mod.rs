@@ -35,10 +35,10 @@ pub use status::{HoldReason, TrackState, TrackStatus, TrackStep};
 use self::offer::{Context, Offer, clamp_to_limits, continuous, same_arm};
 use crate::arm::Joints;
 use crate::arm::{Arm, JointSet};
+use crate::branch::Branch;
 use crate::error::{IkError, ModelError};
 use crate::ik::{
-    Branch, Mode, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, check_current,
-    rotation_angle,
+    Mode, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, check_current, rotation_angle,
 };
 use crate::pose::Target;
 

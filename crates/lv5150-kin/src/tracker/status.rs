@@ -4,7 +4,7 @@ use std::fmt;
 
 use crate::arm::JointSet;
 use crate::arm::Joints;
-use crate::ik::Branch;
+use crate::branch::Branch;
 
 /// The one word for a tick, the most important thing that happened first: a loop logs a
 /// change of state, not every tick.

@@ -10,8 +10,8 @@ use super::time_law::TimeLaw;
 use super::{MAX_SAMPLES, Profile, Sample, Trajectory, check_positive};
 use crate::arm::Arm;
 use crate::arm::Joints;
+use crate::branch::Branch;
 use crate::error::PlanError;
-use crate::ik::Branch;
 use crate::interrupt::interrupted;
 use crate::pose::{Target, Xyzpr};
 
