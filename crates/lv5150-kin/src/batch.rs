@@ -19,9 +19,7 @@ use crate::ik::IkOptions;
 pub use dispatch::{SimdLevel, force_baseline_simd, simd_level};
 
 mod dispatch;
-mod f64x4;
 pub(crate) mod ik_simd;
-pub(crate) mod lanes;
 pub(crate) mod simd;
 
 /// Values of a joint row in the batch buffers.

@@ -28,7 +28,7 @@ impl Trig {
     pub(crate) fn from_thetas(t: &[f64; 5]) -> Trig {
         // The branch-free polynomial of the batch kernels (within two ulps of libm's), so
         // that a batch row equals the one-pose FK to the bit.
-        let sc = crate::batch::lanes::sin_cos;
+        let sc = crate::math::lanes::sin_cos;
         let (s1, c1) = sc(t[0]);
         let (s2, c2) = sc(t[1]);
         let (s3, c3) = sc(t[2]);

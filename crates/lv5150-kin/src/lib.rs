@@ -11,6 +11,7 @@ mod error;
 mod fk;
 mod ik;
 pub mod interrupt;
+mod math;
 #[cfg(any(feature = "urdf", feature = "collision"))]
 pub mod mesh_file;
 #[cfg(feature = "mjcf")]

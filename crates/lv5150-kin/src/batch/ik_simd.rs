@@ -12,7 +12,7 @@
 //! clamp onto it), two solutions' displacements
 //! within 1e-12. Elsewhere the lanes make the same choice as the scalar path, with the same
 //! joints to the bit: the same operations in the same order, and the `atan2` of
-//! [`super::lanes`] that the scalar kernel uses too.
+//! [`crate::math::lanes`] that the scalar kernel uses too.
 //!
 //! Arms whose FK is a file's chain (refined by Levenberg–Marquardt/Gauss–Newton on it), arms
 //! with a symmetric tool (the half-turned roll) and calls that check collisions stay scalar.
@@ -26,7 +26,7 @@ use std::f64::consts::FRAC_1_SQRT_2;
 
 use nalgebra::{IsometryMatrix3, Matrix4};
 
-use super::f64x4::F64x4;
+use crate::math::f64x4::F64x4;
 
 use super::dispatch::{self, Kernel};
 use super::simd::{LANES, TrigLanes, V3, dh_lanes, flange_lanes};

@@ -1,5 +1,5 @@
 //! FK across poses, four at a time: the closed form of [`crate::fk`] on lanes of `F64x4`
-//! (structure of arrays), with the `sin_cos` of [`super::lanes`] that the scalar FK uses too,
+//! (structure of arrays), with the `sin_cos` of [`crate::math::lanes`] that the scalar FK uses too,
 //! so that every row equals [`Arm::fk_matrix`] to the bit.
 //!
 //! The lanes are [`F64x4`]: one 256-bit AVX register a vector in the AVX2 build that
@@ -14,13 +14,13 @@
     reason = "the lanes are compiled into the AVX2 wrapper of `dispatch` only when inlined"
 )]
 
-use super::f64x4::F64x4;
+use crate::math::f64x4::F64x4;
 use nalgebra::Matrix3;
 
 use super::dispatch::{self, Kernel};
-use super::lanes::{MAX_ANGLE, sin_cos_poly};
 use super::{JOINTS_LEN, POSE_LEN};
 use crate::arm::Arm;
+use crate::math::lanes::{MAX_ANGLE, sin_cos_poly};
 
 /// Rows a vector holds.
 pub(crate) const LANES: usize = 4;

@@ -8,12 +8,14 @@ use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Matrix3, Vector3};
 
-use super::kernel::{Mode, atan2, len2, rotation_angle};
+use super::kernel::Mode;
 use super::{Candidate, CandidateStatus, Candidates, POSITION_TOLERANCE, ROTATION_TOLERANCE};
 use crate::arm::Joints;
 use crate::arm::{Arm, DhParams, JointSet};
 use crate::branch::{Branch, Shoulder, Sign};
 use crate::fk::{Trig, flange_from_trig};
+use crate::math::lanes::atan2;
+use crate::math::{len2, rotation_angle};
 
 /// A candidate's joints reduced to the limits nearest `current`: the values, the joints
 /// outside their limits, the weighted displacement, and whether the roll was half-turned.

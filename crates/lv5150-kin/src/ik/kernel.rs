@@ -3,7 +3,7 @@
 //! `current`, the numeric helpers; and the entry point that picks the closed form or the
 //! refinement on a file's chain.
 
-use std::f64::consts::{FRAC_1_SQRT_2, PI};
+use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Matrix3, Vector3};
 
@@ -12,6 +12,7 @@ use crate::arm::Joints;
 use crate::arm::LIMIT_TOLERANCE;
 use crate::arm::{Arm, JointSet, MAX_JOINT_MAGNITUDE};
 use crate::error::IkError;
+use crate::math::len2;
 
 /// How much of the candidate list a caller needs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,33 +57,6 @@ pub(super) fn reduce(v: f64, period: f64, current: f64, lo: f64, hi: f64) -> (f6
         return (nearest, k, true);
     }
     (nearest, k, false)
-}
-
-/// Angle of the rotation between two rotation matrices, precise for small angles:
-/// `‖R1 − R2‖_F = 2√2·sin(θ/2)`.
-#[inline]
-pub(crate) fn rotation_angle(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
-    let x = (a - b).norm() * (0.5 * FRAC_1_SQRT_2);
-    if x < 1e-3 {
-        // 2·asin(x) = 2x + x³/3 + O(x⁵): relative error below 1e-13 here, and no libm call.
-        2.0 * x + x * x * x / 3.0
-    } else {
-        2.0 * libm::asin(x.min(1.0))
-    }
-}
-
-/// `atan2(y, x)`: the branch-free rational approximation that the SIMD lanes of the batch
-/// kernel use too (within two ulps of libm's), so that `ik_batch` equals `ik` to the bit.
-#[inline]
-pub(super) fn atan2(y: f64, x: f64) -> f64 {
-    crate::batch::lanes::atan2(y, x)
-}
-
-/// `sqrt(x² + y²)` without `hypot`'s overflow care, which costs a libm call: every input here
-/// is bounded by [`crate::MAX_COORDINATE`] or is a unit-vector component.
-#[inline]
-pub(super) fn len2(x: f64, y: f64) -> f64 {
-    (x * x + y * y).sqrt()
 }
 
 pub(crate) fn check_current(current: &Joints) -> Result<(), IkError> {

@@ -4,12 +4,12 @@ use std::f64::consts::TAU;
 
 use nalgebra::{Isometry3, IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
 
-use super::kernel::len2;
 use super::{POSITION_TOLERANCE, Solution, check_current};
 use crate::arm::Arm;
 use crate::arm::Joints;
 use crate::error::IkError;
 use crate::fk::{Trig, flange_from_trig, to_isometry};
+use crate::math::len2;
 use crate::pose::Xyzpr;
 use crate::pose::{Target, pitch_roll_of_rotation, rotation_from_pitch_roll};
 

@@ -37,9 +37,8 @@ use crate::arm::Joints;
 use crate::arm::{Arm, JointSet};
 use crate::branch::Branch;
 use crate::error::{IkError, ModelError};
-use crate::ik::{
-    Mode, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, check_current, rotation_angle,
-};
+use crate::ik::{Mode, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, check_current};
+use crate::math::rotation_angle;
 use crate::pose::Target;
 
 /// A stateful streaming solver: from a start configuration, one joint command per tick

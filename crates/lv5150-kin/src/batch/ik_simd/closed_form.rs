@@ -11,9 +11,9 @@
 use std::f64::consts::PI;
 
 use super::{V, len2, splat};
-use crate::batch::lanes::atan2_poly;
 use crate::batch::simd::{M3, V3};
 use crate::ik::ROTATION_TOLERANCE;
+use crate::math::lanes::atan2_poly;
 
 /// Column `j` of a matrix of lanes.
 #[inline(always)]

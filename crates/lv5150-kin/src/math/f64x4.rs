@@ -2,7 +2,7 @@
 //!
 //! LLVM's vectoriser turns each of these into one vector instruction of the features the
 //! code is compiled with: a pair of SSE2 operations in the baseline x86-64 build, one
-//! 256-bit AVX operation in the AVX2 build of [`super::dispatch`] (which a type fixed at
+//! 256-bit AVX operation in the AVX2 build of [`crate::batch::dispatch`] (which a type fixed at
 //! compile time, such as `wide`'s, cannot give at run time), NEON pairs on aarch64, simd128 on
 //! wasm32 when enabled. Every operation is the IEEE one of each lane (min and max as SSE's:
 //! `a < b ? a : b`, the second operand when either is NaN), so a lane gives the bits of the
