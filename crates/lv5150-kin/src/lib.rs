@@ -2,7 +2,6 @@
 
 mod arm;
 mod batch;
-mod branch;
 mod chain;
 #[cfg(feature = "collision")]
 mod collision;
@@ -23,14 +22,13 @@ mod tracker;
 mod trajectory;
 #[cfg(feature = "urdf")]
 pub mod urdf;
+mod vocabulary;
 
 pub use arm::{
-    Arm, ArmSpec, DhParams, Direction, Joint, JointSet, Joints, LIMIT_TOLERANCE,
-    MAX_JOINT_MAGNITUDE, MAX_LENGTH, MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg,
-    joints_to_deg,
+    Arm, ArmSpec, DhParams, Direction, Joint, Joints, LIMIT_TOLERANCE, MAX_JOINT_MAGNITUDE,
+    MAX_LENGTH, MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
 };
 pub use batch::{BATCH_CHUNK, JOINTS_LEN, POSE_LEN, SimdLevel, force_baseline_simd, simd_level};
-pub use branch::{Branch, CollidingPair, Elbow, Shoulder, Sign};
 pub use chain::{ChainFit, SerialChain, UrdfFit};
 #[cfg(feature = "collision")]
 pub use collision::{
@@ -51,6 +49,7 @@ pub use tracker::{HoldReason, TrackState, TrackStatus, TrackStep, Tracker, Track
 pub use trajectory::{
     COLLISION_STEP_RAD, CartesianOptions, MAX_SAMPLES, Profile, Sample, Trajectory,
 };
+pub use vocabulary::{Branch, CollidingPair, Elbow, JointSet, Shoulder, Sign};
 
 /// The Rust examples of the workspace's README, run as doctests so it stays true.
 #[cfg(doctest)]

@@ -175,7 +175,7 @@ impl Xyzpr {
     pub(crate) fn validate(&self) -> Result<(), IkError> {
         check_position(&self.position)?;
         for (name, v) in [("pitch", self.pitch), ("roll", self.roll)] {
-            if !v.is_finite() || v.abs() > crate::MAX_JOINT_MAGNITUDE {
+            if !v.is_finite() || v.abs() > crate::arm::MAX_JOINT_MAGNITUDE {
                 return Err(IkError::InvalidPose {
                     reason: format!("{name} = {v} rad is not finite or absurdly large"),
                 });

@@ -9,10 +9,11 @@ mod validate;
 use nalgebra::{Isometry3, IsometryMatrix3};
 
 use crate::error::ModelError;
+use crate::vocabulary::JointSet;
 
 pub use spec::{
-    ArmSpec, DhParams, Direction, Joint, JointSet, Joints, LIMIT_TOLERANCE, MAX_JOINT_MAGNITUDE,
-    MAX_LENGTH, MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
+    ArmSpec, DhParams, Direction, Joint, Joints, LIMIT_TOLERANCE, MAX_JOINT_MAGNITUDE, MAX_LENGTH,
+    MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
 };
 #[cfg(feature = "collision")]
 pub(crate) use validate::check_rigid;
@@ -40,9 +41,9 @@ pub struct Arm {
     spec: ArmSpec,
     /// Attached collision model (not serialised: rebuild it from the URDF after loading).
     #[cfg(feature = "collision")]
-    pub(crate) collision: Option<std::sync::Arc<crate::CollisionModel>>,
+    pub(crate) collision: Option<std::sync::Arc<crate::collision::CollisionModel>>,
     /// Attached dynamics model (serialised beside the spec).
-    pub(crate) dynamics: Option<std::sync::Arc<crate::Dynamics>>,
+    pub(crate) dynamics: Option<std::sync::Arc<crate::dynamics::Dynamics>>,
     /// Whether the planners refuse moves over the effort limits (not serialised; on).
     pub(crate) effort_check: bool,
     pub(crate) signs: [f64; 5],
@@ -125,7 +126,7 @@ struct StoredArm {
     #[serde(flatten)]
     spec: ArmSpec,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    dynamics: Option<crate::Dynamics>,
+    dynamics: Option<crate::dynamics::Dynamics>,
 }
 
 #[cfg(feature = "serde")]
@@ -199,7 +200,7 @@ impl Arm {
         // The preset is a constant that the unit tests validate; a failure here is a bug in
         // this function, not bad input, and `new` cannot fail on it.
         match Arm::new(spec) {
-            Ok(arm) => arm.with_dynamics(crate::Dynamics::lab_volt_estimate(arm.chain())),
+            Ok(arm) => arm.with_dynamics(crate::dynamics::Dynamics::lab_volt_estimate(arm.chain())),
             Err(e) => unreachable!("the Lab-Volt preset is invalid: {e}"),
         }
     }
@@ -398,7 +399,7 @@ mod tests {
     #[test]
     fn serde_and_equality_keep_the_dynamics_and_the_payload() {
         let arm = Arm::lab_volt_5150();
-        let payload = crate::Payload::point(0.25, nalgebra::Vector3::new(0.0, 0.0, 0.02));
+        let payload = crate::dynamics::Payload::point(0.25, nalgebra::Vector3::new(0.0, 0.0, 0.02));
         let loaded = arm.with_payload(payload).unwrap();
         assert_ne!(arm, loaded, "a payload changes the arm");
         assert_ne!(arm, arm.without_dynamics());

@@ -144,40 +144,6 @@ impl Joint {
     }
 }
 
-/// A set of joints (indices 0 to 4), as a bit set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct JointSet(u8);
-
-impl JointSet {
-    /// The empty set.
-    pub const EMPTY: JointSet = JointSet(0);
-
-    /// Adds joint `i` (0 to 4); other indices are ignored.
-    pub fn insert(&mut self, i: usize) {
-        if i < 5 {
-            self.0 |= 1 << i;
-        }
-    }
-
-    /// Whether joint `i` is in the set.
-    #[must_use]
-    pub fn contains(self, i: usize) -> bool {
-        i < 5 && self.0 & (1 << i) != 0
-    }
-
-    /// Whether the set is empty.
-    #[must_use]
-    pub fn is_empty(self) -> bool {
-        self.0 == 0
-    }
-
-    /// The joints in the set, in increasing order.
-    pub fn iter(self) -> impl Iterator<Item = usize> {
-        (0..5).filter(move |&i| self.contains(i))
-    }
-}
-
 /// Per-joint speed limits for motion planning, in joint units (rad/s, rad/s²).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -231,7 +197,7 @@ pub struct ArmSpec {
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    pub chain: Option<crate::ChainFit>,
+    pub chain: Option<crate::chain::ChainFit>,
 }
 
 /// Joint values from degrees, for people and tables: `joints_from_deg([45.0, 24.0, ...])`.

@@ -42,7 +42,7 @@ pub(crate) fn check_rigid(which: &'static str, t: &Isometry3<f64>) -> Result<(),
 }
 
 /// A file's chain: rigid frames, unit axes, a finite fit.
-fn check_chain(fit: &crate::ChainFit) -> Result<(), ModelError> {
+fn check_chain(fit: &crate::chain::ChainFit) -> Result<(), ModelError> {
     for (name, v) in [
         ("position_m", fit.fit.position_m),
         ("rotation_rad", fit.fit.rotation_rad),

@@ -9,7 +9,7 @@ use parry3d_f64::shape::SharedShape;
 use super::{Body, CollisionModel, CollisionReport, Fixed, to_pose};
 use crate::arm::Arm;
 use crate::arm::Joints;
-use crate::branch::CollidingPair;
+use crate::vocabulary::CollidingPair;
 
 /// A pair waiting for its exact distance in [`CollisionModel::check`].
 #[derive(Debug, Clone, Copy)]

@@ -21,8 +21,8 @@ use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::SharedShape;
 
 use crate::arm::Arm;
-use crate::branch::CollidingPair;
 use crate::error::ModelError;
+use crate::vocabulary::CollidingPair;
 
 pub use shape::{
     HULL_DIRECTIONS, HULL_POINT_BUDGET, MAX_MESH_BYTES, MAX_MESH_TRIANGLES, Shape,

@@ -51,12 +51,12 @@ impl Shape {
         };
         let positive = |name: &str, v: f64| {
             // At least a nanometre: below, halving a size can round it to zero.
-            if v.is_finite() && (1e-9..=crate::MAX_LENGTH).contains(&v) {
+            if v.is_finite() && (1e-9..=crate::arm::MAX_LENGTH).contains(&v) {
                 Ok(v)
             } else {
                 Err(bad(format!(
                     "{name} must be a finite length from 1e-9 to {:e} m, got {v:e}",
-                    crate::MAX_LENGTH
+                    crate::arm::MAX_LENGTH
                 )))
             }
         };

@@ -60,7 +60,7 @@ impl RigidBody {
     }
 
     /// Whether it is physical: a finite mass `>= 0` (at most [`MAX_MASS`]), a
-    /// finite centre of mass within [`crate::MAX_LENGTH`], an inertia that is zero (a point
+    /// finite centre of mass within [`crate::arm::MAX_LENGTH`], an inertia that is zero (a point
     /// mass) or a rigid body's (positive definite, triangle inequality).
     ///
     /// # Errors
@@ -79,12 +79,12 @@ impl RigidBody {
         if !self
             .com
             .iter()
-            .all(|v| v.is_finite() && v.abs() <= crate::MAX_LENGTH)
+            .all(|v| v.is_finite() && v.abs() <= crate::arm::MAX_LENGTH)
         {
             return Err(bad(format!(
                 "centre of mass {:?} must be finite, within {} m",
                 self.com.as_slice(),
-                crate::MAX_LENGTH
+                crate::arm::MAX_LENGTH
             )));
         }
         if self.inertia.iter().all(|&v| v == 0.0) {
@@ -100,7 +100,7 @@ impl RigidBody {
     }
 
     /// Whether its numbers are finite and bounded (a mass within [`MAX_MASS`] in magnitude,
-    /// a centre of mass within [`crate::MAX_LENGTH`]), whatever the tensor's physics: the
+    /// a centre of mass within [`crate::arm::MAX_LENGTH`]), whatever the tensor's physics: the
     /// check of a model that says it rests on doubtful inertias.
     ///
     /// # Errors
@@ -111,7 +111,7 @@ impl RigidBody {
             && self
                 .com
                 .iter()
-                .all(|v| v.is_finite() && v.abs() <= crate::MAX_LENGTH)
+                .all(|v| v.is_finite() && v.abs() <= crate::arm::MAX_LENGTH)
             && self
                 .inertia
                 .iter()

@@ -1,8 +1,8 @@
 //! [`IkError`]: why a pose could not be solved.
 
 use super::{Q, Sig, beyond, decimals_apart};
-use crate::arm::JointSet;
-use crate::branch::CollidingPair;
+use crate::vocabulary::CollidingPair;
+use crate::vocabulary::JointSet;
 
 /// Why a pose could not be solved, or why the input was refused.
 ///

@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 
 use super::{IkError, Q, rad_outside};
-use crate::branch::{Branch, CollidingPair};
+use crate::vocabulary::{Branch, CollidingPair};
 
 /// Why a motion could not be planned. Sample indices count from 0 at the start; times are in
 /// seconds from the start; positions are the tool point's target in the root frame (m).

@@ -1,10 +1,10 @@
 //! What a candidate is: its branch, its status and errors, and the choice among the eight.
 
 use super::PLANE_TOLERANCE;
-use crate::arm::JointSet;
 use crate::arm::Joints;
-use crate::branch::{Branch, CollidingPair};
 use crate::error::{IkError, LimitViolation};
+use crate::vocabulary::JointSet;
+use crate::vocabulary::{Branch, CollidingPair};
 
 /// What a candidate turned out to be.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -11,11 +11,12 @@ use nalgebra::{IsometryMatrix3, Matrix3, Vector3};
 use super::kernel::Mode;
 use super::{Candidate, CandidateStatus, Candidates, POSITION_TOLERANCE, ROTATION_TOLERANCE};
 use crate::arm::Joints;
-use crate::arm::{Arm, DhParams, JointSet};
-use crate::branch::{Branch, Shoulder, Sign};
+use crate::arm::{Arm, DhParams};
 use crate::fk::{Trig, flange_from_trig};
 use crate::math::lanes::atan2;
 use crate::math::{len2, rotation_angle};
+use crate::vocabulary::JointSet;
+use crate::vocabulary::{Branch, Shoulder, Sign};
 
 /// A candidate's joints reduced to the limits nearest `current`: the values, the joints
 /// outside their limits, the weighted displacement, and whether the roll was half-turned.

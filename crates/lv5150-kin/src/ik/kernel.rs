@@ -10,9 +10,10 @@ use nalgebra::{IsometryMatrix3, Matrix3, Vector3};
 use super::{Candidates, PLANE_TOLERANCE, ROTATION_TOLERANCE};
 use crate::arm::Joints;
 use crate::arm::LIMIT_TOLERANCE;
-use crate::arm::{Arm, JointSet, MAX_JOINT_MAGNITUDE};
+use crate::arm::{Arm, MAX_JOINT_MAGNITUDE};
 use crate::error::IkError;
 use crate::math::len2;
+use crate::vocabulary::JointSet;
 
 /// How much of the candidate list a caller needs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

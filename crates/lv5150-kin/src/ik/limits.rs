@@ -5,10 +5,11 @@
 use std::f64::consts::PI;
 
 use super::LIMIT_CLAMP_TOLERANCE;
+use crate::arm::Arm;
 use crate::arm::Joints;
 use crate::arm::LIMIT_TOLERANCE;
-use crate::arm::{Arm, JointSet};
 use crate::math::lanes::atan2;
+use crate::vocabulary::JointSet;
 
 /// Largest excess over a limit (rad) of a pitch joint of an exact solution that is put back
 /// on the limit and refitted (see `refit_at_limit`): well above the √ε ≈ 1.5e-8 to which a

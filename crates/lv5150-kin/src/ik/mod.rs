@@ -38,8 +38,8 @@ pub const LIMIT_CLAMP_TOLERANCE: f64 = 1e-4;
 pub const REFINED_TOLERANCE: f64 = 1e-10;
 /// The largest angle (rad) between a target's approach and the arm's plane that [`Arm::ik`](crate::Arm::ik)
 /// and [`Arm::ik_candidates`](crate::Arm::ik_candidates) solve, by turning the approach into the plane (reported in
-/// [`Candidates::plane_angle`]): ten times [`crate::ORTHONORMAL_TOLERANCE`], the rounding a
+/// [`Candidates::plane_angle`]): ten times [`crate::pose::ORTHONORMAL_TOLERANCE`], the rounding a
 /// rotation may carry at the door, so that poses rounded to float32 or to six decimals
 /// solve. Farther off, the pose is [`IkError::OrientationUnreachable`](crate::IkError::OrientationUnreachable); [`Arm::ik_nearest`](crate::Arm::ik_nearest)
 /// solves any orientation.
-pub const PLANE_TOLERANCE: f64 = 10.0 * crate::ORTHONORMAL_TOLERANCE;
+pub const PLANE_TOLERANCE: f64 = 10.0 * crate::pose::ORTHONORMAL_TOLERANCE;

@@ -9,13 +9,14 @@ use std::f64::consts::PI;
 use nalgebra::{Isometry3, IsometryMatrix3};
 
 use super::{Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE};
+use crate::arm::Arm;
 use crate::arm::Joints;
-use crate::arm::{Arm, JointSet};
 use crate::chain::SerialChain;
 use crate::error::IkError;
 use crate::fk::to_isometry;
 use crate::ik::{CandidateStatus, IkOptions, Solution};
 use crate::pose::Xyzpr;
+use crate::vocabulary::JointSet;
 
 /// How much farther (weighted rad) than the best refined solution a seed may be and still be
 /// refined for the choice: refinement moves a seed by about the fit (a millimetre, a
@@ -77,7 +78,7 @@ impl Arm {
             let (hinted, _) = self.approach_into_plane(target, hint);
             let other = self.refine_pass(chain, target, &hinted, current, mode, Some(hint));
             for (mine, theirs) in all.candidates.iter_mut().zip(other.candidates) {
-                let exact = |c: &crate::Candidate| {
+                let exact = |c: &crate::ik::Candidate| {
                     matches!(
                         c.status,
                         CandidateStatus::Solution | CandidateStatus::OutsideLimits { .. }

@@ -12,7 +12,7 @@ impl Arm {
     /// The paper's eight candidates for `target` (`base_from_tool`), each classified, with
     /// joint values reduced to the limits nearest `current`.
     ///
-    /// The order is fixed (see [`Branch::of_index`](crate::branch::Branch::of_index)): shoulder θ1 then θ1 + π (eqs. 28–29);
+    /// The order is fixed (see [`Branch::of_index`](crate::vocabulary::Branch::of_index)): shoulder θ1 then θ1 + π (eqs. 28–29);
     /// within each, the two signs of S234 (eq. 35); within each, the two signs of S3
     /// (eq. 40). θ234 comes from the approach vector (`S234 = ±|a_xy|`, `C234 = −a_z`), never
     /// by dividing by C5 (eq. 34 fails at θ5 = ±90°); θ2 follows uniquely from eqs. (37)–(38).

@@ -13,7 +13,7 @@
 //!   only by what the text holds, never by a count it claims, and checks every index;
 //! - more than [`MAX_MESH_TRIANGLES`] (2 million) triangles in a file is refused;
 //! - a file with no triangle, a face index out of range or a vertex that is not finite or
-//!   beyond [`crate::MAX_LENGTH`] after scaling is refused.
+//!   beyond [`crate::arm::MAX_LENGTH`] after scaling is refused.
 //!
 //! Collada node transforms (parent first) and `<unit meter>` are applied by the reader, so
 //! positions are in the file's frame in metres; STL and OBJ have no unit and are taken as they are (the URDF's
@@ -290,7 +290,7 @@ fn checked(parts: Vec<MeshPart>, file: &str) -> Result<MeshData, ModelError> {
     Ok(MeshData { parts: out })
 }
 
-/// The vertices of a mesh file, scaled, every one finite and within [`crate::MAX_LENGTH`].
+/// The vertices of a mesh file, scaled, every one finite and within [`crate::arm::MAX_LENGTH`].
 ///
 /// # Errors
 /// As [`read_mesh_file`], and [`ModelError::MeshFile`] for a vertex beyond the length bound.
@@ -306,7 +306,7 @@ pub fn mesh_points(
         if !p
             .coords
             .iter()
-            .all(|c| c.is_finite() && c.abs() <= crate::MAX_LENGTH)
+            .all(|c| c.is_finite() && c.abs() <= crate::arm::MAX_LENGTH)
         {
             return Err(mesh_error(
                 &file,

@@ -70,11 +70,11 @@ impl ReachGrid {
         if !(lower
             .iter()
             .chain(upper.iter())
-            .all(|v| v.abs() <= crate::MAX_COORDINATE))
+            .all(|v| v.abs() <= crate::pose::MAX_COORDINATE))
         {
             return bad(format!(
                 "bounds {lower:?} .. {upper:?} must be finite, within {} m",
-                crate::MAX_COORDINATE
+                crate::pose::MAX_COORDINATE
             ));
         }
         if (0..3).any(|a| lower[a] >= upper[a]) {

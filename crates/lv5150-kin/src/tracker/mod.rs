@@ -33,13 +33,14 @@ pub use options::TrackerOptions;
 pub use status::{HoldReason, TrackState, TrackStatus, TrackStep};
 
 use self::offer::{Context, Offer, clamp_to_limits, continuous, same_arm};
+use crate::arm::Arm;
 use crate::arm::Joints;
-use crate::arm::{Arm, JointSet};
-use crate::branch::Branch;
 use crate::error::{IkError, ModelError};
 use crate::ik::{Mode, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, check_current};
 use crate::math::rotation_angle;
 use crate::pose::Target;
+use crate::vocabulary::Branch;
+use crate::vocabulary::JointSet;
 
 /// A stateful streaming solver: from a start configuration, one joint command per tick
 /// towards each target it is given, never more than the speed limits allow, never jumping
@@ -304,7 +305,7 @@ fn check_start(q: &Joints) -> Result<(), ModelError> {
         other => ModelError::NotFinite {
             field: other.to_string(),
             value: f64::NAN,
-            max: crate::MAX_JOINT_MAGNITUDE,
+            max: crate::arm::MAX_JOINT_MAGNITUDE,
         },
     })
 }

@@ -5,11 +5,12 @@ use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Matrix5, Translation3, Vector3, Vector6};
 
+use crate::arm::Arm;
 use crate::arm::Joints;
-use crate::arm::{Arm, JointSet};
-use crate::branch::{Branch, Shoulder};
 use crate::fk::to_isometry;
 use crate::ik::{Candidate, CandidateStatus, Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE};
+use crate::vocabulary::JointSet;
+use crate::vocabulary::{Branch, Shoulder};
 
 /// Damped least-squares steps that bring the free joints as close as they can get when others
 /// are held at a limit: a fixed number, so that a tick's work does not depend on the target.

@@ -7,8 +7,8 @@ use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3, Vector3};
 
 use crate::arm::Arm;
 use crate::arm::Joints;
-use crate::branch::Shoulder;
 use crate::fk::{Trig, flange_from_trig};
+use crate::vocabulary::Shoulder;
 
 /// The tool pose for `position` (root frame, m) on `shoulder`'s side: the facing direction
 /// of the position, the last command's roll, and the pitch nearest its pitch that puts the

@@ -2,9 +2,9 @@
 
 use std::fmt;
 
-use crate::arm::JointSet;
 use crate::arm::Joints;
-use crate::branch::Branch;
+use crate::vocabulary::Branch;
+use crate::vocabulary::JointSet;
 
 /// The one word for a tick, the most important thing that happened first: a loop logs a
 /// change of state, not every tick.

@@ -10,10 +10,10 @@ use super::time_law::TimeLaw;
 use super::{MAX_SAMPLES, Profile, Sample, Trajectory, check_positive};
 use crate::arm::Arm;
 use crate::arm::Joints;
-use crate::branch::Branch;
 use crate::error::PlanError;
 use crate::interrupt::interrupted;
 use crate::pose::{Target, Xyzpr};
+use crate::vocabulary::Branch;
 
 /// Options of a Cartesian move. SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -136,7 +136,7 @@ impl Arm {
         if !via
             .coords
             .iter()
-            .all(|v| v.is_finite() && v.abs() <= crate::MAX_COORDINATE)
+            .all(|v| v.is_finite() && v.abs() <= crate::pose::MAX_COORDINATE)
         {
             return Err(PlanError::InvalidInput {
                 reason: format!("via point {via} is not finite"),

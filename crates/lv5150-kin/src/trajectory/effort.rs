@@ -35,7 +35,7 @@ impl Arm {
     }
 
     /// The same arm with the effort check of the planners on (the default) or off: off, a
-    /// move over a joint's effort limit is planned, and [`crate::Dynamics::effort_violation`]
+    /// move over a joint's effort limit is planned, and [`crate::dynamics::Dynamics::effort_violation`]
     /// of its torques says where (only a warning).
     #[must_use]
     pub fn with_effort_check(&self, check: bool) -> Arm {

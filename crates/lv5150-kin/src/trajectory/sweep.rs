@@ -4,8 +4,8 @@ use std::f64::consts::PI;
 
 use crate::arm::Arm;
 use crate::arm::Joints;
-use crate::branch::CollidingPair;
 use crate::error::PlanError;
+use crate::vocabulary::CollidingPair;
 
 /// Largest joint change between two collision checks along a move (rad): 0.5°, so that no
 /// point of the Lab-Volt (at most 0.56 m from any joint axis) moves more than 5 mm unchecked.

@@ -198,7 +198,7 @@ fn load(
     }
     model.arm = model
         .arm
-        .with_dynamics(crate::Dynamics::from_model(&model, &[]));
+        .with_dynamics(crate::dynamics::Dynamics::from_model(&model, &[]));
     Ok(model)
 }
 

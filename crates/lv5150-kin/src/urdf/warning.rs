@@ -31,7 +31,7 @@ pub enum UrdfWarning {
     /// with a tensor. Real files carry such numbers (CAD exports, hand edits); kinematics
     /// does not need them. A link on a moving joint enters the dynamics with its numbers as
     /// the file gives them (as Pinocchio does), and the dynamics model says it rests on
-    /// them ([`Dynamics::doubtful_links`](crate::Dynamics::doubtful_links)); a link fixed to
+    /// them ([`Dynamics::doubtful_links`](crate::dynamics::Dynamics::doubtful_links)); a link fixed to
     /// the base carries no torque and is left out. [`UrdfOptions::strict_inertia`](super::UrdfOptions::strict_inertia) refuses
     /// such files instead.
     Inertia {

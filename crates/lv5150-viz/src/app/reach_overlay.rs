@@ -14,7 +14,9 @@ use super::reach_compute::Incremental;
 #[cfg(not(target_arch = "wasm32"))]
 use super::reach_compute::job;
 use super::reach_slice::{self, Picked};
-use crate::{OrbitCamera, Rgba, Scene};
+use crate::camera::OrbitCamera;
+use crate::color::Rgba;
+use crate::scene::Scene;
 
 /// The voxel edge offered first (mm): a map of the Lab-Volt in a few seconds.
 #[cfg(not(target_arch = "wasm32"))]
@@ -280,7 +282,7 @@ mod tests {
         let mut scene = Scene::new();
         overlay.add_to_scene(
             &mut scene,
-            &OrbitCamera::preset(crate::ViewPreset::Iso, Point3::origin(), 1.0),
+            &OrbitCamera::preset(crate::camera::ViewPreset::Iso, Point3::origin(), 1.0),
         );
         let y = reach_slice::layer_centre_m(&map, 1, layer);
         assert!(!scene.squares.is_empty());
@@ -295,7 +297,7 @@ mod tests {
         let mut hidden = Scene::new();
         overlay.add_to_scene(
             &mut hidden,
-            &OrbitCamera::preset(crate::ViewPreset::Iso, Point3::origin(), 1.0),
+            &OrbitCamera::preset(crate::camera::ViewPreset::Iso, Point3::origin(), 1.0),
         );
         assert!(hidden.squares.is_empty() && hidden.lines.is_empty());
     }

@@ -5,7 +5,9 @@
 use lv5150_kin::ReachabilityMap;
 use nalgebra::{Point3, Unit, Vector3};
 
-use crate::{Rgba, Square, ViewBasis};
+use crate::camera::ViewBasis;
+use crate::color::Rgba;
+use crate::scene::Square;
 
 /// The ramp's stops (8-bit sRGB), one hue that no part of the arms uses: a pale pink for a
 /// voxel reached at few approach angles (faint on the light background), red at half, a dark
@@ -340,8 +342,12 @@ mod tests {
             "{}",
             last.centre_in_world_m.z
         );
-        let basis = crate::OrbitCamera::preset(crate::ViewPreset::Iso, Point3::origin(), 1.0)
-            .basis_in_world();
+        let basis = crate::camera::OrbitCamera::preset(
+            crate::camera::ViewPreset::Iso,
+            Point3::origin(),
+            1.0,
+        )
+        .basis_in_world();
         let cloud = cloud_squares(&map, &basis);
         assert!(
             !cloud.is_empty() && cloud.len() <= MAX_DRAWN_VOXELS,
@@ -371,8 +377,12 @@ mod tests {
         assert!(squares.iter().all(|s| s.half_u_in_world_m.x == 0.0));
         assert!((squares[0].half_u_in_world_m.norm() - 0.0425).abs() < 1e-12);
         assert_eq!(slice_squares(&map, 2, 1).len(), 12);
-        let basis = crate::OrbitCamera::preset(crate::ViewPreset::Iso, Point3::origin(), 1.0)
-            .basis_in_world();
+        let basis = crate::camera::OrbitCamera::preset(
+            crate::camera::ViewPreset::Iso,
+            Point3::origin(),
+            1.0,
+        )
+        .basis_in_world();
         assert_eq!(cloud_squares(&map, &basis).len(), 23);
     }
 }

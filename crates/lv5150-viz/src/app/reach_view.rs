@@ -26,7 +26,7 @@ pub fn hover_text(picked: &Picked, pitches: usize) -> String {
     )
 }
 
-fn color32(c: crate::Rgba) -> Color32 {
+fn color32(c: crate::color::Rgba) -> Color32 {
     let [r, g, b, _] = c.to_srgba8();
     Color32::from_rgb(r, g, b)
 }

@@ -4,8 +4,8 @@
 
 use std::collections::HashMap;
 
-use crate::Scene;
 use crate::convert::{push_f32s, to_f32};
+use crate::scene::Scene;
 use crate::shaders::{self, SQUARE_BYTES};
 
 use super::pipelines::{GHOST_BLEND, PipelineKind, PipelineTarget};

@@ -1,7 +1,8 @@
-//! The words a candidate is described in, at the bottom of the crate so that `ik/`,
-//! `error/` and `collision/` all point down to it: its branch among the eight (which way
-//! the shoulder faces, the signs of eqs. 35 and 40, elbow up or down) and the pairs of
-//! bodies that collide.
+//! The words a candidate and its errors are described in, at the bottom of the crate so
+//! that `arm/`, `ik/`, `error/` and `collision/` all point down to it: its branch among the
+//! eight (which way the shoulder faces, the signs of eqs. 35 and 40, elbow up or down), a set
+//! of joints (those outside their limits, those clamped), and the pairs of bodies that
+//! collide.
 
 /// A pair of things that collide (distance at or below the margin).
 #[derive(Debug, Clone, PartialEq)]
@@ -92,5 +93,39 @@ impl Branch {
             (Shoulder::Front, Sign::Negative) | (Shoulder::Back, Sign::Positive) => Elbow::Up,
             _ => Elbow::Down,
         }
+    }
+}
+
+/// A set of joints (indices 0 to 4), as a bit set.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct JointSet(u8);
+
+impl JointSet {
+    /// The empty set.
+    pub const EMPTY: JointSet = JointSet(0);
+
+    /// Adds joint `i` (0 to 4); other indices are ignored.
+    pub fn insert(&mut self, i: usize) {
+        if i < 5 {
+            self.0 |= 1 << i;
+        }
+    }
+
+    /// Whether joint `i` is in the set.
+    #[must_use]
+    pub fn contains(self, i: usize) -> bool {
+        i < 5 && self.0 & (1 << i) != 0
+    }
+
+    /// Whether the set is empty.
+    #[must_use]
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// The joints in the set, in increasing order.
+    pub fn iter(self) -> impl Iterator<Item = usize> {
+        (0..5).filter(move |&i| self.contains(i))
     }
 }
