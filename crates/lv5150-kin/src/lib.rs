@@ -47,7 +47,7 @@ pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
 pub use reach::{MAX_PITCHES, MAX_VOXELS, ReachGrid, ReachabilityMap};
 pub use tracker::{HoldReason, TrackState, TrackStatus, TrackStep, Tracker, TrackerOptions};
 pub use trajectory::{
-    COLLISION_STEP_RAD, CartesianOptions, MAX_SAMPLES, Profile, Sample, Trajectory,
+    COLLISION_STEP_RAD, CartesianOptions, EffortViolation, MAX_SAMPLES, Profile, Sample, Trajectory,
 };
 pub use vocabulary::{Branch, CollidingPair, Elbow, JointSet, Shoulder, Sign};
 

@@ -46,7 +46,6 @@ use crate::error::ModelError;
 pub use body::RigidBody;
 pub use estimate::LAB_VOLT_MASS_SOURCES;
 pub use inertial::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
-pub use motion::EffortViolation;
 
 /// Standard gravity (m/s²), the default magnitude.
 pub const STANDARD_GRAVITY: f64 = 9.806_65;

@@ -25,6 +25,7 @@ use crate::error::PlanError;
 use crate::ik::check_current;
 
 pub use cartesian::CartesianOptions;
+pub use effort::EffortViolation;
 pub use sweep::COLLISION_STEP_RAD;
 
 /// The shape of a joint move's speed over time.

@@ -272,8 +272,8 @@ fn a_move_carries_its_torques_and_its_first_effort_violation() {
     let v = tight.effort_violation(&traj, &tau).unwrap();
     let first = tau.iter().position(|t| t[1].abs() > effort[1]).unwrap();
     assert_eq!(
-        (v.joint, v.t, v.limit),
-        (1, traj.samples()[first].t, effort[1])
+        (v.index, v.joint, v.t, v.limit),
+        (first, 1, traj.samples()[first].t, effort[1])
     );
     assert_eq!(v.torque.to_bits(), tau[first][1].to_bits());
     // The planners refuse that move on an arm with those limits, naming the joint, the time
