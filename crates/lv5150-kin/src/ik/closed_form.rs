@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Matrix3, Vector3};
 
-use super::kernel::Mode;
+use super::kernel::{Mode, Reduced};
 use super::{Candidate, CandidateStatus, Candidates, POSITION_TOLERANCE, ROTATION_TOLERANCE};
 use crate::arm::Joints;
 use crate::arm::{Arm, DhParams};
@@ -17,10 +17,6 @@ use crate::math::lanes::atan2;
 use crate::math::{len2, rotation_angle};
 use crate::vocabulary::JointSet;
 use crate::vocabulary::{Branch, Shoulder, Sign};
-
-/// A candidate's joints reduced to the limits nearest `current`: the values, the joints
-/// outside their limits, the weighted displacement, and whether the roll was half-turned.
-type Reduced = (Joints, JointSet, f64, bool);
 
 /// What every branch of one target shares: the flange pose in the DH base frame and the
 /// configuration the candidates are reduced towards.
@@ -64,7 +60,7 @@ impl Shared<'_> {
     fn exact_within(&self, th: &[f64; 5]) -> Option<(Reduced, (f64, f64))> {
         let reduced = self.to_joints(th);
         let errors = self.errors(&Trig::from_thetas(th));
-        (reduced.1.is_empty() && Self::is_exact(errors)).then_some((reduced, errors))
+        (reduced.outside.is_empty() && Self::is_exact(errors)).then_some((reduced, errors))
     }
 }
 
@@ -383,24 +379,29 @@ impl Shared<'_> {
                 let mut th = thetas;
                 th[2] = eps * bent;
                 th[3] = pitch.phi - th[1] - th[2];
-                cand.q = Some(self.to_joints(&th).0);
+                cand.q = Some(self.to_joints(&th).q);
             }
             return;
         }
         let mut reduced = self.to_joints(&thetas);
         let mut errors = errors;
-        if exact && !reduced.1.is_empty() {
+        if exact && !reduced.outside.is_empty() {
             (reduced, errors) = self.refit(&thetas, reduced, errors, pitch, wp, theta1_free);
         }
         if exact
-            && !reduced.1.is_empty()
+            && !reduced.outside.is_empty()
             && let Some(found) = self.clamped(&thetas, &reduced)
         {
-            cand.clamped = reduced.1;
+            cand.clamped = reduced.outside;
             (reduced, errors) = found;
         }
-        let (q, outside, displacement, flipped) = reduced;
-        cand.roll_flipped = flipped;
+        let Reduced {
+            q,
+            outside,
+            displacement,
+            roll_flipped,
+        } = reduced;
+        cand.roll_flipped = roll_flipped;
         cand.q = Some(q);
         (cand.position_error, cand.rotation_error) = errors;
         cand.displacement = displacement;
@@ -426,20 +427,21 @@ impl Shared<'_> {
         theta1_free: bool,
     ) -> (Reduced, (f64, f64)) {
         let arm = self.arm;
-        if let Some(th) = arm.refit_at_limit(thetas, &reduced.0, reduced.1, wp.x, wp.z, pitch.phi)
+        if let Some(th) =
+            arm.refit_at_limit(thetas, &reduced.q, reduced.outside, wp.x, wp.z, pitch.phi)
             && let Some(found) = self.exact_within(&th)
         {
             (reduced, errors) = found;
         }
-        if !reduced.1.is_empty()
+        if !reduced.outside.is_empty()
             && wp.rw < 1e-12 * arm.scale
             && let Some(found) = self.free_shoulder(thetas, pitch.phi)
         {
             (reduced, errors) = found;
         }
         if theta1_free
-            && reduced.1.contains(4)
-            && let Some(th) = arm.turn_roll_into_limits(thetas, &reduced.0, pitch.c234)
+            && reduced.outside.contains(4)
+            && let Some(th) = arm.turn_roll_into_limits(thetas, &reduced.q, pitch.c234)
             && let Some(found) = self.exact_within(&th)
         {
             (reduced, errors) = found;
@@ -451,14 +453,23 @@ impl Shared<'_> {
     /// [`LIMIT_CLAMP_TOLERANCE`](super::LIMIT_CLAMP_TOLERANCE): its joints clamped onto them,
     /// with the residual of the clamped joints.
     fn clamped(&self, thetas: &[f64; 5], reduced: &Reduced) -> Option<(Reduced, (f64, f64))> {
-        let c = self
-            .arm
-            .clamp_onto_limits(&reduced.0, reduced.1, self.current, reduced.3)?;
+        let c = self.arm.clamp_onto_limits(
+            &reduced.q,
+            reduced.outside,
+            self.current,
+            reduced.roll_flipped,
+        )?;
         let joints = self.arm.joints();
         let th: [f64; 5] =
             std::array::from_fn(|i| thetas[i] + joints[i].direction.sign() * c.turned[i]);
         let errors = self.errors(&Trig::from_thetas(&th));
-        Some(((c.q, JointSet::EMPTY, c.displacement, c.flipped), errors))
+        let reduced = Reduced {
+            q: c.q,
+            outside: JointSet::EMPTY,
+            displacement: c.displacement,
+            roll_flipped: c.flipped,
+        };
+        Some((reduced, errors))
     }
 
     /// The wrist on the shoulder axis: θ2 is free and was taken from `current`. When that
@@ -481,7 +492,9 @@ impl Shared<'_> {
             th[1] = if i == 1 { at } else { phi - thetas[2] - at };
             th[3] = phi - th[1] - thetas[2];
             if let Some(found) = self.exact_within(&th)
-                && best.as_ref().is_none_or(|b| found.0.2 < b.0.2)
+                && best
+                    .as_ref()
+                    .is_none_or(|b| found.0.displacement < b.0.displacement)
             {
                 best = Some(found);
             }

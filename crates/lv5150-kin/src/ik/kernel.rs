@@ -24,6 +24,20 @@ pub(crate) enum Mode {
     Choose,
 }
 
+/// A candidate's joints reduced to the limits nearest `current`
+/// ([`Arm::reduce_to_limits`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Reduced {
+    /// The joint values.
+    pub q: Joints,
+    /// The joints outside their limits.
+    pub outside: JointSet,
+    /// The weighted displacement from `current`.
+    pub displacement: f64,
+    /// Whether the roll was turned by a half turn (a symmetric tool).
+    pub roll_flipped: bool,
+}
+
 /// Reduces `v` by whole periods to the representative within `[lo, hi]` nearest `current`.
 /// Returns the value, the number of periods added, and whether it is within the limits; when
 /// no representative is, the one nearest `current`.
@@ -158,15 +172,9 @@ impl Arm {
     }
 
     /// The joint values of `q` reduced, joint by joint, to the representative within the
-    /// limits nearest `current` (by whole turns; half turns of roll for a symmetric tool):
-    /// the values, the joints outside their limits, the weighted displacement, and whether
-    /// the roll was turned by a half turn.
+    /// limits nearest `current` (by whole turns; half turns of roll for a symmetric tool).
     #[inline]
-    pub(crate) fn reduce_to_limits(
-        &self,
-        q: &Joints,
-        current: &Joints,
-    ) -> (Joints, JointSet, f64, bool) {
+    pub(crate) fn reduce_to_limits(&self, q: &Joints, current: &Joints) -> Reduced {
         let roll_period = if self.spec().symmetric_tool {
             PI
         } else {
@@ -188,6 +196,11 @@ impl Arm {
             out[i] = x;
             displacement += j.weight * (x - current[i]).abs();
         }
-        (out, outside, displacement, flipped)
+        Reduced {
+            q: out,
+            outside,
+            displacement,
+            roll_flipped: flipped,
+        }
     }
 }

@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{Isometry3, IsometryMatrix3};
 
-use super::{Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE};
+use super::{Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE, Reduced};
 use crate::arm::Arm;
 use crate::arm::Joints;
 use crate::chain::SerialChain;
@@ -188,8 +188,12 @@ impl Arm {
                 }
                 continue;
             }
-            let (mut q, mut outside, mut displacement, mut flipped) =
-                self.reduce_to_limits(&q, current);
+            let Reduced {
+                mut q,
+                mut outside,
+                mut displacement,
+                roll_flipped: mut flipped,
+            } = self.reduce_to_limits(&q, current);
             if !outside.is_empty()
                 && let Some(c) = self.clamp_onto_limits(&q, outside, current, flipped)
             {
@@ -244,8 +248,8 @@ impl Arm {
             if dp > REFINED_TOLERANCE {
                 continue;
             }
-            let (_, outside, moved, _) = self.reduce_to_limits(&q, current);
-            let key = (!outside.is_empty(), dr, moved);
+            let reduced = self.reduce_to_limits(&q, current);
+            let key = (!reduced.outside.is_empty(), dr, reduced.displacement);
             let better = best.is_none_or(|(o, r, d, _)| (key.0, key.1 + 1e-12, key.2) < (o, r, d));
             if better {
                 best = Some((key.0, key.1, key.2, q));
