@@ -18,6 +18,15 @@ use crate::math::{len2, rotation_angle};
 use crate::vocabulary::JointSet;
 use crate::vocabulary::{Branch, Shoulder, Sign};
 
+/// The FK residual of a candidate's angles against the target.
+#[derive(Debug, Clone, Copy)]
+struct Residual {
+    /// Position error (m).
+    position: f64,
+    /// Rotation error (rad).
+    rotation: f64,
+}
+
 /// What every branch of one target shares: the flange pose in the DH base frame and the
 /// configuration the candidates are reduced towards.
 struct Shared<'a> {
@@ -35,17 +44,20 @@ struct Shared<'a> {
 impl Shared<'_> {
     /// FK residual of a candidate's angles against the target: position (m), rotation (rad).
     #[inline]
-    fn errors(&self, trig: &Trig) -> (f64, f64) {
+    fn errors(&self, trig: &Trig) -> Residual {
         let (rc, pc) = flange_from_trig(self.arm, trig);
         let position_error = match self.tool {
             Some((t, pt)) => (pc + rc * t - pt).norm(),
             None => (pc - self.p).norm(),
         };
-        (position_error, rotation_angle(&rc, &self.r))
+        Residual {
+            position: position_error,
+            rotation: rotation_angle(&rc, &self.r),
+        }
     }
 
-    fn is_exact((position_error, rotation_error): (f64, f64)) -> bool {
-        position_error <= POSITION_TOLERANCE && rotation_error <= ROTATION_TOLERANCE
+    fn is_exact(residual: Residual) -> bool {
+        residual.position <= POSITION_TOLERANCE && residual.rotation <= ROTATION_TOLERANCE
     }
 
     /// DH angles to joint values reduced to the limits nearest `current`.
@@ -57,7 +69,7 @@ impl Shared<'_> {
     }
 
     /// Other DH angles for the same target, kept when they are exact and within the limits.
-    fn exact_within(&self, th: &[f64; 5]) -> Option<(Reduced, (f64, f64))> {
+    fn exact_within(&self, th: &[f64; 5]) -> Option<(Reduced, Residual)> {
         let reduced = self.to_joints(th);
         let errors = self.errors(&Trig::from_thetas(th));
         (reduced.outside.is_empty() && Self::is_exact(errors)).then_some((reduced, errors))
@@ -403,7 +415,7 @@ impl Shared<'_> {
         } = reduced;
         cand.roll_flipped = roll_flipped;
         cand.q = Some(q);
-        (cand.position_error, cand.rotation_error) = errors;
+        (cand.position_error, cand.rotation_error) = (errors.position, errors.rotation);
         cand.displacement = displacement;
         cand.status = if !exact {
             CandidateStatus::NotASolution
@@ -421,11 +433,11 @@ impl Shared<'_> {
         &self,
         thetas: &[f64; 5],
         mut reduced: Reduced,
-        mut errors: (f64, f64),
+        mut errors: Residual,
         pitch: Pitch,
         wp: &WristPoint,
         theta1_free: bool,
-    ) -> (Reduced, (f64, f64)) {
+    ) -> (Reduced, Residual) {
         let arm = self.arm;
         if let Some(th) =
             arm.refit_at_limit(thetas, &reduced.q, reduced.outside, wp.x, wp.z, pitch.phi)
@@ -452,7 +464,7 @@ impl Shared<'_> {
     /// An exact candidate still outside the limits by at most
     /// [`LIMIT_CLAMP_TOLERANCE`](super::LIMIT_CLAMP_TOLERANCE): its joints clamped onto them,
     /// with the residual of the clamped joints.
-    fn clamped(&self, thetas: &[f64; 5], reduced: &Reduced) -> Option<(Reduced, (f64, f64))> {
+    fn clamped(&self, thetas: &[f64; 5], reduced: &Reduced) -> Option<(Reduced, Residual)> {
         let c = self.arm.clamp_onto_limits(
             &reduced.q,
             reduced.outside,
@@ -475,9 +487,9 @@ impl Shared<'_> {
     /// The wrist on the shoulder axis: θ2 is free and was taken from `current`. When that
     /// puts joint 2 or 4 outside its limits, the nearest θ2 that does not is on a bound of
     /// one of them.
-    fn free_shoulder(&self, thetas: &[f64; 5], phi: f64) -> Option<(Reduced, (f64, f64))> {
+    fn free_shoulder(&self, thetas: &[f64; 5], phi: f64) -> Option<(Reduced, Residual)> {
         let joints = self.arm.joints();
-        let mut best: Option<(Reduced, (f64, f64))> = None;
+        let mut best: Option<(Reduced, Residual)> = None;
         for (i, bound) in [
             (1, joints[1].lower),
             (1, joints[1].upper),
