@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Matrix3, Vector3};
 
-use super::kernel::{Mode, Reduced};
+use super::kernel::{Mode, Reduced, Seeding};
 use super::{Candidate, CandidateStatus, Candidates, POSITION_TOLERANCE, ROTATION_TOLERANCE};
 use crate::arm::Joints;
 use crate::arm::{Arm, DhParams};
@@ -39,6 +39,11 @@ struct Shared<'a> {
     current_thetas: [f64; 5],
     /// The tool offset in the flange frame and the tool point, for an arm with a tool frame.
     tool: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// What a candidate just out of reach carries.
+    seeding: Seeding,
+    /// Whether θ1 was found from the target (so that turning it may bring the roll in),
+    /// not given.
+    theta1_free: bool,
 }
 
 impl Shared<'_> {
@@ -230,37 +235,40 @@ fn sign(s: Sign) -> f64 {
 }
 
 impl Arm {
-    /// The closed form: the eight candidates of the DH model. With `seeds`, candidates just
-    /// out of reach keep the joints of the nearest pose (a seed for refinement); `theta1`
-    /// replaces the facing direction found from the target (a seed's).
+    /// The closed form: the eight candidates of the DH model. `seeding` says what candidates
+    /// just out of reach carry; `theta1` replaces the facing direction found from the target
+    /// (a seed's).
     pub(crate) fn closed_form(
         &self,
         target: &IsometryMatrix3<f64>,
         current: &Joints,
         mode: Mode,
-        seeds: bool,
+        seeding: Seeding,
         theta1: Option<f64>,
     ) -> Candidates {
         let f = self.flange_in_base(target);
         let (r, p) = (*f.rotation.matrix(), f.translation.vector);
-        let shared = Shared {
-            arm: self,
-            r,
-            p,
-            current,
-            current_thetas: self.thetas(current),
-            tool: self
-                .flange_from_tool
-                .map(|t| (t.translation.vector, p + r * t.translation.vector)),
-        };
-        let a = r.column(2).into_owned();
+        let current_thetas = self.thetas(current);
         let (c1, s1, theta1_free) = match theta1 {
             Some(t) => {
                 let (s, c) = libm::sincos(t);
                 (c, s, false)
             }
-            None => self.facing(&r, &p, shared.current_thetas[0]),
+            None => self.facing(&r, &p, current_thetas[0]),
         };
+        let shared = Shared {
+            arm: self,
+            r,
+            p,
+            current,
+            current_thetas,
+            tool: self
+                .flange_from_tool
+                .map(|t| (t.translation.vector, p + r * t.translation.vector)),
+            seeding,
+            theta1_free,
+        };
+        let a = r.column(2).into_owned();
         let front = ShoulderAngles::front(c1, s1, atan2(s1, c1), &r);
         let (c234, s234_abs, phi_abs) = approach_pitch(&a);
         // S234 of the approach in the front shoulder's plane: the wrist sign that agrees with
@@ -297,15 +305,7 @@ impl Arm {
                         elbow_sign,
                     };
                     let cand = &mut out[branch.index()];
-                    shared.candidate(
-                        cand,
-                        &angles,
-                        pitch,
-                        &wp,
-                        sign(elbow_sign),
-                        seeds,
-                        theta1_free,
-                    );
+                    shared.candidate(cand, &angles, pitch, &wp, sign(elbow_sign));
                 }
             }
         }
@@ -348,7 +348,6 @@ fn plane_angle(p: &Vector3<f64>, a: &Vector3<f64>) -> f64 {
 impl Shared<'_> {
     /// One candidate: θ3 of the elbow sign `eps`, θ2, θ4 = θ234 − θ2 − θ3; checked by FK,
     /// reduced to the limits, refitted when exact but outside them.
-    #[allow(clippy::too_many_arguments)] // the branch's shared terms, each from its own equation
     #[inline]
     fn candidate(
         &self,
@@ -357,8 +356,6 @@ impl Shared<'_> {
         pitch: Pitch,
         wp: &WristPoint,
         eps: f64,
-        seeds: bool,
-        theta1_free: bool,
     ) {
         let dh = self.arm.dh();
         let (s3, theta3) = (eps * wp.s3_abs, eps * wp.theta3_abs);
@@ -383,7 +380,7 @@ impl Shared<'_> {
         let thetas = [angles.theta1, theta2, theta3, theta4, angles.theta5];
         if wp.gap > 0.0 && !exact {
             cand.status = CandidateStatus::OutOfReach { distance: wp.gap };
-            if seeds {
+            if self.seeding == Seeding::Seeds {
                 // Just out of reach of the family model: the elbow stretched or folded. Each
                 // elbow branch seeds from its own side of it, so that both reach the file's
                 // solutions when the file reaches the pose.
@@ -398,7 +395,7 @@ impl Shared<'_> {
         let mut reduced = self.to_joints(&thetas);
         let mut errors = errors;
         if exact && !reduced.outside.is_empty() {
-            (reduced, errors) = self.refit(&thetas, reduced, errors, pitch, wp, theta1_free);
+            (reduced, errors) = self.refit(&thetas, reduced, errors, pitch, wp);
         }
         if exact
             && !reduced.outside.is_empty()
@@ -436,7 +433,6 @@ impl Shared<'_> {
         mut errors: Residual,
         pitch: Pitch,
         wp: &WristPoint,
-        theta1_free: bool,
     ) -> (Reduced, Residual) {
         let arm = self.arm;
         if let Some(th) =
@@ -451,7 +447,7 @@ impl Shared<'_> {
         {
             (reduced, errors) = found;
         }
-        if theta1_free
+        if self.theta1_free
             && reduced.outside.contains(4)
             && let Some(th) = arm.turn_roll_into_limits(thetas, &reduced.q, pitch.c234)
             && let Some(found) = self.exact_within(&th)

@@ -24,6 +24,16 @@ pub(crate) enum Mode {
     Choose,
 }
 
+/// What the closed form gives a candidate just out of the family model's reach.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Seeding {
+    /// No joints: only exact candidates carry joints (the family model's own solve).
+    Exact,
+    /// The joints of the nearest pose, elbow stretched or folded: a seed for the
+    /// refinement on a file's chain.
+    Seeds,
+}
+
 /// A candidate's joints reduced to the limits nearest `current`
 /// ([`Arm::reduce_to_limits`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -159,12 +169,12 @@ impl Arm {
         if let Some(chain) = self.refined() {
             return self.candidates_refined(chain, target, current, mode);
         }
-        let all = self.closed_form(target, current, mode, false, None);
+        let all = self.closed_form(target, current, mode, Seeding::Exact, None);
         if all.plane_angle > ROTATION_TOLERANCE && all.plane_angle <= PLANE_TOLERANCE {
             // Off the plane by no more than rounding at the door allows: solve the pose
             // turned into it, and report by how much.
             let (projected, angle) = self.nearest_reachable_dh(target);
-            let mut again = self.closed_form(&projected, current, mode, false, None);
+            let mut again = self.closed_form(&projected, current, mode, Seeding::Exact, None);
             again.plane_angle = angle;
             return again;
         }

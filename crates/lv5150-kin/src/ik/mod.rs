@@ -17,7 +17,7 @@ mod solve;
 mod task;
 
 pub use candidate::{Candidate, CandidateStatus, Candidates, IkOptions, Solution};
-pub(crate) use kernel::{Mode, Reduced, check_current};
+pub(crate) use kernel::{Mode, Reduced, Seeding, check_current};
 
 /// A candidate is a solution when FK of its joints reproduces the target position within this
 /// distance (m).

@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{Isometry3, IsometryMatrix3};
 
-use super::{Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE, Reduced};
+use super::{Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE, Reduced, Seeding};
 use crate::arm::Arm;
 use crate::arm::Joints;
 use crate::chain::SerialChain;
@@ -140,7 +140,7 @@ impl Arm {
         mode: Mode,
         theta1: Option<f64>,
     ) -> Candidates {
-        let mut all = self.closed_form(seed_target, current, mode, true, theta1);
+        let mut all = self.closed_form(seed_target, current, mode, Seeding::Seeds, theta1);
         let fit = self.urdf_fit().map_or(0.0, |f| f.position_m);
         let goal = to_isometry(target);
         // Nearest seeds first. For the choice alone, a seed farther than the best refined
@@ -232,7 +232,7 @@ impl Arm {
         current: &Joints,
     ) -> Option<IsometryMatrix3<f64>> {
         let (seed_target, _) = self.nearest_reachable_dh(target);
-        let seeds = self.closed_form(&seed_target, current, Mode::Choose, true, None);
+        let seeds = self.closed_form(&seed_target, current, Mode::Choose, Seeding::Seeds, None);
         let goal = to_isometry(target);
         let fit = self.urdf_fit().map_or(0.0, |f| f.position_m);
         // Within the limits first, then the least rotation, then the least displacement.

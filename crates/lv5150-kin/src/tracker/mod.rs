@@ -36,7 +36,9 @@ use self::offer::{Context, Offer, clamp_to_limits, continuous, same_arm};
 use crate::arm::Arm;
 use crate::arm::Joints;
 use crate::error::{IkError, ModelError};
-use crate::ik::{Mode, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, check_current};
+use crate::ik::{
+    Mode, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, Seeding, check_current,
+};
 use crate::math::rotation_angle;
 use crate::pose::Target;
 use crate::vocabulary::Branch;
@@ -312,7 +314,7 @@ fn check_start(q: &Joints) -> Result<(), ModelError> {
 
 /// The branch of configuration `q`: that of the candidate of its own pose nearest it.
 fn branch_of(arm: &Arm, q: &Joints) -> Branch {
-    let all = arm.closed_form(&arm.fk_dh_frame(q), q, Mode::Classify, false, None);
+    let all = arm.closed_form(&arm.fk_dh_frame(q), q, Mode::Classify, Seeding::Exact, None);
     all.candidates
         .iter()
         .filter_map(|c| {

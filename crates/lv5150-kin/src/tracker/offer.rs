@@ -8,7 +8,9 @@ use nalgebra::{IsometryMatrix3, Matrix5, Translation3, Vector3, Vector6};
 use crate::arm::Arm;
 use crate::arm::Joints;
 use crate::fk::to_isometry;
-use crate::ik::{Candidate, CandidateStatus, Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE};
+use crate::ik::{
+    Candidate, CandidateStatus, Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE, Seeding,
+};
 use crate::vocabulary::JointSet;
 use crate::vocabulary::{Branch, Shoulder};
 
@@ -80,9 +82,13 @@ impl Context<'_> {
     /// The closed form of the family model; for a refined arm, candidates just out of its
     /// reach keep the joints of the nearest pose, as seeds for the file's chain.
     fn candidates(&self, target: &IsometryMatrix3<f64>, theta1: Option<f64>) -> Candidates {
-        let seeds = self.arm.refined().is_some();
+        let seeding = if self.arm.refined().is_some() {
+            Seeding::Seeds
+        } else {
+            Seeding::Exact
+        };
         self.arm
-            .closed_form(target, self.prev, Mode::Choose, seeds, theta1)
+            .closed_form(target, self.prev, Mode::Choose, seeding, theta1)
     }
 
     /// The current branch's candidate with joints: exact, within the limits or not; for a
