@@ -167,7 +167,7 @@ impl<'a> IkKernel<'a> {
                 let current = Joints::from_column_slice(cur(i));
                 check_current(&current).ok()?;
                 Some(Lane {
-                    flange: self.arm.flange_in_base_frame(&frame),
+                    flange: self.arm.flange_in_base(&frame),
                     current,
                 })
             });

@@ -7,7 +7,6 @@ use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Matrix3, Vector3};
 
-use super::{Candidates, PLANE_TOLERANCE, ROTATION_TOLERANCE};
 use crate::arm::Joints;
 use crate::arm::LIMIT_TOLERANCE;
 use crate::arm::{Arm, MAX_JOINT_MAGNITUDE};
@@ -99,15 +98,7 @@ pub(crate) fn check_current(current: &Joints) -> Result<(), IkError> {
 
 impl Arm {
     /// The flange (DH frame 5) pose in the DH base frame for a tool pose in the root frame.
-    pub(crate) fn flange_in_base_frame(
-        &self,
-        target: &IsometryMatrix3<f64>,
-    ) -> IsometryMatrix3<f64> {
-        self.flange_in_base(target)
-    }
-
-    /// The flange (DH frame 5) pose in the DH base frame for a tool pose in the root frame.
-    pub(super) fn flange_in_base(&self, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
+    pub(crate) fn flange_in_base(&self, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
         let mut f = match &self.root_from_base {
             Some(m) => m.inverse() * target,
             None => *target,
@@ -154,31 +145,6 @@ impl Arm {
             let (s, c) = current_theta1.sin_cos();
             (c, s, true)
         }
-    }
-
-    /// The candidates, all eight classified (`Classify`) or only those that can be chosen
-    /// (`Choose`: the spurious wrist branches stay `NotASolution` without `q`). For an arm
-    /// the family fits only within a tolerance, the closed form seeds a refinement on the
-    /// file's chain.
-    pub(crate) fn candidates_mode(
-        &self,
-        target: &IsometryMatrix3<f64>,
-        current: &Joints,
-        mode: Mode,
-    ) -> Candidates {
-        if let Some(chain) = self.refined() {
-            return self.candidates_refined(chain, target, current, mode);
-        }
-        let all = self.closed_form(target, current, mode, Seeding::Exact, None);
-        if all.plane_angle > ROTATION_TOLERANCE && all.plane_angle <= PLANE_TOLERANCE {
-            // Off the plane by no more than rounding at the door allows: solve the pose
-            // turned into it, and report by how much.
-            let (projected, angle) = self.nearest_reachable_dh(target);
-            let mut again = self.closed_form(&projected, current, mode, Seeding::Exact, None);
-            again.plane_angle = angle;
-            return again;
-        }
-        all
     }
 
     /// The joint values of `q` reduced, joint by joint, to the representative within the

@@ -1,10 +1,15 @@
 //! Closed-form inverse kinematics: the paper's eight candidates, their classification, and
 //! the choice of the feasible one with the least joint displacement (the paper's Fig. 3).
 //!
-//! - [`candidate`]: what a candidate is (branch, status, errors) and the choice among them;
-//! - `kernel`: the closed form of eqs. (28)–(40) over the eight branches;
-//! - `limits`: solutions put back on a joint limit they overshoot by rounding;
-//! - `solve`: the entry points (`ik`, `ik_candidates`) and the collision marks;
+//! - `candidate`: what a candidate is (status, errors) and the choice among them (its branch
+//!   is in `crate::vocabulary`);
+//! - `closed_form`: eqs. (28)–(40), one helper per equation group, over the eight branches;
+//! - `kernel`: what the closed form stands on (the flange in the base frame, the facing
+//!   direction, the reduction to the limits, `Mode` and `Seeding`);
+//! - `limits`: refits at a joint limit, and solutions put back on a limit they overshoot by
+//!   rounding;
+//! - `solve`: the entry points (`ik`, `ik_candidates`, the dispatch `candidates_mode`) and the
+//!   collision marks;
 //! - `task`: the nearest reachable pose and the 5-DOF task space (xyzpr);
 //! - `refine`: the same candidates made exact to a URDF's own chain.
 

@@ -112,7 +112,7 @@ impl Arm {
     /// few tens of fits of the base axis: those of the wrist point and of the approach.
     fn theta1_hints(&self, target: &IsometryMatrix3<f64>) -> Vec<f64> {
         let fit = self.urdf_fit().map_or(0.0, |f| f.position_m);
-        let f = self.flange_in_base_frame(target);
+        let f = self.flange_in_base(target);
         let p = f.translation.vector;
         if p.xy().norm() > 30.0 * fit {
             return Vec::new();

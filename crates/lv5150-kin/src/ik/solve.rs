@@ -1,8 +1,12 @@
-//! The entry points: the eight candidates, the choice, and the collision marks.
+//! The entry points: the eight candidates, the choice, and the collision marks; the one
+//! dispatch (`candidates_mode`) to the closed form or the refinement on a file's chain.
 
 use nalgebra::IsometryMatrix3;
 
-use super::{Candidates, IkOptions, Mode, Solution, check_current};
+use super::{
+    Candidates, IkOptions, Mode, PLANE_TOLERANCE, ROTATION_TOLERANCE, Seeding, Solution,
+    check_current,
+};
 use crate::arm::Arm;
 use crate::arm::Joints;
 use crate::error::IkError;
@@ -158,5 +162,30 @@ impl Arm {
             self.mark_collisions(&mut all, true);
         }
         all.best().ok_or_else(|| all.failure())
+    }
+
+    /// The candidates, all eight classified (`Classify`) or only those that can be chosen
+    /// (`Choose`: the spurious wrist branches stay `NotASolution` without `q`). For an arm
+    /// the family fits only within a tolerance, the closed form seeds a refinement on the
+    /// file's chain.
+    pub(crate) fn candidates_mode(
+        &self,
+        target: &IsometryMatrix3<f64>,
+        current: &Joints,
+        mode: Mode,
+    ) -> Candidates {
+        if let Some(chain) = self.refined() {
+            return self.candidates_refined(chain, target, current, mode);
+        }
+        let all = self.closed_form(target, current, mode, Seeding::Exact, None);
+        if all.plane_angle > ROTATION_TOLERANCE && all.plane_angle <= PLANE_TOLERANCE {
+            // Off the plane by no more than rounding at the door allows: solve the pose
+            // turned into it, and report by how much.
+            let (projected, angle) = self.nearest_reachable_dh(target);
+            let mut again = self.closed_form(&projected, current, mode, Seeding::Exact, None);
+            again.plane_angle = angle;
+            return again;
+        }
+        all
     }
 }

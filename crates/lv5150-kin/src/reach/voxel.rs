@@ -111,7 +111,7 @@ impl Arm {
                 let Ok(t) = self.frame_from_xyzpr(&x, home) else {
                     continue;
                 };
-                pending.push((k, x, self.flange_in_base_frame(&t)));
+                pending.push((k, x, self.flange_in_base(&t)));
                 if pending.len() == LANES {
                     flush(&mut pending, &mut solved);
                 }

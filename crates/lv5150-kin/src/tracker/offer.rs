@@ -213,7 +213,7 @@ impl Context<'_> {
     /// orientation kept, the facing direction of the target kept.
     fn clamped(&self, target: &IsometryMatrix3<f64>) -> Option<Offer> {
         let arm = self.arm;
-        let f = arm.flange_in_base_frame(target);
+        let f = arm.flange_in_base(target);
         let (r, p) = (*f.rotation.matrix(), f.translation.vector);
         let (c1f, s1f, _) = arm.facing(&r, &p, arm.thetas(self.prev)[0]);
         let (c1, s1) = match self.branch.shoulder {
