@@ -1,5 +1,5 @@
 //! The batch kernels' instructions chosen at run time: on x86-64 a CPU with AVX2 and FMA
-//! runs them compiled for those features (the lanes of [`super::f64x4::F64x4`] in 256-bit
+//! runs them compiled for those features (the lanes of [`crate::math::f64x4::F64x4`] in 256-bit
 //! registers, three-operand VEX code), any other CPU the baseline (SSE2) build. The detection
 //! is `std::is_x86_feature_detected!`, which caches its answer. Elsewhere (aarch64, wasm32)
 //! there is one build, the target's own.
