@@ -2,10 +2,8 @@
 
 use std::f64::consts::PI;
 
-use lv5150_kin::{
-    Arm, CandidateStatus, Candidates, JointSet, Joints, POSITION_TOLERANCE, ROTATION_TOLERANCE,
-    Solution, reference, urdf,
-};
+use lv5150_kin::{Arm, CandidateStatus, Candidates, JointSet, Joints, Solution, reference, urdf};
+use lv5150_kin::limits::{POSITION_TOLERANCE, ROTATION_TOLERANCE};
 use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Vector3};
 
 /// Angle between two rotation matrices, precise for small angles.
@@ -44,7 +42,7 @@ fn reached_target(target: &IsometryMatrix3<f64>, roll_flipped: bool) -> Isometry
 fn tolerances(arm: &Arm, target: &IsometryMatrix3<f64>, clamped: JointSet) -> (f64, f64) {
     let size = arm.scale() + target.translation.vector.norm() + 1.0;
     if !clamped.is_empty() {
-        let t = lv5150_kin::LIMIT_CLAMP_TOLERANCE * size;
+        let t = lv5150_kin::limits::LIMIT_CLAMP_TOLERANCE * size;
         return (t, t);
     }
     (
@@ -59,7 +57,7 @@ fn tolerances(arm: &Arm, target: &IsometryMatrix3<f64>, clamped: JointSet) -> (f
 fn solved_target(arm: &Arm, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
     match arm.nearest_reachable(target) {
         Ok((reachable, angle))
-            if angle > lv5150_kin::ROTATION_TOLERANCE && angle <= lv5150_kin::PLANE_TOLERANCE =>
+            if angle > lv5150_kin::limits::ROTATION_TOLERANCE && angle <= lv5150_kin::limits::PLANE_TOLERANCE =>
         {
             IsometryMatrix3::from_parts(
                 reachable.translation,

@@ -6,7 +6,7 @@ use lv5150_kin::mesh_file::MeshData;
 /// by triangles, vertices finite, one normal per vertex or none, colours in 0..=1; the hull
 /// of its points bounded too.
 pub fn check_mesh(mesh: &MeshData) {
-    assert!(mesh.triangle_count() <= lv5150_kin::MAX_MESH_TRIANGLES);
+    assert!(mesh.triangle_count() <= lv5150_kin::mesh_file::MAX_MESH_TRIANGLES);
     assert!(!mesh.parts.is_empty());
     for part in &mesh.parts {
         let n = part.positions.len();
@@ -24,7 +24,7 @@ pub fn check_mesh(mesh: &MeshData) {
         .collect();
     let hull = lv5150_kin::hull_support_points(&points);
     assert!(hull.len() <= points.len());
-    if points.len() > lv5150_kin::HULL_POINT_BUDGET {
-        assert!(hull.len() <= lv5150_kin::HULL_DIRECTIONS);
+    if points.len() > lv5150_kin::limits::HULL_POINT_BUDGET {
+        assert!(hull.len() <= lv5150_kin::limits::HULL_DIRECTIONS);
     }
 }

@@ -11,7 +11,8 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use lv5150_kin::{Arm, IkOptions, Joints, POSE_LEN, SimdLevel, force_baseline_simd, simd_level};
+use lv5150_kin::batch::{POSE_LEN, SimdLevel, force_baseline_simd, simd_level};
+use lv5150_kin::{Arm, IkOptions, Joints};
 
 /// The SIMD builds to compare: the baseline, and the detected one when it differs.
 fn levels() -> Vec<(&'static str, bool)> {

@@ -15,8 +15,9 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use lv5150_kin::batch::POSE_LEN;
 use lv5150_kin::urdf::{UrdfOptions, load_urdf};
-use lv5150_kin::{Arm, Direction, IkOptions, Joints, POSE_LEN};
+use lv5150_kin::{Arm, Direction, IkOptions, Joints};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 const ROBOTS: [(&str, &str); 3] = [

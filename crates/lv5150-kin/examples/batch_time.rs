@@ -11,7 +11,8 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use lv5150_kin::{Arm, IkOptions, Joints, POSE_LEN, force_baseline_simd};
+use lv5150_kin::batch::{POSE_LEN, force_baseline_simd};
+use lv5150_kin::{Arm, IkOptions, Joints};
 
 fn main() {
     let mut args = std::env::args().skip(1);

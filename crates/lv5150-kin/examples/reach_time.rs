@@ -1,6 +1,6 @@
 //! Times the Lab-Volt's reachability map (10 mm, 36 pitches by default) on 1 and 2 threads:
 //! the scalar per-pitch path (the in-run baseline), then the map on the baseline SIMD build
-//! and on the one [`lv5150_kin::simd_level`] detects, with a checksum of the fractions of each
+//! and on the one [`lv5150_kin::batch::simd_level`] detects, with a checksum of the fractions of each
 //! (equal: the same fractions to the bit).
 //! `cargo run --release -p lv5150-kin --example reach_time -- 0.01 36 [scalar|sse2|map]`
 
@@ -11,7 +11,8 @@
 
 use std::time::Instant;
 
-use lv5150_kin::{Arm, force_baseline_simd, simd_level};
+use lv5150_kin::Arm;
+use lv5150_kin::batch::{force_baseline_simd, simd_level};
 
 fn main() {
     let mut args = std::env::args().skip(1);

@@ -1,7 +1,7 @@
 #![doc = include_str!("../README.md")]
 
 mod arm;
-mod batch;
+pub mod batch;
 mod chain;
 #[cfg(feature = "collision")]
 mod collision;
@@ -25,31 +25,38 @@ pub mod urdf;
 mod vocabulary;
 
 pub use arm::{
-    Arm, ArmSpec, DhParams, Direction, Joint, Joints, LIMIT_TOLERANCE, MAX_JOINT_MAGNITUDE,
-    MAX_LENGTH, MAX_WEIGHT, MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
+    Arm, ArmSpec, DhParams, Direction, Joint, Joints, MotionLimits, joints_from_deg, joints_to_deg,
 };
-pub use batch::{BATCH_CHUNK, JOINTS_LEN, POSE_LEN, SimdLevel, force_baseline_simd, simd_level};
 pub use chain::{ChainFit, SerialChain, UrdfFit};
 #[cfg(feature = "collision")]
 pub use collision::{
-    CollisionModel, CollisionReport, CollisionSpec, HULL_DIRECTIONS, HULL_POINT_BUDGET, LinkShape,
-    MAX_MESH_BYTES, MAX_MESH_TRIANGLES, MAX_SHAPES, Obstacle, PairSet, Shape, hull_support_points,
-    stl_points,
+    CollisionModel, CollisionReport, CollisionSpec, LinkShape, Obstacle, PairSet, Shape,
+    hull_support_points, stl_points,
 };
 pub use dynamics::{Dynamics, Payload, RigidBody};
 pub use error::{IkError, LimitViolation, ModelError, PlanError, UrdfError, decimals_apart};
 pub use fk::{LinkFrames, reference};
-pub use ik::{
-    Candidate, CandidateStatus, Candidates, IkOptions, LIMIT_CLAMP_TOLERANCE, PLANE_TOLERANCE,
-    POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, Solution,
-};
-pub use pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE, Target, Xyzpr};
-pub use reach::{MAX_PITCHES, MAX_VOXELS, ReachGrid, ReachabilityMap};
+pub use ik::{Candidate, CandidateStatus, Candidates, IkOptions, Solution};
+pub use pose::{Target, Xyzpr};
+pub use reach::{ReachGrid, ReachabilityMap};
 pub use tracker::{HoldReason, TrackState, TrackStatus, TrackStep, Tracker, TrackerOptions};
-pub use trajectory::{
-    COLLISION_STEP_RAD, CartesianOptions, EffortViolation, MAX_SAMPLES, Profile, Sample, Trajectory,
-};
+pub use trajectory::{CartesianOptions, EffortViolation, Profile, Sample, Trajectory};
 pub use vocabulary::{Branch, CollidingPair, Elbow, JointSet, Shoulder, Sign};
+
+/// The bounds the crate checks its input against and the tolerances of its answers, one
+/// module to find them in.
+pub mod limits {
+    pub use crate::arm::{LIMIT_TOLERANCE, MAX_JOINT_MAGNITUDE, MAX_LENGTH, MAX_WEIGHT, MIN_LINK};
+    #[cfg(feature = "collision")]
+    pub use crate::collision::{HULL_DIRECTIONS, HULL_POINT_BUDGET, MAX_SHAPES};
+    pub use crate::ik::{
+        LIMIT_CLAMP_TOLERANCE, PLANE_TOLERANCE, POSITION_TOLERANCE, REFINED_TOLERANCE,
+        ROTATION_TOLERANCE,
+    };
+    pub use crate::pose::{MAX_COORDINATE, ORTHONORMAL_TOLERANCE};
+    pub use crate::reach::{MAX_PITCHES, MAX_VOXELS};
+    pub use crate::trajectory::{COLLISION_STEP_RAD, MAX_SAMPLES};
+}
 
 /// The Rust examples of the workspace's README, run as doctests so it stays true.
 #[cfg(doctest)]

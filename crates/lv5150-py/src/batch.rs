@@ -1,7 +1,8 @@
 //! The batch functions: leading dimensions broadcast by numpy's rules, rows computed by the
 //! core without the GIL, in parallel when the batch is large enough to gain from it.
 
-use lv5150_kin::{Arm, IkOptions, JOINTS_LEN, Joints, POSE_LEN};
+use lv5150_kin::batch::{JOINTS_LEN, POSE_LEN};
+use lv5150_kin::{Arm, IkOptions, Joints};
 use numpy::ndarray::{ArrayView2, ArrayView3};
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::intern;

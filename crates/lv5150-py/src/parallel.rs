@@ -14,7 +14,7 @@ use rayon::ThreadPool;
 
 /// Poses per parallel task: the core's batch chunk (a batch of one chunk runs on the calling
 /// thread, without the pool).
-pub(crate) const CHUNK: usize = lv5150_kin::BATCH_CHUNK;
+pub(crate) const CHUNK: usize = lv5150_kin::batch::BATCH_CHUNK;
 
 /// Rows solved between two checks for Python signals (a multiple of [`CHUNK`]): about 30 ms
 /// of IK on two cores, so a `KeyboardInterrupt` stops a long batch promptly.

@@ -24,10 +24,7 @@ use crate::arm::Arm;
 use crate::error::ModelError;
 use crate::vocabulary::CollidingPair;
 
-pub use shape::{
-    HULL_DIRECTIONS, HULL_POINT_BUDGET, MAX_MESH_BYTES, MAX_MESH_TRIANGLES, Shape,
-    hull_support_points, stl_points,
-};
+pub use shape::{HULL_DIRECTIONS, HULL_POINT_BUDGET, Shape, hull_support_points, stl_points};
 
 /// One shape of a link, on the DH frame the link rides on.
 #[derive(Debug, Clone, PartialEq)]

@@ -178,8 +178,6 @@ fn spans_volume(points: &[Point3<f64>]) -> bool {
     (p3 - p0).dot(&normal).abs() > 1e-9 * size
 }
 
-pub use crate::mesh_file::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES};
-
 /// The vertices of a collision mesh (STL, Collada or OBJ, read by [`crate::mesh_file`]),
 /// scaled, each once, with the file's size and triangle count bounded and every vertex
 /// checked.

@@ -28,7 +28,7 @@ pub enum ModelError {
         max: f64,
     },
     /// A length or a motion limit that must be positive is zero, negative, or (for `a2`,
-    /// `a3`) shorter than [`crate::MIN_LINK`].
+    /// `a3`) shorter than [`crate::limits::MIN_LINK`].
     #[error("{field} must be positive (a2 and a3 at least a micron), got {value:e}")]
     NonPositiveLength {
         /// The parameter, e.g. `dh.a3`.
@@ -50,7 +50,7 @@ pub enum ModelError {
         /// Upper limit given (rad).
         upper: f64,
     },
-    /// A joint's displacement weight is negative, not finite, or above [`crate::MAX_WEIGHT`].
+    /// A joint's displacement weight is negative, not finite, or above [`crate::limits::MAX_WEIGHT`].
     #[error(
         "{q} ({name}): the displacement weight must be from 0 to 1e6, got {value:e}", q = Q(*.joint)
     )]

@@ -2,7 +2,8 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use lv5150_kin::{Arm, IkOptions, Joints, POSE_LEN};
+use lv5150_kin::batch::POSE_LEN;
+use lv5150_kin::{Arm, IkOptions, Joints};
 use proptest::prelude::*;
 
 use crate::common::family_member;
@@ -229,7 +230,7 @@ proptest! {
 /// them) give the same bits, and both those of the scalar calls: FK, IK and the map.
 #[test]
 fn both_simd_builds_give_the_same_bits() {
-    use lv5150_kin::{SimdLevel, force_baseline_simd, simd_level};
+    use lv5150_kin::batch::{SimdLevel, force_baseline_simd, simd_level};
     let arm = Arm::lab_volt_5150();
     let q = rows(4_003, 4.0 * PI, 3);
     let (targets, currents) = mixed_poses(&arm, 20_003, 5);

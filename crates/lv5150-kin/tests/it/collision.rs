@@ -386,7 +386,7 @@ fn a_model_round_trips_through_its_spec() {
 /// fraction of a percent of the true one.
 #[test]
 fn a_cone_with_a_dense_rim_hulls_in_bounded_memory() {
-    use lv5150_kin::HULL_POINT_BUDGET;
+    use lv5150_kin::limits::HULL_POINT_BUDGET;
     let mut points = vec![Point3::new(0.0, 0.0, 0.1)];
     for k in 0..10_000 {
         let a = f64::from(k) * std::f64::consts::TAU / 10_000.0;
@@ -411,7 +411,7 @@ fn a_cone_with_a_dense_rim_hulls_in_bounded_memory() {
 /// their bounding spheres in the pair search.
 #[test]
 fn shape_counts_are_bounded_and_parts_pruned() {
-    use lv5150_kin::MAX_SHAPES;
+    use lv5150_kin::limits::MAX_SHAPES;
     let arm = Arm::lab_volt_5150();
     let part = |link: &str, frame: usize, k: usize| LinkShape {
         link: link.into(),

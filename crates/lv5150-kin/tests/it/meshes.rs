@@ -11,7 +11,8 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use lv5150_kin::{MAX_MESH_BYTES, ModelError, stl_points};
+use lv5150_kin::mesh_file::MAX_MESH_BYTES;
+use lv5150_kin::{ModelError, stl_points};
 use nalgebra::Vector3;
 
 /// A file in the temporary folder, removed when dropped.

@@ -3,10 +3,8 @@
 
 use std::f64::consts::PI;
 
-use lv5150_kin::{
-    Arm, CandidateStatus, Candidates, Joints, LIMIT_CLAMP_TOLERANCE, POSITION_TOLERANCE,
-    ROTATION_TOLERANCE,
-};
+use lv5150_kin::limits::{LIMIT_CLAMP_TOLERANCE, POSITION_TOLERANCE, ROTATION_TOLERANCE};
+use lv5150_kin::{Arm, CandidateStatus, Candidates, Joints};
 use proptest::prelude::*;
 
 use crate::common::{config_within, family_member, residual, same_mod_2pi};

@@ -1,7 +1,8 @@
 //! Targets rounded as data pipelines round them (float32, six decimals) are solved: the
 //! plane test follows the tolerance accepted at the door (`PLANE_TOLERANCE`).
 
-use lv5150_kin::{Arm, IkError, Joints, PLANE_TOLERANCE};
+use lv5150_kin::limits::PLANE_TOLERANCE;
+use lv5150_kin::{Arm, IkError, Joints};
 use nalgebra::Matrix4;
 
 fn configs(arm: &Arm, n: usize) -> Vec<Joints> {

@@ -324,7 +324,8 @@ proptest! {
 /// 3 GB within the old bound of 10^7).
 #[test]
 fn plans_are_bounded_in_samples() {
-    use lv5150_kin::{CartesianOptions, MAX_SAMPLES, PlanError};
+    use lv5150_kin::limits::MAX_SAMPLES;
+    use lv5150_kin::{CartesianOptions, PlanError};
     let arm = Arm::lab_volt_5150();
     let start = arm.home();
     let goal = arm.fk(&start) * nalgebra::Isometry3::translation(0.0, 0.0, 0.033);

@@ -11,7 +11,7 @@
 //! missing; [`with_file_meshes`] puts back those the set holds, with their origin, scale and
 //! material as the URDF gives them (read again with urdf-rs, after the loader accepted the
 //! text). Bounds: [`MAX_FILES`] files, [`MAX_TOTAL_BYTES`] in all, each at most
-//! [`lv5150_kin::MAX_MESH_BYTES`]; beyond them a file is refused with a sentence.
+//! [`lv5150_kin::mesh_file::MAX_MESH_BYTES`]; beyond them a file is refused with a sentence.
 
 use std::collections::BTreeMap;
 use std::io::Read as _;
@@ -68,10 +68,10 @@ impl RobotFiles {
     pub fn add(&mut self, path: &str, bytes: Vec<u8>) -> Result<(), String> {
         let key = normalise(path).ok_or_else(|| format!("{path}: not a file path in the set"))?;
         let size = bytes.len() as u64;
-        if size > lv5150_kin::MAX_MESH_BYTES {
+        if size > lv5150_kin::mesh_file::MAX_MESH_BYTES {
             return Err(format!(
                 "{path}: {size} bytes, more than the {} accepted per file",
-                lv5150_kin::MAX_MESH_BYTES
+                lv5150_kin::mesh_file::MAX_MESH_BYTES
             ));
         }
         if self.files.len() >= MAX_FILES {
@@ -105,17 +105,17 @@ impl RobotFiles {
                 .name()
                 .map_err(|e| format!("zip entry {i}: a name that is not text: {e}"))?
                 .into_owned();
-            if entry.size() > lv5150_kin::MAX_MESH_BYTES {
+            if entry.size() > lv5150_kin::mesh_file::MAX_MESH_BYTES {
                 return Err(format!(
                     "{name}: {} bytes, more than the {} accepted per file",
                     entry.size(),
-                    lv5150_kin::MAX_MESH_BYTES
+                    lv5150_kin::mesh_file::MAX_MESH_BYTES
                 ));
             }
             let mut data = Vec::new();
             // Read one byte past the bound: a size the header understates is caught too.
             (&mut entry)
-                .take(lv5150_kin::MAX_MESH_BYTES + 1)
+                .take(lv5150_kin::mesh_file::MAX_MESH_BYTES + 1)
                 .read_to_end(&mut data)
                 .map_err(|e| format!("{name}: cannot unpack: {e}"))?;
             set.add(&name, data)?;
@@ -452,7 +452,7 @@ mod tests {
         let mut s = RobotFiles::new();
         assert!(s.add("../x", vec![]).is_err());
         assert!(s.add("/", vec![]).is_err());
-        let big = vec![0_u8; usize::try_from(lv5150_kin::MAX_MESH_BYTES).unwrap() + 1];
+        let big = vec![0_u8; usize::try_from(lv5150_kin::mesh_file::MAX_MESH_BYTES).unwrap() + 1];
         assert!(s.add("big.stl", big).unwrap_err().contains("more than"));
         assert!(
             RobotFiles::from_zip(b"not a zip")

@@ -216,7 +216,7 @@ fn round_trip(arm: &Arm, q: &Joints, current: &Joints) -> Result<(), TestCaseErr
         let tol = if c.clamped.is_empty() {
             1e-9
         } else {
-            lv5150_kin::LIMIT_CLAMP_TOLERANCE * (1.0 + arm.scale())
+            lv5150_kin::limits::LIMIT_CLAMP_TOLERANCE * (1.0 + arm.scale())
         };
         prop_assert!(dp <= tol && dr <= tol, "residual {dp:e} {dr:e}");
         let mut alt = *q;

@@ -57,7 +57,7 @@ proptest! {
             let tol = if c.clamped.is_empty() {
                 1e-9
             } else {
-                lv5150_kin::LIMIT_CLAMP_TOLERANCE * (1.0 + loaded.scale())
+                lv5150_kin::limits::LIMIT_CLAMP_TOLERANCE * (1.0 + loaded.scale())
             };
             prop_assert!(dp <= tol && dr <= tol, "residual {dp:e} m {dr:e} rad");
             prop_assert!(pose_diff(&loaded.fk(&qc), &target) <= tol);

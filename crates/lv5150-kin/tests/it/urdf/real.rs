@@ -4,8 +4,9 @@
 
 use std::path::PathBuf;
 
+use lv5150_kin::limits::{LIMIT_CLAMP_TOLERANCE, REFINED_TOLERANCE};
 use lv5150_kin::urdf::{UrdfModel, UrdfOptions, load_urdf};
-use lv5150_kin::{CandidateStatus, Joints, LIMIT_CLAMP_TOLERANCE, REFINED_TOLERANCE};
+use lv5150_kin::{CandidateStatus, Joints};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use super::{pose_diff, workspace};

@@ -8,10 +8,10 @@
 
 use std::f64::consts::PI;
 
+use lv5150_kin::limits::PLANE_TOLERANCE;
 use lv5150_kin::urdf::{UrdfModel, UrdfOptions, UrdfWarning, load_urdf};
 use lv5150_kin::{
-    Arm, IkError, IkOptions, JointSet, Joints, LimitViolation, PLANE_TOLERANCE, Target, Xyzpr,
-    joints_from_deg,
+    Arm, IkError, IkOptions, JointSet, Joints, LimitViolation, Target, Xyzpr, joints_from_deg,
 };
 use nalgebra::{Isometry3, Matrix4, Vector3};
 
