@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
 
-use crate::convert::{float_array, joints_row, pose_row, poses, rows, shape_str};
+use crate::convert::{check_finite, float_array, joints_row, pose_row, poses, rows, shape_str};
 use crate::error::value_error;
 use crate::parallel::{CHUNK, SLICE, pool};
 
@@ -399,4 +399,114 @@ pub(crate) fn ik_candidates_batch<'py>(
         shaped(py, q, &inputs.lead, &[8, 5])?,
         shaped(py, status, &inputs.lead, &[8])?,
     ))
+}
+
+// The rows of the dynamics methods (`arm/dynamics.rs`): joint vectors `(5,)` or `(N, 5)`, a
+// `(5,)` argument used for every row.
+
+/// Joint vectors from `(5,)` (then `None`) or `(N, 5)` (then `Some(N)`), finite.
+fn joint_rows(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<(Option<usize>, Vec<Joints>)> {
+    let array = float_array(obj, what)?;
+    let view = array.as_array();
+    // Fallible: 10⁹ rows are a MemoryError, not an abort.
+    let mut values = buffer(view.len(), 1, 0.0)?;
+    values.clear();
+    values.extend(view.iter().copied());
+    check_finite(&values, what)?;
+    let n = match view.shape() {
+        [5] => None,
+        [n, 5] => Some(*n),
+        shape => {
+            return Err(value_error(format!(
+                "{what} must have shape (5,) or (N, 5), got {}",
+                shape_str(shape)
+            )));
+        }
+    };
+    let mut rows = buffer(values.len() / 5, 1, Joints::zeros())?;
+    for (row, v) in rows.iter_mut().zip(values.chunks_exact(5)) {
+        *row = Joints::from_column_slice(v);
+    }
+    Ok((n, rows))
+}
+
+/// The joint arguments of a dynamics call as rows of equal count; a `(5,)` argument is used
+/// for every row.
+pub(crate) fn joint_batch(
+    args: &[(&Bound<'_, PyAny>, &str)],
+) -> PyResult<(Option<usize>, Vec<Vec<Joints>>)> {
+    let mut n: Option<usize> = None;
+    let mut all = Vec::with_capacity(args.len());
+    for (obj, what) in args {
+        let (rows, values) = joint_rows(obj, what)?;
+        if let (Some(a), Some(b)) = (n, rows)
+            && a != b
+        {
+            return Err(value_error(format!(
+                "{what} has {b} rows, the arguments before it {a}"
+            )));
+        }
+        n = n.or(rows);
+        all.push(values);
+    }
+    Ok((n, all))
+}
+
+/// Below this many rows a batch runs on the calling thread: the pool costs microseconds.
+const PARALLEL_ROWS: usize = 1024;
+
+/// Rows computed between two checks for Python signals (Ctrl-C): a few milliseconds of work.
+const ROWS_PER_CHECK: usize = 1 << 15;
+
+/// Fills `out` by rows of `width` with `f(row index, row)`, without the GIL, on all cores
+/// for large batches, checking Python's signals every [`ROWS_PER_CHECK`] rows.
+pub(crate) fn fill<F>(py: Python<'_>, out: &mut [f64], width: usize, f: F) -> PyResult<()>
+where
+    F: Fn(usize, &mut [f64]) -> PyResult<()> + Send + Sync,
+{
+    if out.len() < PARALLEL_ROWS * width {
+        return py.detach(|| {
+            out.chunks_mut(width)
+                .enumerate()
+                .try_for_each(|(i, o)| f(i, o))
+        });
+    }
+    let pool = pool()?;
+    for (c, chunk) in out.chunks_mut(ROWS_PER_CHECK * width).enumerate() {
+        let first = c * ROWS_PER_CHECK;
+        py.detach(|| {
+            pool.install(|| {
+                chunk
+                    .par_chunks_mut(width)
+                    .with_min_len(256)
+                    .enumerate()
+                    .try_for_each(|(i, o)| f(first + i, o))
+            })
+        })?;
+        py.check_signals()?;
+    }
+    Ok(())
+}
+
+/// Evaluates `f` on every row and returns `(5,)` or `(N, 5)`.
+pub(crate) fn per_row<'py>(
+    py: Python<'py>,
+    args: &[(&Bound<'py, PyAny>, &str)],
+    f: impl Fn(&[Joints]) -> PyResult<Joints> + Send + Sync,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (n, cols) = joint_batch(args)?;
+    let mut out = buffer(n.unwrap_or(1), 5, 0.0)?;
+    fill(py, &mut out, 5, |i, o| {
+        let mut row = [Joints::zeros(); 3];
+        for (r, c) in row.iter_mut().zip(&cols) {
+            *r = if c.len() == 1 { c[0] } else { c[i] };
+        }
+        o.copy_from_slice(f(&row[..cols.len()])?.as_slice());
+        Ok(())
+    })?;
+    let array = PyArray1::from_vec(py, out);
+    Ok(match n {
+        None => array.into_any(),
+        Some(n) => array.reshape([n, 5])?.into_any(),
+    })
 }

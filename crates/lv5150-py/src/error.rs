@@ -7,7 +7,7 @@
 //! | `IkError::Collision` | `lv5150.CollisionError` |
 //! | `IkError::NoExactSolution` (also a URDF arm whose refinement on the file did not converge), any later variant | `lv5150.IkError` |
 //! | `IkError::InvalidPose`, `IkError::InvalidCurrent` | `ValueError` |
-//! | `ModelError`, every variant (the URDF loader's included: `UrdfNotFamily`, `UrdfMimicCycle`, `UrdfUnknownLink`, `UrdfMeshNotFound` when a collision model needs the mesh, ...) | `lv5150.ModelError` |
+//! | `ModelError`, every variant (`ModelError::Urdf { file, error }` of the URDF loader included, whatever its `UrdfError`: `MimicCycle`, `MeshNotFound` when a collision model needs the mesh, ...) | `lv5150.ModelError` |
 //! | `PlanError` | `lv5150.PlanError` |
 //!
 //! `UnreachableError`, `JointLimitError` and `CollisionError` subclass `IkError`, which

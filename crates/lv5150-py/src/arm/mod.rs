@@ -2,11 +2,11 @@
 //!
 //! The class and what it reads of the model are here; its methods are in the files beside:
 //! making and pickling one (`construct.rs`), kinematics (`kinematics.rs`), the task-space
-//! conversions (`task.rs`), collision (`collision.rs`), moves and maps (`motion.rs`), each a
-//! `#[pymethods]` block of its own (pyo3's `multiple-pymethods`). The work is elsewhere:
-//! conversion in `convert.rs`, batches in `batch.rs` and `parallel.rs`, dynamics in
-//! `dynamics.rs`, moves in `motion.rs`, maps in `reach.rs`, URDF loading in `urdf.rs`, errors
-//! in `error.rs`.
+//! conversions (`task.rs`), collision (`collision.rs`), moves and maps (`motion.rs`),
+//! dynamics (`dynamics.rs`), each a `#[pymethods]` block of its own (pyo3's
+//! `multiple-pymethods`). The work is elsewhere: conversion in `convert.rs`, batches (and the
+//! dynamics' rows) in `batch.rs` and `parallel.rs`, a move's arrays, torques and warnings in
+//! `effort.rs`, maps in `reach.rs`, URDF loading in `urdf.rs`, errors in `error.rs`.
 
 // The doc comments of the #[pymethods] are the Python docstrings `help()` shows, written in
 // Python's conventions (names without backticks, doctest output such as ['a', 'b']).
@@ -14,14 +14,14 @@
 
 mod collision;
 mod construct;
+mod dynamics;
 mod kinematics;
 mod motion;
 mod task;
 
-use lv5150_kin::{Arm, CollisionModel, Joints, Obstacle, Trajectory};
+use lv5150_kin::{Arm, CollisionModel, Joints, Obstacle};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
 use crate::convert::{float_array, joints, joints_to_py, shape_error};
 use crate::error::{ik_error, model_error, value_error};
@@ -71,43 +71,6 @@ type Reduced<'py> = (
         Vec<Warning>,
     ),
 );
-
-/// A trajectory as a dict of arrays: t (N,), q, qd, qdd (N, 5), and for Cartesian moves tool
-/// (N, 3).
-fn trajectory_to_py<'py>(
-    py: Python<'py>,
-    arm: &Arm,
-    trajectory: &Trajectory,
-) -> PyResult<Bound<'py, PyDict>> {
-    let n = trajectory.samples().len();
-    let rows = |f: &dyn Fn(&lv5150_kin::Sample) -> Joints| -> Vec<f64> {
-        trajectory
-            .iter()
-            .flat_map(|s| f(s).iter().copied().collect::<Vec<_>>())
-            .collect()
-    };
-    let out = PyDict::new(py);
-    let t: Vec<f64> = trajectory.iter().map(|s| s.t).collect();
-    out.set_item("t", PyArray1::from_vec(py, t))?;
-    for (key, values) in [
-        ("q", rows(&|s| s.q)),
-        ("qd", rows(&|s| s.qd)),
-        ("qdd", rows(&|s| s.qdd)),
-    ] {
-        let array = PyArray1::from_vec(py, values).reshape([n, 5])?;
-        out.set_item(key, array)?;
-    }
-    if !trajectory.path_points().is_empty() {
-        let points: Vec<f64> = trajectory
-            .path_points()
-            .iter()
-            .flat_map(|p| [p.x, p.y, p.z])
-            .collect();
-        out.set_item("tool", PyArray1::from_vec(py, points).reshape([n, 3])?)?;
-    }
-    crate::motion::add_tau(py, &out, arm, trajectory)?;
-    Ok(out)
-}
 
 /// The current configuration of a call: given, or the arm's home.
 fn current_or_home(arm: &Arm, current: Option<&Bound<'_, PyAny>>) -> PyResult<Joints> {

@@ -14,7 +14,8 @@ use crate::error::{plan_error, value_error};
 use crate::interrupt::detach_interruptible;
 use crate::reach;
 
-use super::{PyArm, trajectory_to_py};
+use super::PyArm;
+use crate::effort::{trajectory_to_py, warn_effort};
 
 #[pymethods]
 impl PyArm {
@@ -64,7 +65,7 @@ impl PyArm {
             || arm.plan_joint(&start, &goal, profile, rate_hz),
             plan_error,
         )?;
-        crate::motion::warn_effort(py, arm, &trajectory, check_effort)?;
+        warn_effort(py, arm, &trajectory, check_effort)?;
         trajectory_to_py(py, arm, &trajectory)
     }
 
@@ -112,7 +113,7 @@ impl PyArm {
         let arm = &self.arm.with_effort_check(check_effort);
         let trajectory =
             detach_interruptible(py, || arm.plan_line(&start, &goal, &options), plan_error)?;
-        crate::motion::warn_effort(py, arm, &trajectory, check_effort)?;
+        warn_effort(py, arm, &trajectory, check_effort)?;
         trajectory_to_py(py, arm, &trajectory)
     }
 
