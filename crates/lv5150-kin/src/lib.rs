@@ -5,7 +5,7 @@ pub mod batch;
 mod chain;
 #[cfg(feature = "collision")]
 mod collision;
-pub mod dynamics;
+mod dynamics;
 mod error;
 mod fk;
 mod ik;
@@ -33,7 +33,7 @@ pub use collision::{
     CollisionModel, CollisionReport, CollisionSpec, LinkShape, Obstacle, PairSet, Shape,
     hull_support_points, stl_points,
 };
-pub use dynamics::{Dynamics, Payload, RigidBody};
+pub use dynamics::{Dynamics, Inertial, LAB_VOLT_MASS_SOURCES, Payload, RigidBody};
 pub use error::{IkError, LimitViolation, ModelError, PlanError, UrdfError, decimals_apart};
 pub use fk::{LinkFrames, reference};
 pub use ik::{Candidate, CandidateStatus, Candidates, IkOptions, Solution};
@@ -49,6 +49,7 @@ pub mod limits {
     pub use crate::arm::{LIMIT_TOLERANCE, MAX_JOINT_MAGNITUDE, MAX_LENGTH, MAX_WEIGHT, MIN_LINK};
     #[cfg(feature = "collision")]
     pub use crate::collision::{HULL_DIRECTIONS, HULL_POINT_BUDGET, MAX_SHAPES};
+    pub use crate::dynamics::{MAX_MASS, STANDARD_GRAVITY, TRIANGLE_TOLERANCE};
     pub use crate::ik::{
         LIMIT_CLAMP_TOLERANCE, PLANE_TOLERANCE, POSITION_TOLERANCE, REFINED_TOLERANCE,
         ROTATION_TOLERANCE,

@@ -49,15 +49,9 @@ impl Inertial {
     }
 }
 
-/// The tensor of the six URDF numbers.
-#[must_use]
-pub fn tensor(ixx: f64, ixy: f64, ixz: f64, iyy: f64, iyz: f64, izz: f64) -> Matrix3<f64> {
-    Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
-}
-
 /// Why a mass and a tensor about the centre of mass are not a rigid body, or `None`.
 #[must_use]
-pub fn physical_problem(mass: f64, inertia: &Matrix3<f64>) -> Option<String> {
+pub(crate) fn physical_problem(mass: f64, inertia: &Matrix3<f64>) -> Option<String> {
     if !(mass.is_finite() && mass > 0.0 && mass <= MAX_MASS) {
         return Some(format!(
             "mass {mass} must be a finite number in (0, {MAX_MASS:e}] kg"

@@ -30,7 +30,7 @@ mod body;
 mod crba;
 mod estimate;
 mod forward;
-mod inertial;
+pub(crate) mod inertial;
 mod local;
 mod motion;
 mod rnea;
@@ -45,7 +45,7 @@ use crate::error::ModelError;
 
 pub use body::RigidBody;
 pub use estimate::LAB_VOLT_MASS_SOURCES;
-pub use inertial::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
+pub use inertial::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE};
 
 /// Standard gravity (m/s²), the default magnitude.
 pub const STANDARD_GRAVITY: f64 = 9.806_65;

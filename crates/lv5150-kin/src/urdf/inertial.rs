@@ -2,7 +2,9 @@
 //! finite; whether they are a rigid body's is a warning ([`super::UrdfWarning::Inertia`]),
 //! not an error, since kinematics does not need them.
 
-use crate::dynamics::{Inertial, MAX_MASS, tensor};
+use nalgebra::Matrix3;
+
+use crate::dynamics::{Inertial, MAX_MASS};
 use crate::error::ModelError;
 use crate::error::UrdfError;
 
@@ -44,4 +46,10 @@ pub(crate) fn parse(l: &urdf_rs::Link) -> Result<Inertial, ModelError> {
         link_from_inertial,
         inertia: tensor(t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz),
     })
+}
+
+/// The tensor of the six URDF numbers.
+#[must_use]
+fn tensor(ixx: f64, ixy: f64, ixz: f64, iyy: f64, iyz: f64, izz: f64) -> Matrix3<f64> {
+    Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz)
 }

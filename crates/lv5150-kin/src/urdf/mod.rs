@@ -35,7 +35,6 @@ use crate::arm::Arm;
 use crate::error::ModelError;
 use crate::error::UrdfError;
 
-pub use crate::dynamics::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
 pub use model::{
     Collision, Geometry, JointKind, Material, Mimic, MissingMesh, UrdfJoint, UrdfLink, UrdfModel,
     UrdfOptions, Visual, dh_frame,

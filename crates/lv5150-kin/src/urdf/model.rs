@@ -5,9 +5,10 @@ use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use super::{Inertial, UrdfWarning};
+use super::UrdfWarning;
 use crate::arm::Arm;
 use crate::arm::Joints;
+use crate::dynamics::Inertial;
 use crate::fk::LinkFrames;
 
 /// How to load a URDF.

@@ -1,7 +1,8 @@
 //! What a file says that does not stop it from loading but that a user must be told:
 //! [`UrdfWarning`], carried by [`UrdfModel::warnings`](super::UrdfModel::warnings).
 
-use crate::dynamics::{Inertial, physical_problem};
+use crate::dynamics::Inertial;
+use crate::dynamics::inertial::physical_problem;
 use crate::error::Sig;
 
 use super::UrdfLink;

@@ -2,9 +2,10 @@
 //! (gravity as the gradient of the potential energy, the mass matrix from the kinetic energy
 //! of the file's links), and the identities between them.
 
-use lv5150_kin::dynamics::{Dynamics, Payload, RigidBody, STANDARD_GRAVITY};
+use lv5150_kin::limits::STANDARD_GRAVITY;
 use lv5150_kin::urdf::{UrdfModel, UrdfOptions, UrdfWarning, load_urdf, load_urdf_str};
 use lv5150_kin::{Arm, Joints, ModelError, Profile, joints_from_deg};
+use lv5150_kin::{Dynamics, Payload, RigidBody};
 use nalgebra::{Matrix3, Matrix5, Point3, Vector3, Vector6};
 use proptest::prelude::*;
 
