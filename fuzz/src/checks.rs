@@ -2,8 +2,8 @@
 
 use std::f64::consts::PI;
 
-use lv5150_kin::{Arm, CandidateStatus, Candidates, JointSet, Joints, Solution, reference, urdf};
 use lv5150_kin::limits::{POSITION_TOLERANCE, ROTATION_TOLERANCE};
+use lv5150_kin::{Arm, CandidateStatus, Candidates, JointSet, Joints, Solution, reference, urdf};
 use nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Vector3};
 
 /// Angle between two rotation matrices, precise for small angles.
@@ -57,7 +57,8 @@ fn tolerances(arm: &Arm, target: &IsometryMatrix3<f64>, clamped: JointSet) -> (f
 fn solved_target(arm: &Arm, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
     match arm.nearest_reachable(target) {
         Ok((reachable, angle))
-            if angle > lv5150_kin::limits::ROTATION_TOLERANCE && angle <= lv5150_kin::limits::PLANE_TOLERANCE =>
+            if angle > lv5150_kin::limits::ROTATION_TOLERANCE
+                && angle <= lv5150_kin::limits::PLANE_TOLERANCE =>
         {
             IsometryMatrix3::from_parts(
                 reachable.translation,
