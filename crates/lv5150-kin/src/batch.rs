@@ -11,17 +11,15 @@
 
 use nalgebra::Matrix4;
 
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::error::ModelError;
 use crate::ik::IkOptions;
 
 pub use dispatch::{SimdLevel, force_baseline_simd, simd_level};
 
 mod dispatch;
-mod f64x4;
 pub(crate) mod ik_simd;
-pub(crate) mod lanes;
 pub(crate) mod simd;
 
 /// Values of a joint row in the batch buffers.

@@ -5,8 +5,8 @@ use nalgebra::{
     UnitQuaternion, Vector3,
 };
 
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 
 /// Cosine and sine of the angles the closed form needs: θ1, θ2, θ2+θ3, θ2+θ3+θ4, θ5.
 #[derive(Debug, Clone, Copy)]
@@ -28,7 +28,7 @@ impl Trig {
     pub(crate) fn from_thetas(t: &[f64; 5]) -> Trig {
         // The branch-free polynomial of the batch kernels (within two ulps of libm's), so
         // that a batch row equals the one-pose FK to the bit.
-        let sc = crate::batch::lanes::sin_cos;
+        let sc = crate::math::lanes::sin_cos;
         let (s1, c1) = sc(t[0]);
         let (s2, c2) = sc(t[1]);
         let (s3, c3) = sc(t[2]);
@@ -254,8 +254,8 @@ impl Arm {
 pub mod reference {
     use nalgebra::Matrix4;
 
-    use crate::Joints;
     use crate::arm::Arm;
+    use crate::arm::Joints;
 
     /// The standard DH matrix `Rz(θ)·Tz(d)·Tx(a)·Rx(α)`.
     #[must_use]

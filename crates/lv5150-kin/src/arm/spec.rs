@@ -4,7 +4,8 @@
 
 use nalgebra::Isometry3;
 
-use crate::Joints;
+/// Joint values of the five joints, base to wrist roll (rad).
+pub type Joints = nalgebra::Vector5<f64>;
 
 /// Largest magnitude accepted for a length (m) in an arm model.
 pub const MAX_LENGTH: f64 = 1.0e3;
@@ -19,6 +20,10 @@ pub const MIN_LINK: f64 = 1.0e-6;
 
 /// Largest joint weight accepted in the displacement the choice minimises.
 pub const MAX_WEIGHT: f64 = 1.0e6;
+
+/// A joint value this close outside a limit (rad) counts as at the limit: rounding of a
+/// solution computed exactly at a limit must not lose it.
+pub const LIMIT_TOLERANCE: f64 = 1e-9;
 
 /// The DH lengths of the family (standard DH, `A_i = Rz(θi)·Tz(di)·Tx(ai)·Rx(αi)`), in metres.
 ///
@@ -131,45 +136,11 @@ impl Joint {
         self.direction.sign() * (theta - self.offset)
     }
 
-    /// Whether `q` is within the limits, allowing [`crate::LIMIT_TOLERANCE`] for rounding.
+    /// Whether `q` is within the limits, allowing [`LIMIT_TOLERANCE`] for rounding.
     #[must_use]
     #[inline]
     pub fn within_limits(&self, q: f64) -> bool {
-        q >= self.lower - crate::LIMIT_TOLERANCE && q <= self.upper + crate::LIMIT_TOLERANCE
-    }
-}
-
-/// A set of joints (indices 0 to 4), as a bit set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub struct JointSet(u8);
-
-impl JointSet {
-    /// The empty set.
-    pub const EMPTY: JointSet = JointSet(0);
-
-    /// Adds joint `i` (0 to 4); other indices are ignored.
-    pub fn insert(&mut self, i: usize) {
-        if i < 5 {
-            self.0 |= 1 << i;
-        }
-    }
-
-    /// Whether joint `i` is in the set.
-    #[must_use]
-    pub fn contains(self, i: usize) -> bool {
-        i < 5 && self.0 & (1 << i) != 0
-    }
-
-    /// Whether the set is empty.
-    #[must_use]
-    pub fn is_empty(self) -> bool {
-        self.0 == 0
-    }
-
-    /// The joints in the set, in increasing order.
-    pub fn iter(self) -> impl Iterator<Item = usize> {
-        (0..5).filter(move |&i| self.contains(i))
+        q >= self.lower - LIMIT_TOLERANCE && q <= self.upper + LIMIT_TOLERANCE
     }
 }
 
@@ -226,7 +197,7 @@ pub struct ArmSpec {
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
-    pub chain: Option<crate::ChainFit>,
+    pub chain: Option<crate::chain::ChainFit>,
 }
 
 /// Joint values from degrees, for people and tables: `joints_from_deg([45.0, 24.0, ...])`.

@@ -22,12 +22,9 @@ use parry3d_f64::shape::SharedShape;
 
 use crate::arm::Arm;
 use crate::error::ModelError;
-pub(crate) use crate::ik::CollidingPair;
+use crate::vocabulary::CollidingPair;
 
-pub use shape::{
-    HULL_DIRECTIONS, HULL_POINT_BUDGET, MAX_MESH_BYTES, MAX_MESH_TRIANGLES, Shape,
-    hull_support_points, stl_points,
-};
+pub use shape::{HULL_DIRECTIONS, HULL_POINT_BUDGET, Shape, hull_support_points, stl_points};
 
 /// One shape of a link, on the DH frame the link rides on.
 #[derive(Debug, Clone, PartialEq)]

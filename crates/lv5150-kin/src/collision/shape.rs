@@ -51,12 +51,12 @@ impl Shape {
         };
         let positive = |name: &str, v: f64| {
             // At least a nanometre: below, halving a size can round it to zero.
-            if v.is_finite() && (1e-9..=crate::MAX_LENGTH).contains(&v) {
+            if v.is_finite() && (1e-9..=crate::arm::MAX_LENGTH).contains(&v) {
                 Ok(v)
             } else {
                 Err(bad(format!(
                     "{name} must be a finite length from 1e-9 to {:e} m, got {v:e}",
-                    crate::MAX_LENGTH
+                    crate::arm::MAX_LENGTH
                 )))
             }
         };
@@ -177,8 +177,6 @@ fn spans_volume(points: &[Point3<f64>]) -> bool {
     let p3 = far(&|p| (p - p0).dot(&normal).abs());
     (p3 - p0).dot(&normal).abs() > 1e-9 * size
 }
-
-pub use crate::mesh_file::{MAX_MESH_BYTES, MAX_MESH_TRIANGLES};
 
 /// The vertices of a collision mesh (STL, Collada or OBJ, read by [`crate::mesh_file`]),
 /// scaled, each once, with the file's size and triangle count bounded and every vertex

@@ -8,18 +8,24 @@ use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Matrix3, Vector3};
 
-use super::kernel::{Mode, atan2, len2, rotation_angle};
-use super::{
-    Branch, Candidate, CandidateStatus, Candidates, POSITION_TOLERANCE, ROTATION_TOLERANCE,
-    Shoulder, Sign,
-};
-use crate::Joints;
-use crate::arm::{Arm, DhParams, JointSet};
+use super::kernel::{Mode, Reduced, Seeding};
+use super::{Candidate, CandidateStatus, Candidates, POSITION_TOLERANCE, ROTATION_TOLERANCE};
+use crate::arm::Joints;
+use crate::arm::{Arm, DhParams};
 use crate::fk::{Trig, flange_from_trig};
+use crate::math::lanes::atan2;
+use crate::math::{len2, rotation_angle};
+use crate::vocabulary::JointSet;
+use crate::vocabulary::{Branch, Shoulder, Sign};
 
-/// A candidate's joints reduced to the limits nearest `current`: the values, the joints
-/// outside their limits, the weighted displacement, and whether the roll was half-turned.
-type Reduced = (Joints, JointSet, f64, bool);
+/// The FK residual of a candidate's angles against the target.
+#[derive(Debug, Clone, Copy)]
+struct Residual {
+    /// Position error (m).
+    position: f64,
+    /// Rotation error (rad).
+    rotation: f64,
+}
 
 /// What every branch of one target shares: the flange pose in the DH base frame and the
 /// configuration the candidates are reduced towards.
@@ -33,22 +39,30 @@ struct Shared<'a> {
     current_thetas: [f64; 5],
     /// The tool offset in the flange frame and the tool point, for an arm with a tool frame.
     tool: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// What a candidate just out of reach carries.
+    seeding: Seeding,
+    /// Whether θ1 was found from the target (so that turning it may bring the roll in),
+    /// not given.
+    theta1_free: bool,
 }
 
 impl Shared<'_> {
     /// FK residual of a candidate's angles against the target: position (m), rotation (rad).
     #[inline]
-    fn errors(&self, trig: &Trig) -> (f64, f64) {
+    fn errors(&self, trig: &Trig) -> Residual {
         let (rc, pc) = flange_from_trig(self.arm, trig);
         let position_error = match self.tool {
             Some((t, pt)) => (pc + rc * t - pt).norm(),
             None => (pc - self.p).norm(),
         };
-        (position_error, rotation_angle(&rc, &self.r))
+        Residual {
+            position: position_error,
+            rotation: rotation_angle(&rc, &self.r),
+        }
     }
 
-    fn is_exact((position_error, rotation_error): (f64, f64)) -> bool {
-        position_error <= POSITION_TOLERANCE && rotation_error <= ROTATION_TOLERANCE
+    fn is_exact(residual: Residual) -> bool {
+        residual.position <= POSITION_TOLERANCE && residual.rotation <= ROTATION_TOLERANCE
     }
 
     /// DH angles to joint values reduced to the limits nearest `current`.
@@ -60,10 +74,10 @@ impl Shared<'_> {
     }
 
     /// Other DH angles for the same target, kept when they are exact and within the limits.
-    fn exact_within(&self, th: &[f64; 5]) -> Option<(Reduced, (f64, f64))> {
+    fn exact_within(&self, th: &[f64; 5]) -> Option<(Reduced, Residual)> {
         let reduced = self.to_joints(th);
         let errors = self.errors(&Trig::from_thetas(th));
-        (reduced.1.is_empty() && Self::is_exact(errors)).then_some((reduced, errors))
+        (reduced.outside.is_empty() && Self::is_exact(errors)).then_some((reduced, errors))
     }
 }
 
@@ -221,37 +235,40 @@ fn sign(s: Sign) -> f64 {
 }
 
 impl Arm {
-    /// The closed form: the eight candidates of the DH model. With `seeds`, candidates just
-    /// out of reach keep the joints of the nearest pose (a seed for refinement); `theta1`
-    /// replaces the facing direction found from the target (a seed's).
+    /// The closed form: the eight candidates of the DH model. `seeding` says what candidates
+    /// just out of reach carry; `theta1` replaces the facing direction found from the target
+    /// (a seed's).
     pub(crate) fn closed_form(
         &self,
         target: &IsometryMatrix3<f64>,
         current: &Joints,
         mode: Mode,
-        seeds: bool,
+        seeding: Seeding,
         theta1: Option<f64>,
     ) -> Candidates {
         let f = self.flange_in_base(target);
         let (r, p) = (*f.rotation.matrix(), f.translation.vector);
-        let shared = Shared {
-            arm: self,
-            r,
-            p,
-            current,
-            current_thetas: self.thetas(current),
-            tool: self
-                .flange_from_tool
-                .map(|t| (t.translation.vector, p + r * t.translation.vector)),
-        };
-        let a = r.column(2).into_owned();
+        let current_thetas = self.thetas(current);
         let (c1, s1, theta1_free) = match theta1 {
             Some(t) => {
                 let (s, c) = libm::sincos(t);
                 (c, s, false)
             }
-            None => self.facing(&r, &p, shared.current_thetas[0]),
+            None => self.facing(&r, &p, current_thetas[0]),
         };
+        let shared = Shared {
+            arm: self,
+            r,
+            p,
+            current,
+            current_thetas,
+            tool: self
+                .flange_from_tool
+                .map(|t| (t.translation.vector, p + r * t.translation.vector)),
+            seeding,
+            theta1_free,
+        };
+        let a = r.column(2).into_owned();
         let front = ShoulderAngles::front(c1, s1, atan2(s1, c1), &r);
         let (c234, s234_abs, phi_abs) = approach_pitch(&a);
         // S234 of the approach in the front shoulder's plane: the wrist sign that agrees with
@@ -288,15 +305,7 @@ impl Arm {
                         elbow_sign,
                     };
                     let cand = &mut out[branch.index()];
-                    shared.candidate(
-                        cand,
-                        &angles,
-                        pitch,
-                        &wp,
-                        sign(elbow_sign),
-                        seeds,
-                        theta1_free,
-                    );
+                    shared.candidate(cand, &angles, pitch, &wp, sign(elbow_sign));
                 }
             }
         }
@@ -339,7 +348,6 @@ fn plane_angle(p: &Vector3<f64>, a: &Vector3<f64>) -> f64 {
 impl Shared<'_> {
     /// One candidate: θ3 of the elbow sign `eps`, θ2, θ4 = θ234 − θ2 − θ3; checked by FK,
     /// reduced to the limits, refitted when exact but outside them.
-    #[allow(clippy::too_many_arguments)] // the branch's shared terms, each from its own equation
     #[inline]
     fn candidate(
         &self,
@@ -348,8 +356,6 @@ impl Shared<'_> {
         pitch: Pitch,
         wp: &WristPoint,
         eps: f64,
-        seeds: bool,
-        theta1_free: bool,
     ) {
         let dh = self.arm.dh();
         let (s3, theta3) = (eps * wp.s3_abs, eps * wp.theta3_abs);
@@ -374,7 +380,7 @@ impl Shared<'_> {
         let thetas = [angles.theta1, theta2, theta3, theta4, angles.theta5];
         if wp.gap > 0.0 && !exact {
             cand.status = CandidateStatus::OutOfReach { distance: wp.gap };
-            if seeds {
+            if self.seeding == Seeding::Seeds {
                 // Just out of reach of the family model: the elbow stretched or folded. Each
                 // elbow branch seeds from its own side of it, so that both reach the file's
                 // solutions when the file reaches the pose.
@@ -382,26 +388,31 @@ impl Shared<'_> {
                 let mut th = thetas;
                 th[2] = eps * bent;
                 th[3] = pitch.phi - th[1] - th[2];
-                cand.q = Some(self.to_joints(&th).0);
+                cand.q = Some(self.to_joints(&th).q);
             }
             return;
         }
         let mut reduced = self.to_joints(&thetas);
         let mut errors = errors;
-        if exact && !reduced.1.is_empty() {
-            (reduced, errors) = self.refit(&thetas, reduced, errors, pitch, wp, theta1_free);
+        if exact && !reduced.outside.is_empty() {
+            (reduced, errors) = self.refit(&thetas, reduced, errors, pitch, wp);
         }
         if exact
-            && !reduced.1.is_empty()
+            && !reduced.outside.is_empty()
             && let Some(found) = self.clamped(&thetas, &reduced)
         {
-            cand.clamped = reduced.1;
+            cand.clamped = reduced.outside;
             (reduced, errors) = found;
         }
-        let (q, outside, displacement, flipped) = reduced;
-        cand.roll_flipped = flipped;
+        let Reduced {
+            q,
+            outside,
+            displacement,
+            roll_flipped,
+        } = reduced;
+        cand.roll_flipped = roll_flipped;
         cand.q = Some(q);
-        (cand.position_error, cand.rotation_error) = errors;
+        (cand.position_error, cand.rotation_error) = (errors.position, errors.rotation);
         cand.displacement = displacement;
         cand.status = if !exact {
             CandidateStatus::NotASolution
@@ -419,26 +430,26 @@ impl Shared<'_> {
         &self,
         thetas: &[f64; 5],
         mut reduced: Reduced,
-        mut errors: (f64, f64),
+        mut errors: Residual,
         pitch: Pitch,
         wp: &WristPoint,
-        theta1_free: bool,
-    ) -> (Reduced, (f64, f64)) {
+    ) -> (Reduced, Residual) {
         let arm = self.arm;
-        if let Some(th) = arm.refit_at_limit(thetas, &reduced.0, reduced.1, wp.x, wp.z, pitch.phi)
+        if let Some(th) =
+            arm.refit_at_limit(thetas, &reduced.q, reduced.outside, wp.x, wp.z, pitch.phi)
             && let Some(found) = self.exact_within(&th)
         {
             (reduced, errors) = found;
         }
-        if !reduced.1.is_empty()
+        if !reduced.outside.is_empty()
             && wp.rw < 1e-12 * arm.scale
             && let Some(found) = self.free_shoulder(thetas, pitch.phi)
         {
             (reduced, errors) = found;
         }
-        if theta1_free
-            && reduced.1.contains(4)
-            && let Some(th) = arm.turn_roll_into_limits(thetas, &reduced.0, pitch.c234)
+        if self.theta1_free
+            && reduced.outside.contains(4)
+            && let Some(th) = arm.turn_roll_into_limits(thetas, &reduced.q, pitch.c234)
             && let Some(found) = self.exact_within(&th)
         {
             (reduced, errors) = found;
@@ -449,23 +460,32 @@ impl Shared<'_> {
     /// An exact candidate still outside the limits by at most
     /// [`LIMIT_CLAMP_TOLERANCE`](super::LIMIT_CLAMP_TOLERANCE): its joints clamped onto them,
     /// with the residual of the clamped joints.
-    fn clamped(&self, thetas: &[f64; 5], reduced: &Reduced) -> Option<(Reduced, (f64, f64))> {
-        let c = self
-            .arm
-            .clamp_onto_limits(&reduced.0, reduced.1, self.current, reduced.3)?;
+    fn clamped(&self, thetas: &[f64; 5], reduced: &Reduced) -> Option<(Reduced, Residual)> {
+        let c = self.arm.clamp_onto_limits(
+            &reduced.q,
+            reduced.outside,
+            self.current,
+            reduced.roll_flipped,
+        )?;
         let joints = self.arm.joints();
         let th: [f64; 5] =
             std::array::from_fn(|i| thetas[i] + joints[i].direction.sign() * c.turned[i]);
         let errors = self.errors(&Trig::from_thetas(&th));
-        Some(((c.q, JointSet::EMPTY, c.displacement, c.flipped), errors))
+        let reduced = Reduced {
+            q: c.q,
+            outside: JointSet::EMPTY,
+            displacement: c.displacement,
+            roll_flipped: c.flipped,
+        };
+        Some((reduced, errors))
     }
 
     /// The wrist on the shoulder axis: θ2 is free and was taken from `current`. When that
     /// puts joint 2 or 4 outside its limits, the nearest θ2 that does not is on a bound of
     /// one of them.
-    fn free_shoulder(&self, thetas: &[f64; 5], phi: f64) -> Option<(Reduced, (f64, f64))> {
+    fn free_shoulder(&self, thetas: &[f64; 5], phi: f64) -> Option<(Reduced, Residual)> {
         let joints = self.arm.joints();
-        let mut best: Option<(Reduced, (f64, f64))> = None;
+        let mut best: Option<(Reduced, Residual)> = None;
         for (i, bound) in [
             (1, joints[1].lower),
             (1, joints[1].upper),
@@ -480,7 +500,9 @@ impl Shared<'_> {
             th[1] = if i == 1 { at } else { phi - thetas[2] - at };
             th[3] = phi - th[1] - thetas[2];
             if let Some(found) = self.exact_within(&th)
-                && best.as_ref().is_none_or(|b| found.0.2 < b.0.2)
+                && best
+                    .as_ref()
+                    .is_none_or(|b| found.0.displacement < b.0.displacement)
             {
                 best = Some(found);
             }

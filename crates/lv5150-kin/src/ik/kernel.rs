@@ -3,14 +3,16 @@
 //! `current`, the numeric helpers; and the entry point that picks the closed form or the
 //! refinement on a file's chain.
 
-use std::f64::consts::{FRAC_1_SQRT_2, PI};
+use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Matrix3, Vector3};
 
-use super::{Candidates, LIMIT_TOLERANCE, PLANE_TOLERANCE, ROTATION_TOLERANCE};
-use crate::Joints;
-use crate::arm::{Arm, JointSet, MAX_JOINT_MAGNITUDE};
+use crate::arm::Joints;
+use crate::arm::LIMIT_TOLERANCE;
+use crate::arm::{Arm, MAX_JOINT_MAGNITUDE};
 use crate::error::IkError;
+use crate::math::len2;
+use crate::vocabulary::JointSet;
 
 /// How much of the candidate list a caller needs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -19,6 +21,30 @@ pub(crate) enum Mode {
     Classify,
     /// Only the candidates that can be chosen (for `ik` and the planners).
     Choose,
+}
+
+/// What the closed form gives a candidate just out of the family model's reach.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Seeding {
+    /// No joints: only exact candidates carry joints (the family model's own solve).
+    Exact,
+    /// The joints of the nearest pose, elbow stretched or folded: a seed for the
+    /// refinement on a file's chain.
+    Seeds,
+}
+
+/// A candidate's joints reduced to the limits nearest `current`
+/// ([`Arm::reduce_to_limits`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Reduced {
+    /// The joint values.
+    pub q: Joints,
+    /// The joints outside their limits.
+    pub outside: JointSet,
+    /// The weighted displacement from `current`.
+    pub displacement: f64,
+    /// Whether the roll was turned by a half turn (a symmetric tool).
+    pub roll_flipped: bool,
 }
 
 /// Reduces `v` by whole periods to the representative within `[lo, hi]` nearest `current`.
@@ -57,33 +83,6 @@ pub(super) fn reduce(v: f64, period: f64, current: f64, lo: f64, hi: f64) -> (f6
     (nearest, k, false)
 }
 
-/// Angle of the rotation between two rotation matrices, precise for small angles:
-/// `‖R1 − R2‖_F = 2√2·sin(θ/2)`.
-#[inline]
-pub(crate) fn rotation_angle(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
-    let x = (a - b).norm() * (0.5 * FRAC_1_SQRT_2);
-    if x < 1e-3 {
-        // 2·asin(x) = 2x + x³/3 + O(x⁵): relative error below 1e-13 here, and no libm call.
-        2.0 * x + x * x * x / 3.0
-    } else {
-        2.0 * libm::asin(x.min(1.0))
-    }
-}
-
-/// `atan2(y, x)`: the branch-free rational approximation that the SIMD lanes of the batch
-/// kernel use too (within two ulps of libm's), so that `ik_batch` equals `ik` to the bit.
-#[inline]
-pub(super) fn atan2(y: f64, x: f64) -> f64 {
-    crate::batch::lanes::atan2(y, x)
-}
-
-/// `sqrt(x² + y²)` without `hypot`'s overflow care, which costs a libm call: every input here
-/// is bounded by [`crate::MAX_COORDINATE`] or is a unit-vector component.
-#[inline]
-pub(super) fn len2(x: f64, y: f64) -> f64 {
-    (x * x + y * y).sqrt()
-}
-
 pub(crate) fn check_current(current: &Joints) -> Result<(), IkError> {
     for (joint, &value) in current.iter().enumerate() {
         if !value.is_finite() || value.abs() > MAX_JOINT_MAGNITUDE {
@@ -99,15 +98,7 @@ pub(crate) fn check_current(current: &Joints) -> Result<(), IkError> {
 
 impl Arm {
     /// The flange (DH frame 5) pose in the DH base frame for a tool pose in the root frame.
-    pub(crate) fn flange_in_base_frame(
-        &self,
-        target: &IsometryMatrix3<f64>,
-    ) -> IsometryMatrix3<f64> {
-        self.flange_in_base(target)
-    }
-
-    /// The flange (DH frame 5) pose in the DH base frame for a tool pose in the root frame.
-    pub(super) fn flange_in_base(&self, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
+    pub(crate) fn flange_in_base(&self, target: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
         let mut f = match &self.root_from_base {
             Some(m) => m.inverse() * target,
             None => *target,
@@ -156,41 +147,10 @@ impl Arm {
         }
     }
 
-    /// The candidates, all eight classified (`Classify`) or only those that can be chosen
-    /// (`Choose`: the spurious wrist branches stay `NotASolution` without `q`). For an arm
-    /// the family fits only within a tolerance, the closed form seeds a refinement on the
-    /// file's chain.
-    pub(crate) fn candidates_mode(
-        &self,
-        target: &IsometryMatrix3<f64>,
-        current: &Joints,
-        mode: Mode,
-    ) -> Candidates {
-        if let Some(chain) = self.refined() {
-            return self.candidates_refined(chain, target, current, mode);
-        }
-        let all = self.closed_form(target, current, mode, false, None);
-        if all.plane_angle > ROTATION_TOLERANCE && all.plane_angle <= PLANE_TOLERANCE {
-            // Off the plane by no more than rounding at the door allows: solve the pose
-            // turned into it, and report by how much.
-            let (projected, angle) = self.nearest_reachable_dh(target);
-            let mut again = self.closed_form(&projected, current, mode, false, None);
-            again.plane_angle = angle;
-            return again;
-        }
-        all
-    }
-
     /// The joint values of `q` reduced, joint by joint, to the representative within the
-    /// limits nearest `current` (by whole turns; half turns of roll for a symmetric tool):
-    /// the values, the joints outside their limits, the weighted displacement, and whether
-    /// the roll was turned by a half turn.
+    /// limits nearest `current` (by whole turns; half turns of roll for a symmetric tool).
     #[inline]
-    pub(crate) fn reduce_to_limits(
-        &self,
-        q: &Joints,
-        current: &Joints,
-    ) -> (Joints, JointSet, f64, bool) {
+    pub(crate) fn reduce_to_limits(&self, q: &Joints, current: &Joints) -> Reduced {
         let roll_period = if self.spec().symmetric_tool {
             PI
         } else {
@@ -212,6 +172,11 @@ impl Arm {
             out[i] = x;
             displacement += j.weight * (x - current[i]).abs();
         }
-        (out, outside, displacement, flipped)
+        Reduced {
+            q: out,
+            outside,
+            displacement,
+            roll_flipped: flipped,
+        }
     }
 }

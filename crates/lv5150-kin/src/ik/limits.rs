@@ -4,10 +4,12 @@
 
 use std::f64::consts::PI;
 
-use super::kernel::atan2;
-use super::{LIMIT_CLAMP_TOLERANCE, LIMIT_TOLERANCE};
-use crate::Joints;
-use crate::arm::{Arm, JointSet};
+use super::LIMIT_CLAMP_TOLERANCE;
+use crate::arm::Arm;
+use crate::arm::Joints;
+use crate::arm::LIMIT_TOLERANCE;
+use crate::math::lanes::atan2;
+use crate::vocabulary::JointSet;
 
 /// Largest excess over a limit (rad) of a pitch joint of an exact solution that is put back
 /// on the limit and refitted (see `refit_at_limit`): well above the √ε ≈ 1.5e-8 to which a

@@ -8,14 +8,15 @@ use std::f64::consts::PI;
 
 use nalgebra::{Isometry3, IsometryMatrix3};
 
-use super::{Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE};
-use crate::Joints;
-use crate::arm::{Arm, JointSet};
+use super::{Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE, Reduced, Seeding};
+use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::chain::SerialChain;
 use crate::error::IkError;
 use crate::fk::to_isometry;
 use crate::ik::{CandidateStatus, IkOptions, Solution};
 use crate::pose::Xyzpr;
+use crate::vocabulary::JointSet;
 
 /// How much farther (weighted rad) than the best refined solution a seed may be and still be
 /// refined for the choice: refinement moves a seed by about the fit (a millimetre, a
@@ -77,7 +78,7 @@ impl Arm {
             let (hinted, _) = self.approach_into_plane(target, hint);
             let other = self.refine_pass(chain, target, &hinted, current, mode, Some(hint));
             for (mine, theirs) in all.candidates.iter_mut().zip(other.candidates) {
-                let exact = |c: &crate::Candidate| {
+                let exact = |c: &crate::ik::Candidate| {
                     matches!(
                         c.status,
                         CandidateStatus::Solution | CandidateStatus::OutsideLimits { .. }
@@ -111,7 +112,7 @@ impl Arm {
     /// few tens of fits of the base axis: those of the wrist point and of the approach.
     fn theta1_hints(&self, target: &IsometryMatrix3<f64>) -> Vec<f64> {
         let fit = self.urdf_fit().map_or(0.0, |f| f.position_m);
-        let f = self.flange_in_base_frame(target);
+        let f = self.flange_in_base(target);
         let p = f.translation.vector;
         if p.xy().norm() > 30.0 * fit {
             return Vec::new();
@@ -139,7 +140,7 @@ impl Arm {
         mode: Mode,
         theta1: Option<f64>,
     ) -> Candidates {
-        let mut all = self.closed_form(seed_target, current, mode, true, theta1);
+        let mut all = self.closed_form(seed_target, current, mode, Seeding::Seeds, theta1);
         let fit = self.urdf_fit().map_or(0.0, |f| f.position_m);
         let goal = to_isometry(target);
         // Nearest seeds first. For the choice alone, a seed farther than the best refined
@@ -187,8 +188,12 @@ impl Arm {
                 }
                 continue;
             }
-            let (mut q, mut outside, mut displacement, mut flipped) =
-                self.reduce_to_limits(&q, current);
+            let Reduced {
+                mut q,
+                mut outside,
+                mut displacement,
+                roll_flipped: mut flipped,
+            } = self.reduce_to_limits(&q, current);
             if !outside.is_empty()
                 && let Some(c) = self.clamp_onto_limits(&q, outside, current, flipped)
             {
@@ -227,7 +232,7 @@ impl Arm {
         current: &Joints,
     ) -> Option<IsometryMatrix3<f64>> {
         let (seed_target, _) = self.nearest_reachable_dh(target);
-        let seeds = self.closed_form(&seed_target, current, Mode::Choose, true, None);
+        let seeds = self.closed_form(&seed_target, current, Mode::Choose, Seeding::Seeds, None);
         let goal = to_isometry(target);
         let fit = self.urdf_fit().map_or(0.0, |f| f.position_m);
         // Within the limits first, then the least rotation, then the least displacement.
@@ -243,8 +248,8 @@ impl Arm {
             if dp > REFINED_TOLERANCE {
                 continue;
             }
-            let (_, outside, moved, _) = self.reduce_to_limits(&q, current);
-            let key = (!outside.is_empty(), dr, moved);
+            let reduced = self.reduce_to_limits(&q, current);
+            let key = (!reduced.outside.is_empty(), dr, reduced.displacement);
             let better = best.is_none_or(|(o, r, d, _)| (key.0, key.1 + 1e-12, key.2) < (o, r, d));
             if better {
                 best = Some((key.0, key.1, key.2, q));

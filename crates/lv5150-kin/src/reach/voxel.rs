@@ -5,8 +5,8 @@
 use nalgebra::{IsometryMatrix3, Vector3};
 
 use super::ReachGrid;
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::batch::ik_simd::{IkKernel, Lane};
 use crate::batch::simd::LANES;
 use crate::ik::IkOptions;
@@ -111,7 +111,7 @@ impl Arm {
                 let Ok(t) = self.frame_from_xyzpr(&x, home) else {
                     continue;
                 };
-                pending.push((k, x, self.flange_in_base_frame(&t)));
+                pending.push((k, x, self.flange_in_base(&t)));
                 if pending.len() == LANES {
                     flush(&mut pending, &mut solved);
                 }

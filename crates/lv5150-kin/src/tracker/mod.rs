@@ -33,14 +33,16 @@ pub use options::TrackerOptions;
 pub use status::{HoldReason, TrackState, TrackStatus, TrackStep};
 
 use self::offer::{Context, Offer, clamp_to_limits, continuous, same_arm};
-use crate::Joints;
-use crate::arm::{Arm, JointSet};
+use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::error::{IkError, ModelError};
 use crate::ik::{
-    Branch, Mode, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, check_current,
-    rotation_angle,
+    Mode, POSITION_TOLERANCE, REFINED_TOLERANCE, ROTATION_TOLERANCE, Seeding, check_current,
 };
+use crate::math::rotation_angle;
 use crate::pose::Target;
+use crate::vocabulary::Branch;
+use crate::vocabulary::JointSet;
 
 /// A stateful streaming solver: from a start configuration, one joint command per tick
 /// towards each target it is given, never more than the speed limits allow, never jumping
@@ -305,14 +307,14 @@ fn check_start(q: &Joints) -> Result<(), ModelError> {
         other => ModelError::NotFinite {
             field: other.to_string(),
             value: f64::NAN,
-            max: crate::MAX_JOINT_MAGNITUDE,
+            max: crate::arm::MAX_JOINT_MAGNITUDE,
         },
     })
 }
 
 /// The branch of configuration `q`: that of the candidate of its own pose nearest it.
 fn branch_of(arm: &Arm, q: &Joints) -> Branch {
-    let all = arm.closed_form(&arm.fk_dh_frame(q), q, Mode::Classify, false, None);
+    let all = arm.closed_form(&arm.fk_dh_frame(q), q, Mode::Classify, Seeding::Exact, None);
     all.candidates
         .iter()
         .filter_map(|c| {

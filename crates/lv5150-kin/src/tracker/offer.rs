@@ -5,13 +5,14 @@ use std::f64::consts::PI;
 
 use nalgebra::{IsometryMatrix3, Matrix5, Translation3, Vector3, Vector6};
 
-use crate::Joints;
-use crate::arm::{Arm, JointSet};
+use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::fk::to_isometry;
 use crate::ik::{
-    Branch, Candidate, CandidateStatus, Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE,
-    Shoulder,
+    Candidate, CandidateStatus, Candidates, Mode, PLANE_TOLERANCE, REFINED_TOLERANCE, Seeding,
 };
+use crate::vocabulary::JointSet;
+use crate::vocabulary::{Branch, Shoulder};
 
 /// Damped least-squares steps that bring the free joints as close as they can get when others
 /// are held at a limit: a fixed number, so that a tick's work does not depend on the target.
@@ -81,9 +82,13 @@ impl Context<'_> {
     /// The closed form of the family model; for a refined arm, candidates just out of its
     /// reach keep the joints of the nearest pose, as seeds for the file's chain.
     fn candidates(&self, target: &IsometryMatrix3<f64>, theta1: Option<f64>) -> Candidates {
-        let seeds = self.arm.refined().is_some();
+        let seeding = if self.arm.refined().is_some() {
+            Seeding::Seeds
+        } else {
+            Seeding::Exact
+        };
         self.arm
-            .closed_form(target, self.prev, Mode::Choose, seeds, theta1)
+            .closed_form(target, self.prev, Mode::Choose, seeding, theta1)
     }
 
     /// The current branch's candidate with joints: exact, within the limits or not; for a
@@ -208,7 +213,7 @@ impl Context<'_> {
     /// orientation kept, the facing direction of the target kept.
     fn clamped(&self, target: &IsometryMatrix3<f64>) -> Option<Offer> {
         let arm = self.arm;
-        let f = arm.flange_in_base_frame(target);
+        let f = arm.flange_in_base(target);
         let (r, p) = (*f.rotation.matrix(), f.translation.vector);
         let (c1f, s1f, _) = arm.facing(&r, &p, arm.thetas(self.prev)[0]);
         let (c1, s1) = match self.branch.shoulder {

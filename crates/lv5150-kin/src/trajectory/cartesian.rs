@@ -8,12 +8,12 @@ use nalgebra::{Point3, Vector3};
 use super::path::{Arc, Line, Path, ROTATION_LENGTH_M_PER_RAD, Waypoints};
 use super::time_law::TimeLaw;
 use super::{MAX_SAMPLES, Profile, Sample, Trajectory, check_positive};
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::error::PlanError;
-use crate::ik::Branch;
 use crate::interrupt::interrupted;
 use crate::pose::{Target, Xyzpr};
+use crate::vocabulary::Branch;
 
 /// Options of a Cartesian move. SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -136,7 +136,7 @@ impl Arm {
         if !via
             .coords
             .iter()
-            .all(|v| v.is_finite() && v.abs() <= crate::MAX_COORDINATE)
+            .all(|v| v.is_finite() && v.abs() <= crate::pose::MAX_COORDINATE)
         {
             return Err(PlanError::InvalidInput {
                 reason: format!("via point {via} is not finite"),

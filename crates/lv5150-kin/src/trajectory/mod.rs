@@ -19,12 +19,13 @@ mod time_law;
 
 use nalgebra::Vector3;
 
-use crate::Joints;
 use crate::arm::Arm;
+use crate::arm::Joints;
 use crate::error::PlanError;
 use crate::ik::check_current;
 
 pub use cartesian::CartesianOptions;
+pub use effort::EffortViolation;
 pub use sweep::COLLISION_STEP_RAD;
 
 /// The shape of a joint move's speed over time.

@@ -36,7 +36,6 @@ use crate::arm::Arm;
 use crate::error::ModelError;
 use crate::error::UrdfError;
 
-pub use crate::dynamics::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
 pub use model::{
     Collision, Geometry, JointKind, Material, Mimic, MissingMesh, UrdfJoint, UrdfLink, UrdfModel,
     UrdfOptions, Visual, dh_frame,
@@ -200,7 +199,7 @@ fn load(
     }
     model.arm = model
         .arm
-        .with_dynamics(crate::Dynamics::from_model(&model, &[]));
+        .with_dynamics(crate::dynamics::Dynamics::from_model(&model, &[]));
     Ok(model)
 }
 

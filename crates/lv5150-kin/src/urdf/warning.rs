@@ -1,7 +1,8 @@
 //! What a file says that does not stop it from loading but that a user must be told:
 //! [`UrdfWarning`], carried by [`UrdfModel::warnings`](super::UrdfModel::warnings).
 
-use crate::dynamics::{Inertial, physical_problem};
+use crate::dynamics::Inertial;
+use crate::dynamics::inertial::physical_problem;
 use crate::error::Sig;
 
 use super::UrdfLink;
@@ -31,7 +32,7 @@ pub enum UrdfWarning {
     /// with a tensor. Real files carry such numbers (CAD exports, hand edits); kinematics
     /// does not need them. A link on a moving joint enters the dynamics with its numbers as
     /// the file gives them (as Pinocchio does), and the dynamics model says it rests on
-    /// them ([`Dynamics::doubtful_links`](crate::Dynamics::doubtful_links)); a link fixed to
+    /// them ([`Dynamics::doubtful_links`](crate::dynamics::Dynamics::doubtful_links)); a link fixed to
     /// the base carries no torque and is left out. [`UrdfOptions::strict_inertia`](super::UrdfOptions::strict_inertia) refuses
     /// such files instead.
     Inertia {

@@ -2,9 +2,10 @@
 //! (gravity as the gradient of the potential energy, the mass matrix from the kinetic energy
 //! of the file's links), and the identities between them.
 
-use lv5150_kin::dynamics::{Dynamics, Payload, RigidBody, STANDARD_GRAVITY};
+use lv5150_kin::limits::STANDARD_GRAVITY;
 use lv5150_kin::urdf::{UrdfModel, UrdfOptions, UrdfWarning, load_urdf, load_urdf_str};
 use lv5150_kin::{Arm, Joints, ModelError, Profile, joints_from_deg};
+use lv5150_kin::{Dynamics, Payload, RigidBody};
 use nalgebra::{Matrix3, Matrix5, Point3, Vector3, Vector6};
 use proptest::prelude::*;
 
@@ -272,8 +273,8 @@ fn a_move_carries_its_torques_and_its_first_effort_violation() {
     let v = tight.effort_violation(&traj, &tau).unwrap();
     let first = tau.iter().position(|t| t[1].abs() > effort[1]).unwrap();
     assert_eq!(
-        (v.joint, v.t, v.limit),
-        (1, traj.samples()[first].t, effort[1])
+        (v.index, v.joint, v.t, v.limit),
+        (first, 1, traj.samples()[first].t, effort[1])
     );
     assert_eq!(v.torque.to_bits(), tau[first][1].to_bits());
     // The planners refuse that move on an arm with those limits, naming the joint, the time

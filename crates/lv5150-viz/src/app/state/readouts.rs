@@ -40,15 +40,9 @@ impl AppState {
                     out.push(format!("Move cannot be planned: {why}"));
                 }
                 if let (Some(Ok(plan)), Some(d)) = (&self.plan, self.arm.dynamics())
-                    && let Some((k, t, torque, limit)) =
+                    && let Some(violation) =
                         torques::first_over_limit(&plan.samples, &plan.tau, &d.effort_limits())
                 {
-                    let violation = lv5150_kin::dynamics::EffortViolation {
-                        joint: k,
-                        t,
-                        torque,
-                        limit,
-                    };
                     out.push(format!("The move exceeds an effort limit: {violation}"));
                 }
                 if ik.projected_rad > 1e-9 {

@@ -2,7 +2,7 @@
 //! fraction of its effort limit and its load class, from the core's dynamics model.
 
 use egui::Color32;
-use lv5150_kin::{Arm, Joints};
+use lv5150_kin::{Arm, EffortViolation, Joints};
 
 use crate::app::wording::joint_label;
 
@@ -119,20 +119,25 @@ pub fn torque_bars(arm: &Arm, tau: &Joints) -> Option<Vec<TorqueBar>> {
 }
 
 /// The first of a planned move's `(t_s, q)` samples where a joint's torque (`torques`, one
-/// row a sample) exceeds its effort limit:
-/// `(joint, t_s, torque_nm, limit_nm)`, the joint of the largest relative excess there.
+/// row a sample) exceeds its effort limit, at the joint of the largest relative excess there.
 #[must_use]
 pub fn first_over_limit(
     samples: &[(f64, Joints)],
     torques: &[Joints],
     limits: &[f64; 5],
-) -> Option<(usize, f64, f64, f64)> {
-    for ((t, _), tau) in samples.iter().zip(torques) {
+) -> Option<EffortViolation> {
+    for (index, ((t, _), tau)) in samples.iter().zip(torques).enumerate() {
         let worst = (0..5)
             .filter(|&k| limits[k].is_finite() && tau[k].abs() > limits[k])
             .max_by(|&a, &b| (tau[a].abs() / limits[a]).total_cmp(&(tau[b].abs() / limits[b])));
         if let Some(k) = worst {
-            return Some((k, *t, tau[k], limits[k]));
+            return Some(EffortViolation {
+                index,
+                joint: k,
+                t: *t,
+                torque: tau[k],
+                limit: limits[k],
+            });
         }
     }
     None
