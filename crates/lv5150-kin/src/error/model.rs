@@ -143,6 +143,19 @@ pub enum ModelError {
         /// What is wrong with it.
         reason: String,
     },
+    /// A result too large for the memory the allocator can give (a reachability block of
+    /// [`crate::MAX_VOXELS`] voxels needs 4 GiB): what it is, how many values and bytes.
+    #[error(
+        "{what} of {count} values ({bytes} bytes) cannot be allocated: split it into smaller blocks"
+    )]
+    OutOfMemory {
+        /// What was to be allocated, e.g. `reachability block`.
+        what: &'static str,
+        /// How many values.
+        count: usize,
+        /// How many bytes they take.
+        bytes: u128,
+    },
     /// The hook of [`crate::interrupt::with_interrupt`] asked to stop (Ctrl-C from Python)
     /// while the model was being built.
     #[error("building the model was interrupted")]

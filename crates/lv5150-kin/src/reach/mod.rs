@@ -291,7 +291,7 @@ impl Arm {
             });
         }
         let [_, sy, sz] = size;
-        let mut out = vec![0.0f32; size.iter().product()];
+        let mut out = zeroed_fractions(size)?;
         if out.is_empty() {
             return Ok(out);
         }
@@ -336,6 +336,23 @@ impl Arm {
     }
 }
 
+/// The zeroed fractions of a block of `size` voxels, allocated fallibly: a block the
+/// allocator cannot give is [`ModelError::OutOfMemory`] with its voxels and bytes, not an
+/// abort.
+fn zeroed_fractions(size: [usize; 3]) -> Result<Vec<f32>, ModelError> {
+    let voxels = size.iter().try_fold(1usize, |n, &s| n.checked_mul(s));
+    let too_large = || ModelError::OutOfMemory {
+        what: "reachability block",
+        count: voxels.unwrap_or(usize::MAX),
+        bytes: size.iter().map(|&s| s as u128).product::<u128>() * 4,
+    };
+    let voxels = voxels.ok_or_else(too_large)?;
+    let mut out = Vec::new();
+    out.try_reserve_exact(voxels).map_err(|_| too_large())?;
+    out.resize(voxels, 0.0f32);
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use std::sync::atomic::{AtomicUsize, Ordering};
@@ -368,6 +385,24 @@ mod tests {
             arm.reachability_block(&g, [usize::MAX, 0, 0], [2, 1, 1], &|_| {})
                 .is_err()
         );
+    }
+
+    #[test]
+    fn a_block_beyond_the_address_space_is_an_error_with_its_size() {
+        let huge = 1usize << 62;
+        match zeroed_fractions([huge, 1, 1]) {
+            Err(ModelError::OutOfMemory { count, bytes, .. }) => {
+                assert_eq!((count, bytes), (huge, (huge as u128) * 4));
+            }
+            other => panic!("{:?}", other.map(|v| v.len())),
+        }
+        match zeroed_fractions([usize::MAX, 2, 1]) {
+            Err(ModelError::OutOfMemory { count, bytes, .. }) => {
+                assert_eq!((count, bytes), (usize::MAX, (usize::MAX as u128) * 8));
+            }
+            other => panic!("{:?}", other.map(|v| v.len())),
+        }
+        assert_eq!(zeroed_fractions([2, 3, 4]).unwrap(), vec![0.0; 24]);
     }
 
     #[test]

@@ -140,3 +140,45 @@ fn refined_urdf_map_is_ik_xyzpr() {
     assert_same(&map, &by_ik_xyzpr(&arm, &map, false));
     assert!(map.fractions.iter().any(|&f| f > 0.0));
 }
+
+/// Set in the child process of `a_block_the_allocator_cannot_give_is_an_error_not_an_abort`.
+const HUGE_BLOCK_CHILD: &str = "LV5150_HUGE_BLOCK_CHILD";
+
+/// A block of `MAX_VOXELS` (4 GiB of fractions, an accepted grid) in a process whose address
+/// space is limited to 3 GB (`ulimit -v`): the allocation fails, and the block is
+/// `ModelError::OutOfMemory` with its voxels and bytes (it was `vec![0.0; n]`: an abort).
+#[test]
+fn a_block_the_allocator_cannot_give_is_an_error_not_an_abort() {
+    if std::env::var_os(HUGE_BLOCK_CHILD).is_some() {
+        let arm = Arm::lab_volt_5150();
+        let lower = Vector3::new(-0.5, -0.5, 0.0);
+        let grid = ReachGrid::new(lower, lower + Vector3::repeat(1.024), 1e-3, 1, false).unwrap();
+        assert_eq!(grid.len(), lv5150_kin::MAX_VOXELS);
+        // Were the block allocated, its first column would end the process (status 3).
+        let result = arm.reachability_block(&grid, [0; 3], grid.shape, &|_| std::process::exit(3));
+        let err = result.map(|v| v.len()).unwrap_err();
+        assert!(
+            matches!(err, lv5150_kin::ModelError::OutOfMemory { count, bytes, .. }
+                if count == 1 << 30 && bytes == 1 << 32),
+            "{err:?}"
+        );
+        println!("child: {err}");
+        return;
+    }
+    let exe = std::env::current_exe().unwrap();
+    let out = std::process::Command::new("sh")
+        .arg("-c")
+        .arg("ulimit -v 3000000 && exec \"$0\" --exact reach::a_block_the_allocator_cannot_give_is_an_error_not_an_abort --nocapture --test-threads 1")
+        .arg(exe)
+        .env(HUGE_BLOCK_CHILD, "1")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success()
+            && stdout.contains("child: reachability block of 1073741824 values (4294967296 bytes)"),
+        "{:?}\n{stdout}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
