@@ -14,6 +14,10 @@ use std::sync::atomic::{AtomicU32, Ordering};
 
 use super::AppError;
 
+mod temporaries;
+
+pub use temporaries::{INTERRUPTED_STATUS, remove_temporaries_on_interrupt};
+
 /// Whether `path` is `-`, standard output (or input).
 #[must_use]
 pub fn is_stdio(path: &Path) -> bool {
@@ -144,7 +148,11 @@ impl AtomicFile {
             .get_ref()
             .sync_all()
             .map_err(|e| io_error("write", e))?;
-        std::fs::rename(temp, &self.target).map_err(|e| io_error("replace", e))?;
+        {
+            let mut list = temporaries::lock();
+            std::fs::rename(temp, &self.target).map_err(|e| io_error("replace", e))?;
+            temporaries::forget(&mut list, temp);
+        }
         self.temp = None;
         // Best effort: make the rename itself durable.
         if let Some(folder) = self.target.parent().filter(|p| !p.as_os_str().is_empty())
@@ -156,12 +164,17 @@ impl AtomicFile {
     }
 }
 
+/// A new hidden file `.NAME.PID.N.tmp` in `folder`, listed for the interrupt handler.
 fn create_temp(folder: &Path, name: &str) -> std::io::Result<(PathBuf, File)> {
     loop {
         let n = TEMP_COUNTER.fetch_add(1, Ordering::Relaxed);
         let temp = folder.join(format!(".{name}.{}.{n}.tmp", std::process::id()));
+        let mut list = temporaries::lock();
         match OpenOptions::new().write(true).create_new(true).open(&temp) {
-            Ok(file) => return Ok((temp, file)),
+            Ok(file) => {
+                list.push(temp.clone());
+                return Ok((temp, file));
+            }
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && n < 1000 => {}
             Err(e) => return Err(e),
         }
@@ -185,7 +198,9 @@ impl Write for AtomicFile {
 impl Drop for AtomicFile {
     fn drop(&mut self) {
         if let Some(temp) = self.temp.take() {
-            let _ = std::fs::remove_file(temp);
+            let mut list = temporaries::lock();
+            let _ = std::fs::remove_file(&temp);
+            temporaries::forget(&mut list, &temp);
         }
     }
 }
@@ -392,6 +407,32 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
         let names: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().collect();
         assert_eq!(names.len(), 1, "{names:?}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn open_temporaries_are_listed_for_the_interrupt_handler_until_renamed_or_removed() {
+        let dir = std::env::temp_dir().join(format!("lv5150-listed-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let listed = |f: &AtomicFile| {
+            let temp = f.temp.clone().unwrap();
+            (temporaries::lock().contains(&temp), temp)
+        };
+        let committed = AtomicFile::create(&dir.join("a.csv")).unwrap();
+        let (was, a) = listed(&committed);
+        committed.commit().unwrap();
+        let dropped = AtomicFile::create(&dir.join("b.csv")).unwrap();
+        let (was_b, b) = listed(&dropped);
+        drop(dropped);
+        assert!(was && was_b);
+        assert!(!temporaries::lock().contains(&a) && !temporaries::lock().contains(&b));
+        // What the handler does, on a list of its own (the global one is shared by the tests).
+        let kept = AtomicFile::create(&dir.join("c.csv")).unwrap();
+        let (_, c) = listed(&kept);
+        let mut own = vec![c.clone(), dir.join("never-created")];
+        assert_eq!(temporaries::remove_all(&mut own), 1);
+        assert!(own.is_empty() && !c.exists());
+        drop(kept);
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

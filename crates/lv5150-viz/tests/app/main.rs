@@ -11,6 +11,7 @@
 )]
 
 mod cli;
+mod cli_interrupt;
 mod cli_reliability;
 mod cli_words;
 mod common;

@@ -21,6 +21,9 @@ fn main() -> ExitCode {
     use clap::Parser as _;
     use lv5150_viz::app::cli::{Cli, run};
 
+    if let Err(message) = lv5150_viz::app::output::remove_temporaries_on_interrupt() {
+        eprintln!("lv5150: {message}");
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(error) => return clap_exit(&error),
