@@ -16,7 +16,7 @@ pub use spec::{
     MIN_LINK, MotionLimits, joints_from_deg, joints_to_deg,
 };
 #[cfg(feature = "collision")]
-pub(crate) use validate::check_rigid;
+pub(crate) use validate::{check_rigid, check_serial_chain};
 
 /// A validated 5-DOF arm of the family: base yaw, three parallel pitch joints, wrist roll.
 ///

@@ -41,7 +41,7 @@ pub(crate) fn check_rigid(which: &'static str, t: &Isometry3<f64>) -> Result<(),
     Ok(())
 }
 
-/// A file's chain: rigid frames, unit axes, a finite fit.
+/// A file's chain: a finite fit, rigid frames, unit axes.
 fn check_chain(fit: &crate::ChainFit) -> Result<(), ModelError> {
     for (name, v) in [
         ("position_m", fit.fit.position_m),
@@ -49,10 +49,15 @@ fn check_chain(fit: &crate::ChainFit) -> Result<(), ModelError> {
     ] {
         check_finite(|| format!("chain.fit.{name}"), v, MAX_LENGTH)?;
     }
-    for f in &fit.chain.frames {
+    check_serial_chain(&fit.chain)
+}
+
+/// A chain's frames rigid and its axes unit vectors (a file's chain, a dynamics model's).
+pub(crate) fn check_serial_chain(chain: &crate::SerialChain) -> Result<(), ModelError> {
+    for f in &chain.frames {
         check_rigid("chain frame", f)?;
     }
-    for a in &fit.chain.axes {
+    for a in &chain.axes {
         let n = a.norm();
         if !(n.is_finite() && (n - 1.0).abs() <= 1e-9) {
             return Err(ModelError::InvalidTransform {

@@ -140,6 +140,8 @@ mod no_limit_as_null {
 impl TryFrom<Stored> for Dynamics {
     type Error = ModelError;
     fn try_from(s: Stored) -> Result<Dynamics, ModelError> {
+        // As a chain built by a loader: rigid frames (a unit rotation), unit axes.
+        crate::arm::check_serial_chain(&s.chain)?;
         let mut d = if s.doubtful.is_empty() {
             Dynamics::new(s.chain, s.links, s.effort)?
         } else {

@@ -5,13 +5,70 @@ use nalgebra::{Matrix3, Vector3, Vector6};
 
 use super::Dynamics;
 use crate::Joints;
+use crate::error::ModelError;
+
+/// The input of largest magnitude (a non-finite one first), e.g. `q̇3 = 1e200 rad/s`.
+fn largest_input(q: &Joints, qd: &Joints, qdd: &Joints) -> String {
+    let named = [(q, "q", "rad"), (qd, "q̇", "rad/s"), (qdd, "q̈", "rad/s²")];
+    let mut best: Option<(f64, String)> = None;
+    for (v, name, unit) in named {
+        for (k, &x) in v.iter().enumerate() {
+            let size = if x.is_finite() {
+                x.abs()
+            } else {
+                f64::INFINITY
+            };
+            if best.as_ref().is_none_or(|(b, _)| size > *b) {
+                best = Some((size, format!("{name}{} = {x:e} {unit}", k + 1)));
+            }
+        }
+    }
+    best.map_or_else(String::new, |(_, text)| text)
+}
 
 impl Dynamics {
     /// The joint torques (N·m) that give accelerations `qdd` (rad/s²) at `q` (rad) and
-    /// velocities `qd` (rad/s), under gravity: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)`.
+    /// velocities `qd` (rad/s), under gravity: `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)`. Not
+    /// checked: inputs so large that the recursion overflows (velocities of about 1e154
+    /// rad/s) give NaN or infinite torques; [`Dynamics::try_inverse_dynamics`] says so.
     #[must_use]
     pub fn inverse_dynamics(&self, q: &Joints, qd: &Joints, qdd: &Joints) -> Joints {
         self.rnea(q, qd, qdd, &self.gravity)
+    }
+
+    /// [`Dynamics::inverse_dynamics`], checked: every torque finite.
+    ///
+    /// ```
+    /// use lv5150_kin::{Arm, Joints, ModelError};
+    ///
+    /// let d = Arm::lab_volt_5150().dynamics().expect("an estimate").clone();
+    /// let (q, z) = (Joints::zeros(), Joints::zeros());
+    /// assert!(d.try_inverse_dynamics(&q, &z, &z).is_ok());
+    /// let fast = Joints::new(0.0, 1e200, 0.0, 0.0, 0.0);
+    /// let err = d.try_inverse_dynamics(&q, &fast, &z).unwrap_err();
+    /// assert!(matches!(err, ModelError::TorqueNotFinite { .. }));
+    /// assert!(err.to_string().contains("q̇2 = 1e200 rad/s"), "{err}");
+    /// ```
+    ///
+    /// # Errors
+    /// [`ModelError::TorqueNotFinite`] naming the first joint whose torque is not finite
+    /// and the input of largest magnitude (or a non-finite one), when `q`, `qd` or `qdd` are
+    /// so large that the recursion overflows, or not finite.
+    pub fn try_inverse_dynamics(
+        &self,
+        q: &Joints,
+        qd: &Joints,
+        qdd: &Joints,
+    ) -> Result<Joints, ModelError> {
+        let tau = self.inverse_dynamics(q, qd, qdd);
+        match tau.iter().position(|t| !t.is_finite()) {
+            None => Ok(tau),
+            Some(joint) => Err(ModelError::TorqueNotFinite {
+                joint,
+                value: tau[joint],
+                input: largest_input(q, qd, qdd),
+            }),
+        }
     }
 
     /// The torques (N·m) that hold the arm still at `q` against gravity: `g(q)`.

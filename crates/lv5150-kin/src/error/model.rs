@@ -143,6 +143,20 @@ pub enum ModelError {
         /// What is wrong with it.
         reason: String,
     },
+    /// A torque of [`crate::Dynamics::try_inverse_dynamics`] is not finite: the inputs are
+    /// so large that their products overflow (velocities of about 1e154 rad/s square to
+    /// infinity).
+    #[error(
+        "inverse dynamics: the torque of {q} is {} (not finite): the largest input, {input}, is too large", Sig(*value), q = Q(*.joint)
+    )]
+    TorqueNotFinite {
+        /// Index of the joint whose torque is not finite, 0 to 4.
+        joint: usize,
+        /// The torque (NaN or infinite).
+        value: f64,
+        /// The input of largest magnitude, e.g. `q̇3 = 1e200 rad/s`.
+        input: String,
+    },
     /// A result too large for the memory the allocator can give (a reachability block of
     /// [`crate::MAX_VOXELS`] voxels needs 4 GiB): what it is, how many values and bytes.
     #[error(

@@ -470,3 +470,113 @@ fn a_model_survives_serialisation_and_refuses_bad_bodies() {
     let bad = json.replacen("\"mass\":", "\"mass\":-", 1);
     assert!(serde_json::from_str::<Dynamics>(&bad).is_err());
 }
+
+#[test]
+fn torques_that_overflow_are_an_error_naming_the_joint_and_the_input() {
+    let z = Joints::zeros();
+    for d in all_dynamics() {
+        for (qd, qdd, says) in [
+            (
+                Joints::new(0.0, 1e200, 0.0, 0.0, 0.0),
+                z,
+                "q̇2 = 1e200 rad/s",
+            ),
+            (
+                Joints::new(0.0, 0.0, 0.0, -3e160, 1.0),
+                z,
+                "q̇4 = -3e160 rad/s",
+            ),
+            (
+                Joints::new(1e200, 0.0, 0.0, 0.0, -1e250),
+                z,
+                "q̇5 = -1e250 rad/s",
+            ),
+            (
+                Joints::new(0.0, 0.0, f64::NAN, 0.0, 0.0),
+                z,
+                "q̇3 = NaN rad/s",
+            ),
+        ] {
+            let tau = d.inverse_dynamics(&z, &qd, &qdd);
+            assert!(tau.iter().any(|t| !t.is_finite()), "{tau}");
+            let err = d.try_inverse_dynamics(&z, &qd, &qdd).unwrap_err();
+            let ModelError::TorqueNotFinite { joint, value, .. } = &err else {
+                panic!("{err:?}");
+            };
+            assert!(!value.is_finite() && *joint < 5 && value.to_bits() == tau[*joint].to_bits());
+            assert!(tau.iter().take(*joint).all(|t| t.is_finite()));
+            assert!(err.to_string().contains(says), "{err}");
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn checked_inverse_dynamics_is_the_unchecked_one_where_finite(
+        q in joints(), qd in joints(), qdd in joints(), scale in -6..150i32
+    ) {
+        let s = 10f64.powi(scale);
+        for d in all_dynamics() {
+            let tau = d.inverse_dynamics(&q, &(qd * s), &(qdd * s));
+            match d.try_inverse_dynamics(&q, &(qd * s), &(qdd * s)) {
+                Ok(checked) => prop_assert_eq!(checked, tau),
+                Err(_) => prop_assert!(tau.iter().any(|t| !t.is_finite())),
+            }
+        }
+    }
+}
+
+#[test]
+fn a_tampered_chain_in_a_serialised_model_is_refused() {
+    let d = Arm::lab_volt_5150().dynamics().unwrap().clone();
+    let good = serde_json::to_value(&d).unwrap();
+    assert_eq!(serde_json::from_value::<Dynamics>(good.clone()).unwrap(), d);
+    let tampered = |pointer: &str, value: serde_json::Value| {
+        let mut v = good.clone();
+        let slot = v
+            .pointer_mut(pointer)
+            .unwrap_or_else(|| panic!("{pointer} in {good}"));
+        assert_eq!(
+            slot.as_array().map(Vec::len),
+            value.as_array().map(Vec::len),
+            "{pointer}: {slot}"
+        );
+        *slot = value;
+        serde_json::from_value::<Dynamics>(v)
+    };
+    let z = Joints::zeros();
+    for (pointer, value, says) in [
+        (
+            "/chain/frames/1/rotation",
+            serde_json::json!([0.0, 0.0, 0.0, 0.0]),
+            "norm 0",
+        ),
+        (
+            "/chain/frames/2/rotation",
+            serde_json::json!([0.0, 0.0, 0.0, 1e200]),
+            "norm",
+        ),
+        (
+            "/chain/frames/3/translation",
+            serde_json::json!([1e300, 0.0, 0.0]),
+            "translation",
+        ),
+        (
+            "/chain/axes/2",
+            serde_json::json!([0.0, 0.0, 0.0]),
+            "not a unit vector",
+        ),
+        (
+            "/chain/axes/4",
+            serde_json::json!([0.0, 3.0, 0.0]),
+            "not a unit vector",
+        ),
+    ] {
+        let err = tampered(pointer, value)
+            .map(|d| d.gravity_torques(&z))
+            .unwrap_err();
+        assert!(err.to_string().contains(says), "{pointer}: {err}");
+    }
+}
