@@ -170,7 +170,8 @@ fn _dyn_inverse_dynamics<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let d = model(py, &arm.get().arm)?;
     per_row(py, &[(q, "q"), (qd, "qd"), (qdd, "qdd")], |r| {
-        Ok(d.inverse_dynamics(&r[0], &r[1], &r[2]))
+        d.try_inverse_dynamics(&r[0], &r[1], &r[2])
+            .map_err(|e| model_error(&e))
     })
 }
 
@@ -195,6 +196,10 @@ fn _dyn_forward_dynamics<'py>(
     let d = model(py, &arm.get().arm)?;
     per_row(py, &[(q, "q"), (qd, "qd"), (tau, "tau")], |r| {
         d.forward_dynamics(&r[0], &r[1], &r[2]).ok_or_else(|| {
+            // Velocities that overflow the bias torques, else a singular mass matrix.
+            if let Err(e) = d.try_inverse_dynamics(&r[0], &r[1], &Joints::zeros()) {
+                return model_error(&e);
+            }
             value_error(format!(
                 "the mass matrix at q = {:?} is singular (a joint moves no mass)",
                 r[0].as_slice()

@@ -7,7 +7,8 @@
 //! | `IkError::Collision` | `lv5150.CollisionError` |
 //! | `IkError::NoExactSolution` (also a URDF arm whose refinement on the file did not converge), any later variant | `lv5150.IkError` |
 //! | `IkError::InvalidPose`, `IkError::InvalidCurrent` | `ValueError` |
-//! | `ModelError`, every variant (the URDF loader's included: `UrdfNotFamily`, `UrdfMimicCycle`, `UrdfUnknownLink`, `UrdfMeshNotFound` when a collision model needs the mesh, ...) | `lv5150.ModelError` |
+//! | `ModelError::OutOfMemory` | `MemoryError` |
+//! | `ModelError`, every other variant (the URDF loader's included: `UrdfNotFamily`, `UrdfMimicCycle`, `UrdfUnknownLink`, `UrdfMeshNotFound` when a collision model needs the mesh, ...) | `lv5150.ModelError` |
 //! | `PlanError` | `lv5150.PlanError` |
 //!
 //! `UnreachableError`, `JointLimitError` and `CollisionError` subclass `IkError`, which
@@ -82,9 +83,15 @@ pub(crate) fn plan_error(err: &lv5150_kin::PlanError) -> PyErr {
     PlanError::new_err(err.to_string())
 }
 
-/// A core model error as `lv5150.ModelError`.
+/// A core model error as `lv5150.ModelError` (`MemoryError` for a result too large to
+/// allocate).
 pub(crate) fn model_error(err: &CoreModelError) -> PyErr {
-    ModelError::new_err(err.to_string())
+    match err {
+        CoreModelError::OutOfMemory { .. } => {
+            pyo3::exceptions::PyMemoryError::new_err(err.to_string())
+        }
+        _ => ModelError::new_err(err.to_string()),
+    }
 }
 
 /// An argument that has the wrong shape or a value outside its domain.

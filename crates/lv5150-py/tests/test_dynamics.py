@@ -227,3 +227,21 @@ def test_a_batch_too_large_to_hold_is_a_memory_error(arm: lv5150.Arm) -> None:
         arm.gravity_torques(rows)
     with pytest.raises(MemoryError):
         arm.mass_matrix(rows)
+
+
+def test_velocities_that_overflow_the_torques_are_a_model_error() -> None:
+    arm = lv5150.Arm.lab_volt_5150()
+    q, z = np.zeros(5), np.zeros(5)
+    fast = np.array([0.0, 1e200, 0.0, 0.0, 0.0])
+    with pytest.raises(lv5150.ModelError, match="q̇2 = 1e200 rad/s"):
+        arm.inverse_dynamics(q, fast, z)
+    # In a batch, the row that overflows fails the call (no NaN row among finite ones).
+    rows = np.zeros((3, 5))
+    rows[1, 4] = -3e160
+    with pytest.raises(lv5150.ModelError, match="not finite"):
+        arm.inverse_dynamics(q, rows, z)
+    # Forward dynamics says the same, not that the mass matrix is singular.
+    with pytest.raises(lv5150.ModelError, match="q̇2 = 1e200 rad/s"):
+        arm.forward_dynamics(q, fast, z)
+    # Large but representable velocities still give finite torques.
+    assert np.isfinite(arm.inverse_dynamics(q, fast * 1e-190, z)).all()

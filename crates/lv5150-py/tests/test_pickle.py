@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import json
 import multiprocessing
 import operator
 import pickle
@@ -94,3 +95,51 @@ def test_process_pool_fork_after_parallel_batch() -> None:
     with ProcessPoolExecutor(max_workers=1, mp_context=ctx) as pool:
         ok = pool.submit(operator.methodcaller("ik_batch", Ts), arm).result(timeout=60)[1]
     assert ok.all()
+
+
+class _Tampered:
+    """Pickles as an Arm's own state with its dynamics model's JSON changed by `change`."""
+
+    def __init__(self, arm: lv5150.Arm, change) -> None:
+        restore, args = arm.__reduce__()
+        args = list(args)
+        state = json.loads(args[4])
+        change(state)
+        args[4] = json.dumps(state)
+        self.reduced = (restore, tuple(args))
+
+    def __reduce__(self):
+        return self.reduced
+
+
+def _set(path, value):
+    def change(state):
+        *head, last = path
+        for key in head:
+            state = state[key]
+        state[last] = value
+    return change
+
+
+@pytest.mark.parametrize(
+    "path, value, says",
+    [
+        (("chain", "frames", 2, "rotation"), [0.0, 0.0, 0.0, 1e200], "rotation quaternion"),
+        (("chain", "frames", 1, "rotation"), [0.0, 0.0, 0.0, 0.0], "rotation quaternion"),
+        (("chain", "frames", 3, "translation"), [1e300, 0.0, 0.0], "translation"),
+        (("chain", "axes", 2), [0.0, 0.0, 0.0], "not a unit vector"),
+        (("links", 1, "mass"), -1.0, "body 1"),
+        (("gravity",), [0.0, 0.0, 1e9], "gravity"),
+    ],
+)
+def test_a_tampered_dynamics_model_is_refused_on_unpickling(path, value, says) -> None:
+    # Issue 25, item 9: a pickle whose dynamics chain was changed loaded, and its torques
+    # were NaN; the restored model now goes through the checks of a loaded one.
+    arm = lv5150.Arm.lab_volt_5150()
+    data = pickle.dumps(_Tampered(arm, _set(path, value)))
+    with pytest.raises(ValueError, match="not a pickled lv5150.Arm") as caught:
+        pickle.loads(data)
+    assert says in str(caught.value)
+    # The untouched state still loads, with finite torques.
+    back = pickle.loads(pickle.dumps(_Tampered(arm, lambda state: None)))
+    assert back == arm and np.isfinite(back.gravity_torques(np.zeros(5))).all()

@@ -11,6 +11,8 @@
 mod checks;
 mod pairs;
 mod shape;
+#[cfg(test)]
+mod tests;
 #[cfg(feature = "urdf")]
 mod urdf;
 
@@ -243,6 +245,7 @@ impl CollisionModel {
             });
         }
         let mut bodies: Vec<Body> = Vec::new();
+        let mut hulls = shape::HullCache::default();
         for s in shapes {
             if s.frame > 6 {
                 return Err(ModelError::InvalidCollisionShape {
@@ -256,7 +259,7 @@ impl CollisionModel {
                     reason: e.to_string(),
                 }
             })?;
-            let shape = s.shape.to_parry(&s.link)?;
+            let shape = hulls.parry(&s.shape, &s.link)?;
             let pose = iso_to_pose(&s.frame_from_shape);
             let local = shape.compute_bounding_sphere(&pose);
             let c = local.center();

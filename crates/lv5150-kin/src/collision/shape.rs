@@ -111,6 +111,43 @@ impl Shape {
     }
 }
 
+/// The parry hulls of a model's convex-hull shapes by their points: shapes with the same
+/// points (a mesh file named by several links or collision elements) share one hull, made
+/// once (a model of 512 references to one file made 512 hulls).
+#[derive(Default)]
+pub(super) struct HullCache<'a> {
+    by_hash: std::collections::HashMap<u64, Vec<(&'a [Point3<f64>], SharedShape)>>,
+}
+
+impl<'a> HullCache<'a> {
+    /// The parry form of `shape`: for a convex hull, the one made for the same points before
+    /// (an `Arc` of it), else made now and kept.
+    pub(super) fn parry(
+        &mut self,
+        shape: &'a Shape,
+        what: &str,
+    ) -> Result<SharedShape, ModelError> {
+        let Shape::ConvexHull { points } = shape else {
+            return shape.to_parry(what);
+        };
+        let hash = {
+            use std::hash::{Hash as _, Hasher as _};
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            for p in points {
+                p.coords.iter().for_each(|c| c.to_bits().hash(&mut h));
+            }
+            h.finish()
+        };
+        let same = self.by_hash.entry(hash).or_default();
+        if let Some((_, hull)) = same.iter().find(|(p, _)| *p == points.as_slice()) {
+            return Ok(hull.clone());
+        }
+        let hull = shape.to_parry(what)?;
+        same.push((points.as_slice(), hull.clone()));
+        Ok(hull)
+    }
+}
+
 /// Above this many points a hull is computed from its support points in
 /// [`HULL_DIRECTIONS`] directions: quickhull's memory grows with the square of the points on
 /// a circle (a cone's or a cylinder's rim), 1.2 GB for 4,000 of them.

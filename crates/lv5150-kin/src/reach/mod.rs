@@ -344,7 +344,7 @@ fn zeroed_fractions(size: [usize; 3]) -> Result<Vec<f32>, ModelError> {
     let too_large = || ModelError::OutOfMemory {
         what: "reachability block",
         count: voxels.unwrap_or(usize::MAX),
-        bytes: size.iter().map(|&s| s as u128).product::<u128>() * 4,
+        bytes: size.iter().fold(4u128, |b, &s| b.saturating_mul(s as u128)),
     };
     let voxels = voxels.ok_or_else(too_large)?;
     let mut out = Vec::new();
