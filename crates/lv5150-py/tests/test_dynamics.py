@@ -237,7 +237,7 @@ def test_velocities_that_overflow_the_torques_are_a_model_error() -> None:
         arm.inverse_dynamics(q, fast, z)
     # In a batch, the row that overflows fails the call (no NaN row among finite ones).
     rows = np.zeros((3, 5))
-    rows[1, 4] = -3e160
+    rows[1, 1] = -3e160
     with pytest.raises(lv5150.ModelError, match="not finite"):
         arm.inverse_dynamics(q, rows, z)
     # Forward dynamics says the same, not that the mass matrix is singular.
