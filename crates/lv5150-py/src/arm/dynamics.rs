@@ -6,7 +6,7 @@
 // Python's conventions (names without backticks, doctest output such as ['a', 'b']).
 #![allow(clippy::doc_markdown, clippy::doc_link_with_quotes)]
 
-use lv5150_kin::{Arm, Dynamics, Payload};
+use lv5150_kin::{Arm, Dynamics, Joints, Payload};
 use nalgebra::{Matrix3, Vector3, Vector6};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
@@ -60,7 +60,8 @@ impl PyArm {
     ) -> PyResult<Bound<'py, PyAny>> {
         let d = model(py, &self.arm)?;
         per_row(py, &[(q, "q"), (qd, "qd"), (qdd, "qdd")], |r| {
-            Ok(d.inverse_dynamics(&r[0], &r[1], &r[2]))
+            d.try_inverse_dynamics(&r[0], &r[1], &r[2])
+                .map_err(|e| model_error(&e))
         })
     }
 
@@ -121,6 +122,10 @@ impl PyArm {
         let d = model(py, &self.arm)?;
         per_row(py, &[(q, "q"), (qd, "qd"), (tau, "tau")], |r| {
             d.forward_dynamics(&r[0], &r[1], &r[2]).ok_or_else(|| {
+                // Velocities that overflow the bias torques, else a singular mass matrix.
+                if let Err(e) = d.try_inverse_dynamics(&r[0], &r[1], &Joints::zeros()) {
+                    return model_error(&e);
+                }
                 value_error(format!(
                     "the mass matrix at q = {:?} is singular (a joint moves no mass)",
                     r[0].as_slice()
