@@ -1,6 +1,13 @@
 // Lit mesh instances: Lambert + ambient + a small Blinn-Phong highlight, lit on both sides.
 // Used by the opaque pipeline and, with blending and no depth writes, by the ghost pipeline.
 
+// A translucent instance (a ghost) is drawn as if this fraction of its distance farther from
+// the eye: the same pixels (the point moves along its ray), but where a ghost surface
+// coincides with an opaque one (a link the ghost shares with the solid arm, a round part
+// turned about its axis) the opaque surface wins the depth test instead of speckling. At 1 m
+// that is 2 mm, far above the depth buffer's resolution and below what a person tells apart.
+const GHOST_DEPTH_PUSH: f32 = 0.002;
+
 // `struct Frame`, `frame`, `encode_srgb` and `target_color` are in common/frame.wgsl.
 
 struct VertexIn {
@@ -42,7 +49,11 @@ fn vs_main(vertex: VertexIn, instance: InstanceIn) -> VertexOut {
     );
     let position_in_world = world_from_mesh * vec4<f32>(vertex.position_in_mesh, 1.0);
     var out: VertexOut;
-    out.clip_position = frame.clip_from_world * position_in_world;
+    var drawn_at = position_in_world.xyz;
+    if instance.color.a < 1.0 {
+        drawn_at = frame.eye_in_world.xyz + (drawn_at - frame.eye_in_world.xyz) * (1.0 + GHOST_DEPTH_PUSH);
+    }
+    out.clip_position = frame.clip_from_world * vec4<f32>(drawn_at, 1.0);
     out.position_in_world = position_in_world.xyz;
     out.normal_in_world = normal_from_mesh * vertex.normal_in_mesh;
     out.color = instance.color;

@@ -50,8 +50,9 @@ struct TargetKey {
 ///
 /// Pipelines are made per colour format on first use, meshes are uploaded once and kept
 /// while instances use them. Opaque instances are drawn first, then lines, then translucent
-/// ghosts far to near with blending and without depth writes. MSAA is 4× where the adapter
-/// supports it, else 1×.
+/// ghosts far to near with blending and without depth writes; a ghost is drawn as if 0.2 % of
+/// its distance farther from the eye (the same pixels), so that where it lies on an opaque
+/// surface the opaque one shows. MSAA is 4× where the adapter supports it, else 1×.
 pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,

@@ -13,6 +13,7 @@
 mod cli;
 mod cli_reliability;
 mod cli_words;
+mod ghosts;
 mod common;
 mod panel_harness;
 mod panels;

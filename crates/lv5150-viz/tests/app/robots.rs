@@ -38,7 +38,7 @@ pub(crate) fn robot(relative: &str) -> Option<PathBuf> {
 }
 
 /// The viewer's state for a robot file: meshes loaded, the camera fitted.
-fn state_of(path: &std::path::Path) -> AppState {
+pub(crate) fn state_of(path: &std::path::Path) -> AppState {
     let mut state = AppState::new(lv5150_kin::Arm::lab_volt_5150()).unwrap();
     lv5150_viz::app::load_urdf_request(
         &mut state,
