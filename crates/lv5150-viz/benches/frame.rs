@@ -65,13 +65,18 @@ fn frame(c: &mut Criterion) {
         view_formats: &[],
     });
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let target = lv5150_viz::RenderTarget {
+        view: &view,
+        format,
+        size_px: [WIDTH, HEIGHT],
+    };
     let mut group = c.benchmark_group("frame_1280x720");
     group.sample_size(20);
     group.bench_function("scene_build", |b| b.iter(|| state.scene()));
     group.bench_function("draw_full_scene", |b| {
         b.iter(|| {
             renderer
-                .render_to_view(&scene, &state.camera, &view, format, WIDTH, HEIGHT)
+                .render_to_view(&scene, &state.camera, &target)
                 .unwrap();
             context
                 .device()
@@ -84,7 +89,7 @@ fn frame(c: &mut Criterion) {
     group.bench_function("draw_full_scene_no_msaa", |b| {
         b.iter(|| {
             renderer
-                .render_to_view(&scene, &state.camera, &view, format, WIDTH, HEIGHT)
+                .render_to_view(&scene, &state.camera, &target)
                 .unwrap();
             context
                 .device()

@@ -20,7 +20,7 @@ pub use color::Rgba;
 pub use context::RenderContext;
 pub use error::VizError;
 pub use mesh::Mesh;
-pub use renderer::{OFFSCREEN_FORMAT, Renderer};
+pub use renderer::{OFFSCREEN_FORMAT, RenderTarget, Renderer};
 pub use scene::{Instance, Lighting, LineSegment, Scene, Square};
 
 /// The wgpu version this crate is built on, re-exported so apps use the same one.

@@ -1,34 +1,48 @@
 //! Pipelines, GPU buffers and the draw itself, for any colour target (window surface,
 //! texture, or the built-in offscreen image).
 //!
-//! This file holds [`Renderer`], its frame targets and the draw ([`Renderer::encode`]); the
+//! This file holds [`Renderer`], the target it draws into ([`RenderTarget`]), the frame
+//! uniform and the draw ([`Renderer::encode`]), which runs one pass per primitive; the
 //! parts:
 //!
-//! - `pipelines`: the opaque, translucent and line pipelines of a colour format;
-//! - `uploads`: what a frame writes to the GPU (uniforms, meshes, instances, lines);
-//! - `squares`: the unlit squares of the reachability overlay, their pipelines and instances;
+//! - `mesh_pass`: lit meshes, opaque and translucent (the ghosts), and the meshes on the GPU;
+//! - `line_pass`: unlit line segments;
+//! - `square_pass`: the unlit squares of the reachability overlay;
+//! - `pipelines`: what the passes share (a pipeline of a colour target, blending, buffers);
 //! - `offscreen` (native only): the offscreen image and its read-back.
 
+mod line_pass;
+mod mesh_pass;
 #[cfg(not(target_arch = "wasm32"))]
 mod offscreen;
 mod pipelines;
-mod squares;
-mod uploads;
+mod square_pass;
 
-use std::collections::HashMap;
-
-use pipelines::Pipelines;
-use uploads::{Batch, GpuMesh, MESH_EVICTION_FRAMES};
+use line_pass::LinePass;
+use mesh_pass::MeshPass;
+use square_pass::SquarePass;
 
 use crate::camera::OrbitCamera;
 use crate::color::Rgba;
 use crate::context::{DEPTH_FORMAT, RenderContext, sample_count_for};
+use crate::convert::{mat4_to_f32, push_f32s, to_f32};
 use crate::error::VizError;
 use crate::scene::Scene;
-use crate::shaders::{self, FRAME_UNIFORM_BYTES};
+use crate::shaders::FRAME_UNIFORM_BYTES;
 
 /// Colour format of [`Renderer::render_to_image`]'s target (8-bit sRGB, like the PNG).
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// Where a draw goes: a texture view, its colour format and its size.
+#[derive(Clone, Copy, Debug)]
+pub struct RenderTarget<'a> {
+    /// The view drawn into (cleared to the scene's background first).
+    pub view: &'a wgpu::TextureView,
+    /// Its colour format (an sRGB format is encoded by the hardware, others by the shaders).
+    pub format: wgpu::TextureFormat,
+    /// Its size, `[width, height]` in pixels.
+    pub size_px: [u32; 2],
+}
 
 struct FrameTargets {
     key: TargetKey,
@@ -57,30 +71,24 @@ pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
     adapter: wgpu::Adapter,
-    mesh_module: wgpu::ShaderModule,
-    line_module: wgpu::ShaderModule,
-    pipeline_layout: wgpu::PipelineLayout,
     frame_buffer: wgpu::Buffer,
     frame_bind_group: wgpu::BindGroup,
-    pipelines: HashMap<(wgpu::TextureFormat, u32), Pipelines>,
-    meshes: HashMap<u64, GpuMesh>,
-    instance_buffer: Option<wgpu::Buffer>,
-    line_buffer: Option<wgpu::Buffer>,
+    /// One pass per primitive (`renderer/mesh_pass.rs`, `line_pass.rs`, `square_pass.rs`).
+    meshes: MeshPass,
+    lines: LinePass,
+    squares: SquarePass,
     targets: Option<FrameTargets>,
     #[cfg(not(target_arch = "wasm32"))]
     offscreen: Option<offscreen::Offscreen>,
     frame_counter: u64,
     /// Upper bound on the MSAA sample count (4 or 1).
     max_samples: u32,
-    /// The unlit squares' pipelines and instances (`renderer/squares.rs`).
-    squares: squares::SquarePass,
 }
 
 impl std::fmt::Debug for Renderer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Renderer")
-            .field("pipelines", &self.pipelines.len())
-            .field("meshes_on_gpu", &self.meshes.len())
+            .field("meshes_on_gpu", &self.meshes.meshes_on_gpu())
             .field("frame_counter", &self.frame_counter)
             .finish_non_exhaustive()
     }
@@ -91,14 +99,7 @@ impl Renderer {
     #[must_use]
     pub fn new(context: &RenderContext) -> Self {
         let device = context.device().clone();
-        let module = |source: shaders::ShaderSource| {
-            device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some(source.file_name),
-                source: wgpu::ShaderSource::Wgsl(source.wgsl.into()),
-            })
-        };
-        let mesh_module = module(shaders::MESH);
-        let line_module = module(shaders::LINE);
+        let queue = context.queue();
         let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("frame"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -131,21 +132,15 @@ impl Renderer {
                 resource: frame_buffer.as_entire_binding(),
             }],
         });
-        let squares = squares::SquarePass::new(&device, context.queue(), &pipeline_layout);
         Self {
-            squares,
-            queue: context.queue().clone(),
+            meshes: MeshPass::new(&device, queue, &pipeline_layout),
+            lines: LinePass::new(&device, queue, &pipeline_layout),
+            squares: SquarePass::new(&device, queue, &pipeline_layout),
+            queue: queue.clone(),
             adapter: context.adapter().clone(),
             device,
-            mesh_module,
-            line_module,
-            pipeline_layout,
             frame_buffer,
             frame_bind_group,
-            pipelines: HashMap::new(),
-            meshes: HashMap::new(),
-            instance_buffer: None,
-            line_buffer: None,
             targets: None,
             #[cfg(not(target_arch = "wasm32"))]
             offscreen: None,
@@ -177,83 +172,66 @@ impl Renderer {
     /// Number of meshes currently held on the GPU.
     #[must_use]
     pub fn meshes_on_gpu(&self) -> usize {
-        self.meshes.len()
+        self.meshes.meshes_on_gpu()
     }
 
-    /// Draws the scene into `target` (a view of format `format`, `width` × `height` pixels),
-    /// submitting the work.
+    /// Draws the scene into `target`, submitting the work.
     ///
     /// # Errors
     /// [`VizError::InvalidImageSize`] for a zero or too large size.
-    #[allow(
-        clippy::too_many_arguments,
-        reason = "the target is described by view, format and size"
-    )]
     pub fn render_to_view(
         &mut self,
         scene: &Scene,
         camera: &OrbitCamera,
-        target: &wgpu::TextureView,
-        format: wgpu::TextureFormat,
-        width: u32,
-        height: u32,
+        target: &RenderTarget<'_>,
     ) -> Result<(), VizError> {
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("render_to_view"),
             });
-        self.encode(&mut encoder, scene, camera, target, format, width, height)?;
+        self.encode(&mut encoder, scene, camera, target)?;
         self.queue.submit([encoder.finish()]);
         Ok(())
     }
 
-    /// Records the draw of the scene into `encoder`, clearing `target` (a view of format
-    /// `format`, `width` × `height` pixels) to the background first. Uploads (uniforms,
+    /// Records the draw of the scene into `encoder`, clearing `target` to the background
+    /// first: opaque meshes, squares, lines, then the translucent meshes. Uploads (uniforms,
     /// instances, new meshes) go through the queue and take effect at the next submit.
     ///
     /// # Errors
     /// [`VizError::InvalidImageSize`] for a zero or too large size.
-    #[allow(
-        clippy::too_many_arguments,
-        reason = "the target is described by view, format and size"
-    )]
     pub fn encode(
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
         scene: &Scene,
         camera: &OrbitCamera,
-        target: &wgpu::TextureView,
-        format: wgpu::TextureFormat,
-        width: u32,
-        height: u32,
+        target: &RenderTarget<'_>,
     ) -> Result<(), VizError> {
+        let [width, height] = target.size_px;
         self.check_size(width, height)?;
         self.frame_counter += 1;
+        let format = target.format;
         let sample_count = self.sample_count_for(format);
-        let key = TargetKey {
+        let key = (format, sample_count);
+        self.ensure_targets(TargetKey {
             width,
             height,
             format,
             sample_count,
-        };
-        self.ensure_pipelines(format, sample_count);
-        self.ensure_targets(key);
-        self.write_frame_uniform(scene, camera, width, height, format.is_srgb());
-        self.upload_meshes(scene);
-        let (opaque_batches, translucent_batches) = self.write_instances(scene, camera);
-        let line_vertex_count = self.write_lines(scene);
+        });
+        self.write_frame_uniform(scene, camera, target);
+        self.meshes.prepare(scene, camera, key, self.frame_counter);
+        self.lines.prepare(scene, key);
+        self.squares.prepare(scene, key);
 
-        let (Some(pipelines), Some(targets)) = (
-            self.pipelines.get(&(format, sample_count)),
-            self.targets.as_ref(),
-        ) else {
-            return Ok(()); // both were just made; unreachable in practice
+        let Some(targets) = self.targets.as_ref() else {
+            return Ok(()); // just made; unreachable in practice
         };
         let clear = clear_color(scene.background, format.is_srgb());
         let (color_view, resolve_target, store) = match &targets.msaa_view {
-            Some(msaa) => (msaa, Some(target), wgpu::StoreOp::Discard),
-            None => (target, None, wgpu::StoreOp::Store),
+            Some(msaa) => (msaa, Some(target.view), wgpu::StoreOp::Discard),
+            None => (target.view, None, wgpu::StoreOp::Store),
         };
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("scene"),
@@ -279,38 +257,50 @@ impl Renderer {
             multiview_mask: None,
         });
         pass.set_bind_group(0, &self.frame_bind_group, &[]);
-
-        let draw_batches = |pass: &mut wgpu::RenderPass<'_>, batches: &[Batch]| {
-            for batch in batches {
-                if let Some(mesh) = self.meshes.get(&batch.mesh_id) {
-                    pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-                    pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                    pass.draw_indexed(0..mesh.index_count, 0, batch.instances.clone());
-                }
-            }
-        };
-        if let Some(instances) = &self.instance_buffer {
-            pass.set_vertex_buffer(1, instances.slice(..));
-            pass.set_pipeline(&pipelines.opaque);
-            draw_batches(&mut pass, &opaque_batches);
-        }
-        self.squares.draw(&mut pass, scene, format, sample_count);
-        if let (Some(lines), true) = (&self.line_buffer, line_vertex_count > 0) {
-            pass.set_pipeline(&pipelines.lines);
-            pass.set_vertex_buffer(0, lines.slice(..));
-            pass.draw(0..line_vertex_count, 0..1);
-        }
-        if let Some(instances) = &self.instance_buffer {
-            pass.set_vertex_buffer(1, instances.slice(..));
-            pass.set_pipeline(&pipelines.translucent);
-            draw_batches(&mut pass, &translucent_batches);
-        }
+        self.meshes.draw_opaque(&mut pass, key);
+        self.squares.draw(&mut pass, key);
+        self.lines.draw(&mut pass, key);
+        self.meshes.draw_translucent(&mut pass, key);
         drop(pass);
-
-        let frame = self.frame_counter;
-        self.meshes
-            .retain(|_, mesh| frame - mesh.last_used_frame <= MESH_EVICTION_FRAMES);
+        self.meshes.evict(self.frame_counter);
         Ok(())
+    }
+
+    /// Writes the frame uniform: the camera, the eye, the light, and whether the shaders
+    /// encode sRGB (a target that is not an sRGB format).
+    fn write_frame_uniform(&self, scene: &Scene, camera: &OrbitCamera, target: &RenderTarget<'_>) {
+        let lighting = &scene.lighting;
+        let eye = camera.eye_in_world_m();
+        let towards_light = lighting.towards_light_in_world;
+        let [width, height] = target.size_px;
+        let mut bytes = Vec::new();
+        push_f32s(
+            &mut bytes,
+            &mat4_to_f32(&camera.clip_from_world(width, height)),
+        );
+        push_f32s(
+            &mut bytes,
+            &[to_f32(eye.x), to_f32(eye.y), to_f32(eye.z), 1.0],
+        );
+        push_f32s(
+            &mut bytes,
+            &[
+                to_f32(towards_light.x),
+                to_f32(towards_light.y),
+                to_f32(towards_light.z),
+                lighting.directional_intensity,
+            ],
+        );
+        push_f32s(
+            &mut bytes,
+            &[
+                lighting.ambient_intensity,
+                lighting.specular_intensity,
+                lighting.shininess.max(1.0),
+                if target.format.is_srgb() { 0.0 } else { 1.0 },
+            ],
+        );
+        self.queue.write_buffer(&self.frame_buffer, 0, &bytes);
     }
 
     fn check_size(&self, width: u32, height: u32) -> Result<(), VizError> {

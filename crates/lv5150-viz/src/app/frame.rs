@@ -10,7 +10,7 @@ use super::state::AppState;
 use super::ui::{self, UiRequests, UiState, VIEW_FORMAT, ViewTexture};
 use crate::context::RenderContext;
 use crate::error::VizError;
-use crate::renderer::Renderer;
+use crate::renderer::{RenderTarget, Renderer};
 
 /// The GPU side of the viewer: the surface it presents to, the 3D renderer, egui and the
 /// 3D view's texture.
@@ -261,15 +261,13 @@ impl FrameGpu {
         };
         let target = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let scene = state.scene();
-        self.renderer.encode(
-            encoder,
-            &scene,
-            &state.camera,
-            &target,
-            VIEW_FORMAT,
-            v.size_px[0],
-            v.size_px[1],
-        )?;
+        let target = RenderTarget {
+            view: &target,
+            format: VIEW_FORMAT,
+            size_px: v.size_px,
+        };
+        self.renderer
+            .encode(encoder, &scene, &state.camera, &target)?;
         Ok(true)
     }
 

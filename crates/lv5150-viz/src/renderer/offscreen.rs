@@ -2,10 +2,16 @@
 
 use std::sync::{Arc, Mutex, PoisonError};
 
-use super::{OFFSCREEN_FORMAT, Renderer};
+use super::{OFFSCREEN_FORMAT, RenderTarget, Renderer};
 use crate::camera::OrbitCamera;
 use crate::error::VizError;
 use crate::scene::Scene;
+
+/// The error scopes pushed around one offscreen render, popped when it is submitted.
+struct ErrorScopes {
+    validation: wgpu::ErrorScopeGuard,
+    out_of_memory: wgpu::ErrorScopeGuard,
+}
 
 pub(super) struct Offscreen {
     width: u32,
@@ -33,16 +39,12 @@ impl Renderer {
         self.check_size(width, height)?;
         let out_of_memory = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let offscreen = self.take_offscreen(width, height);
-        let result = self.render_offscreen(
-            &offscreen,
-            scene,
-            camera,
-            width,
-            height,
+        let scopes = ErrorScopes {
             validation,
             out_of_memory,
-        );
+        };
+        let offscreen = self.take_offscreen(width, height);
+        let result = self.render_offscreen(&offscreen, scene, camera, scopes);
         if result.is_ok() {
             // Keep it for the next image; after a failure it may still be mapped, so drop it.
             self.offscreen = Some(offscreen);
@@ -50,35 +52,27 @@ impl Renderer {
         result
     }
 
-    /// The body of [`Renderer::render_to_image`], with the offscreen target lent to it.
-    #[allow(
-        clippy::too_many_arguments,
-        reason = "private helper; the scopes must be popped here"
-    )]
+    /// The body of [`Renderer::render_to_image`], with the offscreen target lent to it; pops
+    /// the error scopes.
     fn render_offscreen(
         &mut self,
         offscreen: &Offscreen,
         scene: &Scene,
         camera: &OrbitCamera,
-        width: u32,
-        height: u32,
-        validation: wgpu::ErrorScopeGuard,
-        out_of_memory: wgpu::ErrorScopeGuard,
+        scopes: ErrorScopes,
     ) -> Result<image::RgbaImage, VizError> {
+        let (width, height) = (offscreen.width, offscreen.height);
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("render_to_image"),
             });
-        self.encode(
-            &mut encoder,
-            scene,
-            camera,
-            &offscreen.view,
-            OFFSCREEN_FORMAT,
-            width,
-            height,
-        )?;
+        let target = RenderTarget {
+            view: &offscreen.view,
+            format: OFFSCREEN_FORMAT,
+            size_px: [width, height],
+        };
+        self.encode(&mut encoder, scene, camera, &target)?;
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &offscreen.texture,
@@ -101,8 +95,8 @@ impl Renderer {
             },
         );
         let submission = self.queue.submit([encoder.finish()]);
-        let gpu_error = pollster::block_on(validation.pop())
-            .or_else(|| pollster::block_on(out_of_memory.pop()));
+        let gpu_error = pollster::block_on(scopes.validation.pop())
+            .or_else(|| pollster::block_on(scopes.out_of_memory.pop()));
         if let Some(error) = gpu_error {
             return Err(VizError::Gpu {
                 during: "rendering an offscreen image",

@@ -1,9 +1,8 @@
-//! The render pipelines of one colour target (format and sample count): opaque meshes,
-//! translucent ghosts (blended, no depth writes) and lines.
+//! What the passes share: a pipeline of one colour target (format and sample count) made
+//! from what differs between them ([`PipelineKind`]), the ghosts' blending, and the vertex
+//! buffers that grow with the scene.
 
-use super::Renderer;
 use crate::context::DEPTH_FORMAT;
-use crate::shaders::{INSTANCE_BYTES, LINE_VERTEX_BYTES, MESH_VERTEX_BYTES};
 
 /// Alpha blending that keeps the target's alpha at 1 over an opaque background.
 pub(super) const GHOST_BLEND: wgpu::BlendState = wgpu::BlendState {
@@ -19,78 +18,6 @@ pub(super) const GHOST_BLEND: wgpu::BlendState = wgpu::BlendState {
     },
 };
 
-pub(super) struct Pipelines {
-    pub(super) opaque: wgpu::RenderPipeline,
-    pub(super) translucent: wgpu::RenderPipeline,
-    pub(super) lines: wgpu::RenderPipeline,
-}
-
-impl Renderer {
-    pub(super) fn ensure_pipelines(&mut self, format: wgpu::TextureFormat, sample_count: u32) {
-        if self.pipelines.contains_key(&(format, sample_count)) {
-            return;
-        }
-        let mesh_buffers = [
-            Some(wgpu::VertexBufferLayout {
-                array_stride: MESH_VERTEX_BYTES,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-            }),
-            Some(wgpu::VertexBufferLayout {
-                array_stride: INSTANCE_BYTES,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![
-                    2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
-                    6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Float32x4
-                ],
-            }),
-        ];
-        let line_buffers = [Some(wgpu::VertexBufferLayout {
-            array_stride: LINE_VERTEX_BYTES,
-            step_mode: wgpu::VertexStepMode::Vertex,
-            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4],
-        })];
-        let target = PipelineTarget {
-            device: &self.device,
-            layout: &self.pipeline_layout,
-            format,
-            sample_count,
-        };
-        let triangles = wgpu::PrimitiveTopology::TriangleList;
-        let pipelines = Pipelines {
-            opaque: target.create(&PipelineKind {
-                label: "opaque meshes",
-                module: &self.mesh_module,
-                buffers: &mesh_buffers,
-                topology: triangles,
-                // Both sides: URDF meshes do not always wind consistently.
-                cull_mode: None,
-                blend: None,
-                depth_write: true,
-            }),
-            translucent: target.create(&PipelineKind {
-                label: "translucent meshes",
-                module: &self.mesh_module,
-                buffers: &mesh_buffers,
-                topology: triangles,
-                cull_mode: Some(wgpu::Face::Back),
-                blend: Some(GHOST_BLEND),
-                depth_write: false,
-            }),
-            lines: target.create(&PipelineKind {
-                label: "lines",
-                module: &self.line_module,
-                buffers: &line_buffers,
-                topology: wgpu::PrimitiveTopology::LineList,
-                cull_mode: None,
-                blend: Some(GHOST_BLEND),
-                depth_write: true,
-            }),
-        };
-        self.pipelines.insert((format, sample_count), pipelines);
-    }
-}
-
 /// What every pipeline of one colour target shares.
 pub(super) struct PipelineTarget<'a> {
     pub(super) device: &'a wgpu::Device,
@@ -99,7 +26,8 @@ pub(super) struct PipelineTarget<'a> {
     pub(super) sample_count: u32,
 }
 
-/// What differs between the opaque, translucent and line pipelines.
+/// What differs between the pipelines of the passes (meshes opaque and translucent, lines,
+/// squares).
 pub(super) struct PipelineKind<'a> {
     pub(super) label: &'a str,
     pub(super) module: &'a wgpu::ShaderModule,
@@ -157,4 +85,26 @@ impl PipelineTarget<'_> {
                 cache: None,
             })
     }
+}
+
+/// The buffer in `slot`, replaced by a larger one (a power of two, at least 4 KiB) if it holds
+/// fewer than `needed_bytes`.
+pub(super) fn grow_buffer<'a>(
+    device: &wgpu::Device,
+    slot: &'a mut Option<wgpu::Buffer>,
+    needed_bytes: u64,
+    usage: wgpu::BufferUsages,
+    label: &str,
+) -> &'a wgpu::Buffer {
+    if let Some(buffer) = slot.take()
+        && buffer.size() >= needed_bytes
+    {
+        return slot.insert(buffer);
+    }
+    slot.insert(device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: needed_bytes.next_power_of_two().max(4096),
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    }))
 }

@@ -46,9 +46,9 @@ fn ghosts_lying_on_the_solid_arm_do_not_speckle_it() {
     };
     let candidates = &state.ik.as_ref().unwrap().candidates.candidates;
     assert!(
-        candidates
-            .iter()
-            .any(|c| c.q.is_some_and(|q| (q[0].abs() - std::f64::consts::PI).abs() < 1e-6)),
+        candidates.iter().any(|c| c
+            .q
+            .is_some_and(|q| (q[0].abs() - std::f64::consts::PI).abs() < 1e-6)),
         "a candidate turns the waist a half turn"
     );
     let with_ghosts = renderer
@@ -62,7 +62,12 @@ fn ghosts_lying_on_the_solid_arm_do_not_speckle_it() {
     // passes in front of them (the ghosts reach the target ahead of the arm), but the
     // half-turned ghost turntables lie exactly on them.
     let frames = state.arm.link_frames(&state.shown_q());
-    let (axis_x, _) = project(&state.camera, &Point3::from(frames.base.translation.vector), W, H);
+    let (axis_x, _) = project(
+        &state.camera,
+        &Point3::from(frames.base.translation.vector),
+        W,
+        H,
+    );
     let (_, shoulder_y) = project(
         &state.camera,
         &Point3::from(frames.links[0].translation.vector),

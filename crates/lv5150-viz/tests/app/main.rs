@@ -13,8 +13,8 @@
 mod cli;
 mod cli_reliability;
 mod cli_words;
-mod ghosts;
 mod common;
+mod ghosts;
 mod panel_harness;
 mod panels;
 mod pixels;

@@ -58,10 +58,11 @@ fn draw_ui(state: &mut AppState, width: u32, height: u32, frames: usize) -> imag
                     &mut encoder,
                     &state.scene(),
                     &state.camera,
-                    &t,
-                    VIEW_FORMAT,
-                    v.size_px[0],
-                    v.size_px[1],
+                    &lv5150_viz::RenderTarget {
+                        view: &t,
+                        format: VIEW_FORMAT,
+                        size_px: v.size_px,
+                    },
                 )
                 .unwrap();
         }

@@ -35,7 +35,15 @@ fn render_via_view(
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
     let (scene, _) = box_on_grid(0.15, 0.1);
     renderer
-        .render_to_view(&scene, &camera(), &view, format, WIDTH, HEIGHT)
+        .render_to_view(
+            &scene,
+            &camera(),
+            &lv5150_viz::RenderTarget {
+                view: &view,
+                format,
+                size_px: [WIDTH, HEIGHT],
+            },
+        )
         .unwrap();
 
     let bytes_per_row = (WIDTH * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);

@@ -1,17 +1,15 @@
 //! The draw of [`Scene::squares`]: unlit flat squares (`shaders/square.wgsl`), one instance a
-//! square and six vertices made in the shader. Kept beside the renderer's own pipelines, with
-//! its pipelines per colour format and sample count, and its instance buffer.
+//! square and six vertices made in the shader, with their pipelines per colour format and
+//! sample count, and their instance buffer.
 
 use std::collections::HashMap;
 
-use crate::Scene;
+use super::pipelines::{GHOST_BLEND, PipelineKind, PipelineTarget, grow_buffer};
 use crate::convert::{push_f32s, to_f32};
+use crate::scene::Scene;
 use crate::shaders::{self, SQUARE_BYTES};
 
-use super::pipelines::{GHOST_BLEND, PipelineKind, PipelineTarget};
-use super::uploads::grow_buffer;
-
-/// The squares' shader, pipelines and instances.
+/// The squares' shader, pipelines, instances and this frame's count.
 pub(super) struct SquarePass {
     device: wgpu::Device,
     queue: wgpu::Queue,
@@ -19,6 +17,7 @@ pub(super) struct SquarePass {
     module: wgpu::ShaderModule,
     pipelines: HashMap<(wgpu::TextureFormat, u32), wgpu::RenderPipeline>,
     buffer: Option<wgpu::Buffer>,
+    count: u32,
 }
 
 impl SquarePass {
@@ -40,25 +39,19 @@ impl SquarePass {
             module,
             pipelines: HashMap::new(),
             buffer: None,
+            count: 0,
         }
     }
 
-    /// Draws the scene's squares into `pass` (the frame's bind group set): makes the
-    /// pipeline of the target on first use and uploads the instances through the queue
-    /// (effective at the submit that runs the pass).
-    pub(super) fn draw(
-        &mut self,
-        pass: &mut wgpu::RenderPass<'_>,
-        scene: &Scene,
-        format: wgpu::TextureFormat,
-        sample_count: u32,
-    ) {
+    /// Makes the pipeline of the target on first use and writes the squares' instances
+    /// (through the queue: effective at the next submit).
+    pub(super) fn prepare(&mut self, scene: &Scene, key: (wgpu::TextureFormat, u32)) {
+        self.count = 0;
         if scene.squares.is_empty() {
             return;
         }
-        let key = (format, sample_count);
         if !self.pipelines.contains_key(&key) {
-            let pipeline = self.pipeline(format, sample_count);
+            let pipeline = self.pipeline(key.0, key.1);
             self.pipelines.insert(key, pipeline);
         }
         let mut bytes = Vec::with_capacity(scene.squares.len() * 64);
@@ -78,11 +71,17 @@ impl SquarePass {
             "squares",
         );
         self.queue.write_buffer(buffer, 0, &bytes);
-        if let Some(pipeline) = self.pipelines.get(&key) {
+        self.count = u32::try_from(scene.squares.len()).unwrap_or(u32::MAX);
+    }
+
+    /// Draws the squares written by [`SquarePass::prepare`] (the frame's bind group set).
+    pub(super) fn draw(&self, pass: &mut wgpu::RenderPass<'_>, key: (wgpu::TextureFormat, u32)) {
+        if let (Some(buffer), Some(pipeline), true) =
+            (&self.buffer, self.pipelines.get(&key), self.count > 0)
+        {
             pass.set_pipeline(pipeline);
             pass.set_vertex_buffer(0, buffer.slice(..));
-            let count = u32::try_from(scene.squares.len()).unwrap_or(u32::MAX);
-            pass.draw(0..6, 0..count);
+            pass.draw(0..6, 0..self.count);
         }
     }
 
