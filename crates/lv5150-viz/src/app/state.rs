@@ -124,8 +124,13 @@ pub struct AppState {
     pub options: SceneOptions,
     /// The camera.
     pub camera: OrbitCamera,
-    /// A message for the person (errors of file loading, screenshots).
+    /// A message for the person (what was opened or saved, progress); shown at the panel's
+    /// foot.
     pub status: String,
+    /// What went wrong and the person must see: a robot that could not be opened, a move
+    /// refused. Shown in a banner over the 3D view until dismissed or replaced (a robot
+    /// opened starts without one). Set by [`AppState::post_error`].
+    pub error: Option<String>,
     /// The reachability overlay (`app/reach_overlay.rs`); a new arm starts without a map.
     pub reach: ReachOverlay,
     /// Teleop mode's target, tracker, trail and recording.
@@ -179,6 +184,7 @@ impl AppState {
             options: SceneOptions::default(),
             camera,
             status: String::new(),
+            error: None,
             reach: ReachOverlay::new(&arm),
             teleop,
             manipulability_home,
@@ -227,6 +233,29 @@ impl AppState {
         }
         *self = next;
         Ok(summary)
+    }
+
+    /// Shows `message` in the banner over the 3D view (the window's and the page's), in place
+    /// of an earlier one; the status line says it too.
+    pub fn post_error(&mut self, message: impl Into<String>) {
+        let message: String = message.into();
+        self.status.clone_from(&message);
+        self.error = Some(message);
+    }
+
+    /// Says why a robot could not be opened (`why`, a sentence such as the loader's error),
+    /// and that the robot shown is still the previous one.
+    pub fn post_load_error(&mut self, why: &str) {
+        let why = why.trim().trim_end_matches('.');
+        let why = if why.is_empty() {
+            "the robot could not be opened"
+        } else {
+            why
+        };
+        self.post_error(format!(
+            "{why}. Still showing the previous robot, {}.",
+            self.robot_name
+        ));
     }
 
     /// The arm's configuration (rad).

@@ -10,10 +10,12 @@
 //! - `target`: IK mode's target, move controls and the candidates table;
 //! - `teleop`: Teleop mode's speeds, keys, recording, and its status over the 3D view;
 //! - `view`: the view switches and the 3D view itself (orbit, pan, zoom, target drag);
+//! - `messages`: the banner of errors and warnings over the 3D view, and its hints;
 //! - `gpu`: egui on wgpu, shared by the integrations ([`ViewTexture`], [`encode_egui`], …).
 
 mod gpu;
 mod joints;
+mod messages;
 mod target;
 mod teleop;
 mod view;

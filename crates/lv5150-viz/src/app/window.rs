@@ -218,10 +218,10 @@ impl ViewerApp<'_> {
                     window.set_title(&title);
                 }
                 if let Some(path) = requests.open_urdf.take() {
-                    state.status = match super::load_urdf(state, &path) {
-                        Ok(()) => format!("opened {}", path.display()),
-                        Err(e) => e.to_string(),
-                    };
+                    match super::load_urdf(state, &path) {
+                        Ok(()) => state.status = format!("opened {}", path.display()),
+                        Err(e) => state.post_load_error(&e.to_string()),
+                    }
                 }
                 screenshot_asked = requests.screenshot;
                 if requests.save_recording {

@@ -208,8 +208,15 @@ impl WebViewer {
         self.state.animation.is_some()
     }
 
-    /// Shows a message in the viewer's status line (the page's file errors).
+    /// Shows a message in the viewer's status line (the page's progress); a file the page
+    /// could not open ("cannot open …", e.g. a failed `?urdf=`) goes to the banner over the
+    /// 3D view, saying that the previous robot stays.
     pub fn set_status(&mut self, message: &str) {
-        self.state.status = message.chars().take(500).collect();
+        let message: String = message.chars().take(500).collect();
+        if message.starts_with("cannot open") {
+            self.state.post_load_error(&message);
+        } else {
+            self.state.status = message;
+        }
     }
 }

@@ -32,7 +32,7 @@ impl WebViewer {
                 Ok(summary.to_string())
             }
             Err(e) => {
-                self.state.status = e.to_string();
+                self.state.post_load_error(&e.to_string());
                 Err(js_error(e.to_string()))
             }
         }
@@ -77,7 +77,8 @@ impl WebViewer {
         match RobotFiles::from_zip(bytes) {
             Ok(files) => self.open_files(&files),
             Err(why) => {
-                self.state.status = format!("cannot open {name}: {why}");
+                self.state
+                    .post_load_error(&format!("cannot open {name}: {why}"));
                 Err(js_error(format!("{name}: {why}")))
             }
         }
@@ -92,7 +93,7 @@ impl WebViewer {
                 Ok(summary.to_string())
             }
             Err(e) => {
-                self.state.status = e.to_string();
+                self.state.post_load_error(&e.to_string());
                 Err(js_error(e.to_string()))
             }
         }

@@ -15,6 +15,7 @@ mod cli_reliability;
 mod cli_words;
 mod common;
 mod ghosts;
+mod messages;
 mod panel_harness;
 mod panels;
 mod pixels;

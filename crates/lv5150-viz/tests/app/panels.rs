@@ -89,7 +89,7 @@ fn a_move_into_an_outside_limits_candidate_is_refused_with_the_reason() {
     assert!(state.warnings().iter().any(|w| w.contains(why.as_str())));
     state.start_move();
     assert!(state.animation.is_none());
-    assert!(state.status.contains("cannot move"), "{}", state.status);
+    assert!(state.status.contains("Cannot move"), "{}", state.status);
 }
 
 #[test]

@@ -209,8 +209,8 @@ impl AppState {
                 animation.speed_factor = self.speed_factor;
                 self.animation = Some(animation);
             }
-            Some(Err(why)) => self.status = format!("cannot move: {why}"),
-            None => self.status = "nothing to move to".into(),
+            Some(Err(why)) => self.post_error(format!("Cannot move: {why}")),
+            None => self.post_error("Nothing to move to: no candidate is a solution."),
         }
     }
 

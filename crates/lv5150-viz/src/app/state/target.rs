@@ -60,7 +60,7 @@ impl AppState {
             Err(e) => {
                 // Only invalid input ends up here (non-finite numbers).
                 self.ik = None;
-                self.status = format!("cannot solve: {e}");
+                self.post_error(format!("Cannot solve the target: {e}"));
             }
         }
         self.replan();

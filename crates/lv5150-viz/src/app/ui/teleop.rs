@@ -122,11 +122,12 @@ fn status_color(state: &AppState) -> Color32 {
     }
 }
 
-/// The tracker's status and the keys' help over the 3D view (`rect`), at its top left
-/// below the panel toggle, on a pale backing so that it reads over the arm.
-pub(super) fn status_overlay(ui: &egui::Ui, rect: egui::Rect, state: &AppState) {
+/// The tracker's status and the keys' help over the 3D view (`rect`), at its left from
+/// `top` down (below the panel toggle and the messages), on a pale backing so that it reads
+/// over the arm.
+pub(super) fn status_overlay(ui: &egui::Ui, rect: egui::Rect, top: f32, state: &AppState) {
     let painter = ui.painter();
-    let mut at = rect.left_top() + egui::vec2(8.0, 34.0);
+    let mut at = egui::pos2(rect.left() + 8.0, top);
     for (text, color, size) in [
         (state.teleop.status_text(), status_color(state), 15.0),
         (

@@ -133,16 +133,17 @@ pub(super) fn view_3d(
     // The reachability value under the cursor.
     reach_view::hover(ui, &response, rect, ppp, pixels.size_px, state);
     panel_toggle(ui, rect, ui_state);
+    // Below the toggle: the errors and warnings, then the mode's help or status.
+    let top = super::messages::banner(ui, rect, rect.top() + 34.0, state);
     if state.mode == Mode::Teleop {
-        super::teleop::status_overlay(ui, rect, state);
+        super::teleop::status_overlay(ui, rect, top, state);
     }
     if state.mode == Mode::Ik {
-        ui.painter().text(
-            rect.left_top() + egui::vec2(8.0, 34.0),
-            egui::Align2::LEFT_TOP,
+        super::messages::hint(
+            ui,
+            rect,
+            egui::pos2(rect.left() + 8.0, top),
             "Drag the cyan target marker (or shift-drag) to move the target",
-            egui::FontId::proportional(13.0),
-            Color32::from_gray(60),
         );
     }
 }
