@@ -20,7 +20,7 @@ mod view;
 
 pub use moves::{Animation, MoveKind};
 pub use recording::{MAX_RECORDED_ROWS, RECORDING_CSV_HEADER, RecordedRow, TeleopRecording};
-pub use target::{IkView, TargetInput};
+pub use target::{IkView, TargetInput, within_limits_representative};
 pub use teleop::{Jog, MAX_TELEOP_DT_S, TRAIL_SECONDS, Teleop, TrailPoint};
 pub use view::TELEOP_TARGET_TRAIL_COLOR;
 

@@ -6,6 +6,7 @@
 //! This file holds the entry point [`show`], what it returns and keeps ([`UiRequests`],
 //! [`UiState`]) and the side panel's order; the parts:
 //!
+//! - `fields`: the number fields (fixed decimals and width, left alone unless typed in);
 //! - `joints`: FK mode's joint sliders, pose readout and gripper;
 //! - `target`: IK mode's target, move controls and the candidates table;
 //! - `teleop`: Teleop mode's speeds, keys, recording, and its status over the 3D view;
@@ -13,6 +14,7 @@
 //! - `messages`: the banner of errors and warnings over the 3D view, and its hints;
 //! - `gpu`: egui on wgpu, shared by the integrations ([`ViewTexture`], [`encode_egui`], …).
 
+mod fields;
 mod gpu;
 mod joints;
 mod messages;
@@ -58,8 +60,14 @@ pub struct UiState {
     pub panel_hidden: bool,
 }
 
-/// The side panel's width when it opens (points).
+/// The side panel's narrowest width when it opens (points).
 pub const PANEL_DEFAULT_WIDTH: f32 = 380.0;
+/// The side panel's width when it opens, as a fraction of the window (at least
+/// [`PANEL_DEFAULT_WIDTH`], at most [`PANEL_DEFAULT_MAX_WIDTH`]): at 1280 px the candidates
+/// table fits.
+pub const PANEL_DEFAULT_FRACTION: f32 = 0.39;
+/// The side panel's widest when it opens (points).
+pub const PANEL_DEFAULT_MAX_WIDTH: f32 = 520.0;
 /// The narrowest the side panel may be dragged (points).
 pub const PANEL_MIN_WIDTH: f32 = 240.0;
 /// The widest the side panel may be, as a fraction of the window: the 3D view keeps the rest.
@@ -93,15 +101,22 @@ pub fn show(
         layout::panel_below_view(ui.max_rect())
     } else {
         let max_width = (ui.available_width() * PANEL_MAX_FRACTION).max(PANEL_MIN_WIDTH);
+        let default = (ui.available_width() * PANEL_DEFAULT_FRACTION)
+            .clamp(PANEL_DEFAULT_WIDTH, PANEL_DEFAULT_MAX_WIDTH);
         egui::Panel::left("controls")
             .resizable(true)
-            .default_size(PANEL_DEFAULT_WIDTH.min(max_width))
+            .default_size(default.min(max_width))
             .size_range(PANEL_MIN_WIDTH.min(max_width)..=max_width)
     };
     panel.show_collapsible(ui, &mut open, |ui| {
-        egui::ScrollArea::vertical().show(ui, |ui| {
-            controls(ui, state, ui_state, &mut requests);
-        });
+        // The scroll area takes the panel's whole width, whatever its content: the panel
+        // keeps the width it was given (FK or IK, typing numbers), content wider than it
+        // scrolls instead of widening it and moving the 3D view.
+        egui::ScrollArea::both()
+            .auto_shrink([false, false])
+            .show(ui, |ui| {
+                controls(ui, state, ui_state, &mut requests);
+            });
     });
     ui_state.panel_hidden = !open;
     egui::CentralPanel::no_frame().show(ui, |ui| {

@@ -14,6 +14,7 @@ mod cli;
 mod cli_reliability;
 mod cli_words;
 mod common;
+mod fields;
 mod ghosts;
 mod messages;
 mod panel_harness;

@@ -249,11 +249,7 @@ fn teleop_draws_the_trails_of_the_target_and_the_tool() {
 fn the_error_banner_is_drawn_over_the_view_at_1280_by_800() {
     let mut state = AppState::new(Arm::lab_volt_5150()).unwrap();
     state.set_mode(Mode::Ik);
-    state.set_target(lv5150_viz::app::state::TargetInput {
-        xyz_mm: [900.0, 0.0, 100.0],
-        pitch_deg: 0.0,
-        roll_deg: 0.0,
-    });
+    state.load_table2(1);
     state.post_load_error("cannot use the robot description `arm.urdf`: not a well-formed URDF");
     let image = draw_ui(&mut state, 1280, 800, 4);
     if image.width() == 1 {

@@ -235,6 +235,7 @@ impl AppState {
             let end = animation.end();
             self.animation = None;
             if let Some(end) = end {
+                let end = super::within_limits_representative(&self.arm, &end);
                 self.joints_deg = joints_to_deg(&end);
             }
             self.picked = None;

@@ -1,7 +1,11 @@
 //! The IK target: as a person enters it ([`TargetInput`]), moved by a drag or a Table 2
 //! case, and solved into the eight candidates ([`IkView`]).
 
-use lv5150_kin::{CandidateStatus, Candidates, IkError, Joints, Xyzpr, joints_from_deg, paper};
+use std::f64::consts::TAU;
+
+use lv5150_kin::{
+    Arm, CandidateStatus, Candidates, IkError, Joints, Xyzpr, joints_from_deg, paper,
+};
 use nalgebra::{Isometry3, Vector3};
 
 use super::{AppState, Mode};
@@ -182,4 +186,27 @@ impl AppState {
             other => other.name().replace('_', " "),
         }
     }
+}
+
+/// `q` with each joint turned by whole turns into its limits where that is possible, else to
+/// the turn nearest them: the same pose, with the values a person expects to read (not
+/// q3 = 211.28° for a joint whose range is −180°…180°).
+#[must_use]
+pub fn within_limits_representative(arm: &Arm, q: &Joints) -> Joints {
+    let mut out = *q;
+    for (k, joint) in arm.joints().iter().enumerate() {
+        let v = q[k];
+        if !v.is_finite() || joint.within_limits(v) {
+            continue;
+        }
+        let distance = |x: f64| (joint.lower - x).max(x - joint.upper).max(0.0);
+        let middle = 0.5 * (joint.lower + joint.upper);
+        let turns = ((middle - v) / TAU).round();
+        out[k] = [turns - 1.0, turns, turns + 1.0]
+            .into_iter()
+            .map(|t| v + t * TAU)
+            .min_by(|a, b| distance(*a).total_cmp(&distance(*b)))
+            .unwrap_or(v);
+    }
+    out
 }

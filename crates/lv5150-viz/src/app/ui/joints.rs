@@ -5,6 +5,7 @@ use std::fmt::Write as _;
 
 use egui::RichText;
 
+use super::fields::number_field;
 use crate::app::report::FkReport;
 use crate::app::state::AppState;
 use crate::app::wording::fixed;
@@ -20,14 +21,7 @@ pub(super) fn fk_controls(ui: &mut egui::Ui, state: &mut AppState) {
                 .add(egui::Slider::new(&mut state.joints_deg[i], range.clone()).show_value(false))
                 .changed();
             changed |= ui
-                .add(
-                    egui::DragValue::new(&mut state.joints_deg[i])
-                        .speed(0.5)
-                        .range(range)
-                        .suffix("°")
-                        .max_decimals(3)
-                        .custom_formatter(|v, _| fixed(v, 3)),
-                )
+                .add(number_field(&mut state.joints_deg[i], 3, "°", 0.5).range(range))
                 .changed();
             ui.end_row();
         }

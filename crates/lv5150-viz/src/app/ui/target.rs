@@ -4,8 +4,9 @@
 use egui::{Color32, RichText};
 use lv5150_kin::joints_to_deg;
 
+use super::fields::number_field;
 use crate::app::report::branch_labels;
-use crate::app::state::{AppState, MoveKind};
+use crate::app::state::{AppState, MoveKind, within_limits_representative};
 use crate::app::wording::{count, fixed};
 
 pub(super) fn ik_controls(ui: &mut egui::Ui, state: &mut AppState) {
@@ -13,31 +14,13 @@ pub(super) fn ik_controls(ui: &mut egui::Ui, state: &mut AppState) {
     egui::Grid::new("target").num_columns(4).show(ui, |ui| {
         for (label, value) in ["x", "y", "z"].into_iter().zip(target.xyz_mm.iter_mut()) {
             ui.label(label);
-            ui.add(
-                egui::DragValue::new(value)
-                    .speed(1.0)
-                    .suffix(" mm")
-                    .max_decimals(2)
-                    .custom_formatter(|v, _| fixed(v, 2)),
-            );
+            ui.add(number_field(value, 2, " mm", 1.0));
         }
         ui.end_row();
         ui.label("pitch");
-        ui.add(
-            egui::DragValue::new(&mut target.pitch_deg)
-                .speed(0.5)
-                .suffix("°")
-                .max_decimals(2)
-                .custom_formatter(|v, _| fixed(v, 2)),
-        );
+        ui.add(number_field(&mut target.pitch_deg, 2, "°", 0.5));
         ui.label("roll");
-        ui.add(
-            egui::DragValue::new(&mut target.roll_deg)
-                .speed(0.5)
-                .suffix("°")
-                .max_decimals(2)
-                .custom_formatter(|v, _| fixed(v, 2)),
-        );
+        ui.add(number_field(&mut target.roll_deg, 2, "°", 0.5));
         ui.end_row();
     });
     let mut keep = state.keep_world_orientation;
@@ -92,29 +75,35 @@ pub(super) fn ik_controls(ui: &mut egui::Ui, state: &mut AppState) {
 }
 
 /// The candidates table's columns and their tooltips.
-const CANDIDATE_HEADERS: [(&str, &str); 11] = [
+const CANDIDATE_HEADERS: [(&str, &str); 9] = [
     (
         "#",
         "Candidate index (★ = the paper's choice); click a row to move there instead",
     ),
-    ("status", "Hover for the FK residual of the candidate"),
+    (
+        "status",
+        "Hover for the details and the FK residual of the candidate; a joint outside its limits is orange",
+    ),
     ("q1", "Waist (°)"),
     ("q2", "Shoulder (°)"),
     ("q3", "Elbow (°)"),
     ("q4", "Wrist pitch (°)"),
     ("q5", "Wrist roll (°)"),
     (
-        "Δq (rad)",
+        "Δq",
         "Weighted joint displacement from the current configuration (rad); the choice is \
          the solution with the least",
     ),
     (
-        "shoulder",
-        "Shoulder branch: the arm in front of or behind the base axis",
+        "branch",
+        "Shoulder (front or back of the base axis), sign of sin(θ2 + θ3 + θ4) (the wrist \
+         branch), elbow (up or down)",
     ),
-    ("S234", "Sign of sin(θ2 + θ3 + θ4), the wrist branch"),
-    ("elbow", "Elbow up or down"),
 ];
+
+/// The size of the table's numbers (points): small enough that the eight rows fit a side
+/// panel of a 1280-px screen.
+const TABLE_TEXT_SIZE: f32 = 11.5;
 
 fn candidates_table(ui: &mut egui::Ui, state: &mut AppState) {
     let Some(ik) = &state.ik else {
@@ -126,9 +115,11 @@ fn candidates_table(ui: &mut egui::Ui, state: &mut AppState) {
     let mut pick = None;
     ui.label(RichText::new("The eight candidates").strong())
         .on_hover_text("Click anywhere in a row to move to that candidate");
+    let arm = &state.arm;
     egui::ScrollArea::horizontal()
         .id_salt("candidates scroll")
         .show(ui, |ui| {
+            ui.spacing_mut().item_spacing.x = 3.0;
             egui::Grid::new("candidates")
                 .striped(true)
                 .num_columns(CANDIDATE_HEADERS.len())
@@ -139,7 +130,7 @@ fn candidates_table(ui: &mut egui::Ui, state: &mut AppState) {
                     }
                     ui.end_row();
                     for c in &ik.candidates.candidates {
-                        if candidate_row(ui, c, chosen, selected) {
+                        if candidate_row(ui, arm, c, chosen, selected) {
                             pick = Some(c.index);
                         }
                         ui.end_row();
@@ -155,6 +146,7 @@ fn candidates_table(ui: &mut egui::Ui, state: &mut AppState) {
 /// for a candidate with joint values).
 fn candidate_row(
     ui: &mut egui::Ui,
+    arm: &lv5150_kin::Arm,
     c: &lv5150_kin::Candidate,
     chosen: Option<usize>,
     selected: Option<usize>,
@@ -179,12 +171,28 @@ fn candidate_row(
         .on_hover_text("Click to move to this candidate instead (★ = the choice)")
         .clicked();
     clicked |= status_cell(ui, c, sense);
+    let outside = match c.status {
+        lv5150_kin::CandidateStatus::OutsideLimits { joints } => joints,
+        _ => lv5150_kin::JointSet::EMPTY,
+    };
     match &c.q {
         Some(q) => {
-            for d in joints_to_deg(q) {
-                clicked |= cell(ui, RichText::new(format!("{:>7}", fixed(d, 2))).monospace());
+            let shown = within_limits_representative(arm, q);
+            for (k, d) in joints_to_deg(&shown).into_iter().enumerate() {
+                let mut text = RichText::new(format!("{:>7}", fixed(d, 2)))
+                    .monospace()
+                    .size(TABLE_TEXT_SIZE);
+                if outside.contains(k) {
+                    text = text.color(OUTSIDE_LIMITS_COLOR).strong();
+                }
+                clicked |= cell(ui, text);
             }
-            clicked |= cell(ui, RichText::new(fixed(c.displacement, 3)).monospace());
+            clicked |= cell(
+                ui,
+                RichText::new(fixed(c.displacement, 2))
+                    .monospace()
+                    .size(TABLE_TEXT_SIZE),
+            );
         }
         None => {
             for _ in 0..6 {
@@ -192,18 +200,28 @@ fn candidate_row(
             }
         }
     }
-    for text in [shoulder, wrist, elbow] {
-        clicked |= cell(ui, RichText::new(text));
-    }
+    clicked |= cell(
+        ui,
+        RichText::new(format!("{shoulder} {wrist} {elbow}")).size(TABLE_TEXT_SIZE),
+    );
     clicked
 }
 
-/// The status cell, coloured, with the FK residual on hover; whether it was clicked.
+/// The colour of a candidate outside the limits (its status, its joints past a limit).
+const OUTSIDE_LIMITS_COLOR: Color32 = Color32::from_rgb(200, 110, 0);
+
+/// The status cell (a short word), coloured, with the details and the FK residual on
+/// hover; whether it was clicked.
 fn status_cell(ui: &mut egui::Ui, c: &lv5150_kin::Candidate, sense: egui::Sense) -> bool {
-    let color = match c.status {
-        lv5150_kin::CandidateStatus::Solution => Color32::from_rgb(20, 140, 50),
-        lv5150_kin::CandidateStatus::OutsideLimits { .. } => Color32::from_rgb(200, 110, 0),
-        _ => Color32::from_rgb(190, 30, 30),
+    let (color, short) = match c.status {
+        lv5150_kin::CandidateStatus::Solution => (Color32::from_rgb(20, 140, 50), "solution"),
+        lv5150_kin::CandidateStatus::OutsideLimits { .. } => {
+            (OUTSIDE_LIMITS_COLOR, "outside limits")
+        }
+        lv5150_kin::CandidateStatus::OutOfReach { .. } => {
+            (Color32::from_rgb(190, 30, 30), "out of reach")
+        }
+        _ => (Color32::from_rgb(190, 30, 30), "not a solution"),
     };
     let residual = if c.position_error.is_finite() {
         format!(
@@ -216,10 +234,13 @@ fn status_cell(ui: &mut egui::Ui, c: &lv5150_kin::Candidate, sense: egui::Sense)
     };
     let status = ui
         .add(
-            egui::Label::new(RichText::new(AppState::describe_status(&c.status)).color(color))
+            egui::Label::new(RichText::new(short).color(color).size(TABLE_TEXT_SIZE))
                 .sense(sense)
                 .selectable(false),
         )
-        .on_hover_text(residual);
+        .on_hover_text(format!(
+            "{}\n{residual}",
+            AppState::describe_status(&c.status)
+        ));
     status.clicked()
 }
