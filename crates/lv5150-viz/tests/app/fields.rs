@@ -20,12 +20,10 @@ fn ik_state(x_mm: f64) -> AppState {
 }
 
 fn rect_of(frame: &Frame, text: &str) -> egui::Rect {
-    frame
-        .texts
-        .iter()
-        .find(|(t, _)| t == text)
-        .map(|(_, r)| *r)
-        .unwrap_or_else(|| panic!("no {text:?} in\n{}", frame.all_text()))
+    match frame.texts.iter().find(|(t, _)| t == text) {
+        Some((_, r)) => *r,
+        None => panic!("no {text:?} in\n{}", frame.all_text()),
+    }
 }
 
 /// Clicks at `at`, then on the panel's heading (away from every field).
@@ -51,8 +49,11 @@ fn a_field_clicked_into_and_away_keeps_its_exact_value() {
     h.frame(0.0, vec![egui::Event::Text("150.5".into())]);
     let heading = h.settle().find("lv5150 —").unwrap();
     h.click(heading.center());
-    assert_eq!(h.state.target.xyz_mm[0], 150.5);
-    assert_eq!(h.state.target.xyz_mm[1], before.xyz_mm[1]);
+    assert_eq!(h.state.target.xyz_mm[0].to_bits(), 150.5_f64.to_bits());
+    assert_eq!(
+        h.state.target.xyz_mm[1].to_bits(),
+        before.xyz_mm[1].to_bits()
+    );
 }
 
 #[test]
