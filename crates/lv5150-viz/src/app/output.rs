@@ -320,23 +320,9 @@ pub fn write_png(
 /// folder the screenshots go to: `lv5150-teleop-20261221-180912.csv`.
 #[must_use]
 pub fn recording_file_name(unix_s: u64) -> PathBuf {
-    let days = i64::try_from(unix_s / 86_400).unwrap_or(0);
-    let secs = unix_s % 86_400;
-    // Days since 1970-01-01 as a civil date (the proleptic Gregorian calendar).
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let day = doy - (153 * mp + 2) / 5 + 1;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
     PathBuf::from(format!(
-        "lv5150-teleop-{year:04}{month:02}{day:02}-{:02}{:02}{:02}.csv",
-        secs / 3600,
-        secs / 60 % 60,
-        secs % 60
+        "lv5150-teleop-{}.csv",
+        super::state::utc_stamp(unix_s)
     ))
 }
 

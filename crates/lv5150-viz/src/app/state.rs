@@ -19,7 +19,9 @@ mod teleop;
 mod view;
 
 pub use moves::{Animation, MoveKind};
-pub use recording::{MAX_RECORDED_ROWS, RECORDING_CSV_HEADER, RecordedRow, TeleopRecording};
+pub use recording::{
+    MAX_RECORDED_ROWS, RECORDING_CSV_HEADER, RecordedRow, TeleopRecording, unused_path, utc_stamp,
+};
 pub use target::{IkView, TargetInput, within_limits_representative};
 pub use teleop::{Jog, MAX_TELEOP_DT_S, TRAIL_SECONDS, Teleop, TrailPoint};
 pub use view::TELEOP_TARGET_TRAIL_COLOR;
@@ -207,8 +209,11 @@ impl AppState {
         name: &str,
         source: &mut dyn MeshSource,
     ) -> Result<LoadSummary, VizError> {
-        let (visuals, report) = visuals_from_model(model, GeometrySet::Visual, source)?;
-        let (collision, _) = visuals_from_model(model, GeometrySet::Collision, source)?;
+        let (visuals, mut report) = visuals_from_model(model, GeometrySet::Visual, source)?;
+        let (collision, collision_report) =
+            visuals_from_model(model, GeometrySet::Collision, source)?;
+        // The summary lists what is not drawn of both sets, each entry saying which.
+        report.skipped.extend(collision_report.skipped);
         let mut next = AppState::new(model.arm.clone())?;
         next.visuals = visuals;
         next.collision_visuals = Some(collision);

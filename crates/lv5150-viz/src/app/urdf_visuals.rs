@@ -55,6 +55,17 @@ pub struct VisualsReport {
     pub look_alike: bool,
 }
 
+impl GeometrySet {
+    /// `visual` or `collision`, as a report names the elements.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            GeometrySet::Visual => "visual",
+            GeometrySet::Collision => "collision",
+        }
+    }
+}
+
 impl std::fmt::Display for VisualsReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
@@ -358,6 +369,13 @@ pub fn visuals_from_model(
             ));
         }
     }
+    // Each reference once (a mesh used by several elements of a link fails once), and
+    // whether it is a visual or a collision element.
+    let mut seen = std::collections::HashSet::new();
+    report.skipped.retain(|s| seen.insert(s.clone()));
+    for entry in &mut report.skipped {
+        *entry = format!("{} ({})", entry, set.name());
+    }
     if builder.parts.is_empty() {
         report.look_alike = true;
         return Ok((ArmVisuals::primitives(&model.arm)?, report));
@@ -405,6 +423,7 @@ mod tests {
             mesh("good.stl", "0.2 0.4 0.6 1"),
             mesh("broken.stl", "1 0 0 1"),
             mesh("missing.stl", "0 1 0 1"),
+            mesh("missing.stl", "0 1 0 1"),
         ]
         .concat();
         let xml = LV5150.replacen(
@@ -419,7 +438,12 @@ mod tests {
             visuals_from_model(&model, GeometrySet::Visual, &mut FileMeshes).unwrap();
         let _ = std::fs::remove_dir_all(&dir);
         assert_eq!(report.meshes, 1, "{report}");
+        // The missing mesh, referenced twice, is listed once; each entry says its set.
         assert_eq!(report.skipped.len(), 2, "{report}");
+        assert!(
+            report.skipped.iter().all(|s| s.ends_with("(visual)")),
+            "{report}"
+        );
         assert!(
             report.skipped.iter().any(|s| s.contains("missing.stl")),
             "{report}"

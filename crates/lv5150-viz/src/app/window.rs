@@ -246,15 +246,16 @@ impl ViewerApp<'_> {
         Ok(outcome.moving || outcome.repaint_delay.is_zero() || self.exit_after_frames.is_some())
     }
 
-    /// Renders the 3D view again at its size into a PNG (`--screenshot`, or numbered).
+    /// Renders the 3D view again at its size into a PNG (`--screenshot`, or named by the time).
     fn save_screenshot(&mut self) -> Result<(), AppError> {
         let Some(gpu) = self.gpu.as_mut() else {
             return Ok(());
         };
-        let path = self
-            .screenshot
-            .clone()
-            .unwrap_or_else(|| PathBuf::from(format!("lv5150-{}.png", self.frames)));
+        // Asked for by name (`--screenshot`), or named by the time, never over an earlier one.
+        let path = self.screenshot.clone().unwrap_or_else(|| {
+            let stamp = super::state::utc_stamp(unix_now_s());
+            super::state::unused_path(&PathBuf::from(format!("lv5150-{stamp}.png")))
+        });
         let [w, h] = gpu
             .frame
             .view
@@ -272,13 +273,17 @@ impl ViewerApp<'_> {
     }
 }
 
+/// Seconds since 1970 (UTC), 0 if the clock is before it.
+fn unix_now_s() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs())
+}
+
 /// Saves Teleop mode's recording as CSV in the folder the screenshots go to (the working
 /// folder), named by the UTC time; returns the status line saying where, or why not.
 fn save_recording(state: &AppState) -> String {
-    let unix_s = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs());
-    let path = super::output::recording_file_name(unix_s);
+    let path = super::state::unused_path(&super::output::recording_file_name(unix_now_s()));
     let rows = state.teleop.recording.rows().len();
     match super::output::write_text(&path, &state.teleop.recording.to_csv()) {
         Ok(()) => format!("saved {} ({rows} rows)", path.display()),

@@ -14,6 +14,7 @@ mod cli;
 mod cli_reliability;
 mod cli_words;
 mod common;
+mod controls;
 mod fields;
 mod ghosts;
 mod messages;

@@ -4,6 +4,51 @@
 
 use lv5150_kin::{Joints, TrackStatus, joints_to_deg};
 
+/// The UTC date and time of `unix_s` (seconds since 1970) as `YYYYMMDD-HHMMSS`, for file
+/// names that sort by time.
+#[must_use]
+pub fn utc_stamp(unix_s: u64) -> String {
+    let days = i64::try_from(unix_s / 86_400).unwrap_or(0);
+    let secs = unix_s % 86_400;
+    // Days since 1970-01-01 as a civil date (the proleptic Gregorian calendar).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}{month:02}{day:02}-{:02}{:02}{:02}",
+        secs / 3600,
+        secs / 60 % 60,
+        secs % 60
+    )
+}
+
+/// `path` if no file is there, else the first of `stem-2.ext`, `stem-3.ext`, … that is free:
+/// a screenshot or recording saved within the same second as an earlier one (names carry
+/// the time to the second) does not overwrite it.
+#[must_use]
+pub fn unused_path(path: &std::path::Path) -> std::path::PathBuf {
+    if !path.exists() {
+        return path.to_path_buf();
+    }
+    let stem = path
+        .file_stem()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    let extension = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    (2_u32..=100_000)
+        .map(|n| path.with_file_name(format!("{stem}-{n}{extension}")))
+        .find(|p| !p.exists())
+        .unwrap_or_else(|| path.to_path_buf())
+}
+
 /// The CSV's header: time (s, from the start of the recording), the five joint commands
 /// (deg), the tracker's state and its adjustments (mm, deg), the joints held at a limit
 /// (`q2 q3`, space-separated) and two flags (0 or 1).
@@ -111,4 +156,30 @@ fn push_row(out: &mut String, row: &RecordedRow) {
         u8::from(s.rate_limited),
         u8::from(s.branch_changed),
     );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stamps_are_utc_dates_and_a_taken_name_gets_a_counter() {
+        assert_eq!(utc_stamp(0), "19700101-000000");
+        // 2026-12-21 18:09:12 UTC; 2024-02-29 23:59:59 UTC (a leap day).
+        assert_eq!(utc_stamp(1_797_876_552), "20261221-180912");
+        assert_eq!(utc_stamp(1_709_251_199), "20240229-235959");
+        let dir = std::env::temp_dir().join(format!("lv5150-names-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let first = dir.join("lv5150-20261221-180912.png");
+        assert_eq!(unused_path(&first), first);
+        std::fs::write(&first, b"1").unwrap();
+        let second = unused_path(&first);
+        assert_eq!(second, dir.join("lv5150-20261221-180912-2.png"));
+        std::fs::write(&second, b"2").unwrap();
+        assert_eq!(
+            unused_path(&first),
+            dir.join("lv5150-20261221-180912-3.png")
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -13,7 +13,7 @@ use crate::app::wording::fixed;
 pub(super) fn fk_controls(ui: &mut egui::Ui, state: &mut AppState) {
     let mut changed = false;
     let joints = state.arm.joints().clone();
-    egui::Grid::new("joints").num_columns(3).show(ui, |ui| {
+    egui::Grid::new("joints").num_columns(4).show(ui, |ui| {
         for (i, joint) in joints.iter().enumerate() {
             let range = joint.lower.to_degrees()..=joint.upper.to_degrees();
             ui.label(format!("q{} {}", i + 1, joint.name));
@@ -23,6 +23,7 @@ pub(super) fn fk_controls(ui: &mut egui::Ui, state: &mut AppState) {
             changed |= ui
                 .add(number_field(&mut state.joints_deg[i], 3, "°", 0.5).range(range))
                 .changed();
+            changed |= fine_steps(ui, &mut state.joints_deg[i], joint);
             ui.end_row();
         }
         gripper_control(ui, state);
@@ -44,6 +45,30 @@ pub(super) fn fk_controls(ui: &mut egui::Ui, state: &mut AppState) {
         _ = writeln!(matrix, "[{a:>9} {b:>9} {c:>9} {d:>9}]");
     }
     ui.monospace(matrix.trim_end());
+}
+
+/// A joint's step buttons (a slider is a couple of degrees a pixel on a phone).
+pub(super) const FINE_STEP_DEG: f64 = 0.1;
+
+/// The − and + buttons that turn a joint by [`FINE_STEP_DEG`] within its limits; whether
+/// one was clicked.
+fn fine_steps(ui: &mut egui::Ui, value_deg: &mut f64, joint: &lv5150_kin::Joint) -> bool {
+    let (lower, upper) = (joint.lower.to_degrees(), joint.upper.to_degrees());
+    let mut changed = false;
+    ui.horizontal(|ui| {
+        ui.spacing_mut().item_spacing.x = 2.0;
+        for (text, sign) in [("−", -1.0), ("+", 1.0)] {
+            if ui
+                .small_button(text)
+                .on_hover_text(format!("{sign:+.1}°", sign = sign * FINE_STEP_DEG))
+                .clicked()
+            {
+                *value_deg = (*value_deg + sign * FINE_STEP_DEG).clamp(lower, upper);
+                changed = true;
+            }
+        }
+    });
+    changed
 }
 
 /// The gripper row: the primitive fingers' opening in mm, or the file's gripper joints by

@@ -78,11 +78,13 @@ pub(super) fn view_controls(
     ui.label(format!("model: {}", state.model_source));
     ui.horizontal(|ui| {
         ui.label("URDF:");
-        ui.text_edit_singleline(&mut ui_state.urdf_path)
+        let field = ui
+            .text_edit_singleline(&mut ui_state.urdf_path)
             .on_hover_text(
-                "A URDF or xacro file (.urdf.xacro: its arguments take their defaults), or drop a file on the window",
+                "A URDF or xacro file (.urdf.xacro: its arguments take their defaults), or drop a file on the window; Enter opens it",
             );
-        if ui.button("Open").clicked() && !ui_state.urdf_path.trim().is_empty() {
+        let entered = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if (ui.button("Open").clicked() || entered) && !ui_state.urdf_path.trim().is_empty() {
             requests.open_urdf = Some(ui_state.urdf_path.trim().into());
         }
     });
