@@ -4,15 +4,19 @@
 //!
 //! Mesh files are read through a [`MeshSource`] ([`super::mesh_source`]): files next to the
 //! URDF on the desktop, the files of a dropped folder or zip in the browser. A mesh that cannot
-//! be read is drawn as nothing and listed; the rest of the robot shows. A model with no
-//! drawable visual at all keeps the primitive look-alike of [`ArmVisuals::primitives`] sized
-//! from its own DH lengths.
+//! be read is drawn as nothing and listed; the rest of the robot shows. A model none of
+//! whose meshes could be read, or with no drawable visual at all, is drawn as capsules
+//! between its joints (`skeleton`), and the summary says how to supply the meshes.
 
 mod gripper;
+mod skeleton;
 
 pub use gripper::gripper_joints;
 
 use gripper::{gripper_joint, joint_steps};
+use skeleton::skeleton_parts;
+
+pub use skeleton::HOW_TO_SUPPLY_MESHES;
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -51,7 +55,9 @@ pub struct VisualsReport {
     pub mesh_triangles: usize,
     /// Elements left out, each with its link, reference and reason.
     pub skipped: Vec<String>,
-    /// The model had nothing drawable, so primitives sized from its DH lengths are shown.
+    /// No mesh of the model could be drawn (or it has no visual): its links are shown as
+    /// capsules between the joints (the primitives sized from its DH lengths when even
+    /// those are lacking).
     pub look_alike: bool,
 }
 
@@ -81,8 +87,13 @@ impl std::fmt::Display for VisualsReport {
                 self.skipped.join("; ")
             )?;
         }
-        if self.look_alike {
-            write!(f, "; showing primitives sized from its DH lengths")?;
+        if self.look_alike && self.skipped.is_empty() {
+            write!(
+                f,
+                "; it has no visuals, so its links are drawn as capsules between the joints"
+            )?;
+        } else if self.look_alike {
+            write!(f, "; {HOW_TO_SUPPLY_MESHES}")?;
         }
         Ok(())
     }
@@ -299,6 +310,25 @@ impl Builder<'_> {
     }
 }
 
+/// Adds the meshes the loader could not resolve to the report's left-out elements, each
+/// once (a mesh used by several elements of a link fails once), saying whether it is a
+/// visual or a collision element.
+fn list_missing(report: &mut VisualsReport, model: &UrdfModel, set: GeometrySet) {
+    for missing in &model.missing_meshes {
+        if missing.collision == (set == GeometrySet::Collision) {
+            report.skipped.push(format!(
+                "{}: {}: {}",
+                missing.link, missing.reference, missing.reason
+            ));
+        }
+    }
+    let mut seen = std::collections::HashSet::new();
+    report.skipped.retain(|s| seen.insert(s.clone()));
+    for entry in &mut report.skipped {
+        *entry = format!("{} ({})", entry, set.name());
+    }
+}
+
 /// The visuals (or collision geometry) of `model`'s links, each on its DH frame, coloured
 /// by its URDF material, else its mesh file's colour, else the part of the arm it belongs
 /// to; with what was drawn and what was left out.
@@ -361,29 +391,23 @@ pub fn visuals_from_model(
         }
     }
     let mut report = builder.report;
-    for missing in &model.missing_meshes {
-        if missing.collision == (set == GeometrySet::Collision) {
-            report.skipped.push(format!(
-                "{}: {}: {}",
-                missing.link, missing.reference, missing.reason
-            ));
+    list_missing(&mut report, model, set);
+    let mut parts = builder.parts;
+    // None of the meshes could be read (or nothing to draw): the links as capsules, beside
+    // the file's own primitives.
+    if report.meshes == 0 && (parts.is_empty() || !report.skipped.is_empty()) {
+        let skeleton = skeleton_parts(model)?;
+        if skeleton.is_empty() && parts.is_empty() {
+            report.look_alike = true;
+            return Ok((ArmVisuals::primitives(&model.arm)?, report));
         }
-    }
-    // Each reference once (a mesh used by several elements of a link fails once), and
-    // whether it is a visual or a collision element.
-    let mut seen = std::collections::HashSet::new();
-    report.skipped.retain(|s| seen.insert(s.clone()));
-    for entry in &mut report.skipped {
-        *entry = format!("{} ({})", entry, set.name());
-    }
-    if builder.parts.is_empty() {
-        report.look_alike = true;
-        return Ok((ArmVisuals::primitives(&model.arm)?, report));
+        report.look_alike = !skeleton.is_empty();
+        parts.extend(skeleton);
     }
     let gripper_joints = drivers.iter().map(|&ji| gripper_joint(model, ji)).collect();
     Ok((
         ArmVisuals {
-            parts: builder.parts,
+            parts,
             gripper_joints,
         },
         report,

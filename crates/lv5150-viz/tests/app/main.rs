@@ -18,6 +18,7 @@ mod controls;
 mod fields;
 mod ghosts;
 mod messages;
+mod no_meshes;
 mod panel_harness;
 mod panels;
 mod pixels;
