@@ -18,7 +18,7 @@ use super::error::AppError;
 use super::fonts;
 use super::frame::{FrameGpu, Presented, surface_config};
 use super::robot_args::RobotArgs;
-use super::state::AppState;
+use super::state::{AppState, Mode};
 use super::ui::UiState;
 use crate::context::RenderContext;
 
@@ -38,6 +38,9 @@ pub struct ViewArgs {
     /// A reachability map to overlay, as `lv5150 reach --out MAP.npz` writes it.
     #[arg(long, value_name = "MAP.npz")]
     pub reach: Option<PathBuf>,
+    /// Starts in Teleop mode: the arm follows a target moved by a drag, keys or a gamepad.
+    #[arg(long)]
+    pub teleop: bool,
 }
 
 /// Opens the viewer and runs it until the window closes (or `--exit-after-frames`). Writes
@@ -58,6 +61,9 @@ pub fn run_viewer(args: &ViewArgs, log: &mut dyn Write) -> Result<(), AppError> 
         reason: format!("the window system is not available ({e})"),
     })?;
     let mut state = args.robot.state()?;
+    if args.teleop {
+        state.set_mode(Mode::Teleop);
+    }
     if let Some(path) = &args.reach {
         // The reachability overlay: a map computed for another arm is refused.
         let map = super::reach_npz::load_npz(path)?

@@ -123,3 +123,46 @@ fn the_viewer_shows_a_real_robot_from_its_urdf_fitted_in_the_view() {
         .count();
     assert!(border_dark < 10, "{border_dark} arm pixels on the border");
 }
+
+/// Pixels of the screenshot near the target marker's colour.
+fn target_coloured(image: &image::RgbaImage) -> usize {
+    let c = lv5150_viz::app::arm_scene::TARGET_COLOR.to_srgba8();
+    image
+        .pixels()
+        .filter(|p| (0..3).all(|k| p.0[k].abs_diff(c[k]) <= 40))
+        .count()
+}
+
+#[test]
+fn the_viewer_starts_in_teleop_with_its_target_shown() {
+    let Some((_xvfb, display)) = start_xvfb() else {
+        if std::env::var("LV5150_SKIP_XVFB").is_ok_and(|v| v == "1") {
+            return;
+        }
+        panic!("this test needs Xvfb: run scripts/install-system-deps, or set LV5150_SKIP_XVFB=1");
+    };
+    let shot = |name: &str, extra: &[&str]| {
+        let path = scratch("viewer").join(name);
+        let _ = std::fs::remove_file(&path);
+        let out = Command::new(bin())
+            .arg("view")
+            .args(extra)
+            .args(["--exit-after-frames", "4", "--screenshot"])
+            .arg(&path)
+            .env("DISPLAY", &display)
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "viewer failed: {stderr}");
+        image::open(&path).unwrap().to_rgba8()
+    };
+    // The target marker starts at the tool, mostly inside the gripper, but its cyan (a hue
+    // nothing else in the scene has) shows in Teleop only.
+    let fk = target_coloured(&shot("viewer_fk.png", &[]));
+    let teleop = target_coloured(&shot("viewer_teleop.png", &["--teleop"]));
+    assert!(
+        teleop >= 5 && fk == 0,
+        "{teleop} target pixels in Teleop, {fk} in FK"
+    );
+}
