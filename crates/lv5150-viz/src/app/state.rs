@@ -19,8 +19,10 @@ mod teleop;
 mod view;
 
 pub use moves::{Animation, MoveKind};
-pub use recording::{MAX_RECORDED_ROWS, RECORDING_CSV_HEADER, RecordedRow, TeleopRecording};
-pub use target::{IkView, TargetInput};
+pub use recording::{
+    MAX_RECORDED_ROWS, RECORDING_CSV_HEADER, RecordedRow, TeleopRecording, unused_path, utc_stamp,
+};
+pub use target::{IkView, TargetInput, within_limits_representative};
 pub use teleop::{Jog, MAX_TELEOP_DT_S, TRAIL_SECONDS, Teleop, TrailPoint};
 pub use view::TELEOP_TARGET_TRAIL_COLOR;
 
@@ -124,8 +126,13 @@ pub struct AppState {
     pub options: SceneOptions,
     /// The camera.
     pub camera: OrbitCamera,
-    /// A message for the person (errors of file loading, screenshots).
+    /// A message for the person (what was opened or saved, progress); shown at the panel's
+    /// foot.
     pub status: String,
+    /// What went wrong and the person must see: a robot that could not be opened, a move
+    /// refused. Shown in a banner over the 3D view until dismissed or replaced (a robot
+    /// opened starts without one). Set by [`AppState::post_error`].
+    pub error: Option<String>,
     /// The reachability overlay (`app/reach/overlay.rs`); a new arm starts without a map.
     pub reach: ReachOverlay,
     /// Teleop mode's target, tracker, trail and recording.
@@ -179,6 +186,7 @@ impl AppState {
             options: SceneOptions::default(),
             camera,
             status: String::new(),
+            error: None,
             reach: ReachOverlay::new(&arm),
             teleop,
             manipulability_home,
@@ -201,8 +209,11 @@ impl AppState {
         name: &str,
         source: &mut dyn MeshSource,
     ) -> Result<LoadSummary, VizError> {
-        let (visuals, report) = visuals_from_model(model, GeometrySet::Visual, source)?;
-        let (collision, _) = visuals_from_model(model, GeometrySet::Collision, source)?;
+        let (visuals, mut report) = visuals_from_model(model, GeometrySet::Visual, source)?;
+        let (collision, collision_report) =
+            visuals_from_model(model, GeometrySet::Collision, source)?;
+        // The summary lists what is not drawn of both sets, each entry saying which.
+        report.skipped.extend(collision_report.skipped);
         let mut next = AppState::new(model.arm.clone())?;
         next.visuals = visuals;
         next.collision_visuals = Some(collision);
@@ -227,6 +238,29 @@ impl AppState {
         }
         *self = next;
         Ok(summary)
+    }
+
+    /// Shows `message` in the banner over the 3D view (the window's and the page's), in place
+    /// of an earlier one; the status line says it too.
+    pub fn post_error(&mut self, message: impl Into<String>) {
+        let message: String = message.into();
+        self.status.clone_from(&message);
+        self.error = Some(message);
+    }
+
+    /// Says why a robot could not be opened (`why`, a sentence such as the loader's error),
+    /// and that the robot shown is still the previous one.
+    pub fn post_load_error(&mut self, why: &str) {
+        let why = why.trim().trim_end_matches('.');
+        let why = if why.is_empty() {
+            "the robot could not be opened"
+        } else {
+            why
+        };
+        self.post_error(format!(
+            "{why}. Still showing the previous robot, {}.",
+            self.robot_name
+        ));
     }
 
     /// The arm's configuration (rad).

@@ -18,7 +18,7 @@ use super::args::RobotArgs;
 use super::error::AppError;
 use super::fonts;
 use super::frame::{FrameGpu, Presented, surface_config};
-use super::state::AppState;
+use super::state::{AppState, Mode};
 use super::ui::UiState;
 use crate::context::RenderContext;
 
@@ -38,6 +38,9 @@ pub struct ViewArgs {
     /// A reachability map to overlay, as `lv5150 reach --out MAP.npz` writes it.
     #[arg(long, value_name = "MAP.npz")]
     pub reach: Option<PathBuf>,
+    /// Starts in Teleop mode: the arm follows a target moved by a drag, keys or a gamepad.
+    #[arg(long)]
+    pub teleop: bool,
 }
 
 /// Opens the viewer and runs it until the window closes (or `--exit-after-frames`). Writes
@@ -58,6 +61,9 @@ pub fn run_viewer(args: &ViewArgs, log: &mut dyn Write) -> Result<(), AppError> 
         reason: format!("the window system is not available ({e})"),
     })?;
     let mut state = args.robot.state()?;
+    if args.teleop {
+        state.set_mode(Mode::Teleop);
+    }
     if let Some(path) = &args.reach {
         // The reachability overlay: a map computed for another arm is refused.
         let map = super::reach::npz::load_npz(path)?
@@ -232,10 +238,10 @@ impl ViewerApp<'_> {
                     window.set_title(&title);
                 }
                 if let Some(path) = requests.open_urdf.take() {
-                    state.status = match super::load_urdf(state, &path) {
-                        Ok(()) => format!("opened {}", path.display()),
-                        Err(e) => e.to_string(),
-                    };
+                    match super::load_urdf(state, &path) {
+                        Ok(()) => state.status = format!("opened {}", path.display()),
+                        Err(e) => state.post_load_error(&e.to_string()),
+                    }
                 }
                 screenshot_asked = requests.screenshot;
                 if requests.save_recording {
@@ -264,15 +270,16 @@ impl ViewerApp<'_> {
             || pad_connected)
     }
 
-    /// Renders the 3D view again at its size into a PNG (`--screenshot`, or numbered).
+    /// Renders the 3D view again at its size into a PNG (`--screenshot`, or named by the time).
     fn save_screenshot(&mut self) -> Result<(), AppError> {
         let Some(gpu) = self.gpu.as_mut() else {
             return Ok(());
         };
-        let path = self
-            .screenshot
-            .clone()
-            .unwrap_or_else(|| PathBuf::from(format!("lv5150-{}.png", self.frames)));
+        // Asked for by name (`--screenshot`), or named by the time, never over an earlier one.
+        let path = self.screenshot.clone().unwrap_or_else(|| {
+            let stamp = super::state::utc_stamp(unix_now_s());
+            super::state::unused_path(&PathBuf::from(format!("lv5150-{stamp}.png")))
+        });
         let [w, h] = gpu
             .frame
             .view
@@ -295,7 +302,7 @@ impl ViewerApp<'_> {
 #[cfg(feature = "gamepad")]
 fn read_gamepad(pads: Option<&mut super::gamepad::Gamepads>, state: &mut AppState) -> bool {
     let reading = pads.and_then(super::gamepad::Gamepads::poll);
-    let teleop = state.mode == super::state::Mode::Teleop;
+    let teleop = state.mode == Mode::Teleop;
     state.teleop.jog_pad = reading
         .filter(|_| teleop)
         .map(|r| r.jog())
@@ -303,13 +310,17 @@ fn read_gamepad(pads: Option<&mut super::gamepad::Gamepads>, state: &mut AppStat
     teleop && reading.is_some()
 }
 
+/// Seconds since 1970 (UTC), 0 if the clock is before it.
+fn unix_now_s() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs())
+}
+
 /// Saves Teleop mode's recording as CSV in the folder the screenshots go to (the working
 /// folder), named by the UTC time; returns the status line saying where, or why not.
 fn save_recording(state: &AppState) -> String {
-    let unix_s = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs());
-    let path = super::output::recording_file_name(unix_s);
+    let path = super::state::unused_path(&super::output::recording_file_name(unix_now_s()));
     let rows = state.teleop.recording.rows().len();
     match super::output::write_text(&path, &state.teleop.recording.to_csv()) {
         Ok(()) => format!("saved {} ({rows} rows)", path.display()),

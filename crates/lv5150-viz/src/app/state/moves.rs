@@ -208,8 +208,8 @@ impl AppState {
                 animation.speed_factor = self.speed_factor;
                 self.animation = Some(animation);
             }
-            Some(Err(why)) => self.status = format!("cannot move: {why}"),
-            None => self.status = "nothing to move to".into(),
+            Some(Err(why)) => self.post_error(format!("Cannot move: {why}")),
+            None => self.post_error("Nothing to move to: no candidate is a solution."),
         }
     }
 
@@ -234,6 +234,7 @@ impl AppState {
             let end = animation.end();
             self.animation = None;
             if let Some(end) = end {
+                let end = super::within_limits_representative(&self.arm, &end);
                 self.joints_deg = joints_to_deg(&end);
             }
             self.picked = None;

@@ -78,11 +78,13 @@ pub(super) fn view_controls(
     ui.label(format!("model: {}", state.model_source));
     ui.horizontal(|ui| {
         ui.label("URDF:");
-        ui.text_edit_singleline(&mut ui_state.urdf_path)
+        let field = ui
+            .text_edit_singleline(&mut ui_state.urdf_path)
             .on_hover_text(
-                "A URDF or xacro file (.urdf.xacro: its arguments take their defaults), or drop a file on the window",
+                "A URDF or xacro file (.urdf.xacro: its arguments take their defaults), or drop a file on the window; Enter opens it",
             );
-        if ui.button("Open").clicked() && !ui_state.urdf_path.trim().is_empty() {
+        let entered = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+        if (ui.button("Open").clicked() || entered) && !ui_state.urdf_path.trim().is_empty() {
             requests.open_urdf = Some(ui_state.urdf_path.trim().into());
         }
     });
@@ -133,16 +135,17 @@ pub(super) fn view_3d(
     // The reachability value under the cursor.
     reach_view::hover(ui, &response, rect, ppp, pixels.size_px, state);
     panel_toggle(ui, rect, ui_state);
+    // Below the toggle: the errors and warnings, then the mode's help or status.
+    let top = super::messages::banner(ui, rect, rect.top() + 34.0, state);
     if state.mode == Mode::Teleop {
-        super::teleop::status_overlay(ui, rect, state);
+        super::teleop::status_overlay(ui, rect, top, state);
     }
     if state.mode == Mode::Ik {
-        ui.painter().text(
-            rect.left_top() + egui::vec2(8.0, 34.0),
-            egui::Align2::LEFT_TOP,
+        super::messages::hint(
+            ui,
+            rect,
+            egui::pos2(rect.left() + 8.0, top),
             "Drag the cyan target marker (or shift-drag) to move the target",
-            egui::FontId::proportional(13.0),
-            Color32::from_gray(60),
         );
     }
 }
