@@ -75,6 +75,27 @@ pub fn mjcf_to_urdf(path: impl AsRef<Path>) -> Result<String, ModelError> {
     convert_root(&root).map_err(|f| f.into_error(&top))
 }
 
+/// The MJCF file at `path` in a set of files in memory (see
+/// [`MemoryFiles`](crate::urdf::MemoryFiles)) as URDF text: its `<include>`s come from the
+/// set, inside the model's folder; mesh paths stay relative to that folder.
+///
+/// # Errors
+/// As [`mjcf_to_urdf`].
+pub fn mjcf_to_urdf_in(
+    files: &dyn crate::urdf::MemoryFiles,
+    path: &str,
+) -> Result<String, ModelError> {
+    let root = xml::read_in(files, path).map_err(|f| f.into_error(path))?;
+    convert_root(&root).map_err(|f| f.into_error(path))
+}
+
+/// Whether MJCF text is a MuJoCo model: its first 4 KiB hold `<mujoco`.
+#[must_use]
+pub fn is_mjcf_text(text: &[u8]) -> bool {
+    let head = &text[..text.len().min(4096)];
+    String::from_utf8_lossy(head).contains("<mujoco")
+}
+
 /// Loads a MuJoCo model: the arm and every link's geometry, as [`crate::urdf::load_urdf`]
 /// does for a URDF (the same options; `base_dir` defaults to the model's folder).
 ///

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
-use crate::urdf::{MAX_BYTES, MAX_DEPTH, MAX_ELEMENTS};
+use crate::urdf::{MAX_BYTES, MAX_DEPTH, MAX_ELEMENTS, MemoryFiles};
 
 /// The deepest nesting of `<include>`s.
 pub const MAX_INCLUDE_DEPTH: usize = 16;
@@ -62,14 +62,45 @@ pub(crate) fn read(path: &Path) -> Result<El, Fail> {
     })?;
     let label: Rc<str> = Rc::from(path.display().to_string());
     let mut count = 0;
-    parse(&text, &label, &root_dir, 0, &mut count)
+    parse(&text, &label, &root_dir, 0, &mut count, None)
 }
 
 /// Reads MJCF text; includes resolve in `dir`.
 pub(crate) fn read_str(text: &str, dir: &Path) -> Result<El, Fail> {
     let label: Rc<str> = Rc::from("the MJCF text");
     let mut count = 0;
-    parse(text, &label, dir, 0, &mut count)
+    parse(text, &label, dir, 0, &mut count, None)
+}
+
+/// Reads the model at `path` in a set of files in memory; includes come from the set,
+/// inside the model's folder.
+pub(crate) fn read_in(files: &dyn MemoryFiles, path: &str) -> Result<El, Fail> {
+    let fail = |reason: String| Fail {
+        file: path.to_owned(),
+        line: 0,
+        element: "mujoco".into(),
+        reason,
+    };
+    let (text, _) = text_in(files, &Path::new("/").join(path)).map_err(fail)?;
+    let dir = crate::urdf::memory::key(&Path::new("/").join(path))
+        .and_then(|k| Path::new("/").join(k).parent().map(Path::to_path_buf))
+        .unwrap_or_else(|| PathBuf::from("/"));
+    let label: Rc<str> = Rc::from(path);
+    let mut count = 0;
+    parse(&text, &label, &dir, 0, &mut count, Some(files))
+}
+
+/// The text of the set's file at the absolute `path`, and its key.
+fn text_in(files: &dyn MemoryFiles, path: &Path) -> Result<(String, String), String> {
+    let key = crate::urdf::memory::key(path).unwrap_or_default();
+    let bytes = files
+        .file(&key)
+        .ok_or_else(|| format!("{key}: not among the files given"))?;
+    if bytes.len() as u64 > MAX_BYTES {
+        return Err(format!("{key:?} is larger than {MAX_BYTES} bytes"));
+    }
+    let text = std::str::from_utf8(bytes).map_err(|e| format!("{key}: not UTF-8: {e}"))?;
+    Ok((text.to_owned(), key))
 }
 
 fn parse(
@@ -78,6 +109,7 @@ fn parse(
     dir: &Path,
     depth: usize,
     count: &mut u64,
+    memory: Option<&dyn MemoryFiles>,
 ) -> Result<El, Fail> {
     let options = roxmltree::ParsingOptions {
         allow_dtd: false,
@@ -94,6 +126,7 @@ fn parse(
         file,
         dir,
         depth,
+        memory,
     };
     cx.convert(doc.root_element(), 0, count)
 }
@@ -103,6 +136,7 @@ struct Cx<'a, 'd> {
     file: &'a Rc<str>,
     dir: &'a Path,
     depth: usize,
+    memory: Option<&'a dyn MemoryFiles>,
 }
 
 impl Cx<'_, '_> {
@@ -149,6 +183,16 @@ impl Cx<'_, '_> {
             return Err(inc.fail(format!("includes nest deeper than {MAX_INCLUDE_DEPTH}")));
         }
         let path: PathBuf = self.dir.join(file);
+        if let Some(files) = self.memory {
+            let inside = crate::urdf::memory::key(&path)
+                .is_some_and(|k| Path::new("/").join(k).starts_with(self.dir));
+            if !inside {
+                return Err(inc.fail(format!("{file:?} is outside the model's folder")));
+            }
+            let (text, key) = text_in(files, &path).map_err(|r| inc.fail(r))?;
+            let label: Rc<str> = Rc::from(key);
+            return parse(&text, &label, self.dir, self.depth + 1, count, self.memory);
+        }
         let real = path
             .canonicalize()
             .map_err(|e| inc.fail(format!("cannot open {}: {e}", path.display())))?;
@@ -167,6 +211,6 @@ impl Cx<'_, '_> {
         }
         let text = std::fs::read_to_string(&real).map_err(|e| inc.fail(e.to_string()))?;
         let label: Rc<str> = Rc::from(real.display().to_string());
-        parse(&text, &label, self.dir, self.depth + 1, count)
+        parse(&text, &label, self.dir, self.depth + 1, count, None)
     }
 }

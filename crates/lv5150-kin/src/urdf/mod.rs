@@ -20,6 +20,7 @@ mod dynamics;
 mod family;
 mod inertial;
 mod joints;
+pub(crate) mod memory;
 mod mesh;
 mod model;
 mod scan;
@@ -36,6 +37,7 @@ use crate::error::ModelError;
 use crate::error::UrdfError;
 
 pub use crate::dynamics::{Inertial, MAX_MASS, TRIANGLE_TOLERANCE, physical_problem, tensor};
+pub use memory::MemoryFiles;
 pub use model::{
     Collision, Geometry, JointKind, Material, Mimic, MissingMesh, UrdfJoint, UrdfLink, UrdfModel,
     UrdfOptions, Visual, dh_frame,
@@ -45,7 +47,8 @@ pub(crate) use tree::Tree;
 pub(crate) use values::pose;
 pub use warning::UrdfWarning;
 pub use xacro::{
-    MAX_INCLUDE_DEPTH, MAX_MACRO_DEPTH, MAX_STEPS, expand_xacro, expand_xacro_str, is_xacro_path,
+    MAX_INCLUDE_DEPTH, MAX_MACRO_DEPTH, MAX_STEPS, expand_xacro, expand_xacro_in, expand_xacro_str,
+    is_xacro_path,
 };
 /// Loads a URDF file: the arm and every link's geometry. A xacro file (a name ending in
 /// `.xacro`) is expanded first ([`expand_xacro`], with [`UrdfOptions::xacro_args`]).

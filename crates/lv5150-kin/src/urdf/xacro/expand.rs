@@ -17,13 +17,13 @@ use super::value::{Value, condition};
 use super::{Fail, MAX_STEPS};
 
 /// The state of one expansion.
-pub(crate) struct Expander {
+pub(crate) struct Expander<'f> {
     pub scopes: Scopes,
     /// The substitution arguments: the caller's, then `xacro:arg` defaults.
     pub args: BTreeMap<String, String>,
     /// The files being read, the outermost first (canonical paths; empty for text).
     pub files: Vec<PathBuf>,
-    pub roots: Roots,
+    pub roots: Roots<'f>,
     /// Elements processed so far (bounded by [`MAX_STEPS`]).
     pub steps: u64,
     /// Macro calls in progress.
@@ -39,18 +39,18 @@ pub(crate) struct Expander {
 pub(crate) const MAX_NESTING: usize = 256;
 
 /// The property names of an expression, looked up from table `scope`.
-struct Lookup<'x> {
-    x: &'x mut Expander,
+struct Lookup<'x, 'f> {
+    x: &'x mut Expander<'f>,
     scope: usize,
 }
 
-impl Names for Lookup<'_> {
+impl Names for Lookup<'_, '_> {
     fn property(&mut self, name: &str) -> Result<Option<Value>, String> {
         self.x.resolve(self.scope, name)
     }
 }
 
-impl Expander {
+impl Expander<'_> {
     /// The value of property `name` seen from table `from`, evaluating it if it is lazy.
     pub(crate) fn resolve(&mut self, from: usize, name: &str) -> Result<Option<Value>, String> {
         let Some(at) = self.scopes.holder(from, name) else {

@@ -13,17 +13,21 @@ use super::expand::Expander;
 use super::node::{Element, Node, parse};
 use super::{Fail, MAX_INCLUDE_DEPTH};
 use crate::urdf::MAX_BYTES;
+use crate::urdf::memory::{self, MemoryFiles};
 use crate::urdf::mesh::MeshRoots;
 
 /// Where includes may come from.
-pub(crate) struct Roots {
+pub(crate) struct Roots<'f> {
     /// Finds packages as `package://` meshes are found.
     pub packages: MeshRoots,
     /// Canonical folders an included file must be inside.
     pub allowed: Vec<PathBuf>,
+    /// Files in memory, read instead of the file system (any of them may be included), and
+    /// the top file's path in them.
+    pub memory: Option<(&'f dyn MemoryFiles, String)>,
 }
 
-impl Roots {
+impl Roots<'_> {
     /// The roots of a top file in `dir` (or text resolved against `dir`) with the package
     /// search folders `search`.
     pub(crate) fn new(dir: Option<PathBuf>, search: Vec<PathBuf>) -> Self {
@@ -45,6 +49,7 @@ impl Roots {
                 search,
             },
             allowed,
+            memory: None,
         }
     }
 
@@ -52,6 +57,13 @@ impl Roots {
     pub(crate) fn find(&mut self, package: &str) -> Result<String, String> {
         if package.is_empty() || package.contains(['/', '\\']) || package == ".." {
             return Err(format!("$(find {package}): not a package name"));
+        }
+        if let Some((files, top)) = &self.memory {
+            return memory::find_package(*files, Some(top), package).ok_or_else(|| {
+                format!(
+                    "$(find {package}): no folder {package:?} among the files given (with a package.xml, or holding the file)"
+                )
+            });
         }
         let found = self
             .packages
@@ -69,8 +81,35 @@ impl Roots {
         Ok(dir.display().to_string())
     }
 
+    /// Whether an optional include's file is there.
+    fn exists(&self, path: &Path) -> bool {
+        match &self.memory {
+            Some((files, _)) => memory::key(path).is_some_and(|k| files.file(&k).is_some()),
+            None => path.exists(),
+        }
+    }
+
+    /// Reads the file at `path` in the files in memory.
+    fn read_memory(files: &dyn MemoryFiles, path: &Path) -> Result<(String, PathBuf), String> {
+        let key = memory::key(path).unwrap_or_default();
+        let bytes = files
+            .file(&key)
+            .ok_or_else(|| format!("{key}: not among the files given"))?;
+        if bytes.len() as u64 > MAX_BYTES {
+            return Err(format!(
+                "{key} has {} bytes, more than the {MAX_BYTES} accepted",
+                bytes.len()
+            ));
+        }
+        let text = std::str::from_utf8(bytes).map_err(|e| format!("{key}: not UTF-8: {e}"))?;
+        Ok((text.to_owned(), Path::new("/").join(&key)))
+    }
+
     /// Reads the file at `path` when it is inside a root.
     fn read(&self, path: &Path) -> Result<(String, PathBuf), String> {
+        if let Some((files, _)) = &self.memory {
+            return Self::read_memory(*files, path);
+        }
         let outside = || {
             format!(
                 "{} is outside the folders includes may come from (the file's folder, its ROS package, the package paths)",
@@ -105,7 +144,7 @@ impl Roots {
     }
 }
 
-impl Roots {
+impl Roots<'_> {
     fn inside(&self, path: &Path) -> bool {
         self.allowed.iter().any(|r| path.starts_with(r))
     }
@@ -127,7 +166,7 @@ fn lexical(path: &Path) -> PathBuf {
     out
 }
 
-impl Expander {
+impl Expander<'_> {
     /// `xacro:include filename="..." [optional="true"]`: the file's root element's
     /// children, evaluated here (its properties and macros join the current table).
     pub(crate) fn include(&mut self, e: &Element, out: &mut Vec<Node>) -> Result<(), Fail> {
@@ -175,7 +214,7 @@ impl Expander {
                 }
             }
         };
-        if optional && !path.exists() {
+        if optional && !self.roots.exists(&path) {
             return Ok(());
         }
         let (text, real) = self.roots.read(&path).map_err(fail)?;

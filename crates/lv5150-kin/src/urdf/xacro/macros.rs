@@ -79,7 +79,7 @@ fn default_text(s: &str) -> (&str, &str) {
     (&s[..end], &s[end..])
 }
 
-impl Expander {
+impl Expander<'_> {
     /// `xacro:macro`: stored in the innermost table.
     pub(crate) fn grab_macro(&mut self, e: Element) -> Result<(), Fail> {
         let fail = |r: String| Fail::new("xacro:macro", r);

@@ -50,6 +50,7 @@ use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
 use crate::error::{ModelError, UrdfError};
+use crate::urdf::memory::MemoryFiles;
 use crate::urdf::{MAX_BYTES, UrdfOptions};
 use expand::Expander;
 use node::Loc;
@@ -128,7 +129,39 @@ pub fn expand_xacro(path: impl AsRef<Path>, options: &UrdfOptions) -> Result<Str
     let text = super::read_text(path).map_err(|e| e.in_file(&path.display().to_string()))?;
     let real = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
     let dir = real.parent().map(Path::to_path_buf);
-    expand(&text, Some(real), dir, options).map_err(|e| e.in_file(&path.display().to_string()))
+    expand(&text, Some(real), dir, options, None)
+        .map_err(|e| e.in_file(&path.display().to_string()))
+}
+
+/// Expands the xacro file at `path` in a set of files in memory (see
+/// [`MemoryFiles`]): its includes and `$(find pkg)` are looked up in the set only, never on
+/// the file system; the package search folders of `options` are not used.
+///
+/// # Errors
+/// As [`expand_xacro`]; a file the set does not hold is [`UrdfError::Xacro`] naming it.
+pub fn expand_xacro_in(
+    files: &dyn MemoryFiles,
+    path: &str,
+    options: &UrdfOptions,
+) -> Result<String, ModelError> {
+    let fail = |reason: String| ModelError::from(UrdfError::Io { reason }).in_file(path);
+    let key = crate::urdf::memory::key(&Path::new("/").join(path))
+        .ok_or_else(|| fail("not a file path".into()))?;
+    let bytes = files
+        .file(&key)
+        .ok_or_else(|| fail("not among the files given".into()))?;
+    if bytes.len() as u64 > MAX_BYTES {
+        return Err(ModelError::from(UrdfError::TooLarge {
+            what: "bytes",
+            size: bytes.len() as u64,
+            max: MAX_BYTES,
+        })
+        .in_file(path));
+    }
+    let text = std::str::from_utf8(bytes).map_err(|e| fail(format!("not UTF-8: {e}")))?;
+    let real = Path::new("/").join(&key);
+    let dir = real.parent().map(Path::to_path_buf);
+    expand(text, Some(real), dir, options, Some((files, key))).map_err(|e| e.in_file(path))
 }
 
 /// Expands xacro text to URDF text; relative includes and `package://` roots start at
@@ -137,7 +170,8 @@ pub fn expand_xacro(path: impl AsRef<Path>, options: &UrdfOptions) -> Result<Str
 /// # Errors
 /// As [`expand_xacro`].
 pub fn expand_xacro_str(text: &str, options: &UrdfOptions) -> Result<String, ModelError> {
-    expand(text, None, options.base_dir.clone(), options).map_err(|e| e.in_file(UrdfError::TEXT))
+    expand(text, None, options.base_dir.clone(), options, None)
+        .map_err(|e| e.in_file(UrdfError::TEXT))
 }
 
 /// The package search folders of `options` (and `ROS_PACKAGE_PATH` when allowed).
@@ -156,17 +190,24 @@ fn expand(
     file: Option<PathBuf>,
     dir: Option<PathBuf>,
     options: &UrdfOptions,
+    memory: Option<(&dyn MemoryFiles, String)>,
 ) -> Result<String, ModelError> {
     let label: Rc<str> = Rc::from(
         file.as_ref()
             .map_or(UrdfError::TEXT.to_owned(), |f| f.display().to_string()),
     );
     let root = node::parse(text, &label).map_err(Fail::into_error)?;
+    let mut roots = if memory.is_some() {
+        include::Roots::new(None, Vec::new())
+    } else {
+        include::Roots::new(dir, search_paths(options))
+    };
+    roots.memory = memory;
     let mut x = Expander {
         scopes: scope::Scopes::new(),
         args: options.xacro_args.clone(),
         files: file.into_iter().collect(),
-        roots: include::Roots::new(dir, search_paths(options)),
+        roots,
         steps: 0,
         macro_depth: 0,
         lazy_depth: 0,

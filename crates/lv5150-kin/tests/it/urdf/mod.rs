@@ -4,6 +4,7 @@ mod allowed;
 mod assets;
 mod corpus;
 mod hostile;
+mod memory;
 mod packages;
 mod properties;
 mod real;
