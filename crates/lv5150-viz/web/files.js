@@ -1,7 +1,7 @@
-// Opening another robot on the lv5150 page: a URDF, a zip of its folder, a folder's files
-// (picked or dropped), or a URDF by URL with the meshes next to it. The viewer (Rust) reads
-// and checks everything; this only gathers the bytes, within the bounds below.
-import { urdf_file_references as urdfFileReferences } from './lv5150_viz.js';
+// Opening another robot on the lv5150 page: a URDF, a xacro or a MuJoCo model, a zip of its
+// folder, a folder's files (picked or dropped), or a robot file by URL with what it needs
+// fetched next to it. The viewer (Rust) reads and checks everything and says what to fetch
+// (`wanted_files`); this only gathers the bytes, within the bounds below.
 
 let current = () => null;
 let kick = () => {};
@@ -82,11 +82,12 @@ const MAX_FILES = 4096;
 const MAX_FILE_BYTES = 64 * 1024 * 1024;
 
 
-/** Opens what was picked or dropped: a lone URDF, a zip, or a folder's files. */
+/** Opens what was picked or dropped: a lone URDF, a zip, or a folder's files (a xacro or
+ * MuJoCo model goes with the files next to it, or alone). */
 export async function openFiles(items) {
   const viewer = current();
   if (!viewer) return;
-  const urdfs = items.filter((i) => /\.urdf$/i.test(i.path));
+  const urdfs = items.filter((i) => /\.(urdf|xacro|xml|mjcf)$/i.test(i.path));
   const zips = items.filter((i) => /\.zip$/i.test(i.path));
   const name = (urdfs[0] || zips[0] || items[0]).path;
   try {
@@ -95,7 +96,7 @@ export async function openFiles(items) {
       if (zip.size > 8 * MAX_FILE_BYTES) throw new Error(`${zip.name} is larger than 512 MB`);
       say(`unpacking ${zip.name}…`);
       viewer.load_zip(zip.name, new Uint8Array(await zip.arrayBuffer()));
-    } else if (items.length === 1 && urdfs.length === 1) {
+    } else if (items.length === 1 && /\.urdf$/i.test(items[0].path)) {
       const urdf = urdfs[0].file;
       if (urdf.size > MAX_URDF_BYTES) throw new Error(`${urdf.name} is larger than 8 MB`);
       viewer.load_urdf(urdf.name, await urdf.text());
@@ -120,50 +121,82 @@ export async function openFiles(items) {
 }
 
 /**
- * A URDF by URL (same origin only) and its meshes: relative references next to it,
- * `package://NAME/REST` as `NAME/REST` next to it, else as `/packages/NAME/REST`.
+ * `url`'s body, refused without reading it when its Content-Length is over `max` bytes, and
+ * stopped (the download cancelled) as soon as more than `max` bytes arrive.
+ */
+export async function fetchBounded(url, max) {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url.pathname}: HTTP ${response.status}`);
+  const mb = (max / (1024 * 1024)).toFixed(0);
+  const declared = Number(response.headers.get('Content-Length'));
+  if (declared > max) {
+    response.body?.cancel().catch(() => {});
+    throw new Error(`${url.pathname} is larger than ${mb} MB (${declared} bytes)`);
+  }
+  if (!response.body) return new Uint8Array(await response.arrayBuffer());
+  const reader = response.body.getReader();
+  const chunks = [];
+  let size = 0;
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    size += value.byteLength;
+    if (size > max) {
+      reader.cancel().catch(() => {});
+      throw new Error(`${url.pathname} is larger than ${mb} MB`);
+    }
+    chunks.push(value);
+  }
+  const out = new Uint8Array(size);
+  let at = 0;
+  for (const c of chunks) { out.set(c, at); at += c.byteLength; }
+  return out;
+}
+
+/** Rounds of fetches for a robot by URL: includes one a round, then the meshes. */
+const MAX_ROUNDS = 64;
+
+/**
+ * A robot file by URL (same origin only: a URDF, a xacro or a MuJoCo model) and what it
+ * needs, fetched from this site as the viewer asks (`wanted_files`: includes inside the
+ * robot's folders, meshes by the native loader's rules, `package://NAME/REST` also as
+ * `/packages/NAME/REST`); the set's paths are the site's.
  */
 export async function loadUrdfUrl(url) {
   const v = current();
   if (!v) throw new Error(stoppedReason());
   const urdfUrl = new URL(url, location.href);
-  if (urdfUrl.origin !== location.origin) throw new Error(`${url}: only URDFs from this site are loaded`);
+  if (urdfUrl.origin !== location.origin) throw new Error(`${url}: only robot files from this site are loaded`);
   say(`loading ${urdfUrl.pathname}…`);
-  const response = await fetch(urdfUrl);
-  if (!response.ok) throw new Error(`${urdfUrl.pathname}: HTTP ${response.status}`);
-  const text = await response.text();
-  if (text.length > MAX_URDF_BYTES) throw new Error(`${urdfUrl.pathname} is larger than 8 MB`);
-  const base = urdfUrl.pathname.split('/').pop() || 'robot.urdf';
-  const refs = JSON.parse(urdfFileReferences(text));
-  const fetched = [];
-  let done = 0;
-  for (const ref of refs) {
-    done += 1;
-    say(`loading meshes ${done}/${refs.length}…`);
-    let candidates = [];
-    let key;
-    const pkg = /^package:\/\/([^/]+)\/(.+)$/.exec(ref);
-    if (pkg) {
-      key = `${pkg[1]}/${pkg[2]}`;
-      candidates = [new URL(key, urdfUrl), new URL(`/packages/${key}`, location.origin)];
-    } else if (!ref.includes('://')) {
-      key = ref;
-      candidates = [new URL(ref, urdfUrl)];
-    }
-    for (const c of candidates) {
-      if (c.origin !== location.origin) continue;
-      try {
-        const r = await fetch(c);
-        if (r.ok) { fetched.push({ path: `robot/${key}`, bytes: new Uint8Array(await r.arrayBuffer()) }); break; }
-      } catch { /* tried the next; unresolved ones are listed by the viewer */ }
+  const entry = decodeURIComponent(urdfUrl.pathname).replace(/^\/+/, '');
+  const text = await fetchBounded(urdfUrl, MAX_URDF_BYTES);
+  if (!current()) throw new Error(stoppedReason());
+  v.begin_files();
+  v.set_files_entry(entry);
+  v.add_file(entry, text);
+  const tried = new Set([entry]);
+  let fetchedFiles = 0;
+  for (let round = 0; round < MAX_ROUNDS; round++) {
+    const wanted = JSON.parse(v.wanted_files()).filter((alts) => !alts.some((a) => tried.has(a)));
+    if (!wanted.length) break;
+    for (const alternatives of wanted) {
+      for (const path of alternatives) {
+        tried.add(path);
+        const bound = /\.(xacro|xml|urdf)$/i.test(path) ? MAX_URDF_BYTES : MAX_FILE_BYTES;
+        try {
+          const bytes = await fetchBounded(new URL(`/${path}`, location.origin), bound);
+          fetchedFiles += 1;
+          say(`loading the robot's files: ${fetchedFiles}…`);
+          v.add_file(path, bytes);
+          break;
+        } catch (e) {
+          // The next alternative; what stays unresolved is listed by the viewer.
+          if (!/HTTP 404/.test(String(e && e.message))) console.warn(`lv5150: ${(e && e.message) || e}`);
+        }
+      }
     }
   }
   if (!current()) throw new Error(stoppedReason());
-  v.begin_files();
-  v.add_file(`robot/${base}`, new TextEncoder().encode(text));
-  for (const f of fetched) {
-    try { v.add_file(f.path, f.bytes); } catch (e) { console.warn(`lv5150: ${(e && e.message) || e}`); }
-  }
   const summary = v.finish_files();
   kick();
   return summary;

@@ -1,22 +1,15 @@
-//! Robots from files for [`WebViewer`]: a URDF text, a set of files (a folder, or a URDF and
-//! the meshes the page fetched next to it), a zip. The arm stays when a robot cannot be
-//! opened; the status line and the JS `Error` say why.
+//! Robots from files for [`WebViewer`]: a URDF text, a set of files (a folder, or a robot
+//! file and what the page fetched for it, [`super::robot_fetch`]), a zip; the robot file of
+//! a set a URDF, a xacro or a MuJoCo model. The arm stays when a robot cannot be opened;
+//! the status line and the JS `Error` say why.
 
 use wasm_bindgen::prelude::*;
 
 use super::entry::WebViewer;
 use super::js::js_error;
-use super::robot_files::{RobotFiles, file_references, load_robot_files};
+use super::robot_files::{RobotFiles, load_robot_files};
 use crate::app::mesh_source::NoMeshes;
 use crate::app::open::load_urdf_text;
-
-/// The mesh and texture references of a URDF text, as a JSON array of strings (for the page
-/// to fetch them next to a URDF it loads by URL).
-#[wasm_bindgen]
-#[must_use]
-pub fn urdf_file_references(xml: &str) -> String {
-    serde_json::to_string(&file_references(xml)).unwrap_or_else(|_| "[]".into())
-}
 
 #[wasm_bindgen]
 impl WebViewer {
@@ -56,7 +49,35 @@ impl WebViewer {
         files.add(path, bytes).map_err(js_error)
     }
 
-    /// Replaces the arm by the robot of the set begun (its `.urdf` and meshes). Returns a
+    /// Names the robot file of the set begun (a robot fetched by URL), instead of the one
+    /// nearest the root.
+    ///
+    /// # Errors
+    /// No set begun.
+    pub fn set_files_entry(&mut self, path: &str) -> Result<(), JsValue> {
+        let files = self
+            .pending_files
+            .as_mut()
+            .ok_or_else(|| js_error("set_files_entry: call begin_files first"))?;
+        files.entry = super::robot_files::normalise(path);
+        Ok(())
+    }
+
+    /// What the robot of the set begun still needs from the page's site, as a JSON array of
+    /// arrays of site paths (each the alternatives for one file, the first found wins): an
+    /// include a xacro or MJCF file lacks, else the meshes and textures not in the set.
+    /// `[]` when nothing more is wanted.
+    #[must_use]
+    pub fn wanted_files(&self) -> String {
+        let wanted = self
+            .pending_files
+            .as_ref()
+            .map(super::robot_fetch::wanted)
+            .unwrap_or_default();
+        serde_json::to_string(&wanted).unwrap_or_else(|_| "[]".into())
+    }
+
+    /// Replaces the arm by the robot of the set begun (its robot file and meshes). Returns a
     /// summary: what was drawn, what could not be resolved.
     ///
     /// # Errors

@@ -5,16 +5,19 @@
 //! - [`config`]: the configuration a link carries (`?joints_deg=…`, `?target=…`,
 //!   `?backend=webgl`), parsed without panicking on any input.
 //! - [`robot_files`]: a robot from a set of files (a folder or a zip picked or dropped on the
-//!   page, never a path).
+//!   page, never a path): its URDF, xacro or MuJoCo model; [`file_meshes`]: its meshes put
+//!   back; [`robot_fetch`]: what to fetch for a robot given by URL.
 //! - On wasm32 only: the wasm-bindgen entry point (`entry`: `WebViewer`, used by
 //!   `web/main.js`, its start-up and frame), its script API (`api`: input, poses, targets,
 //!   views; `files`: robots from files; `reach_api`: the reachability map; `teleop_api`: Teleop mode and the gamepad), what a link asks for, applied (`link`), what the
 //!   page reads back (`state_json`), the console and JS errors (`js`), and the translation
 //!   of DOM input into egui's (`input`).
 //!
-//! The two modules above are target-independent, so the native tests cover them.
+//! The modules above are target-independent, so the native tests cover them.
 
 pub mod config;
+pub mod file_meshes;
+pub mod robot_fetch;
 pub mod robot_files;
 
 #[cfg(target_arch = "wasm32")]

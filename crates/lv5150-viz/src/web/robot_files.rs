@@ -1,11 +1,16 @@
-//! A robot handed to the page as files: a dropped or picked folder, a `.zip`, or a URDF and
-//! the meshes fetched next to it (`?urdf=URL`). The URDF is the set's `.urdf` file; its mesh
-//! references are looked up in the set:
+//! A robot handed to the page as files: a dropped or picked folder, a `.zip`, or a robot file
+//! and what it needs fetched next to it (`?urdf=URL`, [`super::robot_fetch`]). The robot is
+//! the set's URDF, xacro (expanded by the core, its includes and `$(find pkg)` read from the
+//! set) or MuJoCo model (an `.xml` whose root is `<mujoco>`, its `<include>`s from the set):
+//! the one nearest the root, a URDF before a `.urdf.xacro` before an MJCF before another
+//! `.xacro` at the same depth (see [`RobotFiles::entry`]). Its mesh references are looked up
+//! in the set, by the native loader's rules (no `..`, no absolute paths, no backslashes):
 //!
-//! - a relative path, against the URDF's folder;
-//! - `package://NAME/REST`, as `NAME/REST` in the URDF's folder or one of its parents, then
-//!   as any file whose path ends in `NAME/REST`, then as `REST` in a parent folder of the
-//!   URDF named `NAME` (a URDF kept inside its own package).
+//! - a relative path, against the robot file's folder;
+//! - `package://NAME/REST`, as `NAME/REST` in the robot file's folder or one of its parents,
+//!   then as any file whose path ends in `NAME/REST`, then as `REST` in a parent folder of
+//!   the robot file named `NAME` (a URDF kept inside its own package);
+//! - `file:///P` (what `file://$(find pkg)/…` expands to in a set), as `P` in the set.
 //!
 //! The core's loader cannot resolve meshes without a file system, so it lists them as
 //! missing; [`with_file_meshes`] puts back those the set holds, with their origin, scale and
@@ -15,13 +20,12 @@
 
 use std::collections::BTreeMap;
 use std::io::Read as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use lv5150_kin::urdf::{Collision, Geometry, Material, UrdfModel, UrdfOptions, Visual};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use lv5150_kin::urdf::{MemoryFiles, UrdfOptions};
 
+use super::file_meshes::{FileSetMeshes, with_file_meshes};
 use crate::app::AppError;
-use crate::app::mesh_source::{MAX_TEXTURE_BYTES, MeshSource};
 use crate::app::state::AppState;
 use crate::app::urdf_visuals::LoadSummary;
 
@@ -35,11 +39,13 @@ pub const MAX_TOTAL_BYTES: u64 = 512 << 20;
 pub struct RobotFiles {
     files: BTreeMap<String, Vec<u8>>,
     total_bytes: u64,
+    /// The robot file, when named (a robot fetched by URL); else [`RobotFiles::entry`].
+    pub entry: Option<String>,
 }
 
 /// A path made relative and `/`-separated, `.` removed and `..` applied; `None` when it
 /// climbs above the root.
-fn normalise(path: &str) -> Option<String> {
+pub(super) fn normalise(path: &str) -> Option<String> {
     let mut parts: Vec<&str> = Vec::new();
     for part in path.split(['/', '\\']) {
         match part {
@@ -141,261 +147,219 @@ impl RobotFiles {
         self.files.get(path).map(Vec::as_slice)
     }
 
-    /// The URDF of the set: the `.urdf` file nearest the root (the first by name among
-    /// equals), and how many others there are.
+    /// The robot file of the set and its kind: the one nearest the root; at the same depth
+    /// a `.urdf` before a `.urdf.xacro` before an MJCF model before another `.xacro`, then
+    /// by name. With it, how many other robot files there are.
     #[must_use]
-    pub fn urdf(&self) -> Option<(&str, usize)> {
-        let mut urdfs: Vec<&str> = self
+    pub fn entry(&self) -> Option<(&str, RobotKind, usize)> {
+        let mut found: Vec<(&str, RobotKind)> = self
             .files
-            .keys()
-            .map(String::as_str)
-            .filter(|k| {
-                Path::new(k)
-                    .extension()
-                    .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
-            })
+            .iter()
+            .filter_map(|(k, bytes)| RobotKind::of(k, bytes).map(|kind| (k.as_str(), kind)))
             .collect();
-        urdfs.sort_by_key(|k| (k.matches('/').count(), *k));
-        urdfs.first().map(|k| (*k, urdfs.len() - 1))
+        found.sort_by_key(|(k, kind)| (k.matches('/').count(), *kind, *k));
+        found.first().map(|(k, kind)| (*k, *kind, found.len() - 1))
     }
 
-    /// The path in the set a mesh reference of the URDF at `urdf_path` names, if the set
+    /// The path in the set a mesh reference of the robot file at `entry` names, if the set
     /// holds it (the rules of the module documentation).
     #[must_use]
-    pub fn resolve(&self, urdf_path: &str, reference: &str) -> Option<String> {
-        let dir = Path::new(urdf_path)
-            .parent()
-            .map(|p| p.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let ancestors: Vec<String> = Path::new(&dir)
-            .ancestors()
-            .map(|a| a.to_string_lossy().into_owned())
-            .collect();
-        let join = |a: &str, b: &str| normalise(&format!("{a}/{b}"));
+    pub fn resolve(&self, entry: &str, reference: &str) -> Option<String> {
         let held = |k: Option<String>| k.filter(|k| self.files.contains_key(k));
+        match Reference::parse(reference)? {
+            Reference::Relative(rel) => held(join(parent(entry), rel)),
+            Reference::Absolute(path) => held(normalise(path)),
+            Reference::Package(package, rel) => {
+                let wanted = format!("{package}/{rel}");
+                let ancestors = ancestors(parent(entry));
+                if let Some(k) = ancestors.iter().find_map(|a| held(join(a, &wanted))) {
+                    return Some(k);
+                }
+                let suffix = format!("/{wanted}");
+                if let Some(k) = self.files.keys().find(|k| k.ends_with(&suffix)) {
+                    return Some(k.clone());
+                }
+                ancestors
+                    .iter()
+                    .filter(|a| Path::new(a).file_name().is_some_and(|n| n == package))
+                    .find_map(|a| held(join(a, rel)))
+            }
+        }
+    }
+}
+
+impl MemoryFiles for RobotFiles {
+    fn file(&self, path: &str) -> Option<&[u8]> {
+        self.get(path)
+    }
+
+    fn paths(&self) -> Vec<&str> {
+        self.files.keys().map(String::as_str).collect()
+    }
+}
+
+/// What a robot file of a set is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum RobotKind {
+    /// A `.urdf`.
+    Urdf,
+    /// A `.urdf.xacro` (ranked before other xacro files, which are often only macros).
+    UrdfXacro,
+    /// A MuJoCo model: an `.xml` (or `.mjcf`) whose root is `<mujoco>`.
+    Mjcf,
+    /// Another `.xacro`.
+    Xacro,
+}
+
+impl RobotKind {
+    /// The kind of the file at `path` with these bytes, if it is a robot file.
+    #[must_use]
+    pub fn of(path: &str, bytes: &[u8]) -> Option<Self> {
+        let ext = |p: &Path| {
+            p.extension()
+                .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        };
+        let path = Path::new(path);
+        let inner = path.file_stem().map(Path::new).and_then(ext);
+        match ext(path).as_deref() {
+            Some("urdf") => Some(Self::Urdf),
+            Some("xacro") if inner.as_deref() == Some("urdf") => Some(Self::UrdfXacro),
+            Some("xacro") => Some(Self::Xacro),
+            // A file of classes or assets included by the model is not the model.
+            Some("xml" | "mjcf")
+                if lv5150_kin::mjcf::is_mjcf_text(bytes)
+                    && bytes.windows(10).any(|w| w == b"<worldbody") =>
+            {
+                Some(Self::Mjcf)
+            }
+            _ => None,
+        }
+    }
+}
+
+/// A mesh or texture reference, as the native loader accepts it.
+pub(super) enum Reference<'a> {
+    /// A plain relative path (no `..`).
+    Relative(&'a str),
+    /// `package://NAME/REST` (REST a plain relative path).
+    Package(&'a str, &'a str),
+    /// `file:///P` (P absolute, no `..`): from `file://$(find pkg)/…`.
+    Absolute(&'a str),
+}
+
+impl<'a> Reference<'a> {
+    /// The reference, or `None` when the native loader refuses it (`..`, an absolute path
+    /// that is no `file://`, a backslash, another scheme).
+    pub(super) fn parse(reference: &'a str) -> Option<Self> {
+        let plain = |p: &str| {
+            !p.is_empty()
+                && !p.contains('\\')
+                && p.split('/').all(|c| c != "..")
+                && p.split('/').any(|c| !c.is_empty() && c != ".")
+        };
         if let Some(rest) = reference.strip_prefix("package://") {
             let (package, rel) = rest.split_once('/')?;
-            let wanted = normalise(rest)?;
-            if let Some(k) = ancestors.iter().find_map(|a| held(join(a, &wanted))) {
-                return Some(k);
-            }
-            let suffix = format!("/{wanted}");
-            if let Some(k) = self.files.keys().find(|k| k.ends_with(&suffix)) {
-                return Some(k.clone());
-            }
-            return ancestors
-                .iter()
-                .filter(|a| Path::new(a).file_name().is_some_and(|n| n == package))
-                .find_map(|a| held(join(a, rel)));
+            let named = !package.is_empty() && package != "." && package != "..";
+            return (named && !package.contains('\\') && !rel.starts_with('/') && plain(rel))
+                .then_some(Self::Package(package, rel));
         }
-        if reference.contains("://") {
-            return None;
+        if let Some(path) = reference.strip_prefix("file://") {
+            return (path.starts_with('/') && plain(path)).then_some(Self::Absolute(path));
         }
-        held(join(&dir, reference))
+        (!reference.contains("://") && !reference.starts_with('/') && plain(reference))
+            .then_some(Self::Relative(reference))
     }
 }
 
-/// Meshes and textures read from a [`RobotFiles`] set, by their path in the set.
-#[derive(Clone, Copy, Debug)]
-pub struct FileSetMeshes<'a>(pub &'a RobotFiles);
-
-impl MeshSource for FileSetMeshes<'_> {
-    fn mesh(
-        &mut self,
-        path: &Path,
-        reference: &str,
-    ) -> Result<lv5150_kin::mesh_file::MeshData, String> {
-        let key = path.to_string_lossy();
-        let bytes = self
-            .0
-            .get(&key)
-            .ok_or_else(|| format!("{reference}: not among the files given"))?;
-        lv5150_kin::mesh_file::parse_mesh_bytes(bytes, &key).map_err(|e| e.to_string())
-    }
-
-    fn texture(&mut self, path: &Path, _reference: &str) -> Option<Vec<u8>> {
-        let bytes = self.0.get(&path.to_string_lossy())?;
-        (bytes.len() as u64 <= MAX_TEXTURE_BYTES).then(|| bytes.to_vec())
-    }
+/// The folder of a set path (`""` at the root).
+pub(super) fn parent(path: &str) -> &str {
+    path.rsplit_once('/').map_or("", |(d, _)| d)
 }
 
-fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::new(p.xyz[0], p.xyz[1], p.xyz[2]),
-        UnitQuaternion::from_euler_angles(p.rpy[0], p.rpy[1], p.rpy[2]),
-    )
+/// A folder and its ancestors, the folder first, the root (`""`) last.
+pub(super) fn ancestors(dir: &str) -> Vec<String> {
+    Path::new(dir)
+        .ancestors()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect()
 }
 
-/// The mesh geometry of a URDF element, if the set holds its file and its numbers are sane.
-fn mesh_geometry(
-    files: &RobotFiles,
-    urdf_path: &str,
-    geometry: &urdf_rs::Geometry,
-) -> Option<Geometry> {
-    let urdf_rs::Geometry::Mesh { filename, scale } = geometry else {
-        return None;
-    };
-    let path = files.resolve(urdf_path, filename)?;
-    let scale = scale.map_or(Vector3::repeat(1.0), |s| Vector3::new(s[0], s[1], s[2]));
-    if !scale.iter().all(|s| s.is_finite() && *s > 0.0 && *s <= 1e6) {
-        return None;
-    }
-    Some(Geometry::Mesh {
-        path: PathBuf::from(path),
-        reference: filename.clone(),
-        scale,
-    })
+/// `a/b`, normalised.
+pub(super) fn join(a: &str, b: &str) -> Option<String> {
+    normalise(&format!("{a}/{b}"))
 }
 
-fn material(m: Option<&urdf_rs::Material>, robot: &urdf_rs::Robot) -> Option<Material> {
-    let m = m?;
-    let named = robot.materials.iter().find(|r| r.name == m.name);
-    let rgba = m
-        .color
-        .as_ref()
-        .or_else(|| named.and_then(|n| n.color.as_ref()))
-        .map(|c| c.rgba.0)
-        .filter(|c| c.iter().all(|v| v.is_finite()));
-    let texture = m
-        .texture
-        .as_ref()
-        .or_else(|| named.and_then(|n| n.texture.as_ref()))
-        .map(|t| t.filename.clone());
-    Some(Material {
-        name: m.name.clone(),
-        rgba,
-        texture,
-    })
-}
-
-/// `model` with the mesh elements its loader listed as missing put back where `files`
-/// holds their file (`urdf_path` is the URDF's path in the set, `xml` its text).
-#[must_use]
-pub fn with_file_meshes(
-    mut model: UrdfModel,
-    xml: &str,
-    files: &RobotFiles,
-    urdf_path: &str,
-) -> UrdfModel {
-    let Ok(robot) = urdf_rs::read_from_string(xml) else {
-        return model;
-    };
-    let missing = std::mem::take(&mut model.missing_meshes);
-    let is_missing = |link: &str, reference: &str, collision: bool| {
-        missing
-            .iter()
-            .any(|m| m.link == link && m.reference == reference && m.collision == collision)
-    };
-    for source in &robot.links {
-        let Some(li) = model.link_index(&source.name) else {
-            continue;
-        };
-        for v in &source.visual {
-            if let urdf_rs::Geometry::Mesh { filename, .. } = &v.geometry
-                && is_missing(&source.name, filename, false)
-                && let Some(geometry) = mesh_geometry(files, urdf_path, &v.geometry)
-            {
-                model.links[li].visuals.push(Visual {
-                    name: v.name.clone(),
-                    link_from_geometry: pose(&v.origin),
-                    geometry,
-                    material: material(v.material.as_ref(), &robot),
-                });
-            }
-        }
-        for c in &source.collision {
-            if let urdf_rs::Geometry::Mesh { filename, .. } = &c.geometry
-                && is_missing(&source.name, filename, true)
-                && let Some(geometry) = mesh_geometry(files, urdf_path, &c.geometry)
-            {
-                model.links[li].collisions.push(Collision {
-                    name: c.name.clone(),
-                    link_from_geometry: pose(&c.origin),
-                    geometry,
-                });
-            }
-        }
-    }
-    model.missing_meshes = missing
-        .into_iter()
-        .filter(|m| files.resolve(urdf_path, &m.reference).is_none())
-        .collect();
-    model
-}
-
-/// The mesh and texture references of a URDF text (for the page to fetch them next to it),
-/// each once, in the order written.
-#[must_use]
-pub fn file_references(xml: &str) -> Vec<String> {
-    let Ok(robot) = urdf_rs::read_from_string(xml) else {
-        return Vec::new();
-    };
-    let mut out: Vec<String> = Vec::new();
-    let mut push = |r: &str| {
-        if !out.iter().any(|o| o == r) {
-            out.push(r.to_owned());
-        }
-    };
-    for link in &robot.links {
-        let geometries = link
-            .visual
-            .iter()
-            .map(|v| &v.geometry)
-            .chain(link.collision.iter().map(|c| &c.geometry));
-        for g in geometries {
-            if let urdf_rs::Geometry::Mesh { filename, .. } = g {
-                push(filename);
-            }
-        }
-        for v in &link.visual {
-            if let Some(t) = v.material.as_ref().and_then(|m| m.texture.as_ref()) {
-                push(&t.filename);
-            }
-        }
-    }
-    for m in &robot.materials {
-        if let Some(t) = &m.texture {
-            push(&t.filename);
-        }
-    }
-    out
-}
-
-/// Replaces the viewer's arm by the robot a file set holds (its URDF and meshes), keeping
-/// the view options and the camera's direction. On error the state is unchanged.
+/// The URDF text of the set's robot file (a xacro expanded, an MJCF model converted, with
+/// includes from the set), the file's path, and how many other robot files there are.
 ///
 /// # Errors
-/// [`AppError::Urdf`]: no URDF in the set, not UTF-8, or the loader's reason.
-pub fn load_robot_files(state: &mut AppState, files: &RobotFiles) -> Result<LoadSummary, AppError> {
-    let Some((urdf_path, others)) = files.urdf() else {
+/// [`AppError::Urdf`]: no robot file in the set, not UTF-8, or the expander's reason.
+pub fn robot_text(files: &RobotFiles) -> Result<(String, &str, usize), AppError> {
+    let chosen = match files.entry.as_deref() {
+        Some(e) => files
+            .get(e)
+            .and_then(|b| RobotKind::of(e, b))
+            .map(|kind| (e, kind, 0)),
+        None => files.entry(),
+    };
+    let Some((path, kind, others)) = chosen else {
         return Err(AppError::Urdf {
             path: "(the files given)".into(),
-            reason: format!("no .urdf file among the {} files", files.len()),
+            reason: format!(
+                "no .urdf, .xacro or MuJoCo .xml file among the {} files",
+                files.len()
+            ),
         });
     };
-    let urdf_error = |reason: String| AppError::Urdf {
-        path: urdf_path.into(),
+    let error = |reason: String| AppError::Urdf {
+        path: path.into(),
         reason,
     };
-    let xml = std::str::from_utf8(files.get(urdf_path).unwrap_or_default())
-        .map_err(|e| urdf_error(format!("not UTF-8 text: {e}")))?;
     let options = UrdfOptions {
         use_ros_package_path: false,
         ..UrdfOptions::default()
     };
-    let model =
-        lv5150_kin::urdf::load_urdf_str(xml, &options).map_err(|e| urdf_error(e.to_string()))?;
-    let model = with_file_meshes(model, xml, files, urdf_path);
-    let name = Path::new(urdf_path).file_name().map_or_else(
-        || urdf_path.to_owned(),
-        |n| n.to_string_lossy().into_owned(),
-    );
+    let text = match kind {
+        RobotKind::Urdf => std::str::from_utf8(files.get(path).unwrap_or_default())
+            .map_err(|e| error(format!("not UTF-8 text: {e}")))?
+            .to_owned(),
+        RobotKind::UrdfXacro | RobotKind::Xacro => {
+            lv5150_kin::urdf::expand_xacro_in(files, path, &options)
+                .map_err(|e| error(e.to_string()))?
+        }
+        RobotKind::Mjcf => {
+            lv5150_kin::mjcf::mjcf_to_urdf_in(files, path).map_err(|e| error(e.to_string()))?
+        }
+    };
+    Ok((text, path, others))
+}
+
+/// Replaces the viewer's arm by the robot a file set holds (its URDF, xacro or MuJoCo model
+/// and meshes), keeping the view options and the camera's direction. On error the state is
+/// unchanged.
+///
+/// # Errors
+/// [`AppError::Urdf`]: no robot file in the set, not UTF-8, or the loader's reason.
+pub fn load_robot_files(state: &mut AppState, files: &RobotFiles) -> Result<LoadSummary, AppError> {
+    let (xml, path, others) = robot_text(files)?;
+    let options = UrdfOptions {
+        use_ros_package_path: false,
+        ..UrdfOptions::default()
+    };
+    let model = lv5150_kin::urdf::load_urdf_str(&xml, &options).map_err(|e| AppError::Urdf {
+        path: path.into(),
+        reason: e.to_string(),
+    })?;
+    let model = with_file_meshes(model, &xml, files, path);
+    let name = Path::new(path)
+        .file_name()
+        .map_or_else(|| path.to_owned(), |n| n.to_string_lossy().into_owned());
     let mut summary = state.replace_with_model(&model, &name, &mut FileSetMeshes(files))?;
     if others > 0 {
         summary
             .visuals
             .skipped
-            .push(format!("{others} other .urdf file(s) in the set not used"));
+            .push(format!("{others} other robot file(s) in the set not used"));
     }
     Ok(summary)
 }
@@ -432,9 +396,20 @@ mod tests {
             Some("so101/assets/b.stl")
         );
         assert_eq!(
-            s.resolve("so101/so101.urdf", "./assets/../assets/b.stl")
-                .as_deref(),
+            s.resolve("so101/so101.urdf", "./assets/b.stl").as_deref(),
             Some("so101/assets/b.stl")
+        );
+        // `..` is refused as the native loader refuses it, even inside the set.
+        assert_eq!(
+            s.resolve("so101/so101.urdf", "./assets/../assets/b.stl"),
+            None
+        );
+        assert_eq!(s.resolve("mypkg/urdf/r.urdf", "../meshes/c.dae"), None);
+        assert_eq!(s.resolve("so101/so101.urdf", "/so101/assets/b.stl"), None);
+        assert_eq!(
+            s.resolve("mypkg/urdf/r.urdf", "file:///mypkg/meshes/c.dae")
+                .as_deref(),
+            Some("mypkg/meshes/c.dae")
         );
         assert_eq!(
             s.resolve("mypkg/urdf/r.urdf", "package://mypkg/meshes/c.dae")
@@ -444,7 +419,7 @@ mod tests {
         assert_eq!(s.resolve("so101/so101.urdf", "../../../etc/passwd"), None);
         assert_eq!(s.resolve("so101/so101.urdf", "file:///etc/passwd"), None);
         assert_eq!(s.resolve("so101/so101.urdf", "assets/missing.stl"), None);
-        assert_eq!(s.urdf(), Some(("so101/so101.urdf", 2)));
+        assert_eq!(s.entry(), Some(("so101/so101.urdf", RobotKind::Urdf, 2)));
     }
 
     #[test]
@@ -477,5 +452,152 @@ mod tests {
         let s = RobotFiles::from_zip(&bytes).unwrap();
         assert_eq!(s.len(), 1);
         assert_eq!(s.get("robot/r.urdf"), Some(&b"<robot name='r'/>"[..]));
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod robot_file_tests {
+    //! Robots of every kind from a set of files: our own xacro and MJCF fixtures (in
+    //! lv5150-kin's tests), with meshes generated here.
+    use super::*;
+
+    fn fixture(rel: &str) -> Vec<u8> {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../lv5150-kin/tests");
+        std::fs::read(root.join(rel)).unwrap()
+    }
+
+    /// A binary STL of an axis-aligned box with half-sizes `h`.
+    fn stl_box(h: [f32; 3]) -> Vec<u8> {
+        let mut out = vec![0_u8; 80];
+        let corner = |i: usize| [0, 1, 2].map(|k| if i >> k & 1 == 1 { h[k] } else { -h[k] });
+        let faces = [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ];
+        out.extend(12_u32.to_le_bytes());
+        for f in faces {
+            for tri in [[f[0], f[1], f[2]], [f[0], f[2], f[3]]] {
+                out.extend([0_u8; 12]);
+                for v in tri {
+                    for c in corner(v) {
+                        out.extend(c.to_le_bytes());
+                    }
+                }
+                out.extend([0_u8; 2]);
+            }
+        }
+        out
+    }
+
+    /// A description package: a top xacro including our WidowX-250 xacro through
+    /// `$(find pkg)` with meshes on, a `package.xml`, a generated mesh for every part.
+    pub(crate) fn xacro_package() -> RobotFiles {
+        let pkg = "zip/interbotix_xsarm_descriptions";
+        let mut s = RobotFiles::new();
+        s.add(
+            &format!("{pkg}/package.xml"),
+            b"<package><name>interbotix_xsarm_descriptions</name></package>".to_vec(),
+        )
+        .unwrap();
+        s.add(
+            &format!("{pkg}/urdf/robot.urdf.xacro"),
+            br#"<robot name="wx250" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:arg name="meshes" default="true"/>
+  <xacro:include filename="$(find interbotix_xsarm_descriptions)/urdf/wx250.urdf.xacro"/>
+</robot>"#
+                .to_vec(),
+        )
+        .unwrap();
+        s.add(
+            &format!("{pkg}/urdf/wx250.urdf.xacro"),
+            fixture("xacro/arms/wx250.urdf.xacro"),
+        )
+        .unwrap();
+        for part in [
+            "1_base",
+            "2_shoulder",
+            "3_upper_arm",
+            "4_forearm",
+            "5_wrist",
+            "6_gripper",
+            "7_gripper_prop",
+            "8_gripper_bar",
+            "9_gripper_finger",
+        ] {
+            s.add(
+                &format!("{pkg}/meshes/wx250_meshes/wx250_{part}.stl"),
+                stl_box([20.0, 15.0, 10.0]),
+            )
+            .unwrap();
+        }
+        s
+    }
+
+    #[test]
+    fn a_xacro_package_loads_with_its_include_and_meshes() {
+        let s = xacro_package();
+        let (path, kind, others) = s.entry().unwrap();
+        assert_eq!(
+            (path, kind, others),
+            (
+                "zip/interbotix_xsarm_descriptions/urdf/robot.urdf.xacro",
+                RobotKind::UrdfXacro,
+                1
+            )
+        );
+        let mut state = AppState::new(lv5150_kin::Arm::lab_volt_5150()).unwrap();
+        let summary = load_robot_files(&mut state, &s).unwrap();
+        assert!(summary.visuals.meshes >= 9, "{summary}");
+        assert_eq!(state.robot_name, "wx250");
+        let reference = lv5150_kin::urdf::expand_xacro_str(
+            std::str::from_utf8(&fixture("xacro/arms/wx250.urdf.xacro")).unwrap(),
+            &UrdfOptions::default(),
+        )
+        .unwrap();
+        let arm = lv5150_kin::Arm::from_urdf_str(&reference, &UrdfOptions::default()).unwrap();
+        let q = lv5150_kin::joints_from_deg([30.0, 20.0, -40.0, 10.0, 50.0]);
+        let d = state.arm.fk(&q).translation.vector - arm.fk(&q).translation.vector;
+        assert!(d.norm() < 1e-12, "{d}");
+        // Without the included file: the expander names it, the arm stays.
+        let mut broken = RobotFiles::new();
+        for (k, v) in &s.files {
+            if !k.ends_with("wx250.urdf.xacro") {
+                broken.add(k, v.clone()).unwrap();
+            }
+        }
+        let err = load_robot_files(&mut state, &broken)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("urdf/wx250.urdf.xacro"), "{err}");
+        assert_eq!(state.robot_name, "wx250");
+    }
+
+    #[test]
+    fn an_mjcf_model_loads_with_its_include_and_mesh() {
+        let model = String::from_utf8(fixture("mjcf/wx250.xml"))
+            .unwrap()
+            .replace(
+                r#"autolimits="true"/>"#,
+                r#"autolimits="true" meshdir="assets"/><asset><mesh name="base" file="base.stl"/></asset>"#,
+            )
+            .replace(
+                r#"<geom type="cylinder" size="0.05 0.02" pos="0 0 0.02"/>"#,
+                r#"<geom type="mesh" mesh="base"/>"#,
+            );
+        let mut s = RobotFiles::new();
+        s.add("mj/wx250.xml", model.into_bytes()).unwrap();
+        s.add("mj/wx250_defaults.xml", fixture("mjcf/wx250_defaults.xml"))
+            .unwrap();
+        s.add("mj/assets/base.stl", stl_box([0.05, 0.05, 0.02]))
+            .unwrap();
+        assert_eq!(s.entry(), Some(("mj/wx250.xml", RobotKind::Mjcf, 0)));
+        let mut state = AppState::new(lv5150_kin::Arm::lab_volt_5150()).unwrap();
+        let summary = load_robot_files(&mut state, &s).unwrap();
+        assert_eq!(summary.visuals.meshes, 1, "{summary}");
+        assert!(summary.visuals.skipped.is_empty(), "{summary}");
     }
 }
