@@ -24,10 +24,44 @@ pub const DEFAULT_RESOLUTION_MM: f64 = 20.0;
 pub const DEFAULT_RESOLUTION_MM: f64 = 25.0;
 /// The approach angles offered first.
 pub const DEFAULT_PITCHES: usize = 12;
-/// IK solves (voxels × pitches) a frame computes on the page: at most 17 ms natively on one
-/// loaded core for the Lab-Volt (its slowest rows), so that the page keeps drawing while it
-/// computes.
-pub const SOLVES_PER_FRAME: usize = 12_000;
+/// IK solves (voxels × pitches) of one step on the page (whole rows, at least one): about
+/// 1.5 ms natively on one loaded core for the Lab-Volt (its slowest rows).
+pub const SOLVES_PER_STEP: usize = 1_000;
+/// The time a frame spends on the map on the page (ms): steps are taken until it is used
+/// up, so that the page keeps drawing while it computes, at any speed of the machine.
+pub const FRAME_BUDGET_MS: f64 = 8.0;
+
+/// Milliseconds from an arbitrary origin: `performance.now()` on the page (or the page's
+/// `lv5150Clock()` where a test defines one), a monotonic clock elsewhere.
+#[must_use]
+pub fn now_ms() -> f64 {
+    #[cfg(target_arch = "wasm32")]
+    {
+        use wasm_bindgen::JsCast as _;
+        let global = js_sys::global();
+        let get = |o: &wasm_bindgen::JsValue, k: &str| js_sys::Reflect::get(o, &k.into()).ok();
+        let call = |this: &wasm_bindgen::JsValue, f: Option<wasm_bindgen::JsValue>| {
+            f.and_then(|f| f.dyn_into::<js_sys::Function>().ok())
+                .and_then(|f| f.call0(this).ok())
+                .and_then(|v| v.as_f64())
+        };
+        let hook = call(&global, get(&global, "lv5150Clock"));
+        hook.or_else(|| {
+            let perf = get(&global, "performance")?;
+            call(&perf, get(&perf, "now"))
+        })
+        .unwrap_or(0.0)
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        static START: std::sync::OnceLock<std::time::Instant> = std::sync::OnceLock::new();
+        START
+            .get_or_init(std::time::Instant::now)
+            .elapsed()
+            .as_secs_f64()
+            * 1e3
+    }
+}
 
 /// A map being computed.
 #[derive(Clone, Debug)]
@@ -74,6 +108,10 @@ pub struct ReachOverlay {
     /// The shoulder (on the base axis, at shoulder height): where a new slice starts.
     shoulder_m: Vector3<f64>,
     computing: Option<Computing>,
+    /// The clock the frames' budget is measured on ([`now_ms`]; a test's own).
+    pub clock: fn() -> f64,
+    /// IK solves the last [`ReachOverlay::tick`] computed on the page.
+    pub last_tick_solves: usize,
 }
 
 impl ReachOverlay {
@@ -96,6 +134,8 @@ impl ReachOverlay {
             hovered: None,
             shoulder_m,
             computing: None,
+            clock: now_ms,
+            last_tick_solves: 0,
         }
     }
 
@@ -112,7 +152,7 @@ impl ReachOverlay {
         self.start_in_frames(arm);
     }
 
-    /// Starts computing as the page does, [`SOLVES_PER_FRAME`] a [`ReachOverlay::tick`].
+    /// Starts computing as the page does: [`SOLVES_PER_STEP`] a step, steps for [`FRAME_BUDGET_MS`] a [`ReachOverlay::tick`].
     pub fn start_in_frames(&mut self, arm: &Arm) {
         if let Some(grid) = self.grid(arm) {
             self.computing = Some(Computing::Frames(Box::new(Incremental::new(grid))));
@@ -171,8 +211,16 @@ impl ReachOverlay {
                 Some(outcome) => outcome,
             },
             Computing::Frames(run) => {
-                let budget = SOLVES_PER_FRAME / run.grid().pitches.max(1);
-                match run.step(arm, budget) {
+                let pitches = run.grid().pitches.max(1);
+                let (start, before) = ((self.clock)(), run.progress().0);
+                let stepped = loop {
+                    match run.step(arm, SOLVES_PER_STEP / pitches) {
+                        Ok(false) if (self.clock)() - start < FRAME_BUDGET_MS => {}
+                        other => break other,
+                    }
+                };
+                self.last_tick_solves = (run.progress().0 - before) * pitches;
+                match stepped {
                     Ok(false) => return Some(Duration::ZERO),
                     Ok(true) => match self.computing.take() {
                         Some(Computing::Frames(run)) => Ok(run.finish()),
@@ -300,32 +348,51 @@ mod tests {
         assert!(hidden.squares.is_empty() && hidden.lines.is_empty());
     }
 
-    /// The page's way, natively: a block a tick, the next frame asked for at once, the same
-    /// map as the whole at the end.
+    thread_local!(static FAKE_MS: std::cell::Cell<f64> = const { std::cell::Cell::new(0.0) });
+
+    /// A clock that advances 3 ms each time it is read: a step "takes" 3 ms.
+    fn fake_clock() -> f64 {
+        FAKE_MS.with(|t| {
+            t.set(t.get() + 3.0);
+            t.get()
+        })
+    }
+
+    /// The page's way, natively: steps a tick until the frame's budget is spent (three
+    /// steps of 3 ms for 8 ms), the next frame asked for at once, the same map as the whole
+    /// at the end.
     #[test]
-    fn a_block_a_frame_gives_the_whole_map() {
+    fn a_frame_computes_steps_until_its_budget_is_spent() {
         let arm = Arm::lab_volt_5150();
         let mut overlay = ReachOverlay::new(&arm);
         overlay.resolution_mm = 60.0;
         overlay.pitches = 6;
+        overlay.clock = fake_clock;
         overlay.start_in_frames(&arm);
         let total = overlay.progress().map(|p| p.1);
-        let mut frames = 0;
-        let mut done = 0;
+        let (mut frames, mut done) = (0, 0);
+        let step_voxels = SOLVES_PER_STEP / 6; // 166: 9 rows of 17 voxels (153)
         while let Some(delay) = overlay.tick(&arm) {
             assert_eq!(delay, Duration::ZERO);
             let (now, _) = overlay.progress().unwrap();
-            assert!(now > done, "every frame computes something");
-            // A frame's block: whole rows, at most SOLVES_PER_FRAME / pitches voxels.
-            assert!(now - done <= SOLVES_PER_FRAME / 6 + 20, "{}", now - done);
+            assert_eq!(overlay.last_tick_solves, (now - done) * 6);
+            // Three steps of whole rows within one x layer of 17 × 17 voxels: 9, 8, then
+            // a layer's first 9 rows again.
+            assert!(now - done <= 3 * step_voxels, "{}", now - done);
+            assert!(
+                now - done >= 2 * 17,
+                "{} voxels: more than one step",
+                now - done
+            );
             done = now;
             frames += 1;
         }
-        assert_eq!(overlay.progress(), None);
         let map = overlay.map.clone().unwrap();
-        // 17 x layers of 17 × 17 voxels: a layer a frame (within the budget of 2000).
         assert_eq!(total, Some(map.fractions.len()));
-        assert_eq!((frames, map.shape), (16, [17; 3]));
+        assert_eq!(map.shape, [17; 3]);
+        // 17 layers, each two steps (9 + 8 rows); three steps a frame: ⌈34 / 3⌉ = 12 frames,
+        // the last one finishing (not counted as a frame still computing).
+        assert_eq!(frames, 11);
         assert_eq!(*map, arm.reachability_map(0.06, 6, false, None).unwrap());
         assert_eq!(overlay.source, "computed");
     }

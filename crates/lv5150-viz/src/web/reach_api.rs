@@ -35,8 +35,13 @@ impl WebViewer {
         }
     }
 
-    /// `[voxels done, voxels in all, voxels of the map shown]` (the first two 0 when nothing
-    /// is being computed, the last 0 without a map).
+    /// `[voxels done, voxels in all, voxels of the map shown, IK solves of the last frame]`
+    /// (the first two 0 when nothing is being computed, the third 0 without a map). A frame
+    /// takes steps of [`SOLVES_PER_STEP`] until [`FRAME_BUDGET_MS`] of `performance.now()`
+    /// (or of the page's `lv5150Clock()`, a test's clock) are spent.
+    ///
+    /// [`SOLVES_PER_STEP`]: crate::app::reach_overlay::SOLVES_PER_STEP
+    /// [`FRAME_BUDGET_MS`]: crate::app::reach_overlay::FRAME_BUDGET_MS
     #[must_use]
     pub fn reach_progress(&self) -> Vec<f64> {
         let (done, total) = self.state.reach.progress().unwrap_or((0, 0));
@@ -46,6 +51,7 @@ impl WebViewer {
             .map
             .as_ref()
             .map_or(0, |m| m.fractions.len());
-        vec![done as f64, total as f64, shown as f64]
+        let solves = self.state.reach.last_tick_solves;
+        vec![done as f64, total as f64, shown as f64, solves as f64]
     }
 }
