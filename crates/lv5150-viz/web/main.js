@@ -261,9 +261,11 @@ function wireInput() {
     if (e.pointerType === 'touch') viewer.touch(e.pointerId >>> 0, touchPhase[e.type], x, y);
     if (e.pointerType !== 'touch' || e.isPrimary) {
       viewer.pointer_move(x, y);
-      if (e.type === 'pointerdown') viewer.pointer_button(x, y, e.button, true);
+      // With the event's own time: a tap's press and release a slow frame apart still click.
+      const at = e.timeStamp / 1000;
+      if (e.type === 'pointerdown') viewer.pointer_button(x, y, e.button, true, at);
       if (e.type === 'pointerup' || e.type === 'pointercancel') {
-        viewer.pointer_button(x, y, Math.max(0, e.button), false);
+        viewer.pointer_button(x, y, Math.max(0, e.button), false, at);
         if (e.pointerType === 'touch') viewer.pointer_leave();
       }
     }
@@ -413,10 +415,15 @@ async function start() {
   canvas.focus();
   kick();
   const urdfParam = params.get('urdf');
+  // The pose a link gives is for the robot it names: applied once that robot is open.
   api.robotReady = urdfParam
-    ? loadUrdfUrl(urdfParam).catch((e) => {
+    ? loadUrdfUrl(urdfParam).then((summary) => {
+      if (viewer) { viewer.apply_link(); kick(); }
+      return summary;
+    }, (e) => {
       const text = String((e && e.message) || e);
       console.warn(`lv5150: ${text}`);
+      if (viewer) { viewer.apply_link(); kick(); }
       say(`cannot open ${urdfParam}: ${text}`);
       return { error: text };
     })

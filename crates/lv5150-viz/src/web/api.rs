@@ -22,9 +22,17 @@ impl WebViewer {
         self.input.pointer_moved(x, y);
     }
 
-    /// A button went down or up (`button` as in DOM events).
-    pub fn pointer_button(&mut self, x: f32, y: f32, button: u16, pressed: bool) {
-        self.input.pointer_button(x, y, button, pressed);
+    /// A button went down or up (`button` as in DOM events), at `time_s` (the event's
+    /// `timeStamp` in seconds, on the clock of the frames' times; optional).
+    pub fn pointer_button(
+        &mut self,
+        x: f32,
+        y: f32,
+        button: u16,
+        pressed: bool,
+        time_s: Option<f64>,
+    ) {
+        self.input.pointer_button(x, y, button, pressed, time_s);
     }
 
     /// The pointer left the canvas.

@@ -40,6 +40,9 @@ pub struct WebConfig {
     pub gripper_mm: Option<f64>,
     /// `view=front|side|top|iso`.
     pub view: Option<ViewPreset>,
+    /// `urdf=PATH`: a robot file on the page's site to open (the page fetches it); the pose
+    /// the link gives (`joints_deg`, `target`) is for that robot, applied once it is open.
+    pub urdf: Option<String>,
     /// One sentence per parameter that could not be used.
     pub problems: Vec<String>,
 }
@@ -98,6 +101,7 @@ impl WebConfig {
                         .problems
                         .push(format!("view `{value}`: expected front, side, top or iso")),
                 },
+                "urdf" if !value.is_empty() => config.urdf = Some(value),
                 _ => {}
             }
         }
@@ -145,6 +149,9 @@ mod tests {
         assert_eq!(c.gripper_mm, Some(0.0));
         assert_eq!(c.backend, Backend::Auto);
         assert!(c.problems.is_empty(), "{:?}", c.problems);
+        let c = WebConfig::from_query("?urdf=robots/a%20b.urdf&target=1,2,3,4,5");
+        assert_eq!(c.urdf.as_deref(), Some("robots/a b.urdf"));
+        assert_eq!(c.target, Some([1.0, 2.0, 3.0, 4.0, 5.0]));
     }
 
     #[test]

@@ -56,6 +56,8 @@ pub struct WebViewer {
     /// A URDF path typed into the panel's field, for the page to fetch (same origin).
     urdf_requested: Option<String>,
     pub(super) pending_files: Option<RobotFiles>,
+    /// What the link asked for (applied again once the robot it names is open).
+    pub(super) config: WebConfig,
 }
 
 /// Opens a wgpu instance on `canvas`: WebGPU where offered (unless `webgl_only`), else GL.
@@ -138,7 +140,9 @@ impl WebViewer {
         // Ctrl +, Ctrl − and Ctrl 0 are the browser's zoom, which the page follows.
         gpu.egui_ctx.options_mut(|o| o.zoom_with_keyboard = false);
         let mut state = AppState::new(Arm::lab_volt_5150()).map_err(|e| js_error(e.to_string()))?;
-        super::link::apply_config(&mut state, &config);
+        if config.urdf.is_none() {
+            super::link::apply_config(&mut state, &config);
+        }
         if state.status.is_empty() {
             state.status = format!("drawn by {adapter} ({backend})");
         }
@@ -166,6 +170,7 @@ impl WebViewer {
             recording_requested: false,
             urdf_requested: None,
             pending_files: None,
+            config,
         })
     }
 
@@ -228,9 +233,14 @@ impl WebViewer {
             )));
         }
         let time_s = if time_s.is_finite() { time_s } else { 0.0 };
+        let (events, event_time_s) = self.input.take_frame();
+        // A frame with a button event is at that event's time (see `take_frame`), never
+        // before the previous frame nor after this one.
+        let last = self.last_time_s.unwrap_or(f64::NEG_INFINITY);
+        let time_s = event_time_s.map_or(time_s, |t| t.min(time_s).max(last));
         let dt = self.last_time_s.map_or(0.0, |t| (time_s - t).max(0.0));
         self.last_time_s = Some(time_s);
-        let raw_input = self.raw_input(time_s);
+        let raw_input = self.raw_input(time_s, events);
         let gamepad = super::teleop_api::poll_gamepad(&mut self.state);
         let (cursor, copied) = (&mut self.cursor, &mut self.copied);
         let (screenshot, urdf) = (&mut self.screenshot_requested, &mut self.urdf_requested);
@@ -285,7 +295,7 @@ impl WebViewer {
             self.first_view_frame_s = Some(time_s);
         }
         let delay_ms = outcome.repaint_delay.as_secs_f64() * 1e3;
-        Ok(if outcome.moving || !view_shown {
+        Ok(if outcome.moving || !view_shown || self.input.pending() {
             0.0
         } else if gamepad {
             delay_ms.min(16.0) // a connected gamepad is read once a frame
@@ -334,7 +344,7 @@ impl WebViewer {
 }
 
 impl WebViewer {
-    fn raw_input(&mut self, time_s: f64) -> egui::RawInput {
+    fn raw_input(&mut self, time_s: f64, events: Vec<egui::Event>) -> egui::RawInput {
         let ppp = self.pixels_per_point;
         #[allow(
             clippy::cast_precision_loss,
@@ -349,7 +359,7 @@ impl WebViewer {
             max_texture_side: usize::try_from(self.gpu.context.max_image_side_px()).ok(),
             time: Some(time_s),
             focused: self.input.focused,
-            events: std::mem::take(&mut self.input.events),
+            events,
             ..egui::RawInput::default()
         };
         raw.viewports

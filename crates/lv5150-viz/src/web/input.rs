@@ -10,6 +10,9 @@ pub(super) struct InputQueue {
     pub events: Vec<Event>,
     pub modifiers: Modifiers,
     pub focused: bool,
+    /// When each pointer button event of `events` happened (s, the DOM event's
+    /// `timeStamp`), in their order.
+    pub button_times: std::collections::VecDeque<Option<f64>>,
 }
 
 /// Events kept at most between two frames (a stalled tab must not grow without bound).
@@ -29,6 +32,32 @@ fn pos(x: f32, y: f32) -> Pos2 {
 }
 
 impl InputQueue {
+    /// The events for one frame: all gathered, up to and including the first pointer
+    /// button press or release, and when that button event happened; the rest wait for the
+    /// next frame ([`InputQueue::pending`]).
+    ///
+    /// egui times a click by its frames' times: a tap whose press and release come in two
+    /// frames a second apart (a slow phone) would be a long press, lost. So a frame takes
+    /// one button event at most and is given that event's own time: the press and the
+    /// release of a tap are as far apart as the finger made them, at any frame rate.
+    pub fn take_frame(&mut self) -> (Vec<Event>, Option<f64>) {
+        let cut = self
+            .events
+            .iter()
+            .position(|e| matches!(e, Event::PointerButton { .. }));
+        let Some(cut) = cut else {
+            return (std::mem::take(&mut self.events), None);
+        };
+        let rest = self.events.split_off(cut + 1);
+        let time = self.button_times.pop_front().flatten();
+        (std::mem::replace(&mut self.events, rest), time)
+    }
+
+    /// Whether events wait for the next frame.
+    pub fn pending(&self) -> bool {
+        !self.events.is_empty()
+    }
+
     fn push(&mut self, event: Event) {
         if self.events.len() < MAX_EVENTS {
             self.events.push(event);
@@ -55,8 +84,21 @@ impl InputQueue {
         self.push(Event::PointerMoved(pos(x, y)));
     }
 
-    /// `button` as the DOM numbers it: 0 primary, 1 middle, 2 secondary, 3 back, 4 forward.
-    pub fn pointer_button(&mut self, x: f32, y: f32, button: u16, pressed: bool) {
+    /// `button` as the DOM numbers it: 0 primary, 1 middle, 2 secondary, 3 back, 4 forward;
+    /// `time_s` when it happened (the event's `timeStamp`, s), if known.
+    pub fn pointer_button(
+        &mut self,
+        x: f32,
+        y: f32,
+        button: u16,
+        pressed: bool,
+        time_s: Option<f64>,
+    ) {
+        if self.events.len() >= MAX_EVENTS {
+            return;
+        }
+        self.button_times
+            .push_back(time_s.filter(|t| t.is_finite()));
         let button = match button {
             1 => PointerButton::Middle,
             2 => PointerButton::Secondary,

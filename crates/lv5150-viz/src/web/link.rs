@@ -2,8 +2,10 @@
 //! and put into the state; what cannot be used is named, never applied silently.
 
 use lv5150_kin::Arm;
+use wasm_bindgen::prelude::*;
 
 use super::config::WebConfig;
+use super::entry::WebViewer;
 use super::js::console_warn;
 use crate::app::state::{AppState, Mode, TargetInput};
 use crate::camera::ViewPreset;
@@ -67,5 +69,19 @@ pub(super) fn apply_config(state: &mut AppState, config: &WebConfig) {
             console_warn(&format!("lv5150: ignored in the link: {problem}"));
         }
         state.status = format!("Ignored in the link: {}", problems.join("; "));
+    }
+}
+
+#[wasm_bindgen]
+impl WebViewer {
+    /// Applies what the link asked for (its view, gripper, joints and target) to the arm now
+    /// loaded: the page calls it once the robot of `?urdf=` is open (or could not be), so
+    /// that `?urdf=…&target=…` solves the target on that robot.
+    pub fn apply_link(&mut self) {
+        let status = std::mem::take(&mut self.state.status);
+        apply_config(&mut self.state, &self.config);
+        if self.state.status.is_empty() {
+            self.state.status = status;
+        }
     }
 }

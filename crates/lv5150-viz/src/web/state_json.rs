@@ -47,6 +47,12 @@ impl WebViewer {
             .unwrap_or_default();
         let background = crate::scene::Scene::new().background;
         let srgb8 = |v: f32| (f64::from(v).clamp(0.0, 1.0) * 255.0).round();
+        // The widget with the keyboard focus, in CSS pixels of the canvas (where a test taps).
+        let ctx = &self.gpu.egui_ctx;
+        let focused = ctx
+            .memory(|m| m.focused())
+            .and_then(|id| ctx.read_response(id))
+            .map(|r| [r.rect.min.x, r.rect.min.y, r.rect.width(), r.rect.height()]);
         json!({
             "backend": self.backend,
             "adapter": self.adapter,
@@ -88,6 +94,7 @@ impl WebViewer {
             "background_srgb8": [srgb8(background.r), srgb8(background.g), srgb8(background.b)],
             "frames": self.frames,
             "first_frame_s": self.first_view_frame_s,
+            "focused_css": focused,
         })
         .to_string()
     }
