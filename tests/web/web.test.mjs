@@ -9,7 +9,7 @@
 // a corner of the 3D view is background; changing the joints moves the gripper.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, mkdtempSync, rmSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
 import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
@@ -634,3 +634,277 @@ for (const backend of BACKENDS) {
     await page.close();
   });
 }
+
+// Issue 26 on the page: xacro and MuJoCo models from a dropped zip and by URL, made here from
+// our own fixtures (crates/lv5150-kin/tests) and generated meshes, never shared files.
+const KIN_TESTS = join(here, '../../crates/lv5150-kin/tests');
+const PKG = 'interbotix_xsarm_descriptions';
+const WX250_PARTS = ['1_base', '2_shoulder', '3_upper_arm', '4_forearm', '5_wrist', '6_gripper',
+  '7_gripper_prop', '8_gripper_bar', '9_gripper_finger'];
+
+/** A binary STL of an axis-aligned box with half-sizes `h`. */
+function stlBox(h) {
+  const buf = Buffer.alloc(84 + 12 * 50);
+  buf.writeUInt32LE(12, 80);
+  const corner = (i) => [0, 1, 2].map((k) => ((i >> k) & 1 ? h[k] : -h[k]));
+  const faces = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+  let at = 84;
+  for (const f of faces) {
+    for (const tri of [[f[0], f[1], f[2]], [f[0], f[2], f[3]]]) {
+      at += 12;
+      for (const v of tri) for (const c of corner(v)) { buf.writeFloatLE(c, at); at += 4; }
+      at += 2;
+    }
+  }
+  return buf;
+}
+
+/** A description package: a top xacro including our WidowX-250 xacro through $(find), meshes on. */
+function xacroPackage(root = `desc/${PKG}`) {
+  const files = {
+    [`${root}/package.xml`]: Buffer.from(`<package><name>${PKG}</name></package>`),
+    [`${root}/urdf/robot.urdf.xacro`]: Buffer.from(`<robot name="wx250" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:arg name="meshes" default="true"/>
+  <xacro:include filename="$(find ${PKG})/urdf/wx250.urdf.xacro"/>
+</robot>`),
+    [`${root}/urdf/wx250.urdf.xacro`]: readFileSync(join(KIN_TESTS, 'xacro/arms/wx250.urdf.xacro')),
+  };
+  for (const p of WX250_PARTS) files[`${root}/meshes/wx250_meshes/wx250_${p}.stl`] = stlBox([20, 15, 10]);
+  return files;
+}
+
+/** Our MuJoCo WidowX-250 with its base drawn by an STL mesh, and its included classes. */
+function mjcfModel(root = 'mj') {
+  const model = readFileSync(join(KIN_TESTS, 'mjcf/wx250.xml'), 'utf8')
+    .replace('autolimits="true"/>', 'autolimits="true" meshdir="assets"/><asset><mesh name="base" file="base.stl"/></asset>')
+    .replace('<geom type="cylinder" size="0.05 0.02" pos="0 0 0.02"/>', '<geom type="mesh" mesh="base"/>');
+  return {
+    [`${root}/wx250.xml`]: Buffer.from(model),
+    [`${root}/wx250_defaults.xml`]: readFileSync(join(KIN_TESTS, 'mjcf/wx250_defaults.xml')),
+    [`${root}/assets/base.stl`]: stlBox([0.05, 0.05, 0.02]),
+  };
+}
+
+/** A zip of `files` (path → bytes), made by Python's zipfile (deflated). */
+function zipOf(files, name) {
+  const dir = mkdtempSync(join(tmpdir(), 'lv5150-gen-'));
+  profiles.push(dir);
+  for (const [p, bytes] of Object.entries(files)) {
+    mkdirSync(dirname(join(dir, 'src', p)), { recursive: true });
+    writeFileSync(join(dir, 'src', p), bytes);
+  }
+  const out = join(dir, name);
+  execFileSync('python3', ['-c', `
+import os, sys, zipfile
+src, out = sys.argv[1], sys.argv[2]
+with zipfile.ZipFile(out, 'w', zipfile.ZIP_DEFLATED) as z:
+    for root, _, files in os.walk(src):
+        for f in files:
+            p = os.path.join(root, f)
+            z.write(p, os.path.relpath(p, src))
+`, join(dir, 'src'), out]);
+  return out;
+}
+
+/** Drops a file on the page as a browser does (a DataTransfer with the file). */
+async function dropFile(page, path) {
+  const bytes = [...readFileSync(path)];
+  await page.evaluate(([name, bytes]) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([new Uint8Array(bytes)], name, { type: 'application/zip' }));
+    document.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, [path.split('/').pop(), bytes]);
+}
+
+/** Serves `files` (path → bytes) under BASE, logging every request the page makes. */
+async function serveFiles(page, files) {
+  const requested = [];
+  page.on('request', (r) => requested.push(new URL(r.url()).pathname));
+  await page.route((url) => Object.hasOwn(files, decodeURIComponent(url.pathname).replace(/^\//, '')), (route) => {
+    const path = decodeURIComponent(new URL(route.request().url()).pathname).replace(/^\//, '');
+    route.fulfill({ status: 200, body: files[path], contentType: 'application/octet-stream' });
+  });
+  return requested;
+}
+
+test('webgl2: a dropped zip with a xacro (an include, meshes) and an MJCF model open with their meshes', async () => {
+  const { page, errors } = await open(context, '?backend=webgl');
+  await dropFile(page, zipOf(xacroPackage(), 'wx250_description.zip'));
+  await page.waitForFunction(() => window.lv5150.state().robot === 'wx250', null, { timeout: 60_000 });
+  const s1 = await page.evaluate(() => window.lv5150.nextFrame());
+  assert.match(s1.model, /robot\.urdf\.xacro/, s1.model);
+  assert.match(s1.model, /10 meshes/, s1.model);
+  assert.doesNotMatch(s1.model, /not drawn/, s1.model);
+  assert.equal(s1.is_lab_volt, false);
+
+  await page.setInputFiles('#urdf-file', zipOf(mjcfModel(), 'wx250_mjcf.zip'));
+  await page.waitForFunction(() => /wx250\.xml/.test(window.lv5150.state().model), null, { timeout: 60_000 });
+  const s2 = await page.evaluate(() => window.lv5150.nextFrame());
+  assert.match(s2.model, /1 mesh/, s2.model);
+  assert.doesNotMatch(s2.model, /not drawn/, s2.model);
+  // MuJoCo's world is the base: the MJCF's arm has the xacro's FK (our two descriptions of
+  // the same WidowX-250, 1e-6 mm in the page's JSON).
+  const q = [30, 20, -40, 10, 50];
+  const a = await page.evaluate((q) => window.lv5150.setJoints(q).tool_mm, q);
+  await dropFile(page, zipOf(xacroPackage(), 'again.zip'));
+  await page.waitForFunction(() => /robot\.urdf\.xacro/.test(window.lv5150.state().model), null, { timeout: 60_000 });
+  const b = await page.evaluate((q) => window.lv5150.setJoints(q).tool_mm, q);
+  for (let k = 0; k < 3; k++) assert.ok(Math.abs(a[k] - b[k]) < 1e-6, `tool ${a} vs ${b}`);
+  assert.deepEqual(errors, [], 'no console errors');
+  await page.close();
+});
+
+test('webgl2: ?urdf= to a xacro fetches its include and meshes, then applies the link\'s target', async () => {
+  const page = await context.newPage();
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  const files = xacroPackage(`gen/${PKG}`);
+  const requested = await serveFiles(page, files);
+  const target = [300, 50, 250, -20, 10];
+  await page.goto(new URL(`index.html?backend=webgl&urdf=gen/${PKG}/urdf/robot.urdf.xacro&target=${target}`, BASE).href);
+  await page.waitForFunction(() => window.lv5150 && window.lv5150.robotReady, null, { timeout: 90_000 });
+  const summary = await page.evaluate(() => window.lv5150.robotReady);
+  assert.equal(typeof summary, 'string', JSON.stringify(summary));
+  const s = await page.evaluate(() => window.lv5150.nextFrame());
+  assert.equal(s.robot, 'wx250');
+  assert.match(s.model, /10 meshes/, s.model);
+  // The link's target kept on the robot it names (issue 27, item 6).
+  assert.equal(s.mode, 'ik');
+  assert.deepEqual([...s.target.xyz_mm, s.target.pitch_deg, s.target.roll_deg], target);
+  const gen = requested.filter((p) => p.startsWith('/gen/'));
+  assert.equal(gen.length, 2 + WX250_PARTS.length, `fetched: ${gen}`);
+  assert.deepEqual(errors, [], 'no console errors');
+  await page.close();
+});
+
+// Issue 25, item 9: the page fetches only what the native loader reads, and bounds a robot
+// file before and while it downloads.
+test('webgl2: ?urdf= never fetches absolute or .. mesh paths, and stops a file at 8 MB', async () => {
+  const page = await context.newPage();
+  const lv5150Urdf = readFileSync(join(here, '../../assets/lv5150/lv5150.urdf'), 'utf8');
+  const mesh = (f) => `<visual><geometry><mesh filename="${f}"/></geometry></visual>`;
+  const refs = ['/secret/a.stl', '../up.stl', 'meshes/../../../up2.stl', 'package://arm/../../up3.stl',
+    'file:///etc/x.stl', 'meshes\\back.stl', 'meshes/ok.stl'];
+  const urdf = lv5150Urdf.replace(/(<link name="[^"]+">)/, `$1${refs.map(mesh).join('')}`);
+  assert.notEqual(urdf, lv5150Urdf);
+  const requested = await serveFiles(page, {
+    'gen/arm/urdf/r.urdf': Buffer.from(urdf),
+    'gen/arm/urdf/meshes/ok.stl': stlBox([0.01, 0.01, 0.01]),
+    'gen/big/r.urdf': Buffer.alloc(9 * 1024 * 1024, 32),
+  });
+  await page.goto(new URL('index.html?backend=webgl&urdf=gen/arm/urdf/r.urdf', BASE).href);
+  await page.waitForFunction(() => window.lv5150 && window.lv5150.robotReady, null, { timeout: 90_000 });
+  const summary = await page.evaluate(() => window.lv5150.robotReady);
+  assert.equal(typeof summary, 'string', JSON.stringify(summary));
+  const fetched = requested.filter((p) => !/\/(index\.html|main\.js|files\.js|lv5150_viz.*|assets\/.*)$/.test(p));
+  assert.deepEqual(fetched, ['/gen/arm/urdf/r.urdf', '/gen/arm/urdf/meshes/ok.stl']);
+
+  // Over the bound by its Content-Length: refused before its body is read.
+  const big = await page.evaluate(() => window.lv5150.loadUrl('gen/big/r.urdf').then(() => 'loaded', (e) => e.message));
+  assert.match(big, /larger than 8 MB \(9437184 bytes\)/);
+  // Without a Content-Length (a stream): cancelled as soon as 8 MB are passed.
+  const streamed = await page.evaluate(async () => {
+    const { fetchBounded } = await import('./files.js');
+    const realFetch = window.fetch;
+    let sent = 0;
+    let cancelled = false;
+    window.fetch = async () => new Response(new ReadableStream({
+      pull(c) { sent += 1 << 20; c.enqueue(new Uint8Array(1 << 20)); },
+      cancel() { cancelled = true; },
+    }));
+    try {
+      await fetchBounded(new URL('/endless.urdf', location.href), 8 * 1024 * 1024);
+      return { error: null, sent, cancelled };
+    } catch (e) {
+      return { error: e.message, sent, cancelled };
+    } finally {
+      window.fetch = realFetch;
+    }
+  });
+  assert.match(streamed.error, /larger than 8 MB/);
+  assert.ok(streamed.cancelled, 'the stream was cancelled');
+  assert.ok(streamed.sent <= 11 * (1 << 20), `${streamed.sent} bytes pulled`);
+  await page.close();
+});
+
+// Issue 27, item 3: taps on a phone whose frames take a second. egui times a click by its
+// frames' times, so a 100 ms tap whose press and release are handled a frame apart was a
+// long press, lost. Frames here are made 1 s apart (the frame loop's clock advanced 1 s a
+// frame: deterministic, no waiting); the release comes during the press's frame, as a finger
+// lifted 100 ms later does, with its event time. The FK and IK buttons are found by Tab
+// (their rectangles from the focus), then tapped by touch pointer events.
+test('phone: a 100 ms tap clicks when frames take a second (FK and IK by touch)', async () => {
+  const page = await context.newPage();
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.goto(new URL('index.html?backend=webgl', BASE).href);
+  await page.waitForFunction(() => window.lv5150 && (window.lv5150.firstFrame || window.lv5150.error), null, { timeout: 90_000 });
+  await keysOneAFrame(page, ['Tab']);
+  const fk = (await page.evaluate(() => window.lv5150.nextFrame())).focused_css;
+  await keysOneAFrame(page, ['Tab']);
+  const ik = (await page.evaluate(() => window.lv5150.nextFrame())).focused_css;
+  assert.ok(fk && ik && ik[0] > fk[0], `FK ${fk}, IK ${ik}`);
+  await keysOneAFrame(page, ['Escape']);
+  await page.evaluate(() => {
+    const raf = window.requestAnimationFrame.bind(window);
+    let sim = performance.now() + 1000;
+    window.simNow = () => sim;
+    window.requestAnimationFrame = (cb) => raf(() => { sim += 1000; cb(sim); });
+  });
+  const tap = (rect) => page.evaluate(([x, y, w, h]) => new Promise((done) => {
+    const canvas = document.getElementById('view');
+    const r = canvas.getBoundingClientRect();
+    const at = { clientX: r.left + x + w / 2, clientY: r.top + y + h / 2, pointerId: 7, pointerType: 'touch', isPrimary: true, bubbles: true, cancelable: true };
+    const send = (type, time) => {
+      const e = new PointerEvent(type, { ...at, button: type === 'pointerdown' ? 0 : -1 });
+      Object.defineProperty(e, 'timeStamp', { value: time });
+      canvas.dispatchEvent(e);
+    };
+    const t0 = window.simNow() + 50;
+    send('pointerdown', t0);
+    // Right after the frame that handled the press (before the next), 100 ms after it.
+    window.lv5150.nextFrame().then(() => {
+      send('pointerup', t0 + 100);
+      send('pointerleave', t0 + 100);
+      done();
+    });
+  }), rect);
+  const modes = [];
+  for (const [rect, want] of [[ik, 'ik'], [fk, 'fk'], [ik, 'ik']]) {
+    await tap(rect);
+    await page.evaluate(() => window.lv5150.nextFrame());
+    const s = await page.evaluate(() => window.lv5150.nextFrame());
+    modes.push(s.mode);
+    assert.equal(s.mode, want, `after the taps: ${modes}`);
+  }
+  await page.close();
+});
+
+// Issue 27, item 8: the map is computed in steps until the frame's 8 ms are spent. A test
+// clock (lv5150Clock, read by the viewer instead of performance.now) that advances 3 ms a
+// reading makes that three steps of at most 1000 solves a frame, whatever the machine.
+test('webgl2: the reachability map is paced by a time budget a frame, counted in solves', async (t) => {
+  const { page, errors } = await open(context, '?backend=webgl');
+  await page.evaluate(() => { let ms = 0; window.lv5150Clock = () => (ms += 3); });
+  await page.evaluate(() => window.lv5150.reach(50, 6));
+  const perFrame = [];
+  for (;;) {
+    const [, total, shown, solves] = await page.evaluate(async () => {
+      await window.lv5150.nextFrame();
+      return window.lv5150.reachProgress();
+    });
+    if (shown > 0) break;
+    perFrame.push(solves);
+    assert.ok(perFrame.length < 500, `no map after 500 frames (${total} voxels)`);
+  }
+  t.diagnostic(`solves a frame: ${perFrame.slice(0, 8)}… over ${perFrame.length} frames`);
+  assert.ok(perFrame.length >= 3, `several frames (${perFrame.length})`);
+  // Three steps a frame, each whole rows of at most 1000 solves (1000 / 6 pitches = 166
+  // voxels a step).
+  assert.ok(perFrame.every((n) => n > 1000 / 6 && n <= 3 * 166 * 6), `${perFrame}`);
+  // Without the test clock, on performance.now(): a map still comes.
+  await page.evaluate(() => { delete window.lv5150Clock; window.lv5150.reach(50, 6); });
+  await page.waitForFunction(() => window.lv5150.reachProgress()[1] === 0, null, { timeout: 60_000 });
+  assert.ok((await page.evaluate(() => window.lv5150.reachProgress()))[2] > 0, 'a map');
+  assert.deepEqual(errors, [], 'no console errors');
+  await page.close();
+});
