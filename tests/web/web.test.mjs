@@ -850,6 +850,9 @@ test('phone: a 100 ms tap clicks when frames take a second (FK and IK by touch)'
     window.simNow = () => sim;
     window.requestAnimationFrame = (cb) => raf(() => { sim += 1000; cb(sim); });
   });
+  // A frame asked for before the clock was changed must not come between a press and its
+  // release: two frames drawn on the new clock first.
+  for (let i = 0; i < 2; i++) await page.evaluate(() => window.lv5150.nextFrame());
   const tap = (rect) => page.evaluate(([x, y, w, h]) => new Promise((done) => {
     const canvas = document.getElementById('view');
     const r = canvas.getBoundingClientRect();
