@@ -11,32 +11,10 @@
 //! it, or as `/packages/NAME/REST`); includes and `file:///P` references (what `$(find pkg)`
 //! gives) only inside an ancestor folder of the robot file's, never at the site's root.
 
-use std::cell::RefCell;
-
-use lv5150_kin::urdf::{MemoryFiles, UrdfOptions};
-
 use super::file_meshes::file_references;
-use super::robot_files::{Reference, RobotFiles, RobotKind, ancestors, join, normalise, parent};
-
-/// A set that notes the files asked for that it does not hold.
-struct Recorder<'a> {
-    files: &'a RobotFiles,
-    missed: RefCell<Vec<String>>,
-}
-
-impl MemoryFiles for Recorder<'_> {
-    fn file(&self, path: &str) -> Option<&[u8]> {
-        let found = self.files.get(path);
-        if found.is_none() {
-            self.missed.borrow_mut().push(path.to_owned());
-        }
-        found
-    }
-
-    fn paths(&self) -> Vec<&str> {
-        self.files.paths()
-    }
-}
+use super::robot_files::{
+    Recorder, Reference, RobotFiles, RobotKind, ancestors, join, normalise, parent,
+};
 
 /// Whether `path` lies inside an ancestor folder of the robot file's folder (the site's
 /// root excluded, unless the robot file is there: then its folder is the site).
@@ -92,24 +70,8 @@ pub fn wanted(files: &RobotFiles) -> Vec<Vec<String>> {
     let Some(kind) = files.get(&entry).and_then(|b| RobotKind::of(&entry, b)) else {
         return Vec::new();
     };
-    let recorder = Recorder {
-        files,
-        missed: RefCell::new(Vec::new()),
-    };
-    let options = UrdfOptions {
-        use_ros_package_path: false,
-        ..UrdfOptions::default()
-    };
-    let text = match kind {
-        RobotKind::Urdf => files
-            .get(&entry)
-            .and_then(|b| std::str::from_utf8(b).ok())
-            .map(str::to_owned),
-        RobotKind::UrdfXacro | RobotKind::Xacro => {
-            lv5150_kin::urdf::expand_xacro_in(&recorder, &entry, &options).ok()
-        }
-        RobotKind::Mjcf => lv5150_kin::mjcf::mjcf_to_urdf_in(&recorder, &entry).ok(),
-    };
+    let recorder = Recorder::new(files);
+    let text = recorder.urdf_text(&entry, kind).ok();
     let Some(text) = text else {
         return recorder
             .missed

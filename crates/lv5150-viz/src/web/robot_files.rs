@@ -18,6 +18,7 @@
 //! text). Bounds: [`MAX_FILES`] files, [`MAX_TOTAL_BYTES`] in all, each at most
 //! [`lv5150_kin::MAX_MESH_BYTES`]; beyond them a file is refused with a sentence.
 
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::io::Read as _;
 use std::path::Path;
@@ -289,8 +290,63 @@ pub(super) fn join(a: &str, b: &str) -> Option<String> {
     normalise(&format!("{a}/{b}"))
 }
 
+/// A set that notes the files read from it, and those asked for that it does not hold.
+pub(super) struct Recorder<'a> {
+    pub files: &'a RobotFiles,
+    pub read: RefCell<Vec<String>>,
+    pub missed: RefCell<Vec<String>>,
+}
+
+impl<'a> Recorder<'a> {
+    pub(super) fn new(files: &'a RobotFiles) -> Self {
+        Self {
+            files,
+            read: RefCell::new(Vec::new()),
+            missed: RefCell::new(Vec::new()),
+        }
+    }
+
+    /// The URDF text of the robot file at `path` of kind `kind`: a URDF as it is, a xacro
+    /// expanded, an MJCF model converted, their includes read from the set.
+    pub(super) fn urdf_text(&self, path: &str, kind: RobotKind) -> Result<String, String> {
+        let options = UrdfOptions {
+            use_ros_package_path: false,
+            ..UrdfOptions::default()
+        };
+        match kind {
+            RobotKind::Urdf => std::str::from_utf8(self.files.get(path).unwrap_or_default())
+                .map(str::to_owned)
+                .map_err(|e| format!("not UTF-8 text: {e}")),
+            RobotKind::UrdfXacro | RobotKind::Xacro => {
+                lv5150_kin::urdf::expand_xacro_in(self, path, &options).map_err(|e| e.to_string())
+            }
+            RobotKind::Mjcf => {
+                lv5150_kin::mjcf::mjcf_to_urdf_in(self, path).map_err(|e| e.to_string())
+            }
+        }
+    }
+}
+
+impl MemoryFiles for Recorder<'_> {
+    fn file(&self, path: &str) -> Option<&[u8]> {
+        let found = self.files.get(path);
+        let list = if found.is_some() {
+            &self.read
+        } else {
+            &self.missed
+        };
+        list.borrow_mut().push(path.to_owned());
+        found
+    }
+
+    fn paths(&self) -> Vec<&str> {
+        self.files.paths()
+    }
+}
+
 /// The URDF text of the set's robot file (a xacro expanded, an MJCF model converted, with
-/// includes from the set), the file's path, and how many other robot files there are.
+/// includes from the set), the file's path, and how many other robot files there are (not
+/// counting those it includes).
 ///
 /// # Errors
 /// [`AppError::Urdf`]: no robot file in the set, not UTF-8, or the expander's reason.
@@ -299,10 +355,10 @@ pub fn robot_text(files: &RobotFiles) -> Result<(String, &str, usize), AppError>
         Some(e) => files
             .get(e)
             .and_then(|b| RobotKind::of(e, b))
-            .map(|kind| (e, kind, 0)),
-        None => files.entry(),
+            .map(|kind| (e, kind)),
+        None => files.entry().map(|(e, kind, _)| (e, kind)),
     };
-    let Some((path, kind, others)) = chosen else {
+    let Some((path, kind)) = chosen else {
         return Err(AppError::Urdf {
             path: "(the files given)".into(),
             reason: format!(
@@ -311,26 +367,19 @@ pub fn robot_text(files: &RobotFiles) -> Result<(String, &str, usize), AppError>
             ),
         });
     };
-    let error = |reason: String| AppError::Urdf {
-        path: path.into(),
-        reason,
-    };
-    let options = UrdfOptions {
-        use_ros_package_path: false,
-        ..UrdfOptions::default()
-    };
-    let text = match kind {
-        RobotKind::Urdf => std::str::from_utf8(files.get(path).unwrap_or_default())
-            .map_err(|e| error(format!("not UTF-8 text: {e}")))?
-            .to_owned(),
-        RobotKind::UrdfXacro | RobotKind::Xacro => {
-            lv5150_kin::urdf::expand_xacro_in(files, path, &options)
-                .map_err(|e| error(e.to_string()))?
-        }
-        RobotKind::Mjcf => {
-            lv5150_kin::mjcf::mjcf_to_urdf_in(files, path).map_err(|e| error(e.to_string()))?
-        }
-    };
+    let recorder = Recorder::new(files);
+    let text = recorder
+        .urdf_text(path, kind)
+        .map_err(|reason| AppError::Urdf {
+            path: path.into(),
+            reason,
+        })?;
+    let read = recorder.read.into_inner();
+    let others = files
+        .files
+        .iter()
+        .filter(|(k, b)| *k != path && !read.contains(k) && RobotKind::of(k, b).is_some())
+        .count();
     Ok((text, path, others))
 }
 
@@ -551,6 +600,8 @@ pub(crate) mod robot_file_tests {
         );
         let mut state = AppState::new(lv5150_kin::Arm::lab_volt_5150()).unwrap();
         let summary = load_robot_files(&mut state, &s).unwrap();
+        // The included xacro is no other robot file.
+        assert!(summary.visuals.skipped.is_empty(), "{summary}");
         assert!(summary.visuals.meshes >= 9, "{summary}");
         assert_eq!(state.robot_name, "wx250");
         let reference = lv5150_kin::urdf::expand_xacro_str(
