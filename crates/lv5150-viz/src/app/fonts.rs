@@ -1,13 +1,13 @@
 //! The UI font, shipped with the crate (egui's own default fonts are not used).
 //!
-//! `DejaVu` Sans (Bitstream Vera licence, see `assets/fonts/DejaVuSans-LICENSE.txt`). The
-//! desktop viewer builds it in ([`DEJAVU_SANS`]); the page fetches the same file beside the
+//! `DejaVu` Sans (Bitstream Vera licence, see the crate's `assets/fonts/DejaVuSans-LICENSE.txt`).
+//! The desktop viewer builds it in ([`DEJAVU_SANS`]); the page fetches the same file beside the
 //! `.wasm` (so the module stays smaller) and hands its bytes to [`install_font`].
 
 use std::sync::Arc;
 
 /// The TTF bytes of `DejaVu` Sans.
-pub const DEJAVU_SANS: &[u8] = include_bytes!("../../../../assets/fonts/DejaVuSans.ttf");
+pub const DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 /// Installs the built-in `DejaVu` Sans as the proportional and the monospace font of `ctx`.
 pub fn install(ctx: &egui::Context) {
