@@ -52,17 +52,18 @@ pub use trajectory::{
 /// Joint values of the five joints, base to wrist roll (rad).
 pub type Joints = nalgebra::Vector5<f64>;
 
-/// The Rust examples of the workspace's README, run as doctests so it stays true.
-#[cfg(doctest)]
+/// The Rust examples of the workspace's README, run as doctests so it stays true (inside the
+/// repository only: `build.rs`).
+#[cfg(all(doctest, lv5150_repo_docs))]
 #[doc = include_str!("../../../README.md")]
 pub struct WorkspaceReadme;
 
 /// The Rust examples of the URDF guide, compiled as doctests.
-#[cfg(all(doctest, feature = "urdf"))]
+#[cfg(all(doctest, lv5150_repo_docs, feature = "urdf"))]
 #[doc = include_str!("../../../docs/urdf.md")]
 pub struct UrdfGuide;
 
 /// The Rust examples of the core crate's guide, run as doctests.
-#[cfg(doctest)]
+#[cfg(all(doctest, lv5150_repo_docs))]
 #[doc = include_str!("../../../docs/rust.md")]
 pub struct RustGuide;

@@ -14,8 +14,9 @@ impl CollisionModel {
     /// ```
     /// use lv5150_kin::{CollisionModel, urdf};
     ///
-    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/lv5150/lv5150.urdf");
-    /// let model = urdf::load_urdf(path, &urdf::UrdfOptions::default())?;
+    /// // The Lab-Volt's URDF (boxes and cylinders), a copy shipped with the crate.
+    /// let xml = include_str!("../../data/lv5150.urdf");
+    /// let model = urdf::load_urdf_str(xml, &urdf::UrdfOptions::default())?;
     /// let collision = CollisionModel::from_urdf(&model, true)?;
     /// let arm = model.arm.with_collision(collision);
     /// let report = arm.collision().unwrap().check(&arm, &arm.home());

@@ -129,12 +129,17 @@ impl Arm {
     /// use lv5150_kin::Arm;
     /// use lv5150_kin::urdf::UrdfOptions;
     ///
-    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/lv5150/lv5150.urdf");
-    /// let arm = Arm::from_urdf_file(path, &UrdfOptions::default())?;
+    /// # let dir = std::env::temp_dir().join(format!("lv5150-doc-{}", std::process::id()));
+    /// # std::fs::create_dir_all(&dir).unwrap();
+    /// # let path = dir.join("lv5150.urdf");
+    /// # std::fs::write(&path, include_str!("../../data/lv5150.urdf")).unwrap();
+    /// // `path`: the Lab-Volt's URDF file (a copy ships in the crate's `data/`).
+    /// let arm = Arm::from_urdf_file(&path, &UrdfOptions::default())?;
     /// let preset = Arm::lab_volt_5150();
     /// let q = lv5150_kin::joints_from_deg([45.0, 24.0, -128.0, 104.0, 0.0]);
     /// let d = arm.fk(&q).translation.vector - preset.fk(&q).translation.vector;
     /// assert!(d.norm() < 1e-12);
+    /// # std::fs::remove_dir_all(&dir).unwrap();
     /// # Ok::<(), lv5150_kin::ModelError>(())
     /// ```
     ///

@@ -10,10 +10,11 @@ use super::UrdfLink;
 /// `Display` writes a sentence for a person (the viewer's status line, the CLI's stderr).
 ///
 /// ```
-/// use lv5150_kin::urdf::{UrdfOptions, UrdfWarning, load_urdf};
+/// use lv5150_kin::urdf::{UrdfOptions, UrdfWarning, load_urdf_str};
 ///
-/// let corpus = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/urdf_corpus");
-/// let model = load_urdf(format!("{corpus}/inertia_triangle.urdf"), &UrdfOptions::default())?;
+/// // A 5-joint chain whose link `l3` has principal moments 1.2, 1.3 and 3.1 g·m²: 3.1 > 1.2 + 1.3.
+/// let xml = include_str!("../../data/inertia_triangle.urdf");
+/// let model = load_urdf_str(xml, &UrdfOptions::default())?;
 /// let UrdfWarning::Inertia { link, in_dynamics, .. } = &model.warnings[0] else { panic!() };
 /// assert_eq!((link.as_str(), *in_dynamics), ("l3", true));
 /// assert!(model.warnings[0].to_string().contains("triangle inequality"));

@@ -246,3 +246,24 @@ proptest! {
         round_trip(&LAB_VOLT.arm, &q, &current)?;
     }
 }
+
+/// The crate ships copies of two workspace files for its doctests (`data/`, so that a
+/// packaged crate reads nothing outside itself): they must stay the files they copy.
+#[test]
+fn the_crates_doctest_data_are_the_workspace_files() {
+    let crate_dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (copy, original) in [
+        ("data/lv5150.urdf", "assets/lv5150/lv5150.urdf"),
+        (
+            "data/inertia_triangle.urdf",
+            "tests/urdf_corpus/inertia_triangle.urdf",
+        ),
+    ] {
+        let copy_text = std::fs::read_to_string(crate_dir.join(copy)).unwrap();
+        let original_text = std::fs::read_to_string(workspace().join(original)).unwrap();
+        assert!(
+            copy_text == original_text,
+            "{copy} differs from {original}: copy it again"
+        );
+    }
+}
