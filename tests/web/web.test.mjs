@@ -917,23 +917,30 @@ test('webgl2: the reachability map is paced by a time budget a frame, counted in
 // machine). The test server sends the .wasm uncompressed; the figure for a server that
 // gzips it is the transfer time of the gzipped bytes added to the same start-up.
 test('webgpu: first frame over a 10 Mbit/s connection (reported)', async (t) => {
-  const page = await context.newPage();
-  const cdp = await context.newCDPSession(page);
-  await cdp.send('Network.enable');
-  await cdp.send('Network.setCacheDisabled', { cacheDisabled: true });
-  const mbit = 10;
-  await cdp.send('Network.emulateNetworkConditions', {
-    offline: false, latency: 20, downloadThroughput: (mbit * 1e6) / 8, uploadThroughput: (mbit * 1e6) / 8,
-  });
-  await page.goto(new URL('index.html', BASE).href);
-  await page.waitForFunction(() => window.lv5150 && (window.lv5150.firstFrame || window.lv5150.error), null, { timeout: 180_000 });
-  const m = await page.evaluate(() => {
-    const entries = performance.getEntriesByType('resource').map((e) => ({ name: e.name.split('/').pop(), bytes: e.transferSize || e.encodedBodySize, end: e.responseEnd }));
-    return { first: window.lv5150.firstFrameMs, error: window.lv5150.error, entries };
-  });
-  assert.equal(m.error, null);
-  const wasm = m.entries.find((e) => e.name.endsWith('.wasm'));
-  const total = m.entries.reduce((s, e) => s + e.bytes, 0);
-  t.diagnostic(`${mbit} Mbit/s: first frame ${Math.round(m.first)} ms after navigation; ${(total / 1e6).toFixed(2)} MB transferred (the .wasm ${(wasm.bytes / 1e6).toFixed(2)} MB, received at ${Math.round(wasm.end)} ms)`);
-  await page.close();
+  // Unthrottled first, then at 10 Mbit/s, each without cache, in one run: the difference is
+  // what the connection costs on this machine at its load.
+  const runs = [];
+  for (const mbit of [null, 10]) {
+    const page = await context.newPage();
+    const cdp = await context.newCDPSession(page);
+    await cdp.send('Network.enable');
+    await cdp.send('Network.setCacheDisabled', { cacheDisabled: true });
+    if (mbit) {
+      await cdp.send('Network.emulateNetworkConditions', {
+        offline: false, latency: 20, downloadThroughput: (mbit * 1e6) / 8, uploadThroughput: (mbit * 1e6) / 8,
+      });
+    }
+    await page.goto(new URL('index.html', BASE).href);
+    await page.waitForFunction(() => window.lv5150 && (window.lv5150.firstFrame || window.lv5150.error), null, { timeout: 180_000 });
+    const m = await page.evaluate(() => {
+      const entries = performance.getEntriesByType('resource').map((e) => ({ name: e.name.split('/').pop(), bytes: e.transferSize || e.encodedBodySize, end: e.responseEnd }));
+      return { first: window.lv5150.firstFrameMs, error: window.lv5150.error, entries };
+    });
+    assert.equal(m.error, null);
+    const wasm = m.entries.find((e) => e.name.endsWith('.wasm'));
+    const total = m.entries.reduce((sum, e) => sum + e.bytes, 0);
+    runs.push(`${mbit ? `${mbit} Mbit/s` : 'unthrottled'}: first frame ${Math.round(m.first)} ms, ${(total / 1e6).toFixed(2)} MB transferred (the .wasm ${(wasm.bytes / 1e6).toFixed(2)} MB, in at ${Math.round(wasm.end)} ms)`);
+    await page.close();
+  }
+  t.diagnostic(runs.join('; '));
 });
