@@ -50,7 +50,7 @@ impl WebViewer {
         // The widget with the keyboard focus, in CSS pixels of the canvas (where a test taps).
         let ctx = &self.gpu.egui_ctx;
         let focused = ctx
-            .memory(|m| m.focused())
+            .memory(egui::Memory::focused)
             .and_then(|id| ctx.read_response(id))
             .map(|r| [r.rect.min.x, r.rect.min.y, r.rect.width(), r.rect.height()]);
         json!({
