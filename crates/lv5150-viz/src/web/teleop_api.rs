@@ -8,13 +8,11 @@ use wasm_bindgen::prelude::*;
 
 use super::entry::WebViewer;
 use super::js::js_error;
+use crate::app::gamepad::PadReading;
 use crate::app::state::{AppState, Jog, Mode};
 
 /// Largest target coordinate the API takes (mm): beyond any arm.
 const MAX_API_MM: f64 = 1.0e5;
-
-/// A stick's travel below this fraction counts as none (worn sticks rest off centre).
-const DEAD_ZONE: f64 = 0.15;
 
 #[wasm_bindgen]
 impl WebViewer {
@@ -94,16 +92,14 @@ pub(super) fn poll_gamepad(state: &mut AppState) -> bool {
                 .map_or(0.0, |b| b.value())
         })
         .collect();
-    let axis = |i: usize| {
-        let v = axes.get(i).copied().unwrap_or(0.0);
-        if v.abs() < DEAD_ZONE { 0.0 } else { v }
-    };
+    let axis = |i: usize| axes.get(i).copied().unwrap_or(0.0);
     let button = |i: usize| buttons.get(i).copied().unwrap_or(0.0);
-    let jog = Jog {
-        // Stick y is down-positive.
-        right_forward_up: [axis(0), -axis(1), -axis(3)],
-        pitch_roll: [button(12) - button(13), axis(2)],
+    // The standard mapping's sticks are down-positive.
+    let reading = PadReading {
+        left: [axis(0), -axis(1)],
+        right: [axis(2), -axis(3)],
+        dpad_up_down: [button(12), button(13)],
     };
-    state.teleop.jog_pad = jog.plus(&Jog::default());
+    state.teleop.jog_pad = reading.jog();
     true
 }
