@@ -12,6 +12,10 @@
     clippy::unwrap_used,
     reason = "an example set up wrongly should stop loudly"
 )]
+#![allow(
+    clippy::cast_possible_truncation,
+    reason = "the STL stores f32 vertices"
+)]
 
 use std::io::Write as _;
 use std::time::Instant;

@@ -116,8 +116,11 @@ impl Shape {
 /// once (a model of 512 references to one file made 512 hulls).
 #[derive(Default)]
 pub(super) struct HullCache<'a> {
-    by_hash: std::collections::HashMap<u64, Vec<(&'a [Point3<f64>], SharedShape)>>,
+    by_hash: std::collections::HashMap<u64, Vec<Hull<'a>>>,
 }
+
+/// A hull made, with the points it was made from.
+type Hull<'a> = (&'a [Point3<f64>], SharedShape);
 
 impl<'a> HullCache<'a> {
     /// The parry form of `shape`: for a convex hull, the one made for the same points before

@@ -167,8 +167,8 @@ pub enum ModelError {
         what: &'static str,
         /// How many values.
         count: usize,
-        /// How many bytes they take.
-        bytes: u128,
+        /// How many bytes they take (`u64::MAX` when that overflows).
+        bytes: u64,
     },
     /// The hook of [`crate::interrupt::with_interrupt`] asked to stop (Ctrl-C from Python)
     /// while the model was being built.

@@ -344,7 +344,7 @@ fn zeroed_fractions(size: [usize; 3]) -> Result<Vec<f32>, ModelError> {
     let too_large = || ModelError::OutOfMemory {
         what: "reachability block",
         count: voxels.unwrap_or(usize::MAX),
-        bytes: size.iter().fold(4u128, |b, &s| b.saturating_mul(s as u128)),
+        bytes: size.iter().fold(4u64, |b, &s| b.saturating_mul(s as u64)),
     };
     let voxels = voxels.ok_or_else(too_large)?;
     let mut out = Vec::new();
@@ -389,16 +389,17 @@ mod tests {
 
     #[test]
     fn a_block_beyond_the_address_space_is_an_error_with_its_size() {
-        let huge = 1usize << 62;
+        let huge = 1usize << 60;
         match zeroed_fractions([huge, 1, 1]) {
             Err(ModelError::OutOfMemory { count, bytes, .. }) => {
-                assert_eq!((count, bytes), (huge, (huge as u128) * 4));
+                assert_eq!((count, bytes), (huge, 1u64 << 62));
             }
             other => panic!("{:?}", other.map(|v| v.len())),
         }
         match zeroed_fractions([usize::MAX, 2, 1]) {
             Err(ModelError::OutOfMemory { count, bytes, .. }) => {
-                assert_eq!((count, bytes), (usize::MAX, (usize::MAX as u128) * 8));
+                // The product overflows: both saturate.
+                assert_eq!((count, bytes), (usize::MAX, u64::MAX));
             }
             other => panic!("{:?}", other.map(|v| v.len())),
         }
