@@ -3,8 +3,8 @@
 //!
 //! - [`compute`]: the map computed block by block (a background thread on the desktop, a
 //!   block a frame on the page).
-//! - [`slice`]: the slice shown, its colours and picking.
-//! - [`npz`]: reading `.npz` files (`lv5150 reach`'s and Python's); [`write`] (native): the
+//! - [`slice`](mod@slice): the slice shown, its colours and picking.
+//! - [`npz`]: reading `.npz` files (`lv5150 reach`'s and Python's); [`write`](mod@write) (native): the
 //!   `.npz` and `.ply` writers of `lv5150 reach --out`.
 //! - [`overlay`]: the overlay's state and what it adds to the scene.
 //! - [`view`]: its panel section and the value under the cursor.
