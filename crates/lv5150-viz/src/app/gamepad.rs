@@ -93,6 +93,10 @@ impl Gamepads {
 }
 
 #[cfg(test)]
+#[allow(
+    clippy::float_cmp,
+    reason = "the jog carries the reading's values unchanged, exactly"
+)]
 mod tests {
     use super::*;
 

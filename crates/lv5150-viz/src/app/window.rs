@@ -132,7 +132,7 @@ struct ViewerApp<'a> {
 /// (zero) and for "never" (`Duration::MAX`, or any time beyond a day).
 #[must_use]
 pub fn repaint_deadline(now: Instant, delay: Duration) -> Option<Instant> {
-    if delay.is_zero() || delay > Duration::from_secs(86_400) {
+    if delay.is_zero() || delay > Duration::from_hours(24) {
         return None;
     }
     now.checked_add(delay)

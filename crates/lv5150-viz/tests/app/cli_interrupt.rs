@@ -41,7 +41,7 @@ fn interrupt_while_writing(dir: &Path, signal: &str) -> std::process::ExitStatus
     let begin = Instant::now();
     while temporaries(dir).is_empty() {
         assert!(
-            begin.elapsed() < Duration::from_secs(60),
+            begin.elapsed() < Duration::from_mins(1),
             "no temporary file appeared"
         );
         assert!(

@@ -189,7 +189,7 @@ fn an_endless_or_huge_record_stops_with_its_line() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    let result = wait_at_most(child, Duration::from_secs(60));
+    let result = wait_at_most(child, Duration::from_mins(1));
     assert!(!result.status.success());
     let err = stderr(&result);
     assert!(err.contains("line 1") && err.contains("64 KiB"), "{err}");
@@ -385,7 +385,7 @@ fn a_fifo_is_read_as_a_stream() {
         let fifo = fifo.clone();
         std::thread::spawn(move || std::fs::write(fifo, POSES).unwrap())
     };
-    let result = wait_at_most(child, Duration::from_secs(60));
+    let result = wait_at_most(child, Duration::from_mins(1));
     writer.join().unwrap();
     assert!(result.status.success(), "{}", stderr(&result));
     assert_eq!(String::from_utf8_lossy(&result.stdout).lines().count(), 3);
