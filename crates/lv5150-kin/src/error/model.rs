@@ -158,7 +158,7 @@ pub enum ModelError {
         input: String,
     },
     /// A result too large for the memory the allocator can give (a reachability block of
-    /// [`crate::MAX_VOXELS`] voxels needs 4 GiB): what it is, how many values and bytes.
+    /// [`crate::limits::MAX_VOXELS`] voxels needs 4 GiB): what it is, how many values and bytes.
     #[error(
         "{what} of {count} values ({bytes} bytes) cannot be allocated: split it into smaller blocks"
     )]

@@ -1,6 +1,6 @@
 //! A gamepad as Teleop mode reads it: one [`PadReading`] of the standard layout a frame, turned
 //! into the target's [`Jog`] the same way on the page (the browser's Gamepad API, in
-//! `crate::web`) and in the window ([`Gamepads`], feature `gamepad`, on gilrs).
+//! `crate::web`) and in the window (`Gamepads`, feature `gamepad`, on gilrs).
 //!
 //! The mapping: the left stick moves the target in the view's horizontal plane (right, away
 //! from the viewer), the right stick's vertical moves it up and down and its horizontal rolls

@@ -6,7 +6,7 @@
 //!
 //! Only what the native loader would read is fetched, never another path of the site:
 //! mesh references as [`RobotFiles::resolve`] reads them (no `..`, no absolute path, no
-//! backslash: [`Reference::parse`]), next to the robot file or in a package folder
+//! backslash: `Reference::parse`), next to the robot file or in a package folder
 //! (`package://NAME/REST` as `REST` in an ancestor named `NAME`, as `NAME/REST` next to
 //! it, or as `/packages/NAME/REST`); includes and `file:///P` references (what `$(find pkg)`
 //! gives) only inside an ancestor folder of the robot file's, never at the site's root.
