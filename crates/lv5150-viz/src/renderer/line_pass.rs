@@ -3,17 +3,14 @@
 
 use std::collections::HashMap;
 
-use super::pipelines::{GHOST_BLEND, PipelineKind, PipelineTarget, grow_buffer};
+use super::pipelines::{GHOST_BLEND, PassGpu, PipelineKind, grow_buffer};
 use crate::convert::{push_f32s, to_f32};
 use crate::scene::Scene;
 use crate::shaders::{self, LINE_VERTEX_BYTES};
 
 /// The lines' shader, pipelines, vertices and this frame's vertex count.
 pub(super) struct LinePass {
-    device: wgpu::Device,
-    queue: wgpu::Queue,
-    layout: wgpu::PipelineLayout,
-    module: wgpu::ShaderModule,
+    gpu: PassGpu,
     pipelines: HashMap<(wgpu::TextureFormat, u32), wgpu::RenderPipeline>,
     buffer: Option<wgpu::Buffer>,
     vertex_count: u32,
@@ -27,15 +24,8 @@ impl LinePass {
         queue: &wgpu::Queue,
         layout: &wgpu::PipelineLayout,
     ) -> Self {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(shaders::LINE.file_name),
-            source: wgpu::ShaderSource::Wgsl(shaders::LINE.wgsl.into()),
-        });
         Self {
-            device: device.clone(),
-            queue: queue.clone(),
-            layout: layout.clone(),
-            module,
+            gpu: PassGpu::new(device, queue, layout, &shaders::LINE),
             pipelines: HashMap::new(),
             buffer: None,
             vertex_count: 0,
@@ -62,13 +52,13 @@ impl LinePass {
             return;
         }
         let buffer = grow_buffer(
-            &self.device,
+            &self.gpu.device,
             &mut self.buffer,
             bytes.len() as u64,
             wgpu::BufferUsages::VERTEX,
             "lines",
         );
-        self.queue.write_buffer(buffer, 0, &bytes);
+        self.gpu.queue.write_buffer(buffer, 0, &bytes);
         self.vertex_count = u32::try_from(scene.lines.len() * 2).unwrap_or(u32::MAX);
     }
 
@@ -95,15 +85,10 @@ impl LinePass {
             step_mode: wgpu::VertexStepMode::Vertex,
             attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4],
         })];
-        let target = PipelineTarget {
-            device: &self.device,
-            layout: &self.layout,
-            format,
-            sample_count,
-        };
+        let target = self.gpu.target(format, sample_count);
         target.create(&PipelineKind {
             label: "lines",
-            module: &self.module,
+            module: &self.gpu.module,
             buffers: &buffers,
             topology: wgpu::PrimitiveTopology::LineList,
             cull_mode: None,

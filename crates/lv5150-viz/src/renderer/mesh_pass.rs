@@ -8,7 +8,7 @@ use std::ops::Range;
 
 use wgpu::util::DeviceExt as _;
 
-use super::pipelines::{GHOST_BLEND, PipelineKind, PipelineTarget, grow_buffer};
+use super::pipelines::{GHOST_BLEND, PassGpu, PipelineKind, grow_buffer};
 use crate::camera::OrbitCamera;
 use crate::convert::{mat4_to_f32, push_f32s, to_f32};
 use crate::mesh::Mesh;
@@ -39,10 +39,7 @@ struct MeshPipelines {
 
 /// The meshes' shader, pipelines, GPU meshes, instances and this frame's draw batches.
 pub(super) struct MeshPass {
-    device: wgpu::Device,
-    queue: wgpu::Queue,
-    layout: wgpu::PipelineLayout,
-    module: wgpu::ShaderModule,
+    gpu: PassGpu,
     pipelines: HashMap<(wgpu::TextureFormat, u32), MeshPipelines>,
     meshes: HashMap<u64, GpuMesh>,
     instance_buffer: Option<wgpu::Buffer>,
@@ -58,15 +55,8 @@ impl MeshPass {
         queue: &wgpu::Queue,
         layout: &wgpu::PipelineLayout,
     ) -> Self {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(shaders::MESH.file_name),
-            source: wgpu::ShaderSource::Wgsl(shaders::MESH.wgsl.into()),
-        });
         Self {
-            device: device.clone(),
-            queue: queue.clone(),
-            layout: layout.clone(),
-            module,
+            gpu: PassGpu::new(device, queue, layout, &shaders::MESH),
             pipelines: HashMap::new(),
             meshes: HashMap::new(),
             instance_buffer: None,
@@ -164,17 +154,12 @@ impl MeshPass {
                 ],
             }),
         ];
-        let target = PipelineTarget {
-            device: &self.device,
-            layout: &self.layout,
-            format,
-            sample_count,
-        };
+        let target = self.gpu.target(format, sample_count);
         let triangles = wgpu::PrimitiveTopology::TriangleList;
         MeshPipelines {
             opaque: target.create(&PipelineKind {
                 label: "opaque meshes",
-                module: &self.module,
+                module: &self.gpu.module,
                 buffers: &buffers,
                 topology: triangles,
                 // Both sides: URDF meshes do not always wind consistently.
@@ -184,7 +169,7 @@ impl MeshPass {
             }),
             translucent: target.create(&PipelineKind {
                 label: "translucent meshes",
-                module: &self.module,
+                module: &self.gpu.module,
                 buffers: &buffers,
                 topology: triangles,
                 cull_mode: Some(wgpu::Face::Back),
@@ -216,7 +201,8 @@ impl MeshPass {
                 .flat_map(|i| i.to_ne_bytes())
                 .collect();
             let buffer = |label, contents: &[u8], usage| {
-                self.device
+                self.gpu
+                    .device
                     .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                         label: Some(label),
                         contents,
@@ -284,13 +270,13 @@ impl MeshPass {
         }
         if !bytes.is_empty() {
             let buffer = grow_buffer(
-                &self.device,
+                &self.gpu.device,
                 &mut self.instance_buffer,
                 bytes.len() as u64,
                 wgpu::BufferUsages::VERTEX,
                 "instances",
             );
-            self.queue.write_buffer(buffer, 0, &bytes);
+            self.gpu.queue.write_buffer(buffer, 0, &bytes);
         }
     }
 }

@@ -3,6 +3,7 @@
 //! buffers that grow with the scene.
 
 use crate::context::DEPTH_FORMAT;
+use crate::shaders::ShaderSource;
 
 /// Alpha blending that keeps the target's alpha at 1 over an opaque background.
 pub(super) const GHOST_BLEND: wgpu::BlendState = wgpu::BlendState {
@@ -107,4 +108,48 @@ pub(super) fn grow_buffer<'a>(
         usage: usage | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     }))
+}
+
+/// What every pass draws with: the device and queue, the renderer's pipeline layout (its
+/// frame uniform) and the pass's shader module.
+pub(super) struct PassGpu {
+    pub(super) device: wgpu::Device,
+    pub(super) queue: wgpu::Queue,
+    pub(super) layout: wgpu::PipelineLayout,
+    pub(super) module: wgpu::ShaderModule,
+}
+
+impl PassGpu {
+    /// The module of `shader` on `device`, drawing with `layout`.
+    pub(super) fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layout: &wgpu::PipelineLayout,
+        shader: &ShaderSource,
+    ) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(shader.file_name),
+            source: wgpu::ShaderSource::Wgsl(shader.wgsl.into()),
+        });
+        Self {
+            device: device.clone(),
+            queue: queue.clone(),
+            layout: layout.clone(),
+            module,
+        }
+    }
+
+    /// Where a pipeline of this pass goes: a colour `format` at `sample_count`.
+    pub(super) fn target(
+        &self,
+        format: wgpu::TextureFormat,
+        sample_count: u32,
+    ) -> PipelineTarget<'_> {
+        PipelineTarget {
+            device: &self.device,
+            layout: &self.layout,
+            format,
+            sample_count,
+        }
+    }
 }

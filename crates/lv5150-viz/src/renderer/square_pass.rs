@@ -4,17 +4,14 @@
 
 use std::collections::HashMap;
 
-use super::pipelines::{GHOST_BLEND, PipelineKind, PipelineTarget, grow_buffer};
+use super::pipelines::{GHOST_BLEND, PassGpu, PipelineKind, grow_buffer};
 use crate::convert::{push_f32s, to_f32};
 use crate::scene::Scene;
 use crate::shaders::{self, SQUARE_BYTES};
 
 /// The squares' shader, pipelines, instances and this frame's count.
 pub(super) struct SquarePass {
-    device: wgpu::Device,
-    queue: wgpu::Queue,
-    layout: wgpu::PipelineLayout,
-    module: wgpu::ShaderModule,
+    gpu: PassGpu,
     pipelines: HashMap<(wgpu::TextureFormat, u32), wgpu::RenderPipeline>,
     buffer: Option<wgpu::Buffer>,
     count: u32,
@@ -28,15 +25,8 @@ impl SquarePass {
         queue: &wgpu::Queue,
         layout: &wgpu::PipelineLayout,
     ) -> Self {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some(shaders::SQUARE.file_name),
-            source: wgpu::ShaderSource::Wgsl(shaders::SQUARE.wgsl.into()),
-        });
         Self {
-            device: device.clone(),
-            queue: queue.clone(),
-            layout: layout.clone(),
-            module,
+            gpu: PassGpu::new(device, queue, layout, &shaders::SQUARE),
             pipelines: HashMap::new(),
             buffer: None,
             count: 0,
@@ -64,13 +54,13 @@ impl SquarePass {
             push_f32s(&mut bytes, &s.color.to_linear());
         }
         let buffer = grow_buffer(
-            &self.device,
+            &self.gpu.device,
             &mut self.buffer,
             bytes.len() as u64,
             wgpu::BufferUsages::VERTEX,
             "squares",
         );
-        self.queue.write_buffer(buffer, 0, &bytes);
+        self.gpu.queue.write_buffer(buffer, 0, &bytes);
         self.count = u32::try_from(scene.squares.len()).unwrap_or(u32::MAX);
     }
 
@@ -93,15 +83,10 @@ impl SquarePass {
                 0 => Float32x4, 1 => Float32x4, 2 => Float32x4, 3 => Float32x4
             ],
         })];
-        let target = PipelineTarget {
-            device: &self.device,
-            layout: &self.layout,
-            format,
-            sample_count,
-        };
+        let target = self.gpu.target(format, sample_count);
         target.create(&PipelineKind {
             label: "squares",
-            module: &self.module,
+            module: &self.gpu.module,
             buffers: &buffers,
             topology: wgpu::PrimitiveTopology::TriangleList,
             cull_mode: None,
